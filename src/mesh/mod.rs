@@ -1,0 +1,113 @@
+//! The mesh a face becomes, and the checker every test runs on every mesh it makes.
+
+pub mod check;
+
+use crate::error::{Error, Result};
+use glam::{DVec2, DVec3};
+
+/// Marks the unused fourth slot of a triangle (the C API's `UINT32_MAX`).
+pub const NO_NODE: u32 = u32::MAX;
+
+/// One element: 4 node indices counter-clockwise, the 4th `NO_NODE` for a triangle.
+pub type Element = [u32; 4];
+
+/// Corner count of an element (3 or 4).
+pub fn corner_count(e: &Element) -> usize {
+    if e[3] == NO_NODE {
+        3
+    } else {
+        4
+    }
+}
+
+/// The used corner indices of an element.
+pub fn corners(e: &Element) -> &[u32] {
+    &e[..corner_count(e)]
+}
+
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Mesh {
+    pub name: String,
+    /// Eg of the face it was made for (quality thresholds depend on it).
+    pub element_size: f64,
+    /// (u, v) of every node.
+    pub nodes: Vec<DVec2>,
+    /// 3D position of every node, when the face has a surface map.
+    pub xyz: Option<Vec<DVec3>>,
+    pub elements: Vec<Element>,
+    /// Zone index per element (empty for meshes made by other tools).
+    pub element_zone: Vec<u32>,
+    /// For each outer-loop point of the face, in input order, its node (empty for meshes
+    /// made by other tools).
+    pub outer_nodes: Vec<u32>,
+}
+
+impl Mesh {
+    /// A mesh from plain arrays (a host's own mesh, or one read from a file), checked for
+    /// what quality evaluation needs: finite nodes, elements of 3 or 4 distinct, valid nodes.
+    /// Orientation and conformity are not required here: quality reports inverted elements.
+    pub fn from_parts(element_size: f64, nodes: Vec<DVec2>, elements: Vec<Element>) -> Result<Mesh> {
+        if !(element_size.is_finite() && element_size > 0.0) {
+            return Err(Error::InvalidElementSize(element_size));
+        }
+        if nodes.len() >= NO_NODE as usize {
+            return Err(Error::InvalidElement {
+                element: 0,
+                what: format!("{} nodes do not fit 32-bit indices", nodes.len()),
+            });
+        }
+        if let Some(node) = nodes.iter().position(|p| !p.is_finite()) {
+            return Err(Error::NonFiniteNode { node });
+        }
+        for (i, e) in elements.iter().enumerate() {
+            let c = corners(e);
+            if let Some(&k) = c.iter().find(|&&k| k as usize >= nodes.len()) {
+                return Err(Error::InvalidElement {
+                    element: i,
+                    what: format!("node {k} does not exist ({} nodes)", nodes.len()),
+                });
+            }
+            for a in 0..c.len() {
+                for b in a + 1..c.len() {
+                    if c[a] == c[b] {
+                        return Err(Error::InvalidElement {
+                            element: i,
+                            what: format!("node {} appears twice", c[a]),
+                        });
+                    }
+                }
+            }
+        }
+        Ok(Mesh {
+            element_size,
+            nodes,
+            elements,
+            ..Mesh::default()
+        })
+    }
+
+    /// The element's corners in (u, v).
+    pub fn element_uv(&self, e: usize) -> impl Iterator<Item = DVec2> + '_ {
+        corners(&self.elements[e])
+            .iter()
+            .map(|&k| self.nodes[k as usize])
+    }
+
+    /// The element's corners where quality is measured: 3D when the mesh has xyz, else
+    /// (u, v) lifted to z = 0.
+    pub fn element_points(&self, e: usize) -> Vec<DVec3> {
+        let c = corners(&self.elements[e]);
+        match &self.xyz {
+            Some(xyz) => c.iter().map(|&k| xyz[k as usize]).collect(),
+            None => c.iter().map(|&k| self.nodes[k as usize].extend(0.0)).collect(),
+        }
+    }
+
+    pub fn quad_count(&self) -> usize {
+        self.elements.iter().filter(|e| corner_count(e) == 4).count()
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        self.elements.len() - self.quad_count()
+    }
+}

@@ -1,0 +1,54 @@
+//! Table I of the paper, with HyperMesh's default fail levels where the table says
+//! "solver dependent". Length thresholds are factors of Eg.
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Thresholds {
+    /// min_length fails below this factor times Eg (d_MEL, eq. 17).
+    pub min_length_factor: f64,
+    /// max_edge fails above this factor times Eg (d_MAXEL).
+    pub max_edge_factor: f64,
+    pub min_scaled_jacobian: f64,
+    pub max_aspect_ratio: f64,
+    pub max_warpage_deg: f64,
+    pub max_skew_deg: f64,
+    pub max_taper: f64,
+    pub quad_min_angle_deg: f64,
+    pub quad_max_angle_deg: f64,
+    pub tria_min_angle_deg: f64,
+    pub tria_max_angle_deg: f64,
+    /// The whole mesh fails above this triangle percentage.
+    pub max_tria_percent: f64,
+    /// Sound speed c = sqrt(E / (rho (1 - nu^2))) for the time step, in length units per
+    /// second (steel in mm: 5.422e6 mm/s).
+    pub sound_speed: f64,
+}
+
+/// Steel in the t-mm-s unit system crash models use.
+pub const STEEL_E: f64 = 210_000.0;
+pub const STEEL_RHO: f64 = 7.85e-9;
+pub const STEEL_NU: f64 = 0.3;
+
+/// Plane-stress sound speed of a shell material.
+pub fn sound_speed(e: f64, rho: f64, nu: f64) -> f64 {
+    (e / (rho * (1.0 - nu * nu))).sqrt()
+}
+
+impl Default for Thresholds {
+    fn default() -> Self {
+        Thresholds {
+            min_length_factor: 0.5,
+            max_edge_factor: 1.5,
+            min_scaled_jacobian: 0.48,
+            max_aspect_ratio: 4.0,
+            max_warpage_deg: 15.0,
+            max_skew_deg: 40.0,
+            max_taper: 0.6,
+            quad_min_angle_deg: 30.0,
+            quad_max_angle_deg: 150.0,
+            tria_min_angle_deg: 20.0,
+            tria_max_angle_deg: 140.0,
+            max_tria_percent: 5.0,
+            sound_speed: sound_speed(STEEL_E, STEEL_RHO, STEEL_NU),
+        }
+    }
+}
