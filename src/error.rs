@@ -50,7 +50,11 @@ pub enum Error {
     #[error("{loop_id} has {count} points; a loop needs at least 3")]
     TooFewPoints { loop_id: LoopId, count: usize },
     #[error("{loop_id} has {count} points, more than the limit of {limit}")]
-    TooManyPoints { loop_id: LoopId, count: usize, limit: usize },
+    TooManyPoints {
+        loop_id: LoopId,
+        count: usize,
+        limit: usize,
+    },
     #[error("{at} has a non-finite coordinate ({u}, {v})")]
     NonFiniteCoordinate { at: PointId, u: f64, v: f64 },
     #[error("{at} repeats the point before it ({u}, {v})")]
@@ -58,7 +62,11 @@ pub enum Error {
     #[error("{loop_id} encloses zero area (all its points are collinear)")]
     ZeroAreaLoop { loop_id: LoopId },
     #[error("{loop_id} intersects itself: segment {segment} meets segment {other}")]
-    SelfIntersectingLoop { loop_id: LoopId, segment: usize, other: usize },
+    SelfIntersectingLoop {
+        loop_id: LoopId,
+        segment: usize,
+        other: usize,
+    },
     #[error("outer loop is clockwise (signed area {signed_area}); it must be counter-clockwise")]
     ClockwiseOuterLoop { signed_area: f64 },
     #[error("{hole} (point 0 at ({u}, {v})) lies outside the outer loop")]
@@ -108,7 +116,9 @@ impl Error {
     pub fn location(&self) -> Option<PointId> {
         match self {
             Error::NonFiniteCoordinate { at, .. } | Error::RepeatedPoint { at, .. } => Some(*at),
-            Error::SelfIntersectingLoop { loop_id, segment, .. } => Some(PointId {
+            Error::SelfIntersectingLoop {
+                loop_id, segment, ..
+            } => Some(PointId {
                 loop_id: *loop_id,
                 point: *segment,
             }),

@@ -253,7 +253,10 @@ fn validate_control(index: usize, c: &WasherControl) -> Result<()> {
         return bad("layers is 0; at least 1 is needed".to_string());
     }
     if !(c.thickness.is_finite() && c.thickness > 0.0) {
-        return bad(format!("thickness must be finite and > 0, got {}", c.thickness));
+        return bad(format!(
+            "thickness must be finite and > 0, got {}",
+            c.thickness
+        ));
     }
     Ok(())
 }
@@ -310,7 +313,9 @@ fn validate_surface(s: &SurfaceMap) -> Result<()> {
         return Err(Error::InvalidSurface(format!("uv point {i} is not finite")));
     }
     if let Some(i) = s.xyz.iter().position(|p| !p.is_finite()) {
-        return Err(Error::InvalidSurface(format!("xyz point {i} is not finite")));
+        return Err(Error::InvalidSurface(format!(
+            "xyz point {i} is not finite"
+        )));
     }
     if s.triangles.is_empty() {
         return Err(Error::InvalidSurface("no triangles".to_string()));
@@ -380,7 +385,10 @@ mod tests {
     fn each_kind_of_bad_loop_is_named() {
         let mut f = plate();
         f.outer.reverse();
-        assert!(matches!(f.validate(0.02), Err(Error::ClockwiseOuterLoop { .. })));
+        assert!(matches!(
+            f.validate(0.02),
+            Err(Error::ClockwiseOuterLoop { .. })
+        ));
 
         let mut f = plate();
         f.holes[1][3] = p(f64::NAN, 1.0);
@@ -399,21 +407,36 @@ mod tests {
 
         let mut f = plate();
         f.outer = vec![p(0., 0.), p(100., 50.), p(100., 0.), p(0., 70.)];
-        assert!(matches!(f.validate(0.02), Err(Error::SelfIntersectingLoop { .. })));
+        assert!(matches!(
+            f.validate(0.02),
+            Err(Error::SelfIntersectingLoop { .. })
+        ));
 
         let mut f = plate();
         f.holes.push(ring(p(200., 25.), 3.0, 6));
-        assert!(matches!(f.validate(0.02), Err(Error::HoleOutside { hole: LoopId::Hole(2), .. })));
+        assert!(matches!(
+            f.validate(0.02),
+            Err(Error::HoleOutside {
+                hole: LoopId::Hole(2),
+                ..
+            })
+        ));
 
         let mut f = plate();
         f.holes.push(ring(p(98., 25.), 3.0, 6));
-        assert!(matches!(f.validate(0.02), Err(Error::LoopsIntersect { .. })));
+        assert!(matches!(
+            f.validate(0.02),
+            Err(Error::LoopsIntersect { .. })
+        ));
 
         let mut f = plate();
         f.holes.push(ring(p(25., 25.), 1.0, 6));
         assert!(matches!(
             f.validate(0.02),
-            Err(Error::HoleInsideHole { hole: LoopId::Hole(2), container: LoopId::Hole(0) })
+            Err(Error::HoleInsideHole {
+                hole: LoopId::Hole(2),
+                container: LoopId::Hole(0)
+            })
         ));
 
         let mut f = plate();
@@ -426,12 +449,18 @@ mod tests {
         for eg in [0.0, -1.0, f64::NAN, f64::INFINITY] {
             let mut f = plate();
             f.element_size = eg;
-            assert!(matches!(f.validate(0.02), Err(Error::InvalidElementSize(_))));
+            assert!(matches!(
+                f.validate(0.02),
+                Err(Error::InvalidElementSize(_))
+            ));
         }
         let mut f = plate();
         f.washer_controls[1].elements = 2;
         let e = f.validate(0.02).unwrap_err();
-        assert!(matches!(e, Error::InvalidWasherControl { index: 1, .. }), "{e}");
+        assert!(
+            matches!(e, Error::InvalidWasherControl { index: 1, .. }),
+            "{e}"
+        );
         let mut f = plate();
         f.washer_controls[0].layers = 0;
         assert!(f.validate(0.02).is_err());
@@ -443,7 +472,10 @@ mod tests {
         assert!(f.validate(0.02).is_err());
         let mut f = plate();
         f.crash_direction = Some(DVec2::ZERO);
-        assert!(matches!(f.validate(0.02), Err(Error::InvalidCrashDirection(..))));
+        assert!(matches!(
+            f.validate(0.02),
+            Err(Error::InvalidCrashDirection(..))
+        ));
         let mut f = plate();
         f.outer.clear();
         assert_eq!(f.validate(0.02), Err(Error::MissingOuterLoop));

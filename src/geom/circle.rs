@@ -168,7 +168,9 @@ mod tests {
             DVec2::new(1., 1.),
             DVec2::new(0., 1.),
         ];
-        assert!(!fit_circle(&sq).unwrap().is_circular(4, DEFAULT_CIRCLE_TOLERANCE));
+        assert!(!fit_circle(&sq)
+            .unwrap()
+            .is_circular(4, DEFAULT_CIRCLE_TOLERANCE));
         // A slot: two half circles joined by straight sides.
         let mut slot = Vec::new();
         for i in 0..=8 {
@@ -180,12 +182,17 @@ mod tests {
             slot.push(DVec2::new(2.0 * t.cos(), 2.0 * t.sin()));
         }
         let f = fit_circle(&slot).unwrap();
-        assert!(!f.is_circular(slot.len(), DEFAULT_CIRCLE_TOLERANCE), "{f:?}");
+        assert!(
+            !f.is_circular(slot.len(), DEFAULT_CIRCLE_TOLERANCE),
+            "{f:?}"
+        );
     }
 
     #[test]
     fn collinear_points_have_no_circle() {
-        let line: Vec<DVec2> = (0..6).map(|i| DVec2::new(i as f64, 2.0 * i as f64)).collect();
+        let line: Vec<DVec2> = (0..6)
+            .map(|i| DVec2::new(i as f64, 2.0 * i as f64))
+            .collect();
         assert!(fit_circle(&line).is_none());
     }
 }

@@ -22,7 +22,9 @@ pub fn signed_area(points: &[DVec2]) -> f64 {
 /// Perimeter of the closed loop.
 pub fn perimeter(points: &[DVec2]) -> f64 {
     let n = points.len();
-    (0..n).map(|i| points[i].distance(points[(i + 1) % n])).sum()
+    (0..n)
+        .map(|i| points[i].distance(points[(i + 1) % n]))
+        .sum()
 }
 
 /// Where a point lies relative to a closed loop.

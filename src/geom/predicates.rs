@@ -59,12 +59,42 @@ mod tests {
 
     #[test]
     fn crossing_touching_and_disjoint_segments() {
-        assert!(segments_intersect(p(0., 0.), p(2., 2.), p(0., 2.), p(2., 0.)));
-        assert!(segments_intersect(p(0., 0.), p(2., 0.), p(1., 0.), p(1., 5.)));
-        assert!(segments_intersect(p(0., 0.), p(2., 0.), p(1., 0.), p(3., 0.)));
-        assert!(!segments_intersect(p(0., 0.), p(2., 0.), p(3., 0.), p(4., 0.)));
-        assert!(!segments_intersect(p(0., 0.), p(2., 0.), p(0., 1.), p(2., 1.)));
-        assert!(!segments_intersect(p(0., 0.), p(1., 1.), p(2., 0.), p(3., -5.)));
+        assert!(segments_intersect(
+            p(0., 0.),
+            p(2., 2.),
+            p(0., 2.),
+            p(2., 0.)
+        ));
+        assert!(segments_intersect(
+            p(0., 0.),
+            p(2., 0.),
+            p(1., 0.),
+            p(1., 5.)
+        ));
+        assert!(segments_intersect(
+            p(0., 0.),
+            p(2., 0.),
+            p(1., 0.),
+            p(3., 0.)
+        ));
+        assert!(!segments_intersect(
+            p(0., 0.),
+            p(2., 0.),
+            p(3., 0.),
+            p(4., 0.)
+        ));
+        assert!(!segments_intersect(
+            p(0., 0.),
+            p(2., 0.),
+            p(0., 1.),
+            p(2., 1.)
+        ));
+        assert!(!segments_intersect(
+            p(0., 0.),
+            p(1., 1.),
+            p(2., 0.),
+            p(3., -5.)
+        ));
     }
 
     #[test]

@@ -159,8 +159,14 @@ mod tests {
                 };
                 if hit {
                     return Some((
-                        SegmentRef { loop_index: li, index: i },
-                        SegmentRef { loop_index: lj, index: j },
+                        SegmentRef {
+                            loop_index: li,
+                            index: i,
+                        },
+                        SegmentRef {
+                            loop_index: lj,
+                            index: j,
+                        },
                     ));
                 }
             }
@@ -202,7 +208,9 @@ mod tests {
         };
         for _ in 0..300 {
             let n = 3 + (rnd() * 9.0) as usize;
-            let a: Vec<DVec2> = (0..n).map(|_| DVec2::new(rnd() * 10., rnd() * 10.)).collect();
+            let a: Vec<DVec2> = (0..n)
+                .map(|_| DVec2::new(rnd() * 10., rnd() * 10.))
+                .collect();
             let m = 3 + (rnd() * 5.0) as usize;
             let b: Vec<DVec2> = (0..m)
                 .map(|_| DVec2::new((rnd() * 10.).round(), (rnd() * 10.).round()))

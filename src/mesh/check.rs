@@ -240,7 +240,9 @@ fn check_into(face: &Face, mesh: &Mesh, holes: &[HoleBoundary], s: &mut Sink) {
         match by_coord.get(&key(*p)) {
             Some(&k) => outer_ids.push(k),
             None => {
-                s.push(format!("outer loop point {pi} {p} is not a node (moved or missing)"));
+                s.push(format!(
+                    "outer loop point {pi} {p} is not a node (moved or missing)"
+                ));
                 return;
             }
         }
@@ -271,8 +273,10 @@ fn check_into(face: &Face, mesh: &Mesh, holes: &[HoleBoundary], s: &mut Sink) {
     for (hi, (hole, expect)) in face.holes.iter().zip(holes).enumerate() {
         match *expect {
             HoleBoundary::Exact => {
-                let ids: Option<Vec<u32>> =
-                    hole.iter().map(|p| by_coord.get(&key(*p)).copied()).collect();
+                let ids: Option<Vec<u32>> = hole
+                    .iter()
+                    .map(|p| by_coord.get(&key(*p)).copied())
+                    .collect();
                 let Some(ids) = ids else {
                     s.push(format!("hole {hi}: an input point is not a node"));
                     continue;
@@ -339,7 +343,9 @@ fn check_into(face: &Face, mesh: &Mesh, holes: &[HoleBoundary], s: &mut Sink) {
         })
         .sum();
     if (total - expected).abs() > 1e-9 * expected.abs().max(f64::MIN_POSITIVE) {
-        s.push(format!("element areas sum to {total}, the face area is {expected}"));
+        s.push(format!(
+            "element areas sum to {total}, the face area is {expected}"
+        ));
     }
 }
 
@@ -358,7 +364,16 @@ mod tests {
             }
         }
         let id = |x: u32, y: u32| y * 3 + x;
-        let ring = [(0, 0), (1, 0), (2, 0), (2, 1), (2, 2), (1, 2), (0, 2), (0, 1)];
+        let ring = [
+            (0, 0),
+            (1, 0),
+            (2, 0),
+            (2, 1),
+            (2, 2),
+            (1, 2),
+            (0, 2),
+            (0, 1),
+        ];
         face.outer = ring
             .iter()
             .map(|&(x, y)| DVec2::new(x as f64, y as f64))
@@ -438,7 +453,10 @@ mod tests {
         mesh.elements[0] = [0, mid, 4, 3];
         mesh.elements.push([mid, 1, 4, NO_NODE]);
         let d = check_mesh(&face, &mesh).unwrap_err();
-        assert!(d.to_string().contains("exactly the 8 outer loop points"), "{d}");
+        assert!(
+            d.to_string().contains("exactly the 8 outer loop points"),
+            "{d}"
+        );
     }
 
     #[test]
@@ -458,12 +476,7 @@ mod tests {
         face.holes = vec![h.iter().map(|&(x, y)| DVec2::new(x, y)).collect()];
         let mut nodes: Vec<DVec2> = face.outer.clone();
         nodes.extend(face.holes[0].iter().copied());
-        let elements = vec![
-            [0, 1, 5, 4],
-            [1, 2, 6, 5],
-            [2, 3, 7, 6],
-            [3, 0, 4, 7],
-        ];
+        let elements = vec![[0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7]];
         let mesh = Mesh {
             element_size: 1.0,
             nodes,

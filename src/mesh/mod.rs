@@ -46,7 +46,11 @@ impl Mesh {
     /// A mesh from plain arrays (a host's own mesh, or one read from a file), checked for
     /// what quality evaluation needs: finite nodes, elements of 3 or 4 distinct, valid nodes.
     /// Orientation and conformity are not required here: quality reports inverted elements.
-    pub fn from_parts(element_size: f64, nodes: Vec<DVec2>, elements: Vec<Element>) -> Result<Mesh> {
+    pub fn from_parts(
+        element_size: f64,
+        nodes: Vec<DVec2>,
+        elements: Vec<Element>,
+    ) -> Result<Mesh> {
         if !(element_size.is_finite() && element_size > 0.0) {
             return Err(Error::InvalidElementSize(element_size));
         }
@@ -99,12 +103,18 @@ impl Mesh {
         let c = corners(&self.elements[e]);
         match &self.xyz {
             Some(xyz) => c.iter().map(|&k| xyz[k as usize]).collect(),
-            None => c.iter().map(|&k| self.nodes[k as usize].extend(0.0)).collect(),
+            None => c
+                .iter()
+                .map(|&k| self.nodes[k as usize].extend(0.0))
+                .collect(),
         }
     }
 
     pub fn quad_count(&self) -> usize {
-        self.elements.iter().filter(|e| corner_count(e) == 4).count()
+        self.elements
+            .iter()
+            .filter(|e| corner_count(e) == 4)
+            .count()
     }
 
     pub fn triangle_count(&self) -> usize {
