@@ -1,0 +1,3 @@
+//! Files: the face and mesh JSON formats, and pictures.
+
+pub mod svg;
