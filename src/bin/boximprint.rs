@@ -1,1 +1,127 @@
-fn main() {}
+//! The `boximprint` command line: meshes face files, checks them, measures mesh quality.
+//! Every failure is one line on stderr naming the file and field, and a non-zero exit:
+//! 2 for unusable input, 1 when the input is fine but the work could not be done.
+
+use boximprint::io::face_json::read_face;
+use boximprint::io::mesh_json::mesh_to_json;
+use boximprint::io::vtk::mesh_to_vtk;
+use boximprint::{mesh_face, Error, Options};
+use clap::{Parser, Subcommand};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "boximprint",
+    version,
+    about = "Box-imprinted quad-dominant shell meshes for crash analysis"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Mesh a face file (boximprint-face/1) into a mesh file (boximprint-mesh/1).
+    Mesh {
+        face: PathBuf,
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Also draw the mesh as SVG.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+        /// Also write legacy VTK for ParaView.
+        #[arg(long)]
+        vtk: Option<PathBuf>,
+    },
+    /// Validate a face file and report each hole's circle fit and washer control.
+    Check { face: PathBuf },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("boximprint: {e}");
+            ExitCode::from(exit_code(&e))
+        }
+    }
+}
+
+fn exit_code(e: &Error) -> u8 {
+    match e {
+        Error::NotImplemented(_) | Error::MeshingFailed(_) | Error::Internal(_) => 1,
+        _ => 2,
+    }
+}
+
+fn write(path: &Path, text: &str) -> Result<(), Error> {
+    std::fs::write(path, text).map_err(|e| Error::Io(format!("{}: {e}", path.display())))
+}
+
+fn in_file(path: &Path, e: Error) -> Error {
+    match e {
+        Error::Parse(_) | Error::Io(_) => e,
+        other => Error::Parse(format!("{}: {other}", path.display())),
+    }
+}
+
+fn run(cmd: Command) -> Result<(), Error> {
+    let options = Options::default();
+    match cmd {
+        Command::Mesh {
+            face,
+            output,
+            svg,
+            vtk,
+        } => {
+            let f = read_face(&face)?;
+            let mesh = mesh_face(&f, &options).map_err(|e| match e {
+                Error::NotImplemented(_) | Error::MeshingFailed(_) => e,
+                other => in_file(&face, other),
+            })?;
+            write(&output, &mesh_to_json(&mesh, serde_json::Map::new())?)?;
+            if let Some(p) = vtk {
+                write(&p, &mesh_to_vtk(&mesh))?;
+            }
+            if let Some(p) = svg {
+                let _ = p;
+                return Err(Error::NotImplemented("mesh pictures".to_string()));
+            }
+            Ok(())
+        }
+        Command::Check { face } => {
+            let f = read_face(&face)?;
+            let v = f
+                .validate(options.circle_tolerance)
+                .map_err(|e| in_file(&face, e))?;
+            println!(
+                "{}: valid; outer loop {} points, area {:.6}; {} hole(s); face area {:.6}",
+                face.display(),
+                f.outer.len(),
+                v.outer_area,
+                f.holes.len(),
+                v.area
+            );
+            for (i, h) in v.holes.iter().enumerate() {
+                match h.fit {
+                    Some(fit) => println!(
+                        "  hole {i}: {} points, centre ({:.6}, {:.6}), radius {:.6}, max deviation {:.3e} ({:.3} %), {}, control {}",
+                        f.holes[i].len(),
+                        fit.center.x,
+                        fit.center.y,
+                        fit.radius,
+                        fit.max_deviation,
+                        100.0 * fit.max_deviation / fit.radius,
+                        if h.circular { "circular" } else { "not circular" },
+                        h.control.map_or("none".to_string(), |c| c.to_string())
+                    ),
+                    None => println!("  hole {i}: {} points, no circle fit", f.holes[i].len()),
+                }
+            }
+            Ok(())
+        }
+    }
+}

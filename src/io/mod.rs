@@ -1,3 +1,6 @@
 //! Files: the face and mesh JSON formats, and pictures.
 
+pub mod face_json;
+pub mod mesh_json;
 pub mod svg;
+pub mod vtk;
