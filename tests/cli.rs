@@ -1,0 +1,95 @@
+//! The command line as a user meets it: exit codes and one-line messages that name the file
+//! and field, never a backtrace.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_boximprint"))
+}
+
+fn data(rel: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(rel)
+}
+
+fn scratch(name: &str, text: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli");
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = bin().args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn check_reports_hole_fits() {
+    let f = data("faces/synthetic/d_irregular.json");
+    let (code, out, err) = run(&["check", f.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("11 hole(s)"), "{out}");
+    assert!(
+        out.contains("hole 10: 18 points") && out.contains("not circular"),
+        "{out}"
+    );
+}
+
+#[test]
+fn bad_files_give_one_line_naming_the_field() {
+    let cases = [
+        (
+            "truncated.json",
+            r#"{"format": "boximprint-face/1", "element_size": 1, "outer": [[0,0],[1,0"#,
+            "EOF",
+        ),
+        (
+            "wrong_type.json",
+            r#"{"format": "boximprint-face/1", "element_size": "big", "outer": []}"#,
+            "element_size",
+        ),
+        (
+            "missing.json",
+            r#"{"format": "boximprint-face/1", "element_size": 1}"#,
+            "outer",
+        ),
+        (
+            "clockwise.json",
+            r#"{"format": "boximprint-face/1", "element_size": 1, "outer": [[0,0],[0,1],[1,1],[1,0]]}"#,
+            "clockwise",
+        ),
+        (
+            "nan_size.json",
+            r#"{"format": "boximprint-face/1", "element_size": -1, "outer": [[0,0],[1,0],[1,1]]}"#,
+            "element size",
+        ),
+    ];
+    for (name, text, needle) in cases {
+        let p = scratch(name, text);
+        for cmd in ["check", "mesh"] {
+            let mut args = vec![cmd, p.to_str().unwrap()];
+            if cmd == "mesh" {
+                args.extend(["-o", "unused.json"]);
+            }
+            let (code, _, err) = run(&args);
+            assert_eq!(code, 2, "{cmd} {name}: {err}");
+            assert_eq!(err.trim_end().lines().count(), 1, "{cmd} {name}: {err}");
+            assert!(
+                err.contains(name) && err.contains(needle),
+                "{cmd} {name}: {err}"
+            );
+            assert!(!err.contains("panicked"), "{err}");
+        }
+    }
+    let (code, _, err) = run(&["check", "/no/such/face.json"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("/no/such/face.json"), "{err}");
+}
