@@ -20,6 +20,7 @@
 pub mod error;
 pub mod face;
 pub mod geom;
+pub mod imprint;
 pub mod io;
 pub mod mesh;
 pub mod options;

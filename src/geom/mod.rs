@@ -2,6 +2,7 @@
 //! segment intersection search, circle fitting.
 
 pub mod circle;
+pub mod distance;
 pub mod polygon;
 pub mod predicates;
 pub mod segment_grid;
