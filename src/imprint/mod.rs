@@ -3,3 +3,4 @@
 //! result.
 
 pub mod obstacles;
+pub mod topology;
