@@ -3,4 +3,5 @@
 //! result.
 
 pub mod obstacles;
+pub mod place;
 pub mod topology;
