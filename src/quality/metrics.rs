@@ -1,0 +1,333 @@
+//! Per-element quality metrics in HyperMesh's vocabulary, with Sandia Verdict's exact formulas
+//! where ../shared/quality.md says so (scaled Jacobian, interior angles, area).
+//!
+//! Notation follows quality.md: corners P0..P3, edges L_k = P_{k+1} - P_k, diagonals
+//! D0 = P2 - P0 and D1 = P3 - P1.
+//!
+//! # Reference normal, and what "inverted" means
+//! Signed quantities (corner areas, the quad scaled Jacobian, taper) are measured against a
+//! reference normal n:
+//! - a **2D element** (every corner at z = 0, the (u, v) case) has the face normal n = +z, so
+//!   a clockwise element is inverted just as a concave one is;
+//! - a **3D element** has no normal but its own: n is Verdict's centre normal, the unit
+//!   vector along X1 x X2 with X1 = L0 - L2, X2 = L1 - L3 (parallel to D0 x D1).
+//!
+//! An element is `inverted` (inverted, concave or degenerate) when some corner k has a
+//! corner normal L_{k-1} x L_k whose component along n is <= 0. In 2D that sign is decided
+//! with the exact orientation predicate, so a corner that is collinear by construction is
+//! never misjudged. In 3D a triangle is inverted only when it is degenerate (its centre
+//! normal is its own normal); whether it is flipped relative to its neighbours can only be
+//! seen in the (u, v) parameter space, which `report::evaluate` checks as well.
+//!
+//! For a degenerate element (a zero-length edge, zero area) some values are not finite; the
+//! element is always `inverted` then, and the report treats it as failing every criterion.
+
+use crate::geom::predicates::orient;
+use glam::DVec3;
+
+/// Quality of one element. Lengths and area are in the mesh's units, angles in degrees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElementMetrics {
+    /// Characteristic length of eq. 17, (1 + a) A / c: the paper's d_MEL.
+    pub min_length: f64,
+    /// Shortest edge.
+    pub min_edge: f64,
+    /// Longest edge, d_MAXEL.
+    pub max_edge: f64,
+    /// Verdict scaled Jacobian: quad min corner sine against the reference normal; triangle
+    /// (2 / sqrt 3) sin(min angle), signed by orientation in 2D.
+    pub scaled_jacobian: f64,
+    /// Longest edge / shortest edge (Verdict's "edge ratio").
+    pub aspect_ratio: f64,
+    /// Larger angle between the triangle normals of the two diagonal splits; `None` for a
+    /// triangle, 0 for a 2D quad.
+    pub warpage_deg: Option<f64>,
+    /// Quad: 90 - the acute angle between the lines joining opposite edge midpoints.
+    /// Triangle: 90 - min over vertices of the angle between its median and the line joining
+    /// its two adjacent mid-sides.
+    pub skew_deg: f64,
+    /// 1 - min_k A_k / (A / 2) with A_k the corner triangle at P_k; `None` for a triangle.
+    pub taper: Option<f64>,
+    /// Quad 1/2 |D0 x D1|, triangle 1/2 |L0 x L2| (unsigned).
+    pub area: f64,
+    /// Smallest interior angle (a reflex corner of a concave quad counts as 360 - its angle).
+    pub min_angle_deg: f64,
+    /// Largest interior angle (reflex corners included, as for `min_angle_deg`).
+    pub max_angle_deg: f64,
+    /// Inverted, concave or degenerate: see the module documentation.
+    pub inverted: bool,
+}
+
+/// Metrics of one element from its corners in order (counter-clockwise in (u, v)); a 2D
+/// mesh passes z = 0. `points` must hold 3 (triangle) or 4 (quad) corners: any other count
+/// gives a degenerate element (`inverted`, every value NaN) rather than a panic.
+pub fn element_metrics(points: &[DVec3]) -> ElementMetrics {
+    match *points {
+        [a, b, c] => triangle([a, b, c]),
+        [a, b, c, d] => quad([a, b, c, d]),
+        _ => ElementMetrics {
+            min_length: f64::NAN,
+            min_edge: f64::NAN,
+            max_edge: f64::NAN,
+            scaled_jacobian: f64::NAN,
+            aspect_ratio: f64::NAN,
+            warpage_deg: None,
+            skew_deg: f64::NAN,
+            taper: None,
+            area: f64::NAN,
+            min_angle_deg: f64::NAN,
+            max_angle_deg: f64::NAN,
+            inverted: true,
+        },
+    }
+}
+
+fn is_2d(p: &[DVec3]) -> bool {
+    p.iter().all(|q| q.z == 0.0)
+}
+
+/// Interior angle between the edge arriving at a corner and the edge leaving it, in
+/// radians, as Verdict computes it: acos(-(a . b) / (|a| |b|)).
+fn interior_angle(arriving: DVec3, leaving: DVec3, la: f64, lb: f64) -> f64 {
+    (-arriving.dot(leaving) / (la * lb)).clamp(-1.0, 1.0).acos()
+}
+
+/// Angle in degrees between two vectors, in [0, 180].
+fn vector_angle_deg(a: DVec3, b: DVec3) -> f64 {
+    (a.dot(b) / (a.length() * b.length()))
+        .clamp(-1.0, 1.0)
+        .acos()
+        .to_degrees()
+}
+
+/// Acute angle in degrees between two lines with directions a and b, in [0, 90].
+fn line_angle_deg(a: DVec3, b: DVec3) -> f64 {
+    (a.dot(b).abs() / (a.length() * b.length()))
+        .clamp(0.0, 1.0)
+        .acos()
+        .to_degrees()
+}
+
+fn quad(p: [DVec3; 4]) -> ElementMetrics {
+    let l = [p[1] - p[0], p[2] - p[1], p[3] - p[2], p[0] - p[3]];
+    let len = [l[0].length(), l[1].length(), l[2].length(), l[3].length()];
+    let d0 = p[2] - p[0];
+    let d1 = p[3] - p[1];
+    let area = 0.5 * d0.cross(d1).length();
+    let flat = is_2d(&p);
+    let n = if flat {
+        DVec3::Z
+    } else {
+        (l[0] - l[2]).cross(l[1] - l[3]).normalize_or_zero()
+    };
+
+    let mut inverted = n == DVec3::ZERO;
+    let mut min_sj = f64::INFINITY;
+    let mut min_corner = f64::INFINITY;
+    let mut corner_sum = 0.0;
+    let mut min_angle = f64::INFINITY;
+    let mut max_angle = f64::NEG_INFINITY;
+    for k in 0..4 {
+        let prev = (k + 3) % 4;
+        // Twice the signed area of the corner triangle at P_k.
+        let alpha = n.dot(l[prev].cross(l[k]));
+        let convex = if flat {
+            orient(
+                p[prev].truncate(),
+                p[k].truncate(),
+                p[(k + 1) % 4].truncate(),
+            ) > 0
+        } else {
+            alpha > 0.0
+        };
+        inverted |= !convex;
+        min_sj = min_sj.min(alpha / (len[prev] * len[k]));
+        min_corner = min_corner.min(alpha);
+        corner_sum += alpha;
+        let mut angle = interior_angle(l[prev], l[k], len[prev], len[k]).to_degrees();
+        if alpha < 0.0 {
+            angle = 360.0 - angle;
+        }
+        min_angle = min_angle.min(angle);
+        max_angle = max_angle.max(angle);
+    }
+    let min_edge = len[0].min(len[1]).min(len[2]).min(len[3]);
+    let max_edge = len[0].max(len[1]).max(len[2]).max(len[3]);
+
+    let warpage = if flat {
+        0.0
+    } else {
+        let split02 = vector_angle_deg(l[0].cross(d0), d0.cross(p[3] - p[0]));
+        let split13 = vector_angle_deg(l[1].cross(d1), d1.cross(p[0] - p[1]));
+        split02.max(split13)
+    };
+
+    let x1 = (p[1] + p[2]) - (p[0] + p[3]);
+    let x2 = (p[2] + p[3]) - (p[0] + p[1]);
+    let skew = 90.0 - line_angle_deg(x1, x2);
+
+    // A_k / (A / 2) with A = half the sum of the corner areas (exact for a planar quad,
+    // and measured against the same normal as the corners in 3D).
+    let taper = 1.0 - min_corner / (0.25 * corner_sum);
+
+    ElementMetrics {
+        min_length: area / d0.length().max(d1.length()),
+        min_edge,
+        max_edge,
+        scaled_jacobian: min_sj,
+        aspect_ratio: max_edge / min_edge,
+        warpage_deg: Some(warpage),
+        skew_deg: skew,
+        taper: Some(taper),
+        area,
+        min_angle_deg: min_angle,
+        max_angle_deg: max_angle,
+        inverted,
+    }
+}
+
+fn triangle(p: [DVec3; 3]) -> ElementMetrics {
+    let l = [p[1] - p[0], p[2] - p[1], p[0] - p[2]];
+    let len = [l[0].length(), l[1].length(), l[2].length()];
+    let cross = l[0].cross(-l[2]);
+    let area = 0.5 * cross.length();
+    let flat = is_2d(&p);
+    let (twice_signed_area, inverted) = if flat {
+        let o = orient(p[0].truncate(), p[1].truncate(), p[2].truncate());
+        (cross.z, o <= 0)
+    } else {
+        (2.0 * area, area == 0.0)
+    };
+
+    let mut min_angle = f64::INFINITY;
+    let mut max_angle = f64::NEG_INFINITY;
+    for k in 0..3 {
+        let prev = (k + 2) % 3;
+        let angle = interior_angle(l[prev], l[k], len[prev], len[k]).to_degrees();
+        min_angle = min_angle.min(angle);
+        max_angle = max_angle.max(angle);
+    }
+    let min_edge = len[0].min(len[1]).min(len[2]);
+    let max_edge = len[0].max(len[1]).max(len[2]);
+    let max_product = (len[0] * len[1]).max(len[1] * len[2]).max(len[2] * len[0]);
+
+    let m01 = 0.5 * (p[0] + p[1]);
+    let m12 = 0.5 * (p[1] + p[2]);
+    let m20 = 0.5 * (p[2] + p[0]);
+    let a0 = line_angle_deg(m12 - p[0], m20 - m01);
+    let a1 = line_angle_deg(m20 - p[1], m12 - m01);
+    let a2 = line_angle_deg(m01 - p[2], m20 - m12);
+
+    ElementMetrics {
+        min_length: 2.0 * area / max_edge,
+        min_edge,
+        max_edge,
+        scaled_jacobian: (2.0 / 3f64.sqrt()) * twice_signed_area / max_product,
+        aspect_ratio: max_edge / min_edge,
+        warpage_deg: None,
+        skew_deg: 90.0 - a0.min(a1).min(a2),
+        taper: None,
+        area,
+        min_angle_deg: min_angle,
+        max_angle_deg: max_angle,
+        inverted,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pts2(c: &[(f64, f64)]) -> Vec<DVec3> {
+        c.iter().map(|&(x, y)| DVec3::new(x, y, 0.0)).collect()
+    }
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-12 * b.abs().max(1.0)
+    }
+
+    #[test]
+    fn unit_square_is_ideal() {
+        let m = element_metrics(&pts2(&[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]));
+        assert!(!m.inverted);
+        assert!(close(m.scaled_jacobian, 1.0));
+        assert!(close(m.area, 1.0));
+        assert!(close(m.min_length, 1.0 / 2f64.sqrt()));
+        assert_eq!(m.warpage_deg, Some(0.0));
+        assert_eq!(m.taper, Some(0.0));
+        assert_eq!(m.skew_deg, 0.0);
+        assert!(close(m.min_angle_deg, 90.0) && close(m.max_angle_deg, 90.0));
+    }
+
+    #[test]
+    fn equilateral_triangle_is_ideal() {
+        let h = 3f64.sqrt() / 2.0;
+        let m = element_metrics(&pts2(&[(0.0, 0.0), (1.0, 0.0), (0.5, h)]));
+        assert!(!m.inverted);
+        assert!(close(m.scaled_jacobian, 1.0));
+        assert!(close(m.min_length, h), "smallest altitude");
+        assert!(m.skew_deg.abs() < 1e-12);
+        assert!(close(m.min_angle_deg, 60.0) && close(m.max_angle_deg, 60.0));
+        assert_eq!((m.warpage_deg, m.taper), (None, None));
+    }
+
+    #[test]
+    fn clockwise_2d_elements_are_inverted() {
+        let q = element_metrics(&pts2(&[(0.0, 0.0), (0.0, 1.0), (1.0, 1.0), (1.0, 0.0)]));
+        assert!(q.inverted && q.scaled_jacobian < 0.0);
+        let t = element_metrics(&pts2(&[(0.0, 0.0), (0.0, 1.0), (1.0, 0.0)]));
+        assert!(t.inverted && t.scaled_jacobian < 0.0);
+    }
+
+    #[test]
+    fn concave_quad_is_inverted_with_a_reflex_angle() {
+        // Arrowhead: P2 pushed inside, the corner there is reflex.
+        let m = element_metrics(&pts2(&[(0.0, 0.0), (2.0, 0.0), (0.5, 0.5), (0.0, 2.0)]));
+        assert!(m.inverted);
+        assert!(m.scaled_jacobian < 0.0);
+        // The edges at P2 meet at acos(-0.6); the interior angle is the reflex one.
+        let reflex = 360.0 - (-0.6f64).acos().to_degrees();
+        assert!(close(m.max_angle_deg, reflex), "{}", m.max_angle_deg);
+    }
+
+    #[test]
+    fn collinear_corner_is_degenerate_exactly() {
+        // P1 lies on the segment P0-P2: a zero corner, found by the exact predicate.
+        let m = element_metrics(&pts2(&[(0.0, 0.0), (0.1, 0.1), (0.3, 0.3), (0.0, 1.0)]));
+        assert!(m.inverted);
+    }
+
+    #[test]
+    fn folded_3d_quad_has_warpage_and_bow_tie_is_inverted() {
+        // A unit square with P3 lifted by 1: the two halves of the split along P0-P2 have
+        // normals (0, 0, 1) and (1, -1, 1) / sqrt 3.
+        let p = [
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(1.0, 1.0, 0.0),
+            DVec3::new(0.0, 1.0, 1.0),
+        ];
+        let m = element_metrics(&p);
+        assert!(!m.inverted);
+        let w02 = (1.0 / 3f64.sqrt()).acos().to_degrees();
+        assert!(m.warpage_deg.unwrap() >= w02 - 1e-12);
+        // A bow tie in 3D: corners alternate against the centre normal.
+        let b = [
+            DVec3::new(0.0, 0.0, 1.0),
+            DVec3::new(1.0, 1.0, 1.0),
+            DVec3::new(1.0, 0.0, 1.0),
+            DVec3::new(0.0, 1.0, 1.0),
+        ];
+        assert!(element_metrics(&b).inverted);
+    }
+
+    #[test]
+    fn degenerate_input_does_not_panic() {
+        let m = element_metrics(&pts2(&[(0.0, 0.0), (0.0, 0.0), (1.0, 1.0), (0.0, 1.0)]));
+        assert!(m.inverted);
+        let m = element_metrics(&[DVec3::ZERO; 3]);
+        assert!(m.inverted);
+        let m = element_metrics(&[DVec3::ZERO; 5]);
+        assert!(m.inverted && m.area.is_nan());
+    }
+}
