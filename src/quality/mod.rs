@@ -1,7 +1,9 @@
 //! Crash mesh quality (paper section 8, Table I; definitions in ../shared/quality.md).
 
 pub mod metrics;
+pub mod report;
 pub mod thresholds;
 
 pub use metrics::{element_metrics, ElementMetrics};
-pub use thresholds::Thresholds;
+pub use report::{evaluate, format_table, CriterionStats, QualityReport, TimeStep};
+pub use thresholds::{ConditionWeights, Thresholds};

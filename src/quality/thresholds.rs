@@ -1,6 +1,7 @@
 //! Table I of the paper, with HyperMesh's default fail levels where the table says
 //! "solver dependent". Length thresholds are factors of Eg.
 
+/// Fail levels of the quality report, and the material and weights of its whole-mesh figures.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Thresholds {
     /// min_length fails below this factor times Eg (d_MEL, eq. 17).
@@ -21,6 +22,33 @@ pub struct Thresholds {
     /// Sound speed c = sqrt(E / (rho (1 - nu^2))) for the time step, in length units per
     /// second (steel in mm: 5.422e6 mm/s).
     pub sound_speed: f64,
+    /// Weights of the mesh condition number (eq. 18).
+    pub condition_weights: ConditionWeights,
+}
+
+/// Weights w1..w4 of the mesh condition number, eq. 18 read as a weighted harmonic mean
+/// (paper-notes item 12). A weight of 0 leaves its term out; the default is 1 for each.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConditionWeights {
+    /// w1, on M_ang: the fraction of elements whose angles all lie within 10 degrees of ideal.
+    pub angle: f64,
+    /// w2, on M_s: the fraction of elements whose mean edge length exceeds 0.9 Eg.
+    pub size: f64,
+    /// w3, on M_dist: the harmonic mean of the scaled Jacobian.
+    pub distortion: f64,
+    /// w4, on M_qd: the quad fraction.
+    pub quad: f64,
+}
+
+impl Default for ConditionWeights {
+    fn default() -> Self {
+        ConditionWeights {
+            angle: 1.0,
+            size: 1.0,
+            distortion: 1.0,
+            quad: 1.0,
+        }
+    }
 }
 
 /// Steel in the t-mm-s unit system crash models use.
@@ -49,6 +77,18 @@ impl Default for Thresholds {
             tria_max_angle_deg: 140.0,
             max_tria_percent: 5.0,
             sound_speed: sound_speed(STEEL_E, STEEL_RHO, STEEL_NU),
+            condition_weights: ConditionWeights::default(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steel_sound_speed_is_the_documented_one() {
+        let c = Thresholds::default().sound_speed;
+        assert!((c - 5.422e6).abs() < 0.001e6, "{c}");
     }
 }
