@@ -86,10 +86,58 @@ fn is_2d(p: &[DVec3]) -> bool {
     p.iter().all(|q| q.z == 0.0)
 }
 
-/// Interior angle between the edge arriving at a corner and the edge leaving it, in
-/// radians, as Verdict computes it: acos(-(a . b) / (|a| |b|)).
-fn interior_angle(arriving: DVec3, leaving: DVec3, la: f64, lb: f64) -> f64 {
-    (-arriving.dot(leaving) / (la * lb)).clamp(-1.0, 1.0).acos()
+/// Cosine of the interior angle between the edge arriving at a corner and the edge leaving
+/// it, as Verdict computes the angle: acos(-(a . b) / (|a| |b|)).
+fn corner_cosine(arriving: DVec3, leaving: DVec3, la: f64, lb: f64) -> f64 {
+    (-arriving.dot(leaving) / (la * lb)).clamp(-1.0, 1.0)
+}
+
+/// Smallest and largest interior angle from the corner cosines with two acos calls in all
+/// (acos dominates the cost of a whole evaluation): acos is decreasing, and a reflex corner,
+/// 360 - acos(c), is larger than every convex one.
+struct AngleRange {
+    convex: (f64, f64),
+    reflex: (f64, f64),
+}
+
+impl AngleRange {
+    fn new() -> AngleRange {
+        let empty = (f64::INFINITY, f64::NEG_INFINITY);
+        AngleRange {
+            convex: empty,
+            reflex: empty,
+        }
+    }
+
+    fn add(&mut self, cosine: f64, reflex: bool) {
+        let r = if reflex {
+            &mut self.reflex
+        } else {
+            &mut self.convex
+        };
+        r.0 = r.0.min(cosine);
+        r.1 = r.1.max(cosine);
+    }
+
+    fn min_deg(&self) -> f64 {
+        if self.convex.1 >= -1.0 {
+            self.convex.1.acos().to_degrees()
+        } else if self.reflex.0 <= 1.0 {
+            360.0 - self.reflex.0.acos().to_degrees()
+        } else {
+            f64::NAN
+        }
+    }
+
+    fn max_deg(&self) -> f64 {
+        if self.reflex.1 >= -1.0 {
+            360.0 - self.reflex.1.acos().to_degrees()
+        } else if self.convex.0 <= 1.0 {
+            self.convex.0.acos().to_degrees()
+        } else {
+            f64::NAN
+        }
+    }
 }
 
 /// Angle in degrees between two vectors, in [0, 180].
@@ -100,12 +148,9 @@ fn vector_angle_deg(a: DVec3, b: DVec3) -> f64 {
         .to_degrees()
 }
 
-/// Acute angle in degrees between two lines with directions a and b, in [0, 90].
-fn line_angle_deg(a: DVec3, b: DVec3) -> f64 {
-    (a.dot(b).abs() / (a.length() * b.length()))
-        .clamp(0.0, 1.0)
-        .acos()
-        .to_degrees()
+/// Cosine of the acute angle between two lines with directions a and b, in [0, 1].
+fn line_cosine(a: DVec3, b: DVec3) -> f64 {
+    (a.dot(b).abs() / (a.length() * b.length())).clamp(0.0, 1.0)
 }
 
 fn quad(p: [DVec3; 4]) -> ElementMetrics {
@@ -125,8 +170,7 @@ fn quad(p: [DVec3; 4]) -> ElementMetrics {
     let mut min_sj = f64::INFINITY;
     let mut min_corner = f64::INFINITY;
     let mut corner_sum = 0.0;
-    let mut min_angle = f64::INFINITY;
-    let mut max_angle = f64::NEG_INFINITY;
+    let mut angles = AngleRange::new();
     for k in 0..4 {
         let prev = (k + 3) % 4;
         // Twice the signed area of the corner triangle at P_k.
@@ -144,12 +188,7 @@ fn quad(p: [DVec3; 4]) -> ElementMetrics {
         min_sj = min_sj.min(alpha / (len[prev] * len[k]));
         min_corner = min_corner.min(alpha);
         corner_sum += alpha;
-        let mut angle = interior_angle(l[prev], l[k], len[prev], len[k]).to_degrees();
-        if alpha < 0.0 {
-            angle = 360.0 - angle;
-        }
-        min_angle = min_angle.min(angle);
-        max_angle = max_angle.max(angle);
+        angles.add(corner_cosine(l[prev], l[k], len[prev], len[k]), alpha < 0.0);
     }
     let min_edge = len[0].min(len[1]).min(len[2]).min(len[3]);
     let max_edge = len[0].max(len[1]).max(len[2]).max(len[3]);
@@ -164,7 +203,7 @@ fn quad(p: [DVec3; 4]) -> ElementMetrics {
 
     let x1 = (p[1] + p[2]) - (p[0] + p[3]);
     let x2 = (p[2] + p[3]) - (p[0] + p[1]);
-    let skew = 90.0 - line_angle_deg(x1, x2);
+    let skew = 90.0 - line_cosine(x1, x2).acos().to_degrees();
 
     // A_k / (A / 2) with A = half the sum of the corner areas (exact for a planar quad,
     // and measured against the same normal as the corners in 3D).
@@ -180,8 +219,8 @@ fn quad(p: [DVec3; 4]) -> ElementMetrics {
         skew_deg: skew,
         taper: Some(taper),
         area,
-        min_angle_deg: min_angle,
-        max_angle_deg: max_angle,
+        min_angle_deg: angles.min_deg(),
+        max_angle_deg: angles.max_deg(),
         inverted,
     }
 }
@@ -199,13 +238,10 @@ fn triangle(p: [DVec3; 3]) -> ElementMetrics {
         (2.0 * area, area == 0.0)
     };
 
-    let mut min_angle = f64::INFINITY;
-    let mut max_angle = f64::NEG_INFINITY;
+    let mut angles = AngleRange::new();
     for k in 0..3 {
         let prev = (k + 2) % 3;
-        let angle = interior_angle(l[prev], l[k], len[prev], len[k]).to_degrees();
-        min_angle = min_angle.min(angle);
-        max_angle = max_angle.max(angle);
+        angles.add(corner_cosine(l[prev], l[k], len[prev], len[k]), false);
     }
     let min_edge = len[0].min(len[1]).min(len[2]);
     let max_edge = len[0].max(len[1]).max(len[2]);
@@ -214,9 +250,10 @@ fn triangle(p: [DVec3; 3]) -> ElementMetrics {
     let m01 = 0.5 * (p[0] + p[1]);
     let m12 = 0.5 * (p[1] + p[2]);
     let m20 = 0.5 * (p[2] + p[0]);
-    let a0 = line_angle_deg(m12 - p[0], m20 - m01);
-    let a1 = line_angle_deg(m20 - p[1], m12 - m01);
-    let a2 = line_angle_deg(m01 - p[2], m20 - m12);
+    // The smallest of the three median-midline angles has the largest cosine.
+    let c0 = line_cosine(m12 - p[0], m20 - m01);
+    let c1 = line_cosine(m20 - p[1], m12 - m01);
+    let c2 = line_cosine(m01 - p[2], m20 - m12);
 
     ElementMetrics {
         min_length: 2.0 * area / max_edge,
@@ -225,11 +262,11 @@ fn triangle(p: [DVec3; 3]) -> ElementMetrics {
         scaled_jacobian: (2.0 / 3f64.sqrt()) * twice_signed_area / max_product,
         aspect_ratio: max_edge / min_edge,
         warpage_deg: None,
-        skew_deg: 90.0 - a0.min(a1).min(a2),
+        skew_deg: 90.0 - c0.max(c1).max(c2).acos().to_degrees(),
         taper: None,
         area,
-        min_angle_deg: min_angle,
-        max_angle_deg: max_angle,
+        min_angle_deg: angles.min_deg(),
+        max_angle_deg: angles.max_deg(),
         inverted,
     }
 }

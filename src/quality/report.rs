@@ -247,10 +247,15 @@ impl Acc {
     }
 
     fn rank(&mut self, entry: (bool, f64, usize)) {
-        if self.worst_len == WORST_COUNT
-            && worse_first(&entry, &self.worst[WORST_COUNT - 1]) != Ordering::Less
-        {
-            return;
+        if self.worst_len == WORST_COUNT {
+            // The common case, decided without the full ordering: ids only grow, so an
+            // entry that is not strictly worse than the last kept one stays out.
+            let last = &self.worst[WORST_COUNT - 1];
+            if (!entry.0 && (last.0 || entry.1 <= last.1))
+                || worse_first(&entry, last) != Ordering::Less
+            {
+                return;
+            }
         }
         let mut i = self.worst_len.min(WORST_COUNT - 1);
         self.worst_len = (self.worst_len + 1).min(WORST_COUNT);
@@ -358,6 +363,18 @@ pub fn evaluate(mesh: &Mesh, thresholds: &Thresholds) -> QualityReport {
     let eg = mesh.element_size;
     let specs = specs(thresholds, eg);
     let mut accs: [Acc; CRITERION_COUNT] = std::array::from_fn(|_| Acc::new());
+    // Each threshold as a bound on the badness (the value, negated for a lower limit), with
+    // the rounding allowance; a value fails when its badness exceeds it.
+    let bounds: [Option<f64>; CRITERION_COUNT] = std::array::from_fn(|i| {
+        let spec = &specs[i];
+        spec.threshold.map(|t| {
+            let tol = 1e-9 * t.abs().max(if spec.length { eg } else { 1.0 });
+            match spec.limit {
+                Limit::Lower => -(t - tol),
+                Limit::Upper => t + tol,
+            }
+        })
+    });
     let n = mesh.elements.len();
     let (mut quads, mut inverted, mut failed_elements) = (0usize, 0usize, 0usize);
     let (mut near_ideal, mut sized, mut inverse_sj_sum) = (0usize, 0usize, 0.0f64);
@@ -382,7 +399,7 @@ pub fn evaluate(mesh: &Mesh, thresholds: &Thresholds) -> QualityReport {
         inverted += m.inverted as usize;
 
         let mut failed_any = false;
-        for (spec, acc) in specs.iter().zip(accs.iter_mut()) {
+        for ((spec, acc), &bound) in specs.iter().zip(accs.iter_mut()).zip(&bounds) {
             let applies = match spec.applies {
                 Applies::All => true,
                 Applies::Quads => quad,
@@ -398,27 +415,18 @@ pub fn evaluate(mesh: &Mesh, thresholds: &Thresholds) -> QualityReport {
                 acc.min = acc.min.min(v);
                 acc.max = acc.max.max(v);
             }
-            let badness = match spec.limit {
-                Limit::Lower => -v,
-                Limit::Upper => v,
+            // How bad the value is, larger worse; NaN is the worst there is.
+            let badness = match (v.is_nan(), spec.limit) {
+                (true, _) => f64::INFINITY,
+                (false, Limit::Lower) => -v,
+                (false, Limit::Upper) => v,
             };
-            acc.rank((
-                m.inverted,
-                if v.is_nan() { f64::INFINITY } else { badness },
-                id,
-            ));
-            if let Some(t) = spec.threshold {
+            acc.rank((m.inverted, badness, id));
+            if let Some(bound) = bound {
                 if spec.quads_only_fail && !quad {
                     continue;
                 }
-                let tol = 1e-9 * t.abs().max(if spec.length { eg } else { 1.0 });
-                // NaN is beyond every limit.
-                let beyond = v.is_nan()
-                    || match spec.limit {
-                        Limit::Lower => v < t - tol,
-                        Limit::Upper => v > t + tol,
-                    };
-                if m.inverted || beyond {
+                if m.inverted || badness > bound {
                     acc.failed += 1;
                     failed_any = true;
                 }
