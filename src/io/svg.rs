@@ -188,6 +188,7 @@ pub mod colour {
     pub const QUAD: &str = "#dbe9f6";
     pub const TRIANGLE: &str = "#f6c85f";
     pub const FAILED: &str = "#e8505b";
+    pub const INVERTED: &str = "#5b2a86";
     pub const BOX_ZONE: &str = "#9ecae1";
     pub const BOOLEAN_ZONE: &str = "#e5f5e0";
     pub const OUTER: &str = "#000000";

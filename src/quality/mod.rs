@@ -5,5 +5,8 @@ pub mod report;
 pub mod thresholds;
 
 pub use metrics::{element_metrics, ElementMetrics};
-pub use report::{evaluate, format_table, CriterionStats, QualityReport, TimeStep};
+pub use report::{
+    element_failures, evaluate, format_table, CriterionStats, QualityReport, TimeStep,
+    CRITERION_NAMES,
+};
 pub use thresholds::{ConditionWeights, Thresholds};

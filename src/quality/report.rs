@@ -65,23 +65,40 @@ pub struct Criteria {
     pub tria_max_angle_deg: CriterionStats,
 }
 
+/// The criterion names of `Criteria::iter`, in its order (bit order of `element_failures`).
+pub const CRITERION_NAMES: [&str; CRITERION_COUNT] = [
+    "min_length",
+    "min_edge",
+    "max_edge",
+    "scaled_jacobian",
+    "aspect_ratio",
+    "warpage_deg",
+    "skew_deg",
+    "taper",
+    "quad_min_angle_deg",
+    "quad_max_angle_deg",
+    "tria_min_angle_deg",
+    "tria_max_angle_deg",
+];
+
 impl Criteria {
     /// Every criterion with its JSON name, in report order.
     pub fn iter(&self) -> [(&'static str, &CriterionStats); CRITERION_COUNT] {
-        [
-            ("min_length", &self.min_length),
-            ("min_edge", &self.min_edge),
-            ("max_edge", &self.max_edge),
-            ("scaled_jacobian", &self.scaled_jacobian),
-            ("aspect_ratio", &self.aspect_ratio),
-            ("warpage_deg", &self.warpage_deg),
-            ("skew_deg", &self.skew_deg),
-            ("taper", &self.taper),
-            ("quad_min_angle_deg", &self.quad_min_angle_deg),
-            ("quad_max_angle_deg", &self.quad_max_angle_deg),
-            ("tria_min_angle_deg", &self.tria_min_angle_deg),
-            ("tria_max_angle_deg", &self.tria_max_angle_deg),
-        ]
+        let stats = [
+            &self.min_length,
+            &self.min_edge,
+            &self.max_edge,
+            &self.scaled_jacobian,
+            &self.aspect_ratio,
+            &self.warpage_deg,
+            &self.skew_deg,
+            &self.taper,
+            &self.quad_min_angle_deg,
+            &self.quad_max_angle_deg,
+            &self.tria_min_angle_deg,
+            &self.tria_max_angle_deg,
+        ];
+        std::array::from_fn(|i| (CRITERION_NAMES[i], stats[i]))
     }
 }
 
@@ -360,6 +377,23 @@ pub fn condition_number(terms: &ConditionTerms, w: &ConditionWeights) -> Option<
 /// the mesh's Eg). Measured in 3D when the mesh has xyz, in (u, v) otherwise. Runs in one
 /// pass without allocating per element.
 pub fn evaluate(mesh: &Mesh, thresholds: &Thresholds) -> QualityReport {
+    evaluate_each(mesh, thresholds, |_, _| {})
+}
+
+/// Which criteria each element fails: bit i set when it fails criterion i of
+/// `Criteria::iter` (`CRITERION_NAMES`), for pictures and for finding what to fix.
+pub fn element_failures(mesh: &Mesh, thresholds: &Thresholds) -> Vec<u16> {
+    let mut masks = Vec::with_capacity(mesh.elements.len());
+    evaluate_each(mesh, thresholds, |_, mask| masks.push(mask));
+    masks
+}
+
+/// The report, telling `failed` each element's id and failure mask as it goes.
+fn evaluate_each(
+    mesh: &Mesh,
+    thresholds: &Thresholds,
+    mut failed: impl FnMut(usize, u16),
+) -> QualityReport {
     let eg = mesh.element_size;
     let specs = specs(thresholds, eg);
     let mut accs: [Acc; CRITERION_COUNT] = std::array::from_fn(|_| Acc::new());
@@ -398,8 +432,9 @@ pub fn evaluate(mesh: &Mesh, thresholds: &Thresholds) -> QualityReport {
         }
         inverted += m.inverted as usize;
 
-        let mut failed_any = false;
-        for ((spec, acc), &bound) in specs.iter().zip(accs.iter_mut()).zip(&bounds) {
+        let mut mask = 0u16;
+        for (i, ((spec, acc), &bound)) in specs.iter().zip(accs.iter_mut()).zip(&bounds).enumerate()
+        {
             let applies = match spec.applies {
                 Applies::All => true,
                 Applies::Quads => quad,
@@ -428,11 +463,12 @@ pub fn evaluate(mesh: &Mesh, thresholds: &Thresholds) -> QualityReport {
                 }
                 if m.inverted || badness > bound {
                     acc.failed += 1;
-                    failed_any = true;
+                    mask |= 1 << i;
                 }
             }
         }
-        failed_elements += failed_any as usize;
+        failed_elements += (mask != 0) as usize;
+        failed(id, mask);
 
         near_ideal += angles_near_ideal(&m, quad) as usize;
         sized += (mean > 0.9 * eg) as usize;
