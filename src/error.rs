@@ -104,6 +104,9 @@ pub enum Error {
     NotImplemented(String),
     #[error("meshing failed: {0}")]
     MeshingFailed(String),
+    /// A washer template that cannot be built as asked (name, box, hole or washer).
+    #[error("template {template}: {what}")]
+    InvalidTemplate { template: String, what: String },
 
     // ---- internal --------------------------------------------------------------------------
     #[error("internal error: {0}")]

@@ -25,6 +25,7 @@ pub mod mesh;
 pub mod options;
 pub mod pipeline;
 pub mod quality;
+pub mod template;
 
 pub use error::{Error, LoopId, PointId, Result};
 pub use face::{Face, WasherControl};
