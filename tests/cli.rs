@@ -93,3 +93,39 @@ fn bad_files_give_one_line_naming_the_field() {
     assert_eq!(code, 2);
     assert!(err.contains("/no/such/face.json"), "{err}");
 }
+
+#[test]
+fn quality_evaluates_a_mesh_written_by_another_tool() {
+    // Only nodes, elements and element_size: the minimum a foreign mesh file carries, plus
+    // a field of its own that must be ignored.
+    let p = scratch(
+        "foreign.json",
+        r#"{"element_size": 1.0, "algo": "gmsh",
+            "nodes": [[0,0],[1,0],[1,1],[0,1],[2,0],[2,1],[3,0.5]],
+            "elements": [[0,1,2,3],[1,4,5,2],[4,6,5]]}"#,
+    );
+    let (code, out, err) = run(&["quality", p.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("min_length") && out.contains("condition number"),
+        "{out}"
+    );
+    let (code, out, err) = run(&["quality", p.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["elements"], 3);
+    assert_eq!(v["triangles"], 1);
+    assert_eq!(v["inverted"], 0);
+    assert!(v["criteria"]["tria_min_angle_deg"]["min"].as_f64().unwrap() > 20.0);
+
+    let bad = scratch(
+        "foreign_bad.json",
+        r#"{"element_size": 1.0, "nodes": [[0,0]], "elements": [[0,1,2]]}"#,
+    );
+    let (code, _, err) = run(&["quality", bad.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("foreign_bad.json") && err.contains("element 0"),
+        "{err}"
+    );
+}

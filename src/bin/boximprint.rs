@@ -3,8 +3,9 @@
 //! 2 for unusable input, 1 when the input is fine but the work could not be done.
 
 use boximprint::io::face_json::read_face;
-use boximprint::io::mesh_json::mesh_to_json;
+use boximprint::io::mesh_json::{mesh_to_json, read_mesh};
 use boximprint::io::vtk::mesh_to_vtk;
+use boximprint::quality::{evaluate, format_table};
 use boximprint::{mesh_face, Error, Options};
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -37,6 +38,13 @@ enum Command {
     },
     /// Validate a face file and report each hole's circle fit and washer control.
     Check { face: PathBuf },
+    /// Measure the crash quality (Table I) of any mesh file: ours or another tool's.
+    Quality {
+        mesh: PathBuf,
+        /// Print the report as JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -89,6 +97,18 @@ fn run(cmd: Command) -> Result<(), Error> {
             if let Some(p) = svg {
                 let _ = p;
                 return Err(Error::NotImplemented("mesh pictures".to_string()));
+            }
+            Ok(())
+        }
+        Command::Quality { mesh, json } => {
+            let m = read_mesh(&mesh)?;
+            let report = evaluate(&m, &options.thresholds);
+            if json {
+                let text = serde_json::to_string_pretty(&report)
+                    .map_err(|e| Error::Internal(format!("writing the report: {e}")))?;
+                println!("{text}");
+            } else {
+                print!("{}", format_table(&report));
             }
             Ok(())
         }

@@ -129,9 +129,10 @@ pub fn mesh_to_json(
 pub fn read_mesh(path: &std::path::Path) -> Result<Mesh> {
     let text =
         std::fs::read_to_string(path).map_err(|e| Error::Io(format!("{}: {e}", path.display())))?;
+    // Every problem of a file is reported against the file, whatever stage found it.
     parse_mesh(&text).map_err(|e| match e {
         Error::Parse(m) => Error::Parse(format!("{}: {m}", path.display())),
-        other => other,
+        other => Error::Parse(format!("{}: {other}", path.display())),
     })
 }
 
