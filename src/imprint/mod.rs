@@ -4,4 +4,5 @@
 
 pub mod obstacles;
 pub mod place;
+pub mod sizing;
 pub mod topology;

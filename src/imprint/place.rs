@@ -59,18 +59,13 @@ pub struct PlaceParams {
 }
 
 /// The corners of a square of side `side` about `center`, its side 0 at `angle` from the u
-/// axis, counter-clockwise from its (-, -) corner.
+/// axis, counter-clockwise from its (-, -) corner: the template's own corners, bit for bit.
 pub fn square_corners(center: DVec2, side: f64, angle: f64) -> [DVec2; 4] {
-    let h = 0.5 * side;
-    let (s, c) = angle.sin_cos();
-    let ax = DVec2::new(c, s) * h;
-    let ay = DVec2::new(-s, c) * h;
-    [
-        center - ax - ay,
-        center + ax - ay,
-        center + ax + ay,
-        center - ax + ay,
-    ]
+    crate::template::box_corners(&crate::template::BoxSpec {
+        center,
+        side,
+        angle,
+    })
 }
 
 /// A polygon around a circle (circumscribed, so distances to it never overstate the room).

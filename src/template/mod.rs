@@ -26,6 +26,7 @@ mod choice;
 pub mod sweep;
 
 pub use boundary::box_boundary_points;
+pub(crate) use boundary::box_corners;
 pub use build::{build, smallest_box_side};
 pub use choice::{box_side_counts, HoleOrientation, Parity, QuadClass, TemplateChoice};
 
