@@ -15,6 +15,8 @@ pub enum VertexKind {
     HoleGhost { hole: usize },
     /// Corner `corner` (0..4, counter-clockwise from the box's (-, -) corner) of a box.
     BoxCorner { hole: usize, corner: usize },
+    /// First node of the outer ring of a ring-only washer.
+    RingStart { hole: usize },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -33,6 +35,10 @@ pub enum EdgeKind {
     BoxSide {
         hole: usize,
         side: usize,
+    },
+    /// The outer ring of a ring-only washer, shared by its ring zone and the boolean face.
+    RingOuter {
+        hole: usize,
     },
 }
 
@@ -68,6 +74,8 @@ pub enum ZoneKind {
     BoxWithHole,
     /// The rest of the face: the outer loop, every box loop and every other hole inside.
     Boolean,
+    /// The washer rings of a ring-only hole: its outer ring outside, the hole inside.
+    WasherRing,
 }
 
 impl ZoneKind {
@@ -76,6 +84,7 @@ impl ZoneKind {
         match self {
             ZoneKind::BoxWithHole => "box_with_hole",
             ZoneKind::Boolean => "boolean",
+            ZoneKind::WasherRing => "washer_ring",
         }
     }
 }
@@ -202,7 +211,7 @@ impl VirtualTopology {
             }
             let ok = match e.kind {
                 EdgeKind::Outer | EdgeKind::Hole { .. } => fwd + bwd == 1,
-                EdgeKind::BoxSide { .. } => fwd == 1 && bwd == 1,
+                EdgeKind::BoxSide { .. } | EdgeKind::RingOuter { .. } => fwd == 1 && bwd == 1,
             };
             if !ok {
                 return Err(format!(
