@@ -121,7 +121,8 @@ pub struct ConditionTerms {
     pub angle: f64,
     /// M_s: fraction of elements whose mean edge length exceeds 0.9 Eg.
     pub size: f64,
-    /// M_dist: harmonic mean of the scaled Jacobian (0 when any is <= 0).
+    /// M_dist: harmonic mean of the scaled Jacobian (0 when any is <= 0 or any element is
+    /// inverted).
     pub distortion: f64,
     /// M_qd: quad fraction.
     pub quad: f64,
@@ -377,22 +378,22 @@ pub fn condition_number(terms: &ConditionTerms, w: &ConditionWeights) -> Option<
 /// the mesh's Eg). Measured in 3D when the mesh has xyz, in (u, v) otherwise. Runs in one
 /// pass without allocating per element.
 pub fn evaluate(mesh: &Mesh, thresholds: &Thresholds) -> QualityReport {
-    evaluate_each(mesh, thresholds, |_, _| {})
+    evaluate_each(mesh, thresholds, |_| {})
 }
 
 /// Which criteria each element fails: bit i set when it fails criterion i of
 /// `Criteria::iter` (`CRITERION_NAMES`), for pictures and for finding what to fix.
 pub fn element_failures(mesh: &Mesh, thresholds: &Thresholds) -> Vec<u16> {
     let mut masks = Vec::with_capacity(mesh.elements.len());
-    evaluate_each(mesh, thresholds, |_, mask| masks.push(mask));
+    evaluate_each(mesh, thresholds, |mask| masks.push(mask));
     masks
 }
 
-/// The report, telling `failed` each element's id and failure mask as it goes.
+/// The report, telling `failed` each element's failure mask, in element order.
 fn evaluate_each(
     mesh: &Mesh,
     thresholds: &Thresholds,
-    mut failed: impl FnMut(usize, u16),
+    mut failed: impl FnMut(u16),
 ) -> QualityReport {
     let eg = mesh.element_size;
     let specs = specs(thresholds, eg);
@@ -468,11 +469,13 @@ fn evaluate_each(
             }
         }
         failed_elements += (mask != 0) as usize;
-        failed(id, mask);
+        failed(mask);
 
         near_ideal += angles_near_ideal(&m, quad) as usize;
         sized += (mean > 0.9 * eg) as usize;
-        if m.scaled_jacobian > 0.0 {
+        // An inverted element counts as a zero scaled Jacobian even where its own value is
+        // positive (a 3D element that is flipped only in (u, v)).
+        if m.scaled_jacobian > 0.0 && !m.inverted {
             inverse_sj_sum += 1.0 / m.scaled_jacobian;
         } else {
             any_nonpositive_sj = true;
@@ -819,7 +822,10 @@ mod tests {
             DVec3::new(0.0, 1.0, 1.0),
             DVec3::new(1.0, 0.0, 1.0),
         ]);
-        assert_eq!(evaluate(&mesh, &Thresholds::default()).inverted, 1);
+        let r = evaluate(&mesh, &Thresholds::default());
+        assert_eq!(r.inverted, 1);
+        assert!(r.criteria.scaled_jacobian.min.unwrap() > 0.0);
+        assert_eq!(r.condition_number, Some(0.0));
     }
 
     #[test]

@@ -8,14 +8,23 @@ pub struct Thresholds {
     pub min_length_factor: f64,
     /// max_edge fails above this factor times Eg (d_MAXEL).
     pub max_edge_factor: f64,
+    /// A quad's scaled Jacobian fails below this (Table I: 0.48).
     pub min_scaled_jacobian: f64,
+    /// Longest / shortest edge fails above this (Table I: 4).
     pub max_aspect_ratio: f64,
+    /// Quad warpage fails above this many degrees (HyperMesh default: 15).
     pub max_warpage_deg: f64,
+    /// Skew fails above this many degrees (HyperMesh default: 40).
     pub max_skew_deg: f64,
+    /// Quad taper fails above this (HyperMesh default: 0.6).
     pub max_taper: f64,
+    /// A quad angle below this many degrees fails (Table I: 30).
     pub quad_min_angle_deg: f64,
+    /// A quad angle above this many degrees fails (Table I: 150).
     pub quad_max_angle_deg: f64,
+    /// A triangle angle below this many degrees fails (Table I: 20).
     pub tria_min_angle_deg: f64,
+    /// A triangle angle above this many degrees fails (Table I: 140).
     pub tria_max_angle_deg: f64,
     /// The whole mesh fails above this triangle percentage.
     pub max_tria_percent: f64,
@@ -51,9 +60,11 @@ impl Default for ConditionWeights {
     }
 }
 
-/// Steel in the t-mm-s unit system crash models use.
+/// Young's modulus of steel in the t-mm-s unit system crash models use, MPa.
 pub const STEEL_E: f64 = 210_000.0;
+/// Density of steel, t/mm^3.
 pub const STEEL_RHO: f64 = 7.85e-9;
+/// Poisson's ratio of steel.
 pub const STEEL_NU: f64 = 0.3;
 
 /// Plane-stress sound speed of a shell material.
