@@ -45,25 +45,38 @@ fn mesh(n: u32) -> Mesh {
     Mesh::from_parts(1.0, nodes, elements).expect("benchmark mesh")
 }
 
+/// Seconds this thread has run on a CPU (Linux schedstat), so the figure does not depend on
+/// how many others share the machine; `None` where that is not available.
+fn cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 fn time(label: &str, mesh: &Mesh) {
     let t = Thresholds::default();
-    let mut best = f64::INFINITY;
+    let (mut best_wall, mut best_cpu) = (f64::INFINITY, f64::INFINITY);
     let mut report = None;
     for _ in 0..5 {
+        let cpu = cpu_seconds();
         let start = Instant::now();
         let r = evaluate(mesh, &t);
-        best = best.min(start.elapsed().as_secs_f64());
+        best_wall = best_wall.min(start.elapsed().as_secs_f64());
+        if let (Some(a), Some(b)) = (cpu, cpu_seconds()) {
+            best_cpu = best_cpu.min(b - a);
+        }
         report = Some(r);
     }
     let r = report.expect("ran");
     println!(
-        "{label}: {} elements ({} quads, {} trias): best of 5 {:.3} s, {:.1} M elements/s \
-         (failed {}, condition number {:.4})",
+        "{label}: {} elements ({} quads, {} trias), best of 5: wall {:.3} s, CPU {:.3} s \
+         ({:.1} M elements per CPU second; failed {}, condition number {:.4})",
         r.elements,
         r.quads,
         r.triangles,
-        best,
-        r.elements as f64 / best / 1e6,
+        best_wall,
+        best_cpu,
+        r.elements as f64 / best_cpu / 1e6,
         r.failed_elements,
         r.condition_number.unwrap_or(f64::NAN)
     );

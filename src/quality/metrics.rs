@@ -140,12 +140,9 @@ impl AngleRange {
     }
 }
 
-/// Angle in degrees between two vectors, in [0, 180].
-fn vector_angle_deg(a: DVec3, b: DVec3) -> f64 {
-    (a.dot(b) / (a.length() * b.length()))
-        .clamp(-1.0, 1.0)
-        .acos()
-        .to_degrees()
+/// Cosine of the angle between two vectors.
+fn vector_cosine(a: DVec3, b: DVec3) -> f64 {
+    (a.dot(b) / (a.length() * b.length())).clamp(-1.0, 1.0)
 }
 
 /// Cosine of the acute angle between two lines with directions a and b, in [0, 1].
@@ -196,9 +193,10 @@ fn quad(p: [DVec3; 4]) -> ElementMetrics {
     let warpage = if flat {
         0.0
     } else {
-        let split02 = vector_angle_deg(l[0].cross(d0), d0.cross(p[3] - p[0]));
-        let split13 = vector_angle_deg(l[1].cross(d1), d1.cross(p[0] - p[1]));
-        split02.max(split13)
+        // The larger angle has the smaller cosine.
+        let split02 = vector_cosine(l[0].cross(d0), d0.cross(p[3] - p[0]));
+        let split13 = vector_cosine(l[1].cross(d1), d1.cross(p[0] - p[1]));
+        split02.min(split13).acos().to_degrees()
     };
 
     let x1 = (p[1] + p[2]) - (p[0] + p[3]);
@@ -366,5 +364,88 @@ mod tests {
         assert!(m.inverted);
         let m = element_metrics(&[DVec3::ZERO; 5]);
         assert!(m.inverted && m.area.is_nan());
+    }
+}
+
+#[cfg(test)]
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn point() -> impl Strategy<Value = DVec3> {
+        (-10.0..10.0f64, -10.0..10.0f64, -3.0..3.0f64).prop_map(|(x, y, z)| DVec3::new(x, y, z))
+    }
+
+    fn near(a: f64, b: f64, scale: f64) -> bool {
+        (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-7 * scale.max(a.abs()).max(1.0)
+    }
+
+    proptest! {
+        #[test]
+        fn any_corners_give_an_answer_without_panicking(
+            p in prop::collection::vec(point(), 0..6),
+        ) {
+            let m = element_metrics(&p);
+            if p.len() != 3 && p.len() != 4 {
+                prop_assert!(m.inverted);
+            }
+        }
+
+        #[test]
+        fn a_rigid_motion_and_scaling_change_only_what_they_should(
+            p in prop::collection::vec(point(), 4),
+            shift in point(),
+            turn in 0.0..6.28f64,
+            scale in 0.1..10.0f64,
+        ) {
+            let a = element_metrics(&p);
+            prop_assume!(!a.inverted && a.area > 1e-3);
+            let (s, c) = turn.sin_cos();
+            // A turn about the x axis, so that every element stays 3D.
+            let moved: Vec<DVec3> = p
+                .iter()
+                .map(|q| DVec3::new(q.x, c * q.y - s * q.z, s * q.y + c * q.z) * scale + shift)
+                .collect();
+            prop_assume!(!is_2d(&p) && !is_2d(&moved));
+            let b = element_metrics(&moved);
+            prop_assert!(!b.inverted);
+            prop_assert!(near(b.min_length, a.min_length * scale, scale));
+            prop_assert!(near(b.max_edge, a.max_edge * scale, scale));
+            prop_assert!(near(b.area, a.area * scale * scale, scale * scale));
+            prop_assert!(near(b.scaled_jacobian, a.scaled_jacobian, 1.0));
+            prop_assert!(near(b.aspect_ratio, a.aspect_ratio, 1.0));
+            prop_assert!(near(b.skew_deg, a.skew_deg, 90.0));
+            prop_assert!(near(b.min_angle_deg, a.min_angle_deg, 180.0));
+            prop_assert!(near(b.max_angle_deg, a.max_angle_deg, 180.0));
+            prop_assert!(near(b.warpage_deg.unwrap(), a.warpage_deg.unwrap(), 180.0));
+            prop_assert!(near(b.taper.unwrap(), a.taper.unwrap(), 1.0));
+        }
+
+        #[test]
+        fn convex_counter_clockwise_2d_quads_are_valid(
+            r in prop::collection::vec(0.5..2.0f64, 4),
+            start in 0.0..6.28f64,
+            gaps in prop::collection::vec(0.3..1.2f64, 4),
+        ) {
+            // Corners at increasing angles around the origin, the gaps making one full turn:
+            // a simple counter-clockwise quad, convex or concave.
+            let total: f64 = gaps.iter().sum();
+            let mut angle = start;
+            let mut p = Vec::new();
+            for k in 0..4 {
+                p.push(DVec3::new(r[k] * angle.cos(), r[k] * angle.sin(), 0.0));
+                angle += gaps[k] / total * std::f64::consts::TAU;
+            }
+            let m = element_metrics(&p);
+            // The corner sum of a simple quad is 360 degrees with reflex corners counted as
+            // such; a convex one has every corner below 180 and is not inverted.
+            if m.max_angle_deg < 180.0 {
+                prop_assert!(!m.inverted);
+                prop_assert!(m.scaled_jacobian > 0.0);
+                prop_assert!(m.taper.unwrap() < 1.0);
+            } else {
+                prop_assert!(m.inverted);
+            }
+        }
     }
 }
