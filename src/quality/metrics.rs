@@ -395,7 +395,7 @@ mod properties {
         fn a_rigid_motion_and_scaling_change_only_what_they_should(
             p in prop::collection::vec(point(), 4),
             shift in point(),
-            turn in 0.0..6.28f64,
+            turn in 0.0..std::f64::consts::TAU,
             scale in 0.1..10.0f64,
         ) {
             let a = element_metrics(&p);
@@ -424,7 +424,7 @@ mod properties {
         #[test]
         fn convex_counter_clockwise_2d_quads_are_valid(
             r in prop::collection::vec(0.5..2.0f64, 4),
-            start in 0.0..6.28f64,
+            start in 0.0..std::f64::consts::TAU,
             gaps in prop::collection::vec(0.3..1.2f64, 4),
         ) {
             // Corners at increasing angles around the origin, the gaps making one full turn:
