@@ -151,6 +151,10 @@ pub struct QualityReport {
     pub condition_number: Option<f64>,
     /// The terms the condition number is made of; `None` for an empty mesh.
     pub condition_terms: Option<ConditionTerms>,
+    /// The paper's acceptance test of a crash mesh: no criterion failed by more than
+    /// `Thresholds::goal_failed_percent` of the elements, no min_length failure, the
+    /// triangle share within its limit.
+    pub crash_goal_met: bool,
 }
 
 const CRITERION_COUNT: usize = 12;
@@ -519,13 +523,20 @@ fn evaluate_each(
         quad: quads as f64 / n as f64,
     });
     let tria_percent = percent(n - quads, n);
+    let tria_percent_failed = tria_percent > thresholds.max_tria_percent;
+    let crash_goal_met = !tria_percent_failed
+        && criteria.min_length.failed == 0
+        && criteria
+            .iter()
+            .iter()
+            .all(|(_, c)| c.failed_percent <= thresholds.goal_failed_percent);
     QualityReport {
         elements: n,
         quads,
         triangles: n - quads,
         tria_percent,
         tria_percent_threshold: thresholds.max_tria_percent,
-        tria_percent_failed: tria_percent > thresholds.max_tria_percent,
+        tria_percent_failed,
         inverted,
         criteria,
         failed_elements,
@@ -536,6 +547,7 @@ fn evaluate_each(
             .as_ref()
             .and_then(|t| condition_number(t, &thresholds.condition_weights)),
         condition_terms,
+        crash_goal_met,
     }
 }
 
@@ -575,7 +587,7 @@ pub fn format_table(report: &QualityReport) -> String {
             .unwrap_or_else(|| "-".to_string());
         let _ = writeln!(
             s,
-            "{:<20} {:>13} {:>12} {:>12} {:>8} {:>9.3} {:>8}",
+            "{:<20} {:>13} {:>12} {:>12} {:>8} {:>9.4} {:>8}",
             name,
             threshold,
             opt(c.min),
@@ -591,7 +603,7 @@ pub fn format_table(report: &QualityReport) -> String {
     } else {
         "ok"
     };
-    let rows: [(&str, String); 8] = [
+    let rows: [(&str, String); 9] = [
         ("elements", report.elements.to_string()),
         ("quads", report.quads.to_string()),
         ("trias", report.triangles.to_string()),
@@ -613,6 +625,15 @@ pub fn format_table(report: &QualityReport) -> String {
             },
         ),
         ("condition number", opt(report.condition_number)),
+        (
+            "crash goal",
+            if report.crash_goal_met {
+                "met"
+            } else {
+                "NOT met"
+            }
+            .to_string(),
+        ),
     ];
     for (label, value) in rows {
         let _ = writeln!(s, "{label:<20} {value}");
@@ -673,6 +694,7 @@ mod tests {
         assert_eq!((r.elements, r.quads, r.triangles), (12, 12, 0));
         assert_eq!((r.inverted, r.failed_elements), (0, 0));
         assert!(!r.tria_percent_failed && r.tria_percent == 0.0);
+        assert!(r.crash_goal_met);
         for (name, c) in r.criteria.iter() {
             assert_eq!(c.failed, 0, "{name}");
             assert_eq!(c.failed_percent, 0.0, "{name}");
@@ -748,7 +770,7 @@ mod tests {
         let r = evaluate(&mesh, &Thresholds::default());
         assert_eq!((r.quads, r.triangles), (1, 2));
         assert!(close(r.tria_percent, 200.0 / 3.0));
-        assert!(r.tria_percent_failed);
+        assert!(r.tria_percent_failed && !r.crash_goal_met);
         let c = &r.criteria;
         assert_eq!(
             (c.tria_min_angle_deg.failed, c.tria_max_angle_deg.failed),
@@ -877,6 +899,34 @@ mod tests {
         assert!(close(w.max.unwrap(), 0.8f64.acos().to_degrees()), "{w:?}");
         assert_eq!(w.worst[0], 0);
         assert_eq!(r.inverted, 0);
+    }
+
+    #[test]
+    fn crash_goal_allows_one_bad_element_in_twenty_thousand_but_no_short_one() {
+        // The corner kite of `one_distorted_element_fails_alone` (its min_length 0.71 Eg
+        // passes) in a 150 x 150 grid: 1 / 22500 = 0.0044 % <= 0.005 %.
+        let kite = |n: u32| {
+            let (_, mut mesh) = grid(n, n, 1.0);
+            mesh.nodes[0] = DVec2::new(-2.0, -2.0);
+            mesh
+        };
+        let t = Thresholds::default();
+        let big = evaluate(&kite(150), &t);
+        assert_eq!(
+            (big.failed_elements, big.criteria.min_length.failed),
+            (1, 0)
+        );
+        assert!(big.crash_goal_met);
+        // In a 100 x 100 grid the same element is 0.01 %.
+        assert!(!evaluate(&kite(100), &t).crash_goal_met);
+        // A single min_length failure is never acceptable: pull the corner in to (0.4, 0.4),
+        // A = 0.6 over the diagonal sqrt 2: 0.42 Eg.
+        let mut short = kite(150);
+        short.nodes[0] = DVec2::new(0.4, 0.4);
+        let r = evaluate(&short, &t);
+        assert_eq!((r.criteria.min_length.failed, r.inverted), (1, 0));
+        assert!(close(r.criteria.min_length.min.unwrap(), 0.6 / 2f64.sqrt()));
+        assert!(!r.crash_goal_met);
     }
 
     #[test]
@@ -1023,12 +1073,14 @@ mod tests {
 
     #[test]
     fn table_snapshot() {
+        // Eg = 5: the quad's 8.5 top edge is too long and the sliver [1 5 4] (edges 7.07,
+        // 5.70, 1.5; smallest altitude 1.06) fails min_length, aspect ratio and skew.
         let nodes = [
             (0.0, 0.0),
             (5.0, 0.0),
             (10.0, 0.0),
             (0.0, 5.0),
-            (5.5, 5.0),
+            (8.5, 5.0),
             (10.0, 5.0),
         ]
         .map(|(x, y)| DVec2::new(x, y))

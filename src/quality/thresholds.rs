@@ -28,6 +28,9 @@ pub struct Thresholds {
     pub tria_max_angle_deg: f64,
     /// The whole mesh fails above this triangle percentage.
     pub max_tria_percent: f64,
+    /// The crash goal: at most this percentage of elements failing any one criterion
+    /// (paper section 8: 0.005 %), and none failing min_length.
+    pub goal_failed_percent: f64,
     /// Sound speed c = sqrt(E / (rho (1 - nu^2))) for the time step, in length units per
     /// second (steel in mm: 5.422e6 mm/s).
     pub sound_speed: f64,
@@ -87,6 +90,7 @@ impl Default for Thresholds {
             tria_min_angle_deg: 20.0,
             tria_max_angle_deg: 140.0,
             max_tria_percent: 5.0,
+            goal_failed_percent: 0.005,
             sound_speed: sound_speed(STEEL_E, STEEL_RHO, STEEL_NU),
             condition_weights: ConditionWeights::default(),
         }
