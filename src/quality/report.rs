@@ -28,8 +28,9 @@ use std::fmt::Write;
 /// How many element ids each criterion's `worst` list holds at most.
 pub const WORST_COUNT: usize = 10;
 
-/// Statistics of one criterion over the elements it applies to.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// Statistics of one criterion over the elements it applies to. The default is a criterion
+/// that nothing was measured for.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct CriterionStats {
     /// The fail level in force, Eg already applied; `None` for a reported-only metric.
     pub threshold: Option<f64>,
@@ -49,7 +50,8 @@ pub struct CriterionStats {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Criteria {
     pub min_length: CriterionStats,
-    /// Reported only (no threshold).
+    /// Reported only (no threshold); absent from the formats.md layout, so optional to read.
+    #[serde(default)]
     pub min_edge: CriterionStats,
     pub max_edge: CriterionStats,
     /// Quads are held to the threshold; triangles are reported only (their angle limits
@@ -136,9 +138,12 @@ pub struct QualityReport {
     pub triangles: usize,
     /// triangles / elements * 100 (0 for an empty mesh).
     pub tria_percent: f64,
-    /// The triangle-percentage limit in force (Table I: 5).
+    /// The triangle-percentage limit in force (Table I: 5). This and the other fields
+    /// beyond the formats.md layout take their defaults when a report without them is read.
+    #[serde(default = "default_tria_percent_threshold")]
     pub tria_percent_threshold: f64,
     /// Whether `tria_percent` exceeds its limit: the whole mesh fails this criterion.
+    #[serde(default)]
     pub tria_percent_failed: bool,
     /// Inverted, concave or degenerate elements; a valid mesh has none.
     pub inverted: usize,
@@ -150,11 +155,17 @@ pub struct QualityReport {
     /// Eq. 18; `None` for an empty mesh or weights that make no weighted mean.
     pub condition_number: Option<f64>,
     /// The terms the condition number is made of; `None` for an empty mesh.
+    #[serde(default)]
     pub condition_terms: Option<ConditionTerms>,
     /// The paper's acceptance test of a crash mesh: no criterion failed by more than
     /// `Thresholds::goal_failed_percent` of the elements, no min_length failure, the
     /// triangle share within its limit.
+    #[serde(default)]
     pub crash_goal_met: bool,
+}
+
+fn default_tria_percent_threshold() -> f64 {
+    Thresholds::default().max_tria_percent
 }
 
 const CRITERION_COUNT: usize = 12;
@@ -1058,6 +1069,37 @@ mod tests {
         assert!(v["time_step"]["seconds"].is_f64() && v["time_step"]["element"] == 0);
         let back: QualityReport = serde_json::from_value(v).unwrap();
         assert_eq!(back, r);
+    }
+
+    #[test]
+    fn a_report_in_the_bare_formats_md_layout_reads() {
+        let stats = r#"{"threshold": 2.5, "min": 2.9, "max": 7.1, "mean": 5.2, "failed": 0,
+                        "failed_percent": 0.0, "worst": [17, 4]}"#;
+        let names = [
+            "min_length",
+            "max_edge",
+            "scaled_jacobian",
+            "aspect_ratio",
+            "warpage_deg",
+            "skew_deg",
+            "taper",
+            "quad_min_angle_deg",
+            "quad_max_angle_deg",
+            "tria_min_angle_deg",
+            "tria_max_angle_deg",
+        ];
+        let criteria: Vec<String> = names.iter().map(|n| format!("\"{n}\": {stats}")).collect();
+        let json = format!(
+            r#"{{"elements": 1200, "quads": 1190, "triangles": 10, "tria_percent": 0.83,
+                "inverted": 0, "criteria": {{{}}}, "failed_elements": 0,
+                "time_step": {{"seconds": 5.2e-7, "element": 17}}, "condition_number": 0.97}}"#,
+            criteria.join(", ")
+        );
+        let r: QualityReport = serde_json::from_str(&json).unwrap();
+        assert_eq!(r.criteria.min_length.worst, vec![17, 4]);
+        assert_eq!(r.criteria.min_edge, CriterionStats::default());
+        assert_eq!(r.time_step.unwrap().element, 17);
+        assert_eq!((r.tria_percent_threshold, r.condition_terms), (5.0, None));
     }
 
     #[test]
