@@ -28,8 +28,9 @@ use std::fmt::Write;
 /// How many element ids each criterion's `worst` list holds at most.
 pub const WORST_COUNT: usize = 10;
 
-/// Statistics of one criterion over the elements it applies to.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// Statistics of one criterion over the elements it applies to. The default is a criterion
+/// that nothing was measured for.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct CriterionStats {
     /// The fail level in force, Eg already applied; `None` for a reported-only metric.
     pub threshold: Option<f64>,
@@ -49,7 +50,8 @@ pub struct CriterionStats {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Criteria {
     pub min_length: CriterionStats,
-    /// Reported only (no threshold).
+    /// Reported only (no threshold); absent from the formats.md layout, so optional to read.
+    #[serde(default)]
     pub min_edge: CriterionStats,
     pub max_edge: CriterionStats,
     /// Quads are held to the threshold; triangles are reported only (their angle limits
@@ -121,7 +123,8 @@ pub struct ConditionTerms {
     pub angle: f64,
     /// M_s: fraction of elements whose mean edge length exceeds 0.9 Eg.
     pub size: f64,
-    /// M_dist: harmonic mean of the scaled Jacobian (0 when any is <= 0).
+    /// M_dist: harmonic mean of the scaled Jacobian (0 when any is <= 0 or any element is
+    /// inverted).
     pub distortion: f64,
     /// M_qd: quad fraction.
     pub quad: f64,
@@ -135,9 +138,12 @@ pub struct QualityReport {
     pub triangles: usize,
     /// triangles / elements * 100 (0 for an empty mesh).
     pub tria_percent: f64,
-    /// The triangle-percentage limit in force (Table I: 5).
+    /// The triangle-percentage limit in force (Table I: 5). This and the other fields
+    /// beyond the formats.md layout take their defaults when a report without them is read.
+    #[serde(default = "default_tria_percent_threshold")]
     pub tria_percent_threshold: f64,
     /// Whether `tria_percent` exceeds its limit: the whole mesh fails this criterion.
+    #[serde(default)]
     pub tria_percent_failed: bool,
     /// Inverted, concave or degenerate elements; a valid mesh has none.
     pub inverted: usize,
@@ -149,7 +155,17 @@ pub struct QualityReport {
     /// Eq. 18; `None` for an empty mesh or weights that make no weighted mean.
     pub condition_number: Option<f64>,
     /// The terms the condition number is made of; `None` for an empty mesh.
+    #[serde(default)]
     pub condition_terms: Option<ConditionTerms>,
+    /// The paper's acceptance test of a crash mesh: no criterion failed by more than
+    /// `Thresholds::goal_failed_percent` of the elements, no min_length failure, the
+    /// triangle share within its limit.
+    #[serde(default)]
+    pub crash_goal_met: bool,
+}
+
+fn default_tria_percent_threshold() -> f64 {
+    Thresholds::default().max_tria_percent
 }
 
 const CRITERION_COUNT: usize = 12;
@@ -377,22 +393,22 @@ pub fn condition_number(terms: &ConditionTerms, w: &ConditionWeights) -> Option<
 /// the mesh's Eg). Measured in 3D when the mesh has xyz, in (u, v) otherwise. Runs in one
 /// pass without allocating per element.
 pub fn evaluate(mesh: &Mesh, thresholds: &Thresholds) -> QualityReport {
-    evaluate_each(mesh, thresholds, |_, _| {})
+    evaluate_each(mesh, thresholds, |_| {})
 }
 
 /// Which criteria each element fails: bit i set when it fails criterion i of
 /// `Criteria::iter` (`CRITERION_NAMES`), for pictures and for finding what to fix.
 pub fn element_failures(mesh: &Mesh, thresholds: &Thresholds) -> Vec<u16> {
     let mut masks = Vec::with_capacity(mesh.elements.len());
-    evaluate_each(mesh, thresholds, |_, mask| masks.push(mask));
+    evaluate_each(mesh, thresholds, |mask| masks.push(mask));
     masks
 }
 
-/// The report, telling `failed` each element's id and failure mask as it goes.
+/// The report, telling `failed` each element's failure mask, in element order.
 fn evaluate_each(
     mesh: &Mesh,
     thresholds: &Thresholds,
-    mut failed: impl FnMut(usize, u16),
+    mut failed: impl FnMut(u16),
 ) -> QualityReport {
     let eg = mesh.element_size;
     let specs = specs(thresholds, eg);
@@ -468,11 +484,13 @@ fn evaluate_each(
             }
         }
         failed_elements += (mask != 0) as usize;
-        failed(id, mask);
+        failed(mask);
 
         near_ideal += angles_near_ideal(&m, quad) as usize;
         sized += (mean > 0.9 * eg) as usize;
-        if m.scaled_jacobian > 0.0 {
+        // An inverted element counts as a zero scaled Jacobian even where its own value is
+        // positive (a 3D element that is flipped only in (u, v)).
+        if m.scaled_jacobian > 0.0 && !m.inverted {
             inverse_sj_sum += 1.0 / m.scaled_jacobian;
         } else {
             any_nonpositive_sj = true;
@@ -516,13 +534,20 @@ fn evaluate_each(
         quad: quads as f64 / n as f64,
     });
     let tria_percent = percent(n - quads, n);
+    let tria_percent_failed = tria_percent > thresholds.max_tria_percent;
+    let crash_goal_met = !tria_percent_failed
+        && criteria.min_length.failed == 0
+        && criteria
+            .iter()
+            .iter()
+            .all(|(_, c)| c.failed_percent <= thresholds.goal_failed_percent);
     QualityReport {
         elements: n,
         quads,
         triangles: n - quads,
         tria_percent,
         tria_percent_threshold: thresholds.max_tria_percent,
-        tria_percent_failed: tria_percent > thresholds.max_tria_percent,
+        tria_percent_failed,
         inverted,
         criteria,
         failed_elements,
@@ -533,6 +558,7 @@ fn evaluate_each(
             .as_ref()
             .and_then(|t| condition_number(t, &thresholds.condition_weights)),
         condition_terms,
+        crash_goal_met,
     }
 }
 
@@ -572,7 +598,7 @@ pub fn format_table(report: &QualityReport) -> String {
             .unwrap_or_else(|| "-".to_string());
         let _ = writeln!(
             s,
-            "{:<20} {:>13} {:>12} {:>12} {:>8} {:>9.3} {:>8}",
+            "{:<20} {:>13} {:>12} {:>12} {:>8} {:>9.4} {:>8}",
             name,
             threshold,
             opt(c.min),
@@ -588,7 +614,7 @@ pub fn format_table(report: &QualityReport) -> String {
     } else {
         "ok"
     };
-    let rows: [(&str, String); 8] = [
+    let rows: [(&str, String); 9] = [
         ("elements", report.elements.to_string()),
         ("quads", report.quads.to_string()),
         ("trias", report.triangles.to_string()),
@@ -610,6 +636,15 @@ pub fn format_table(report: &QualityReport) -> String {
             },
         ),
         ("condition number", opt(report.condition_number)),
+        (
+            "crash goal",
+            if report.crash_goal_met {
+                "met"
+            } else {
+                "NOT met"
+            }
+            .to_string(),
+        ),
     ];
     for (label, value) in rows {
         let _ = writeln!(s, "{label:<20} {value}");
@@ -670,6 +705,7 @@ mod tests {
         assert_eq!((r.elements, r.quads, r.triangles), (12, 12, 0));
         assert_eq!((r.inverted, r.failed_elements), (0, 0));
         assert!(!r.tria_percent_failed && r.tria_percent == 0.0);
+        assert!(r.crash_goal_met);
         for (name, c) in r.criteria.iter() {
             assert_eq!(c.failed, 0, "{name}");
             assert_eq!(c.failed_percent, 0.0, "{name}");
@@ -745,7 +781,7 @@ mod tests {
         let r = evaluate(&mesh, &Thresholds::default());
         assert_eq!((r.quads, r.triangles), (1, 2));
         assert!(close(r.tria_percent, 200.0 / 3.0));
-        assert!(r.tria_percent_failed);
+        assert!(r.tria_percent_failed && !r.crash_goal_met);
         let c = &r.criteria;
         assert_eq!(
             (c.tria_min_angle_deg.failed, c.tria_max_angle_deg.failed),
@@ -819,7 +855,10 @@ mod tests {
             DVec3::new(0.0, 1.0, 1.0),
             DVec3::new(1.0, 0.0, 1.0),
         ]);
-        assert_eq!(evaluate(&mesh, &Thresholds::default()).inverted, 1);
+        let r = evaluate(&mesh, &Thresholds::default());
+        assert_eq!(r.inverted, 1);
+        assert!(r.criteria.scaled_jacobian.min.unwrap() > 0.0);
+        assert_eq!(r.condition_number, Some(0.0));
     }
 
     #[test]
@@ -871,6 +910,34 @@ mod tests {
         assert!(close(w.max.unwrap(), 0.8f64.acos().to_degrees()), "{w:?}");
         assert_eq!(w.worst[0], 0);
         assert_eq!(r.inverted, 0);
+    }
+
+    #[test]
+    fn crash_goal_allows_one_bad_element_in_twenty_thousand_but_no_short_one() {
+        // The corner kite of `one_distorted_element_fails_alone` (its min_length 0.71 Eg
+        // passes) in a 150 x 150 grid: 1 / 22500 = 0.0044 % <= 0.005 %.
+        let kite = |n: u32| {
+            let (_, mut mesh) = grid(n, n, 1.0);
+            mesh.nodes[0] = DVec2::new(-2.0, -2.0);
+            mesh
+        };
+        let t = Thresholds::default();
+        let big = evaluate(&kite(150), &t);
+        assert_eq!(
+            (big.failed_elements, big.criteria.min_length.failed),
+            (1, 0)
+        );
+        assert!(big.crash_goal_met);
+        // In a 100 x 100 grid the same element is 0.01 %.
+        assert!(!evaluate(&kite(100), &t).crash_goal_met);
+        // A single min_length failure is never acceptable: pull the corner in to (0.4, 0.4),
+        // A = 0.6 over the diagonal sqrt 2: 0.42 Eg.
+        let mut short = kite(150);
+        short.nodes[0] = DVec2::new(0.4, 0.4);
+        let r = evaluate(&short, &t);
+        assert_eq!((r.criteria.min_length.failed, r.inverted), (1, 0));
+        assert!(close(r.criteria.min_length.min.unwrap(), 0.6 / 2f64.sqrt()));
+        assert!(!r.crash_goal_met);
     }
 
     #[test]
@@ -1005,6 +1072,37 @@ mod tests {
     }
 
     #[test]
+    fn a_report_in_the_bare_formats_md_layout_reads() {
+        let stats = r#"{"threshold": 2.5, "min": 2.9, "max": 7.1, "mean": 5.2, "failed": 0,
+                        "failed_percent": 0.0, "worst": [17, 4]}"#;
+        let names = [
+            "min_length",
+            "max_edge",
+            "scaled_jacobian",
+            "aspect_ratio",
+            "warpage_deg",
+            "skew_deg",
+            "taper",
+            "quad_min_angle_deg",
+            "quad_max_angle_deg",
+            "tria_min_angle_deg",
+            "tria_max_angle_deg",
+        ];
+        let criteria: Vec<String> = names.iter().map(|n| format!("\"{n}\": {stats}")).collect();
+        let json = format!(
+            r#"{{"elements": 1200, "quads": 1190, "triangles": 10, "tria_percent": 0.83,
+                "inverted": 0, "criteria": {{{}}}, "failed_elements": 0,
+                "time_step": {{"seconds": 5.2e-7, "element": 17}}, "condition_number": 0.97}}"#,
+            criteria.join(", ")
+        );
+        let r: QualityReport = serde_json::from_str(&json).unwrap();
+        assert_eq!(r.criteria.min_length.worst, vec![17, 4]);
+        assert_eq!(r.criteria.min_edge, CriterionStats::default());
+        assert_eq!(r.time_step.unwrap().element, 17);
+        assert_eq!((r.tria_percent_threshold, r.condition_terms), (5.0, None));
+    }
+
+    #[test]
     fn evaluation_is_deterministic() {
         let (_, mut mesh) = grid(5, 4, 1.0);
         for (i, p) in mesh.nodes.iter_mut().enumerate() {
@@ -1017,12 +1115,14 @@ mod tests {
 
     #[test]
     fn table_snapshot() {
+        // Eg = 5: the quad's 8.5 top edge is too long and the sliver [1 5 4] (edges 7.07,
+        // 5.70, 1.5; smallest altitude 1.06) fails min_length, aspect ratio and skew.
         let nodes = [
             (0.0, 0.0),
             (5.0, 0.0),
             (10.0, 0.0),
             (0.0, 5.0),
-            (5.5, 5.0),
+            (8.5, 5.0),
             (10.0, 5.0),
         ]
         .map(|(x, y)| DVec2::new(x, y))
