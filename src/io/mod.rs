@@ -2,5 +2,6 @@
 
 pub mod face_json;
 pub mod mesh_json;
+pub mod picture;
 pub mod svg;
 pub mod vtk;

@@ -191,6 +191,7 @@ pub mod colour {
     pub const INVERTED: &str = "#5b2a86";
     pub const BOX_ZONE: &str = "#9ecae1";
     pub const BOOLEAN_ZONE: &str = "#e5f5e0";
+    pub const RING_ZONE: &str = "#c7b8e6";
     pub const OUTER: &str = "#000000";
     pub const HOLE: &str = "#1f4e9c";
     pub const BOX: &str = "#2171b5";
