@@ -1,6 +1,16 @@
 //! The mesh a face becomes, and the checker every test runs on every mesh it makes.
 
 pub mod check;
+pub mod domain;
+pub mod placement;
+pub mod quad_dominant;
+pub mod recombine;
+pub mod shape;
+pub mod smooth;
+pub mod triangulate;
+
+pub use domain::{Direction, Domain, MeshParams};
+pub use quad_dominant::{mesh_domain, MeshOutcome, MeshStats, PhaseTimes};
 
 use crate::error::{Error, Result};
 use glam::{DVec2, DVec3};

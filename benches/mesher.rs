@@ -1,0 +1,324 @@
+//! The quad-dominant mesher on every example face: quality figures and time per phase, one
+//! row per face in a stable format (this output is how progress is read).
+//!
+//!   cargo bench --bench mesher                    our mesher, every face, SVGs
+//!   BXI_GMSH=1 cargo bench --bench mesher         plus Gmsh 4.15 (Blossom, two variants)
+//!                                                 on each face, same columns, side by side
+//!   BXI_SCALING=1 cargo bench --bench mesher      plus growth from 100 to 1 000 000 elements
+//!
+//! All holes are plain frozen inner loops (no boxes yet). Pictures go to
+//! target/mesher-svg/<face>.svg: quads blue, triangles yellow, failing elements red.
+
+#[path = "../tests/common/face_json.rs"]
+mod face_json;
+#[path = "../tests/common/interim_quality.rs"]
+mod interim_quality;
+
+use boximprint::io::svg::{colour, Style, SvgCanvas};
+use boximprint::mesh::check::check_mesh;
+use boximprint::mesh::shape::{corner_angles_deg, max_edge, min_length};
+use boximprint::mesh::{mesh_domain, Direction, Domain, Mesh, MeshOutcome, MeshParams};
+use glam::DVec2;
+use interim_quality::{figures, Figures};
+use std::path::Path;
+use std::process::Command;
+
+const REPEAT: usize = 5;
+
+fn header() {
+    println!(
+        "{:<30} {:>6} {:>6} {:>5} {:>5} {:>5} {:>6} {:>5} {:>5} {:>5} {:>4} | {:>7} {:>7} {:>7} {:>7} {:>8} {:>6}",
+        "face", "elems", "tri%", "minL", "maxE", "angle", "irr%", "alM", "al95", "cond", "touch",
+        "place", "cdt", "recomb", "smooth", "total_ms", "us/el"
+    );
+}
+
+fn row(name: &str, f: &Figures, t: [f64; 5]) {
+    println!(
+        "{:<30} {:>6} {:>6.2} {:>5} {:>5} {:>5} {:>6.1} {:>5.1} {:>5.1} {:>5.3} {:>4} | {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>6.2}",
+        name,
+        f.elements,
+        f.tria_percent,
+        f.fail_min_length,
+        f.fail_max_edge,
+        f.fail_angle,
+        f.irregular_percent,
+        f.align_mean_deg,
+        f.align_p95_deg,
+        f.condition_number,
+        f.touching_triangles,
+        t[0] * 1e3,
+        t[1] * 1e3,
+        t[2] * 1e3,
+        t[3] * 1e3,
+        t[4] * 1e3,
+        t[4] * 1e6 / f.elements.max(1) as f64
+    );
+}
+
+fn failing(mesh: &Mesh, e: usize) -> bool {
+    let eg = mesh.element_size;
+    let p: Vec<DVec2> = mesh.element_uv(e).collect();
+    let mut a = [0.0; 4];
+    let n = corner_angles_deg(&p, &mut a);
+    let (lo, hi) = (
+        a[..n].iter().cloned().fold(180.0, f64::min),
+        a[..n].iter().cloned().fold(0.0, f64::max),
+    );
+    let angle_bad = if n == 4 {
+        lo < 30.0 || hi > 150.0
+    } else {
+        lo < 20.0 || hi > 140.0
+    };
+    angle_bad || min_length(&p) < 0.5 * eg || max_edge(&p) > 1.5 * eg
+}
+
+fn write_svg(mesh: &Mesh, domain: &Domain, path: &Path) {
+    let mut c = SvgCanvas::fitting(domain.outer.iter().copied(), 1400.0);
+    c.mesh(
+        mesh,
+        |e| {
+            if failing(mesh, e) {
+                colour::FAILED
+            } else if mesh.elements[e][3] == boximprint::mesh::NO_NODE {
+                colour::TRIANGLE
+            } else {
+                colour::QUAD
+            }
+        },
+        0.6,
+    );
+    c.polygon(&domain.outer, Style::line(colour::OUTER, 1.5));
+    for h in &domain.inner {
+        c.polygon(h, Style::line(colour::HOLE, 1.5));
+    }
+    let _ = std::fs::write(path, c.finish());
+}
+
+/// Median of REPEAT runs per phase (the mesh is the same every run).
+fn timed(domain: &Domain, params: &MeshParams) -> (MeshOutcome, [f64; 5]) {
+    let mut runs: Vec<MeshOutcome> = (0..REPEAT)
+        .map(|_| mesh_domain(domain, params).expect("mesher failed"))
+        .collect();
+    let mut t = [0.0; 5];
+    for (k, slot) in t.iter_mut().enumerate() {
+        let mut v: Vec<f64> = runs
+            .iter()
+            .map(|r| {
+                let p = &r.times;
+                [
+                    p.placement_s,
+                    p.triangulation_s,
+                    p.recombination_s,
+                    p.smoothing_s,
+                    p.total_s,
+                ][k]
+            })
+            .collect();
+        v.sort_by(f64::total_cmp);
+        *slot = v[v.len() / 2];
+    }
+    (runs.swap_remove(0), t)
+}
+
+/// Gmsh's mesh of the face and its generate() time, via the shared peer script.
+fn gmsh(face: &Path, algo: &str, out: &Path) -> Option<(Mesh, f64)> {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/tools/gmsh_peer.py");
+    let script = if script.exists() {
+        script
+    } else {
+        Path::new("/work/shared/tools/gmsh_peer.py").to_path_buf()
+    };
+    let st = Command::new("python3")
+        .arg(&script)
+        .arg(face)
+        .args(["--algo", algo, "--repeat", "3", "--out"])
+        .arg(out)
+        .output()
+        .ok()?;
+    if !st.status.success() {
+        return None;
+    }
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out).ok()?).ok()?;
+    let nodes: Vec<DVec2> = v["nodes"]
+        .as_array()?
+        .iter()
+        .map(|p| DVec2::new(p[0].as_f64().unwrap_or(0.0), p[1].as_f64().unwrap_or(0.0)))
+        .collect();
+    let elements = v["elements"]
+        .as_array()?
+        .iter()
+        .map(|e| {
+            let a: Vec<u32> = e
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|k| k.as_u64().unwrap() as u32)
+                .collect();
+            [
+                a[0],
+                a[1],
+                a[2],
+                *a.get(3).unwrap_or(&boximprint::mesh::NO_NODE),
+            ]
+        })
+        .collect();
+    let eg = v["element_size"].as_f64()?;
+    Some((
+        Mesh::from_parts(eg, nodes, elements).ok()?,
+        v["seconds"].as_f64()?,
+    ))
+}
+
+fn direction_of(face: &boximprint::Face) -> f64 {
+    face.crash_direction.map(|d| d.y.atan2(d.x)).unwrap_or(0.0)
+}
+
+fn main() {
+    let with_gmsh = std::env::var("BXI_GMSH").is_ok();
+    let svg_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/mesher-svg");
+    let _ = std::fs::create_dir_all(&svg_dir);
+    println!("# boximprint quad-dominant mesher, {REPEAT} runs per face (median times in ms)");
+    println!("# columns: failed elements per criterion (min_length < 0.5 Eg, max_edge > 1.5 Eg, angle outside Table I),");
+    println!("# irr% irregular interior nodes, alM/al95 quad-edge deviation from the face axis (deg, mean / 95th pct),");
+    println!("# cond eq. 18 condition number, touch = triangle pairs sharing an edge");
+    header();
+    let mut total = Figures::default();
+    let mut ours_s = 0.0;
+    let mut gmsh_s = 0.0;
+    for path in face_json::example_faces() {
+        let face = face_json::read_face(&path).expect("bad face file");
+        let domain = Domain::from_face(&face);
+        let axis = direction_of(&face);
+        let mut params = MeshParams::new(face.element_size);
+        params.direction = if face.crash_direction.is_some() {
+            Direction::Axis(axis)
+        } else {
+            Direction::Uv
+        };
+        let (out, t) = timed(&domain, &params);
+        if let Err(d) = check_mesh(&face, &out.mesh) {
+            println!("{:<30} INVALID MESH: {d}", face.name);
+            continue;
+        }
+        let f = figures(&out.mesh, face.element_size, &|_| axis);
+        let short: String = path
+            .file_stem()
+            .unwrap()
+            .to_string_lossy()
+            .chars()
+            .take(30)
+            .collect();
+        row(&short, &f, t);
+        write_svg(&out.mesh, &domain, &svg_dir.join(format!("{short}.svg")));
+        total.elements += f.elements;
+        total.triangles += f.triangles;
+        total.fail_min_length += f.fail_min_length;
+        total.fail_max_edge += f.fail_max_edge;
+        total.fail_angle += f.fail_angle;
+        if with_gmsh {
+            for algo in ["blossom-fdq", "blossom-delaunay"] {
+                let tmp = std::env::temp_dir().join(format!("bxi-gmsh-{short}-{algo}.json"));
+                match gmsh(&path, algo, &tmp) {
+                    Some((m, secs)) => {
+                        let g = figures(&m, face.element_size, &|_| axis);
+                        let tag = if algo == "blossom-fdq" {
+                            "  gmsh fdq"
+                        } else {
+                            "  gmsh del"
+                        };
+                        row(tag, &g, [0.0, 0.0, 0.0, 0.0, secs]);
+                        if algo == "blossom-fdq" {
+                            gmsh_s += secs;
+                            ours_s += t[4];
+                        }
+                        println!("{:<30} speed-up vs this Gmsh: {:.1}x", "", secs / t[4]);
+                    }
+                    None => println!("  gmsh {algo}: not available"),
+                }
+            }
+        }
+    }
+    println!(
+        "# all faces: {} elements, {:.2} % triangles, failed min_length {}, max_edge {}, angle {}",
+        total.elements,
+        100.0 * total.triangles as f64 / total.elements.max(1) as f64,
+        total.fail_min_length,
+        total.fail_max_edge,
+        total.fail_angle
+    );
+    if with_gmsh && ours_s > 0.0 {
+        println!(
+            "# total time ours {:.1} ms, gmsh blossom-fdq {:.1} ms: {:.1}x",
+            ours_s * 1e3,
+            gmsh_s * 1e3,
+            gmsh_s / ours_s
+        );
+    }
+    println!("# SVGs in {}", svg_dir.display());
+
+    if std::env::var("BXI_SCALING").is_ok() {
+        println!("# growth: a 1000 x 600 plate with 12 holes, Eg chosen for the element count");
+        println!(
+            "{:>10} {:>10} {:>10} {:>9}",
+            "target", "elements", "total_ms", "us/el"
+        );
+        for target in [100.0, 1e3, 1e4, 1e5, 1e6] {
+            let eg: f64 = (600_000.0 / target as f64).sqrt();
+            let domain = plate(eg);
+            let params = MeshParams::new(eg);
+            let out = mesh_domain(&domain, &params).expect("mesher failed");
+            check_mesh(&domain.to_face(eg), &out.mesh).expect("invalid mesh");
+            let n = out.mesh.elements.len();
+            println!(
+                "{:>10} {:>10} {:>10.1} {:>9.2}",
+                target,
+                n,
+                out.times.total_s * 1e3,
+                out.times.total_s * 1e6 / n as f64
+            );
+        }
+    }
+}
+
+/// A 1000 x 600 rectangle with boundary nodes at spacing eg and a few round holes.
+fn plate(eg: f64) -> Domain {
+    let (w, h) = (1000.0, 600.0);
+    let nx = (w / eg).round().max(2.0) as usize;
+    let ny = (h / eg).round().max(2.0) as usize;
+    let mut outer = Vec::new();
+    for i in 0..nx {
+        outer.push(DVec2::new(i as f64 * w / nx as f64, 0.0));
+    }
+    for i in 0..ny {
+        outer.push(DVec2::new(w, i as f64 * h / ny as f64));
+    }
+    for i in 0..nx {
+        outer.push(DVec2::new(w - i as f64 * w / nx as f64, h));
+    }
+    for i in 0..ny {
+        outer.push(DVec2::new(0.0, h - i as f64 * h / ny as f64));
+    }
+    let mut inner = Vec::new();
+    for k in 0..12 {
+        let c = DVec2::new(
+            125.0 + 250.0 * (k % 4) as f64,
+            150.0 + 150.0 * (k / 4) as f64,
+        );
+        let r = 40.0;
+        let n = ((std::f64::consts::TAU * r / eg).round() as usize).max(6);
+        inner.push(
+            (0..n)
+                .map(|i| {
+                    let a = std::f64::consts::TAU * i as f64 / n as f64;
+                    c + r * DVec2::new(a.cos(), a.sin())
+                })
+                .collect(),
+        );
+    }
+    Domain {
+        name: "plate".into(),
+        outer,
+        inner,
+    }
+}

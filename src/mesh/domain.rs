@@ -1,0 +1,153 @@
+//! What the quad-dominant mesher is handed: the boolean face as plain loops, all frozen,
+//! and the parameters that steer it.
+
+use crate::error::{Error, Result};
+use crate::face::Face;
+use crate::geom::circle::DEFAULT_CIRCLE_TOLERANCE;
+use glam::DVec2;
+use std::f64::consts::FRAC_PI_2;
+
+/// The region to mesh: an outer loop and inner loops (box loops with the template's side
+/// nodes, ring-only and non-washer holes). Every loop node is frozen: the mesh contains each
+/// one, bit for bit, and no other node on any loop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Domain {
+    pub name: String,
+    /// Counter-clockwise, first point not repeated.
+    pub outer: Vec<DVec2>,
+    /// Any orientation, first point not repeated.
+    pub inner: Vec<Vec<DVec2>>,
+}
+
+impl Domain {
+    /// The face's outer loop and all its holes as frozen loops (no washer handling).
+    pub fn from_face(face: &Face) -> Domain {
+        Domain {
+            name: face.name.clone(),
+            outer: face.outer.clone(),
+            inner: face.holes.clone(),
+        }
+    }
+
+    /// The domain as a face (for validation and for the invariant checker), with `eg`.
+    pub fn to_face(&self, eg: f64) -> Face {
+        let mut f = Face::new(eg);
+        f.name = self.name.clone();
+        f.outer = self.outer.clone();
+        f.holes = self.inner.clone();
+        f
+    }
+
+    /// All loops, outer first.
+    pub fn loops(&self) -> impl Iterator<Item = &[DVec2]> {
+        std::iter::once(self.outer.as_slice()).chain(self.inner.iter().map(|l| l.as_slice()))
+    }
+
+    pub fn loop_point_count(&self) -> usize {
+        self.loops().map(|l| l.len()).sum()
+    }
+}
+
+/// The mesh-flow direction the quads follow.
+#[derive(Clone, Copy)]
+pub enum Direction<'a> {
+    /// The parameter axes.
+    Uv,
+    /// One axis for the whole face (the MOBB case, or a user crash direction), in radians
+    /// from the u axis; only its value modulo 90 degrees matters.
+    Axis(f64),
+    /// A cross field: the angle (radians, modulo 90 degrees) of the cross at a point.
+    Field(&'a dyn Fn(DVec2) -> f64),
+}
+
+impl std::fmt::Debug for Direction<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Direction::Uv => write!(f, "Uv"),
+            Direction::Axis(a) => write!(f, "Axis({a})"),
+            Direction::Field(_) => write!(f, "Field(..)"),
+        }
+    }
+}
+
+impl Direction<'_> {
+    /// The cross angle at `p`, in [0, pi/2).
+    pub fn angle_at(&self, p: DVec2) -> f64 {
+        let a = match self {
+            Direction::Uv => 0.0,
+            Direction::Axis(a) => *a,
+            Direction::Field(f) => f(p),
+        };
+        a.rem_euclid(FRAC_PI_2)
+    }
+
+    /// One axis standing for the whole face: the axis itself, or for a field the average
+    /// of the crosses at `samples` in 4-theta space (paper-notes item 6: averaging the
+    /// cross vectors themselves would turn 0 and 90 degrees into 45).
+    pub fn mean_angle(&self, samples: &[DVec2]) -> f64 {
+        match self {
+            Direction::Field(_) => {
+                let mut s = DVec2::ZERO;
+                for &p in samples {
+                    let t = 4.0 * self.angle_at(p);
+                    s += DVec2::new(t.cos(), t.sin());
+                }
+                if s.length_squared() == 0.0 {
+                    0.0
+                } else {
+                    (s.y.atan2(s.x) / 4.0).rem_euclid(FRAC_PI_2)
+                }
+            }
+            _ => self.angle_at(DVec2::ZERO),
+        }
+    }
+}
+
+/// Parameters of [`super::quad_dominant::mesh_domain`].
+#[derive(Debug, Clone, Copy)]
+pub struct MeshParams<'a> {
+    /// Eg, the target element size (> 0).
+    pub element_size: f64,
+    pub direction: Direction<'a>,
+    /// Interior points are kept at least this many Eg from every loop segment.
+    pub boundary_gap: f64,
+    /// Recombine triangles into quads; `false` gives the triangulation itself (the
+    /// background mesh of the cross field).
+    pub recombine: bool,
+    /// Smoothing sweeps over the interior nodes (0 turns smoothing off).
+    pub smoothing_sweeps: usize,
+}
+
+impl<'a> MeshParams<'a> {
+    pub fn new(element_size: f64) -> MeshParams<'a> {
+        MeshParams {
+            element_size,
+            direction: Direction::Uv,
+            boundary_gap: 0.6,
+            recombine: true,
+            smoothing_sweeps: 8,
+        }
+    }
+
+    pub(crate) fn validate(&self, domain: &Domain) -> Result<()> {
+        let eg = self.element_size;
+        if !(eg.is_finite() && eg > 0.0) {
+            return Err(Error::InvalidElementSize(eg));
+        }
+        if !(self.boundary_gap.is_finite() && self.boundary_gap > 0.0 && self.boundary_gap < 1.5) {
+            return Err(Error::MeshingFailed(format!(
+                "boundary_gap must lie in (0, 1.5) Eg, got {}",
+                self.boundary_gap
+            )));
+        }
+        if let Direction::Axis(a) = self.direction {
+            if !a.is_finite() {
+                return Err(Error::MeshingFailed(format!(
+                    "direction axis must be finite, got {a}"
+                )));
+            }
+        }
+        domain.to_face(eg).validate(DEFAULT_CIRCLE_TOLERANCE)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,225 @@
+//! The quad-dominant mesher for the boolean (residual) face, paper sections 7.4 and 8, by
+//! an indirect pipeline that inherits Delaunay robustness:
+//!
+//! 1. placement: interior points on a lattice aligned with the face direction
+//!    ([`super::placement`]);
+//! 2. triangulation: constrained Delaunay of loops plus points ([`super::triangulate`]);
+//! 3. recombination: triangles paired into quads ([`super::recombine`]);
+//! 4. smoothing: guarded, loop nodes frozen ([`super::smooth`]).
+//!
+//! Loop nodes come first in the mesh, outer loop then inner loops in input order, each
+//! exactly as given; interior nodes follow.
+
+use super::domain::{Domain, MeshParams};
+use super::placement::lattice_points;
+use super::recombine::{recombine, RecombineStats};
+use super::smooth::{smooth, SmoothStats};
+use super::triangulate::triangulate;
+use super::{Mesh, NO_NODE};
+use crate::error::{Error, Result};
+use std::time::Instant;
+
+/// Seconds spent per phase.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PhaseTimes {
+    pub placement_s: f64,
+    pub triangulation_s: f64,
+    pub recombination_s: f64,
+    pub smoothing_s: f64,
+    pub total_s: f64,
+}
+
+/// What the mesher did, beside the mesh.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct MeshStats {
+    /// Nodes on the loops (frozen), then interior points placed.
+    pub loop_nodes: usize,
+    pub interior_points: usize,
+    /// Triangles of the constrained Delaunay triangulation inside the domain.
+    pub cdt_triangles: usize,
+    pub recombine: RecombineStats,
+    pub smooth: SmoothStats,
+}
+
+/// The mesh and how it was made.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshOutcome {
+    pub mesh: Mesh,
+    pub stats: MeshStats,
+    pub times: PhaseTimes,
+}
+
+/// Meshes `domain` quad-dominant at size `params.element_size`. Every loop node is a mesh
+/// node, bit for bit, and no other node lies on a loop.
+pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
+    params.validate(domain)?;
+    let t_start = Instant::now();
+    let eg = params.element_size;
+    let mut times = PhaseTimes::default();
+    let mut stats = MeshStats::default();
+
+    let loops: Vec<&[glam::DVec2]> = domain.loops().collect();
+    let loop_sizes: Vec<usize> = loops.iter().map(|l| l.len()).collect();
+    let frozen: usize = loop_sizes.iter().sum();
+    if frozen >= NO_NODE as usize {
+        return Err(Error::MeshingFailed(format!(
+            "{frozen} loop nodes do not fit 32-bit node indices"
+        )));
+    }
+    let samples: Vec<glam::DVec2> = loops.iter().flat_map(|l| l.iter().copied()).collect();
+    let theta = params.direction.mean_angle(&samples);
+    if !theta.is_finite() {
+        return Err(Error::MeshingFailed(
+            "the direction field gave a non-finite angle".to_string(),
+        ));
+    }
+
+    let t = Instant::now();
+    let interior = lattice_points(&loops, eg, theta, params.boundary_gap * eg);
+    times.placement_s = t.elapsed().as_secs_f64();
+    if frozen + interior.len() >= NO_NODE as usize {
+        return Err(Error::MeshingFailed(format!(
+            "{} nodes do not fit 32-bit node indices",
+            frozen + interior.len()
+        )));
+    }
+    stats.loop_nodes = frozen;
+    stats.interior_points = interior.len();
+
+    let t = Instant::now();
+    let mut points = samples;
+    points.extend(interior);
+    let tm = triangulate(points, &loop_sizes)?;
+    times.triangulation_s = t.elapsed().as_secs_f64();
+    stats.cdt_triangles = tm.tris.len();
+
+    let t = Instant::now();
+    let elements = if params.recombine {
+        let (el, rs) = recombine(&tm, frozen, eg, &params.direction);
+        stats.recombine = rs;
+        el
+    } else {
+        tm.tris
+            .iter()
+            .map(|t| [t[0], t[1], t[2], NO_NODE])
+            .collect()
+    };
+    times.recombination_s = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let mut nodes = tm.points;
+    stats.smooth = smooth(&mut nodes, &elements, frozen, eg, params.smoothing_sweeps);
+    times.smoothing_s = t.elapsed().as_secs_f64();
+
+    times.total_s = t_start.elapsed().as_secs_f64();
+    let mesh = Mesh {
+        name: domain.name.clone(),
+        element_size: eg,
+        nodes,
+        xyz: None,
+        elements,
+        element_zone: Vec::new(),
+        outer_nodes: (0..domain.outer.len() as u32).collect(),
+    };
+    Ok(MeshOutcome { mesh, stats, times })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::check::check_mesh;
+    use glam::DVec2;
+
+    fn rect(w: f64, h: f64, step: f64) -> Vec<DVec2> {
+        let (nx, ny) = ((w / step).round() as usize, (h / step).round() as usize);
+        let mut v = Vec::new();
+        for i in 0..nx {
+            v.push(DVec2::new(i as f64 * w / nx as f64, 0.0));
+        }
+        for i in 0..ny {
+            v.push(DVec2::new(w, i as f64 * h / ny as f64));
+        }
+        for i in 0..nx {
+            v.push(DVec2::new(w - i as f64 * w / nx as f64, h));
+        }
+        for i in 0..ny {
+            v.push(DVec2::new(0.0, h - i as f64 * h / ny as f64));
+        }
+        v
+    }
+
+    fn circle(c: DVec2, r: f64, n: usize) -> Vec<DVec2> {
+        (0..n)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / n as f64;
+                c + r * DVec2::new(a.cos(), a.sin())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn plate_with_holes_is_valid_and_quad_dominant() {
+        let domain = Domain {
+            name: "plate".into(),
+            outer: rect(100.0, 60.0, 5.0),
+            inner: vec![
+                circle(DVec2::new(30.0, 30.0), 6.0, 12),
+                circle(DVec2::new(70.0, 25.0), 4.0, 8),
+            ],
+        };
+        let out = mesh_domain(&domain, &MeshParams::new(5.0)).unwrap();
+        check_mesh(&domain.to_face(5.0), &out.mesh).unwrap();
+        let tri = out.mesh.triangle_count() as f64 / out.mesh.elements.len() as f64;
+        assert!(tri < 0.05, "triangle share {tri}");
+        // Loop nodes are untouched and first.
+        assert_eq!(out.mesh.nodes[..domain.outer.len()], domain.outer[..]);
+    }
+
+    #[test]
+    fn same_input_same_mesh_bit_for_bit() {
+        let domain = Domain {
+            name: "r".into(),
+            outer: rect(40.0, 30.0, 4.0),
+            inner: vec![circle(DVec2::new(20.0, 15.0), 5.0, 10)],
+        };
+        let mut p = MeshParams::new(4.0);
+        p.direction = crate::mesh::domain::Direction::Axis(0.2);
+        let a = mesh_domain(&domain, &p).unwrap();
+        let b = mesh_domain(&domain, &p).unwrap();
+        check_mesh(&domain.to_face(4.0), &a.mesh).unwrap();
+        assert_eq!(a.mesh, b.mesh);
+    }
+
+    #[test]
+    fn triangulation_only_for_the_background_mesh() {
+        let domain = Domain {
+            name: "t".into(),
+            outer: rect(20.0, 20.0, 2.0),
+            inner: vec![],
+        };
+        let mut p = MeshParams::new(2.0);
+        p.recombine = false;
+        let out = mesh_domain(&domain, &p).unwrap();
+        check_mesh(&domain.to_face(2.0), &out.mesh).unwrap();
+        assert_eq!(out.mesh.quad_count(), 0);
+    }
+
+    #[test]
+    fn bad_input_is_an_error_not_a_panic() {
+        let domain = Domain {
+            name: "bad".into(),
+            outer: vec![DVec2::ZERO, DVec2::X, DVec2::new(2.0, 0.0)],
+            inner: vec![],
+        };
+        assert!(mesh_domain(&domain, &MeshParams::new(1.0)).is_err());
+        let ok = Domain {
+            name: "ok".into(),
+            outer: rect(10.0, 10.0, 1.0),
+            inner: vec![],
+        };
+        assert!(mesh_domain(&ok, &MeshParams::new(f64::NAN)).is_err());
+        let mut p = MeshParams::new(1.0);
+        p.boundary_gap = -1.0;
+        assert!(mesh_domain(&ok, &p).is_err());
+    }
+}

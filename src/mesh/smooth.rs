@@ -1,0 +1,178 @@
+//! Guarded smoothing: each free node moves toward the mean of its edge neighbours
+//! (Laplacian), or half-way if the full step is refused, and a move is kept only if the
+//! worst element of its star gets no worse by [`score`] and every star element stays
+//! strictly convex by the exact predicate. Loop nodes never move.
+
+use super::shape::score;
+use super::{corners, Element};
+use crate::geom::predicates::orient;
+use glam::DVec2;
+
+/// Node-to-element incidence in one flat array.
+pub struct Incidence {
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Incidence {
+    pub fn new(n_nodes: usize, elements: &[Element]) -> Incidence {
+        let mut start = vec![0u32; n_nodes + 1];
+        for e in elements {
+            for &k in corners(e) {
+                start[k as usize + 1] += 1;
+            }
+        }
+        for i in 0..n_nodes {
+            start[i + 1] += start[i];
+        }
+        let mut fill = start.clone();
+        let mut items = vec![0u32; start[n_nodes] as usize];
+        for (ei, e) in elements.iter().enumerate() {
+            for &k in corners(e) {
+                items[fill[k as usize] as usize] = ei as u32;
+                fill[k as usize] += 1;
+            }
+        }
+        Incidence { start, items }
+    }
+
+    pub fn of(&self, node: usize) -> &[u32] {
+        &self.items[self.start[node] as usize..self.start[node + 1] as usize]
+    }
+}
+
+/// What smoothing did.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SmoothStats {
+    pub sweeps: usize,
+    pub moves: usize,
+}
+
+fn element_pts(nodes: &[DVec2], e: &Element, buf: &mut Vec<DVec2>) {
+    buf.clear();
+    buf.extend(corners(e).iter().map(|&k| nodes[k as usize]));
+}
+
+fn star_min(nodes: &[DVec2], elements: &[Element], star: &[u32], eg: f64) -> f64 {
+    let mut buf = Vec::with_capacity(4);
+    let mut m = f64::INFINITY;
+    for &ei in star {
+        element_pts(nodes, &elements[ei as usize], &mut buf);
+        m = m.min(score(&buf, eg));
+    }
+    m
+}
+
+fn star_exactly_convex(nodes: &[DVec2], elements: &[Element], star: &[u32]) -> bool {
+    star.iter().all(|&ei| {
+        let c = corners(&elements[ei as usize]);
+        let m = c.len();
+        (0..m).all(|k| {
+            orient(
+                nodes[c[k] as usize],
+                nodes[c[(k + 1) % m] as usize],
+                nodes[c[(k + 2) % m] as usize],
+            ) > 0
+        })
+    })
+}
+
+/// Smooths nodes `frozen..` of `nodes` in place, `sweeps` Gauss-Seidel sweeps in index order.
+pub fn smooth(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    frozen: usize,
+    eg: f64,
+    sweeps: usize,
+) -> SmoothStats {
+    let inc = Incidence::new(nodes.len(), elements);
+    let mut stats = SmoothStats::default();
+    let mut nbr: Vec<u32> = Vec::new();
+    for _ in 0..sweeps {
+        let mut moved = 0;
+        for v in frozen..nodes.len() {
+            let star = inc.of(v);
+            if star.is_empty() {
+                continue;
+            }
+            nbr.clear();
+            for &ei in star {
+                let c = corners(&elements[ei as usize]);
+                let m = c.len();
+                let at = c.iter().position(|&k| k as usize == v).unwrap_or(0);
+                nbr.push(c[(at + 1) % m]);
+                nbr.push(c[(at + m - 1) % m]);
+            }
+            nbr.sort_unstable();
+            nbr.dedup();
+            let target = nbr.iter().map(|&k| nodes[k as usize]).sum::<DVec2>() / nbr.len() as f64;
+            let old = nodes[v];
+            if target == old {
+                continue;
+            }
+            let before = star_min(nodes, elements, star, eg);
+            let mut accepted = false;
+            for step in [1.0, 0.5] {
+                nodes[v] = old + step * (target - old);
+                if star_exactly_convex(nodes, elements, star)
+                    && star_min(nodes, elements, star, eg) >= before
+                {
+                    accepted = true;
+                    break;
+                }
+            }
+            if accepted {
+                moved += 1;
+            } else {
+                nodes[v] = old;
+            }
+        }
+        stats.sweeps += 1;
+        stats.moves += moved;
+        if moved == 0 {
+            break;
+        }
+    }
+    stats
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pulls_a_displaced_centre_node_back() {
+        // 3 x 3 nodes, four quads, the centre node displaced.
+        let mut nodes = Vec::new();
+        for y in 0..3 {
+            for x in 0..3 {
+                nodes.push(DVec2::new(x as f64, y as f64));
+            }
+        }
+        nodes[4] = DVec2::new(1.3, 0.8);
+        // Frozen first: reorder so the centre is last.
+        nodes.swap(4, 8);
+        let id = |x: u32, y: u32| -> u32 {
+            let k = y * 3 + x;
+            match k {
+                4 => 8,
+                8 => 4,
+                k => k,
+            }
+        };
+        let mut el = Vec::new();
+        for y in 0..2 {
+            for x in 0..2 {
+                el.push([id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y + 1)]);
+            }
+        }
+        let st = smooth(&mut nodes, &el, 8, 1.0, 10);
+        assert!(st.moves > 0);
+        assert!(
+            nodes[8].distance(DVec2::new(1.0, 1.0)) < 1e-6,
+            "{}",
+            nodes[8]
+        );
+        assert_eq!(nodes[4], DVec2::new(2.0, 2.0));
+    }
+}
