@@ -32,4 +32,4 @@ pub use error::{Error, LoopId, PointId, Result};
 pub use face::{Face, WasherControl};
 pub use mesh::Mesh;
 pub use options::{DirectionMethod, Options};
-pub use pipeline::mesh_face;
+pub use pipeline::{mesh_face, FaceMesh};

@@ -1,15 +1,263 @@
-//! Which mesher for which face (paper Figure 21).
+//! Which mesher for which face (paper Figure 21), and the assembly of the zones into one
+//! mesh: validate, choose the mesh-flow direction, imprint the boxes, mesh every
+//! box-with-hole face by its template and every washer ring directly, mesh the boolean face
+//! quad-dominant around them, stitch the zones through their shared nodes, check the result
+//! with the shared invariant checker, and report.
+//!
+//! Not yet here, and said so in the direction report and the notes: the MOBB and cross-field
+//! directions (faces follow a user crash direction or the parameter axes), and the
+//! transfinite mesher for map-meshable faces (they go to the quad-dominant mesher).
 
 use crate::error::{Error, Result};
 use crate::face::Face;
-use crate::mesh::Mesh;
+use crate::imprint::{imprint, BoxTurn, HoleReport, Imprint, ImprintParams};
+use crate::mesh::check::check_mesh_with;
+use crate::mesh::{corners, mesh_domain, Direction, Domain, Mesh, MeshParams, MeshStats, NO_NODE};
 use crate::options::Options;
+use crate::quality::{evaluate, QualityReport};
+use glam::DVec2;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::time::Instant;
 
-/// Meshes one face. The face is validated first, so bad input is always reported as such,
-/// whatever parts of the pipeline exist yet.
-pub fn mesh_face(face: &Face, options: &Options) -> Result<Mesh> {
-    face.validate(options.circle_tolerance)?;
-    Err(Error::NotImplemented(
-        "face meshing (the residual-face mesher has not landed yet)".to_string(),
-    ))
+/// How the face's mesh flow was chosen (the mesh file's `direction`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DirectionReport {
+    /// `user` or `uv` today; `mobb` and `cross_field` arrive with the directions work.
+    pub method: &'static str,
+    /// The face axis, degrees in [0, 90).
+    pub angle_deg: Option<f64>,
+    pub area_ratio: Option<f64>,
+    /// Why this method and not another.
+    pub note: String,
+}
+
+/// One entry of the mesh file's `zones`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ZoneReport {
+    pub kind: &'static str,
+    pub hole: Option<usize>,
+    /// Outer loop first (counter-clockwise), then inner loops (clockwise), as (u, v).
+    pub loops: Vec<Vec<[f64; 2]>>,
+    pub elements: usize,
+}
+
+/// Seconds per phase (the mesh file's `timing`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Timing {
+    pub total_s: f64,
+    pub validate_s: f64,
+    pub direction_s: f64,
+    pub imprint_s: f64,
+    pub mesh_s: f64,
+    pub assemble_s: f64,
+    pub check_s: f64,
+    pub quality_s: f64,
+}
+
+/// A meshed face: the mesh and everything the mesh file reports about it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FaceMesh {
+    pub mesh: Mesh,
+    pub zones: Vec<ZoneReport>,
+    pub holes: Vec<HoleReport>,
+    pub direction: DirectionReport,
+    pub quality: QualityReport,
+    pub timing: Timing,
+    /// What the residual mesher did (points placed, recombination, smoothing).
+    pub boolean_stats: MeshStats,
+    /// The imprint decisions, for pictures and the C API's per-zone queries.
+    pub imprint: Imprint,
+}
+
+impl FaceMesh {
+    /// The report fields of the mesh file, beside nodes and elements.
+    pub fn report_fields(&self) -> serde_json::Map<String, serde_json::Value> {
+        let mut m = serde_json::Map::new();
+        let mut put = |k: &str, v: serde_json::Result<serde_json::Value>| {
+            if let Ok(v) = v {
+                m.insert(k.to_string(), v);
+            }
+        };
+        put("zones", serde_json::to_value(&self.zones));
+        put("holes", serde_json::to_value(&self.holes));
+        put("direction", serde_json::to_value(&self.direction));
+        put("quality", serde_json::to_value(&self.quality));
+        put("timing", serde_json::to_value(self.timing));
+        m
+    }
+}
+
+/// The face's flow direction from what exists today: the user's crash direction, else the
+/// parameter axes.
+fn face_direction(face: &Face) -> (DirectionReport, f64, &'static str) {
+    match face.crash_direction {
+        Some(d) => {
+            let a = d.y.atan2(d.x).rem_euclid(std::f64::consts::FRAC_PI_2);
+            (
+                DirectionReport {
+                    method: "user",
+                    angle_deg: Some(a.to_degrees()),
+                    area_ratio: None,
+                    note: "the face's crash direction orients every box".to_string(),
+                },
+                a,
+                "user",
+            )
+        }
+        None => (
+            DirectionReport {
+                method: "uv",
+                angle_deg: Some(0.0),
+                area_ratio: None,
+                note: "no crash direction given; the MOBB and cross-field directions are not implemented yet, so boxes follow the parameter axes".to_string(),
+            },
+            0.0,
+            "uv",
+        ),
+    }
+}
+
+/// Meshes one face. Every mesh returned has passed the shared invariant checker; a face
+/// the library cannot mesh validly is an error, never a silently wrong mesh.
+pub fn mesh_face(face: &Face, options: &Options) -> Result<FaceMesh> {
+    let t_all = Instant::now();
+    let mut timing = Timing::default();
+    let eg = face.element_size;
+
+    let t = Instant::now();
+    let valid = face.validate(options.circle_tolerance)?;
+    timing.validate_s = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let (direction, axis, source) = face_direction(face);
+    timing.direction_s = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let turn = move |_: DVec2, _: f64| BoxTurn {
+        angle: axis,
+        source,
+    };
+    let imp = imprint(face, &valid, &turn, &ImprintParams::default())?;
+    timing.imprint_s = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let loops = imp.boolean_loops();
+    let domain = Domain {
+        name: face.name.clone(),
+        outer: loops[0].clone(),
+        inner: loops[1..].to_vec(),
+    };
+    let mut params = MeshParams::new(eg);
+    params.direction = Direction::Axis(axis);
+    let outcome = mesh_domain(&domain, &params)?;
+    timing.mesh_s = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let mesh = assemble(face, &imp, outcome.mesh)?;
+    timing.assemble_s = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    check_mesh_with(face, &mesh, &imp.hole_boundaries).map_err(|d| {
+        Error::MeshingFailed(format!("the assembled mesh is not valid, refusing it: {d}"))
+    })?;
+    timing.check_s = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let quality = evaluate(&mesh, &options.thresholds);
+    timing.quality_s = t.elapsed().as_secs_f64();
+
+    let mut per_zone = vec![0usize; imp.topology.faces.len()];
+    for &z in &mesh.element_zone {
+        per_zone[z as usize] += 1;
+    }
+    let zones = imp
+        .topology
+        .faces
+        .iter()
+        .enumerate()
+        .map(|(z, f)| ZoneReport {
+            kind: f.kind.name(),
+            hole: f.hole,
+            loops: (0..f.loops.len())
+                .map(|l| {
+                    imp.topology
+                        .loop_points(z, l)
+                        .iter()
+                        .map(|p| [p.x, p.y])
+                        .collect()
+                })
+                .collect(),
+            elements: per_zone[z],
+        })
+        .collect();
+    timing.total_s = t_all.elapsed().as_secs_f64();
+    Ok(FaceMesh {
+        mesh,
+        zones,
+        holes: imp.holes.clone(),
+        direction,
+        quality,
+        timing,
+        boolean_stats: outcome.stats,
+        imprint: imp,
+    })
+}
+
+/// Stitches the boolean-face mesh and the zone meshes into one: nodes the zones share (the
+/// box and ring loops) are the same points bit for bit by construction, and are merged by
+/// their exact coordinates.
+fn assemble(face: &Face, imp: &Imprint, boolean: Mesh) -> Result<Mesh> {
+    let key = |p: DVec2| (p.x.to_bits(), p.y.to_bits());
+    let mut nodes = boolean.nodes;
+    let mut index: BTreeMap<(u64, u64), u32> = BTreeMap::new();
+    for (i, p) in nodes.iter().enumerate() {
+        index.insert(key(*p), i as u32);
+    }
+    let mut elements = boolean.elements;
+    let mut element_zone = vec![imp.boolean_zone as u32; elements.len()];
+    for zm in &imp.zone_meshes {
+        let map: Vec<u32> = zm
+            .mesh
+            .nodes
+            .iter()
+            .map(|p| {
+                *index.entry(key(*p)).or_insert_with(|| {
+                    nodes.push(*p);
+                    (nodes.len() - 1) as u32
+                })
+            })
+            .collect();
+        for e in &zm.mesh.elements {
+            let mut out = [NO_NODE; 4];
+            for (k, &c) in corners(e).iter().enumerate() {
+                out[k] = map[c as usize];
+            }
+            elements.push(out);
+            element_zone.push(zm.zone as u32);
+        }
+    }
+    if nodes.len() >= NO_NODE as usize {
+        return Err(Error::MeshingFailed(format!(
+            "{} nodes do not fit 32-bit node indices",
+            nodes.len()
+        )));
+    }
+    let outer_nodes = face
+        .outer
+        .iter()
+        .map(|p| index.get(&key(*p)).copied())
+        .collect::<Option<Vec<u32>>>()
+        .ok_or_else(|| {
+            Error::Internal("an outer loop point is missing from the mesh".to_string())
+        })?;
+    Ok(Mesh {
+        name: face.name.clone(),
+        element_size: face.element_size,
+        nodes,
+        xyz: None,
+        elements,
+        element_zone,
+        outer_nodes,
+    })
 }

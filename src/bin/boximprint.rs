@@ -4,9 +4,11 @@
 
 use boximprint::io::face_json::read_face;
 use boximprint::io::mesh_json::{mesh_to_json, read_mesh};
+use boximprint::io::picture::{face_picture, Layers};
 use boximprint::io::vtk::mesh_to_vtk;
-use boximprint::quality::{evaluate, format_table};
+use boximprint::quality::{element_failures, evaluate, format_table};
 use boximprint::{mesh_face, Error, Options};
+use boximprint::{Face, FaceMesh};
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -76,6 +78,40 @@ fn in_file(path: &Path, e: Error) -> Error {
     }
 }
 
+/// One line a person reads after meshing a face.
+fn summary(fm: &FaceMesh) -> String {
+    let q = &fm.quality;
+    let mut statuses: std::collections::BTreeMap<String, usize> = Default::default();
+    for h in &fm.holes {
+        *statuses.entry(format!("{:?}", h.status)).or_default() += 1;
+    }
+    format!(
+        "{}: {} elements ({} quads, {} trias, {:.2} %), {} failed, condition number {}, direction {}, holes {:?}, {:.1} ms",
+        fm.mesh.name,
+        q.elements,
+        q.quads,
+        q.triangles,
+        q.tria_percent,
+        q.failed_elements,
+        q.condition_number.map_or("-".to_string(), |c| format!("{c:.4}")),
+        fm.direction.method,
+        statuses,
+        fm.timing.total_s * 1e3
+    )
+}
+
+fn picture(face: &Face, fm: &FaceMesh, options: &Options) -> String {
+    let failed = element_failures(&fm.mesh, &options.thresholds);
+    let title = summary(fm);
+    let layers = Layers {
+        imprint: Some(&fm.imprint),
+        mesh: Some(&fm.mesh),
+        failed: Some(&failed),
+        title: Some(&title),
+    };
+    face_picture(face, &layers, 1400.0)
+}
+
 fn run(cmd: Command) -> Result<(), Error> {
     let options = Options::default();
     match cmd {
@@ -86,18 +122,18 @@ fn run(cmd: Command) -> Result<(), Error> {
             vtk,
         } => {
             let f = read_face(&face)?;
-            let mesh = mesh_face(&f, &options).map_err(|e| match e {
-                Error::NotImplemented(_) | Error::MeshingFailed(_) => e,
+            let fm = mesh_face(&f, &options).map_err(|e| match e {
+                Error::NotImplemented(_) | Error::MeshingFailed(_) | Error::Internal(_) => e,
                 other => in_file(&face, other),
             })?;
-            write(&output, &mesh_to_json(&mesh, serde_json::Map::new())?)?;
+            write(&output, &mesh_to_json(&fm.mesh, fm.report_fields())?)?;
             if let Some(p) = vtk {
-                write(&p, &mesh_to_vtk(&mesh))?;
+                write(&p, &mesh_to_vtk(&fm.mesh))?;
             }
             if let Some(p) = svg {
-                let _ = p;
-                return Err(Error::NotImplemented("mesh pictures".to_string()));
+                write(&p, &picture(&f, &fm, &options))?;
             }
+            println!("{}", summary(&fm));
             Ok(())
         }
         Command::Quality { mesh, json } => {
