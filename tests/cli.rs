@@ -129,3 +129,33 @@ fn quality_evaluates_a_mesh_written_by_another_tool() {
         "{err}"
     );
 }
+
+#[test]
+fn demo_writes_its_files_and_the_mesh_is_valid() {
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("demo");
+    let (code, stdout, err) = run(&["demo", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        stdout.contains("condition number") && stdout.contains("hole 0"),
+        "{stdout}"
+    );
+    let face =
+        boximprint::io::face_json::read_face(&out.join("demo_curved_flange.face.json")).unwrap();
+    assert_eq!(face, boximprint::demo::demo_face());
+    let mesh =
+        boximprint::io::mesh_json::read_mesh(&out.join("demo_curved_flange.mesh.json")).unwrap();
+    let fm = boximprint::mesh_face(&face, &boximprint::Options::default()).unwrap();
+    boximprint::mesh::check::check_mesh_with(&face, &mesh, &fm.imprint.hole_boundaries).unwrap();
+    assert!(
+        mesh == fm.mesh,
+        "the demo's mesh file is not the library's mesh"
+    );
+    for ext in ["vtk", "svg"] {
+        let p = out.join(format!("demo_curved_flange.{ext}"));
+        assert!(
+            std::fs::metadata(&p).unwrap().len() > 1000,
+            "{}",
+            p.display()
+        );
+    }
+}

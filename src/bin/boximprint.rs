@@ -2,7 +2,7 @@
 //! Every failure is one line on stderr naming the file and field, and a non-zero exit:
 //! 2 for unusable input, 1 when the input is fine but the work could not be done.
 
-use boximprint::io::face_json::read_face;
+use boximprint::io::face_json::{face_to_json, read_face};
 use boximprint::io::mesh_json::{mesh_to_json, read_mesh};
 use boximprint::io::picture::{face_picture, Layers};
 use boximprint::io::vtk::mesh_to_vtk;
@@ -40,6 +40,12 @@ enum Command {
     },
     /// Validate a face file and report each hole's circle fit and washer control.
     Check { face: PathBuf },
+    /// Mesh the built-in example (a curved flange with washer holes): writes the mesh file,
+    /// VTK, SVG and the face file into DIR, and prints the quality table.
+    Demo {
+        #[arg(long, default_value = "boximprint-demo")]
+        out: PathBuf,
+    },
     /// Measure the crash quality (Table I) of any mesh file: ours or another tool's.
     Quality {
         mesh: PathBuf,
@@ -134,6 +140,43 @@ fn run(cmd: Command) -> Result<(), Error> {
                 write(&p, &picture(&f, &fm, &options))?;
             }
             println!("{}", summary(&fm));
+            Ok(())
+        }
+        Command::Demo { out } => {
+            std::fs::create_dir_all(&out)
+                .map_err(|e| Error::Io(format!("{}: {e}", out.display())))?;
+            let f = boximprint::demo::demo_face();
+            let fm = mesh_face(&f, &options)?;
+            let name = &f.name;
+            write(&out.join(format!("{name}.face.json")), &face_to_json(&f)?)?;
+            write(
+                &out.join(format!("{name}.mesh.json")),
+                &mesh_to_json(&fm.mesh, fm.report_fields())?,
+            )?;
+            write(&out.join(format!("{name}.vtk")), &mesh_to_vtk(&fm.mesh))?;
+            write(
+                &out.join(format!("{name}.svg")),
+                &picture(&f, &fm, &options),
+            )?;
+            println!("{}", summary(&fm));
+            for h in &fm.holes {
+                println!(
+                    "  hole {}: {:?}{}{}",
+                    h.hole,
+                    h.status,
+                    h.template
+                        .as_ref()
+                        .map_or(String::new(), |t| format!(" {t}")),
+                    h.reason
+                        .as_ref()
+                        .map_or(String::new(), |r| format!(" ({r})"))
+                );
+            }
+            print!("{}", format_table(&fm.quality));
+            println!(
+                "wrote {}/{name}.{{face.json,mesh.json,vtk,svg}}",
+                out.display()
+            );
             Ok(())
         }
         Command::Quality { mesh, json } => {
