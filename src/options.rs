@@ -27,6 +27,10 @@ pub struct Options {
     pub circle_tolerance: f64,
     /// Table I thresholds for the quality report.
     pub thresholds: Thresholds,
+    /// Forces the washer template of every box-with-hole face, by name (`TM_8_1_1_1`, see
+    /// `template::TemplateChoice::from_name`); `None` lets the Imprinter choose from Wec and
+    /// the box size.
+    pub washer_template: Option<String>,
 }
 
 impl Default for Options {
@@ -36,6 +40,7 @@ impl Default for Options {
             direction_method: DirectionMethod::Auto,
             circle_tolerance: DEFAULT_CIRCLE_TOLERANCE,
             thresholds: Thresholds::default(),
+            washer_template: None,
         }
     }
 }

@@ -10,10 +10,12 @@ use crate::error::{Error, Result};
 use crate::mesh::{Element, Mesh, NO_NODE};
 use glam::DVec2;
 
-/// Where between the outer ring and the box a transition's inner nodes may sit (as a
-/// fraction of the spoke): tried in turn, the best-shaped kept. Fixed so the construction
-/// stays closed-form and the same everywhere.
-const TRANSITION_DEPTHS: [f64; 9] = [0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7];
+/// Where between its ring edge and the box a transition's inner nodes may sit (fractions
+/// of the way out, one for each inner node): every pair is tried, the best-shaped kept, so
+/// the construction stays a fixed amount of arithmetic and the same everywhere.
+const TRANSITION_DEPTHS: [f64; 11] = [
+    0.2, 0.26, 0.32, 0.38, 0.44, 0.5, 0.56, 0.62, 0.68, 0.74, 0.8,
+];
 
 /// Builds the template mesh of `choice` for one box, hole and washer control.
 ///
@@ -135,8 +137,15 @@ pub fn build(
     // Rows split every spoke evenly; all but the outermost are plain quads.
     let rows = choice.rows() as usize;
     let mut row_loop: Vec<u32> = (0..n).map(|i| ring(layers, i)).collect();
+    // A transition needs about two of its box segments of depth: with transitions the
+    // outermost row takes two shares of the spoke, the others one.
+    let shares = if transitions.iter().any(|&t| t > 0) {
+        rows + 1
+    } else {
+        rows
+    };
     for l in 1..rows {
-        let frac = l as f64 / rows as f64;
+        let frac = l as f64 / shares as f64;
         let start = nodes.len() as u32;
         for (i, &t) in target.iter().enumerate() {
             let p = nodes[ring(layers, i) as usize].lerp(box_pts[t], frac);
@@ -162,31 +171,54 @@ pub fn build(
             let quads = [[a, p, q, b], [a, c, d, p], [p, d, e2, q], [q, e2, f, b]];
             let pos = |k: u32| nodes[k as usize];
             let (pa, pb, pc, pf) = (pos(a), pos(b), pos(c), pos(f));
+            let (pd, pe) = (pos(d), pos(e2));
+            // Two placements of the inner nodes: on the line between the sector's spokes
+            // (right for a symmetric sector), or under the inner box nodes (right for a
+            // skewed one). For each, the best common depth, then each node's depth alone.
+            let score = |pp: DVec2, pq: DVec2| {
+                let [qa, qb, qc, qd] = [
+                    [pa, pp, pq, pb],
+                    [pa, pc, pd, pp],
+                    [pp, pd, pe, pq],
+                    [pq, pe, pf, pb],
+                ]
+                .map(|quad| min_corner_sine(&quad));
+                qa.min(qb).min(qc).min(qd)
+            };
+            let between = |dp: f64, dq: f64| {
+                let (ma, mb) = (pa.lerp(pc, dp), pb.lerp(pf, dq));
+                (ma.lerp(mb, 1.0 / 3.0), ma.lerp(mb, 2.0 / 3.0))
+            };
+            let under = |dp: f64, dq: f64| {
+                (
+                    pa.lerp(pb, 1.0 / 3.0).lerp(pd, dp),
+                    pa.lerp(pb, 2.0 / 3.0).lerp(pe, dq),
+                )
+            };
             let mut best: Option<(f64, DVec2, DVec2)> = None;
-            for &depth in &TRANSITION_DEPTHS {
-                let ma = pa.lerp(pc, depth);
-                let mb = pb.lerp(pf, depth);
-                let (pp, pq) = (ma.lerp(mb, 1.0 / 3.0), ma.lerp(mb, 2.0 / 3.0));
-                let at_node = |k: u32| {
-                    if k == p {
-                        pp
-                    } else if k == q {
-                        pq
-                    } else {
-                        pos(k)
+            let placements: [&dyn Fn(f64, f64) -> (DVec2, DVec2); 2] = [&between, &under];
+            for place in placements {
+                let mut try_at = |dp: f64, dq: f64| {
+                    let (pp, pq) = place(dp, dq);
+                    let sc = score(pp, pq);
+                    if best.map_or(true, |(s, _, _)| sc > s) {
+                        best = Some((sc, pp, pq));
                     }
+                    sc
                 };
-                let score = quads
-                    .iter()
-                    .map(|qd| {
-                        let pts: Vec<DVec2> = qd.iter().map(|&k| at_node(k)).collect();
-                        let (lo, hi, _) = shape(&pts);
-                        lo.min(180.0 - hi)
-                    })
-                    .fold(f64::INFINITY, f64::min);
-                if best.is_none_or(|(s, _, _)| score > s) {
-                    best = Some((score, pp, pq));
-                }
+                let pick = |f: &mut dyn FnMut(f64) -> f64| {
+                    let mut top = (f64::NEG_INFINITY, TRANSITION_DEPTHS[0]);
+                    for &d in &TRANSITION_DEPTHS {
+                        let sc = f(d);
+                        if sc > top.0 {
+                            top = (sc, d);
+                        }
+                    }
+                    top.1
+                };
+                let common = pick(&mut |d| try_at(d, d));
+                let dq = pick(&mut |d| try_at(common, d));
+                pick(&mut |d| try_at(d, dq));
             }
             let (_, pp, pq) = best.expect("TRANSITION_DEPTHS is not empty");
             nodes.push(pp);
@@ -196,13 +228,12 @@ pub fn build(
     }
 
     let quality = measure(&nodes, &elements);
-    if std::env::var_os("BXI_TEMPLATE_NOCHECK").is_none()
-        && (quality.min_angle_deg < MIN_ANGLE_DEG
-            || quality.max_angle_deg > MAX_ANGLE_DEG
-            || quality.min_scaled_jacobian < MIN_SCALED_JACOBIAN)
+    if quality.min_angle_deg < MIN_ANGLE_DEG
+        || quality.max_angle_deg > MAX_ANGLE_DEG
+        || quality.min_scaled_jacobian < MIN_SCALED_JACOBIAN
     {
         return Err(bad(format!(
-            "for box side {} and hole radius {} its elements would reach angles {:.1}..{:.1} degrees and scaled Jacobian {:.3} (the limits are {MIN_ANGLE_DEG}..{MAX_ANGLE_DEG} and {MIN_SCALED_JACOBIAN}); choose another template or box size",
+            "for box side {:.4} and hole radius {:.4} its elements would reach angles {:.1}..{:.1} degrees and scaled Jacobian {:.3} (the limits are {MIN_ANGLE_DEG}..{MAX_ANGLE_DEG} and {MIN_SCALED_JACOBIAN}); choose another template or box size",
             box_.side, hole.radius, quality.min_angle_deg, quality.max_angle_deg, quality.min_scaled_jacobian
         )));
     }
@@ -283,6 +314,18 @@ pub fn smallest_box_side(radius: f64, washer: &WasherSpec, choice: &TemplateChoi
         }
     }
     Ok(hi)
+}
+
+/// The smallest |sin| of a corner of a counter-clockwise quad, negative at a reflex or
+/// inverted corner: maximising it maximises min(angle, 180 - angle) without trigonometry.
+fn min_corner_sine(q: &[DVec2; 4]) -> f64 {
+    let mut lo = f64::INFINITY;
+    for k in 0..4 {
+        let to_next = q[(k + 1) % 4] - q[k];
+        let to_prev = q[(k + 3) % 4] - q[k];
+        lo = lo.min(to_next.perp_dot(to_prev) / (to_next.length() * to_prev.length()));
+    }
+    lo
 }
 
 /// Which of a side's `edges` ring edges carry a transition: the `count` nearest the middle
@@ -391,13 +434,15 @@ mod tests {
             .unwrap()
             .with_transitions([1; 4])
             .unwrap();
-        // One row from the ring to a box eight times its size flares too much ...
-        let e = build(&b, &h, &w, &c).unwrap_err();
-        assert!(e.to_string().contains("angles"), "{e}");
-        // ... two rows do.
+        // A box eight times the hole: straight off the ring the transitions flare, ...
+        let one_row = build(&b, &h, &w, &c).unwrap();
+        check(&one_row, &b, &h);
+        assert_eq!(one_row.mesh.elements.len(), 4 + 16);
+        // ... a row of their own makes them the flat 1-to-3 pattern again.
         let c = c.with_rows(2).unwrap();
         let t = build(&b, &h, &w, &c).unwrap();
         check(&t, &b, &h);
+        assert!(t.quality.min_scaled_jacobian > one_row.quality.min_scaled_jacobian + 0.05);
         assert_eq!(t.mesh.elements.len(), 4 + 4 + 16);
         assert!(t.quality.min_angle_deg >= 30.0, "{:?}", t.quality);
     }

@@ -323,7 +323,8 @@ impl TemplateChoice {
     /// `washer_radius` (r + Wlthk) so that no edge outside the washer is longer than
     /// `max_box_segment`: on each side the fewest transitions that bring its segments down to
     /// it, rounded up to keep the side symmetric where the ring edges allow, and enough
-    /// mapping rows to split the longest (corner) spoke into pieces no longer than it.
+    /// mapping rows to split the longest (corner) spoke into pieces no longer than it (at
+    /// least two when there are transitions).
     pub fn fitted(
         &self,
         side: f64,
@@ -363,7 +364,11 @@ impl TemplateChoice {
             }
         }
         let spoke = (side * std::f64::consts::FRAC_1_SQRT_2 - washer_radius).max(0.0);
-        let rows = ((spoke / max_box_segment) * (1.0 - 1e-12)).ceil().max(1.0);
+        let mut rows = ((spoke / max_box_segment) * (1.0 - 1e-12)).ceil().max(1.0);
+        if t.iter().any(|&x| x > 0) {
+            // A transition straight off the ring flares too much: it gets a row of its own.
+            rows = rows.max(2.0);
+        }
         if rows > MAX_ROWS as f64 {
             return Err(invalid(
                 self.name(),

@@ -58,17 +58,24 @@ pub fn cases() -> Vec<SweepCase> {
                         thickness,
                     };
                     let plain = TemplateChoice::new(elements, orientation);
-                    let d_min = plain
+                    let smallest = plain
                         .clone()
-                        .and_then(|c| smallest_box_side(radius, &washer, &c))
-                        .unwrap_or(2.0 * (radius + thickness + thickness / layers as f64));
+                        .and_then(|c| smallest_box_side(radius, &washer, &c));
+                    // Without a box that takes the plain template, the range starts at the
+                    // box-sizing rule and every case reports why it is refused.
+                    let d_min = *smallest
+                        .as_ref()
+                        .unwrap_or(&(2.0 * (radius + thickness + thickness / layers as f64)));
                     let eg = d_min / EQ16_LOW;
                     let top = EQ16_HIGH / EQ16_LOW;
                     for step in 0..BOX_STEPS {
                         let side = d_min * top.powf(step as f64 / (BOX_STEPS - 1) as f64);
-                        let choice = plain
-                            .clone()
-                            .and_then(|c| c.fitted(side, radius + thickness, D_MAX * eg));
+                        let choice = match &smallest {
+                            Err(e) => Err(e.clone()),
+                            Ok(_) => plain
+                                .clone()
+                                .and_then(|c| c.fitted(side, radius + thickness, D_MAX * eg)),
+                        };
                         out.push(SweepCase {
                             box_: BoxSpec {
                                 center,
@@ -117,7 +124,7 @@ pub fn run() -> Vec<SweepRow> {
         let key = (case.washer.elements, case.orientation, case.washer.layers);
         if rows
             .last()
-            .is_none_or(|r| (r.elements, r.orientation, r.layers) != key)
+            .map_or(true, |r| (r.elements, r.orientation, r.layers) != key)
         {
             rows.push(SweepRow {
                 elements: key.0,
@@ -135,7 +142,7 @@ pub fn run() -> Vec<SweepRow> {
             });
         }
         let row = rows.last_mut().expect("pushed above");
-        if case.step == 0 {
+        if case.step == 0 && case.choice.is_ok() {
             let washer_d = 2.0 * (case.hole.radius + case.washer.thickness);
             row.smallest_box_ratio = row.smallest_box_ratio.max(case.box_.side / washer_d);
         }
@@ -208,4 +215,76 @@ pub fn markdown(rows: &[SweepRow]) -> String {
         );
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::face::Face;
+    use crate::mesh::check::{check_mesh_with, HoleBoundary};
+    use crate::template::{box_boundary_points, MAX_ANGLE_DEG, MIN_ANGLE_DEG, MIN_SCALED_JACOBIAN};
+
+    /// Every template the sweep builds passes the shared invariant checker on the face the
+    /// Imprinter would give it, keeps its hole edges where H puts them, and meets the limits.
+    #[test]
+    fn every_swept_template_is_valid() {
+        let mut built = 0;
+        for case in cases() {
+            let Ok(choice) = &case.choice else { continue };
+            let Ok(t) = build(&case.box_, &case.hole, &case.washer, choice) else {
+                continue;
+            };
+            built += 1;
+            let mut face = Face::new(case.element_size);
+            face.outer = box_boundary_points(&case.box_, choice.side_counts()).unwrap();
+            face.holes = vec![t
+                .hole_nodes
+                .iter()
+                .map(|&k| t.mesh.nodes[k as usize])
+                .collect()];
+            let on_circle = HoleBoundary::OnCircle {
+                center: case.hole.center,
+                radius: case.hole.radius,
+                count: case.washer.elements as usize,
+            };
+            check_mesh_with(&face, &t.mesh, &[on_circle])
+                .unwrap_or_else(|d| panic!("{} {:?}: {d}", t.name, case.box_));
+            let q = t.quality;
+            assert!(q.min_angle_deg >= MIN_ANGLE_DEG && q.max_angle_deg <= MAX_ANGLE_DEG);
+            assert!(q.min_scaled_jacobian >= MIN_SCALED_JACOBIAN, "{}", t.name);
+            // H: the spoke (H = 1) or hole edge (H = 2) at angle 0 is perpendicular or
+            // parallel to box side 1, exactly up to rounding.
+            let axis = glam::DVec2::from_angle(case.box_.angle);
+            let p0 = t.mesh.nodes[t.hole_nodes[0] as usize];
+            let n = case.washer.elements as usize;
+            let dir = match case.orientation {
+                HoleOrientation::NodeOnAxis => t.mesh.nodes[t.hole_nodes[0] as usize + n] - p0,
+                _ => p0 - t.mesh.nodes[t.hole_nodes[n - 1] as usize],
+            };
+            let expect = match case.orientation {
+                HoleOrientation::NodeOnAxis => axis,
+                _ => axis.perp(),
+            };
+            assert!(
+                dir.normalize().perp_dot(expect).abs() < 1e-9,
+                "{}: hole-adjacent edge off its direction",
+                t.name
+            );
+        }
+        assert!(built > 1500, "only {built} templates built");
+    }
+
+    #[test]
+    fn quality_table() {
+        let table = markdown(&run());
+        insta::assert_snapshot!(table);
+        // The documentation shows the same table.
+        let docs =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/templates.md"))
+                .expect("docs/templates.md");
+        assert!(
+            docs.contains(&table),
+            "docs/templates.md does not hold the current quality table; paste the output of `cargo run --example template_table`"
+        );
+    }
 }
