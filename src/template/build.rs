@@ -1,13 +1,13 @@
 //! The closed-form construction of one template mesh.
 
-use super::angles::shape;
 use super::boundary::{box_boundary_points, check_box};
 use super::{
     BoxSpec, HoleSpec, TemplateChoice, TemplateMesh, TemplateQuality, WasherSpec, MAX_ANGLE_DEG,
     MIN_ANGLE_DEG, MIN_SCALED_JACOBIAN,
 };
 use crate::error::{Error, Result};
-use crate::mesh::{Element, Mesh, NO_NODE};
+use crate::mesh::{corners, Element, Mesh};
+use crate::quality::element_metrics;
 use glam::DVec2;
 
 /// Where between its ring edge and the box a transition's inner nodes may sit (fractions
@@ -316,8 +316,11 @@ pub fn smallest_box_side(radius: f64, washer: &WasherSpec, choice: &TemplateChoi
     Ok(hi)
 }
 
-/// The smallest |sin| of a corner of a counter-clockwise quad, negative at a reflex or
-/// inverted corner: maximising it maximises min(angle, 180 - angle) without trigonometry.
+/// The placement objective of a transition's inner nodes: the smallest corner sine of a
+/// counter-clockwise quad, negative at a reflex or inverted corner (maximising it maximises
+/// min(angle, 180 - angle)). It is the 2D scaled Jacobian, written out because the search
+/// evaluates it 264 times per transition and `element_metrics`, which measures the result,
+/// computes every other metric too (30 times slower).
 fn min_corner_sine(q: &[DVec2; 4]) -> f64 {
     let mut lo = f64::INFINITY;
     for k in 0..4 {
@@ -347,12 +350,18 @@ fn measure(nodes: &[DVec2], elements: &[Element]) -> TemplateQuality {
         min_scaled_jacobian: f64::INFINITY,
     };
     for e in elements {
-        let k = if e[3] == NO_NODE { 3 } else { 4 };
-        let pts: Vec<DVec2> = e[..k].iter().map(|&i| nodes[i as usize]).collect();
-        let (lo, hi, j) = shape(&pts);
-        q.min_angle_deg = q.min_angle_deg.min(lo);
-        q.max_angle_deg = q.max_angle_deg.max(hi);
-        q.min_scaled_jacobian = q.min_scaled_jacobian.min(j);
+        let pts: Vec<glam::DVec3> = corners(e)
+            .iter()
+            .map(|&i| nodes[i as usize].extend(0.0))
+            .collect();
+        let m = element_metrics(&pts);
+        // NaN (a degenerate element) must not pass for good: min / max skip NaN.
+        if m.inverted {
+            q.min_scaled_jacobian = f64::NEG_INFINITY;
+        }
+        q.min_angle_deg = q.min_angle_deg.min(m.min_angle_deg);
+        q.max_angle_deg = q.max_angle_deg.max(m.max_angle_deg);
+        q.min_scaled_jacobian = q.min_scaled_jacobian.min(m.scaled_jacobian);
     }
     q
 }
@@ -503,6 +512,23 @@ mod tests {
             &c
         )
         .is_err());
+    }
+
+    #[test]
+    fn placement_objective_is_the_scaled_jacobian() {
+        let quads = [
+            [(0., 0.), (3., 0.), (2., 1.), (1., 1.)],
+            [(0., 0.), (2., 0.), (1., 0.5), (1., 2.)],
+            [(0., 0.), (1., 0.), (1.2, 0.9), (-0.3, 1.1)],
+        ];
+        for q in quads {
+            let q = q.map(|(x, y)| DVec2::new(x, y));
+            let m = element_metrics(&q.map(|p| p.extend(0.0)));
+            assert!(
+                (min_corner_sine(&q) - m.scaled_jacobian).abs() < 1e-12,
+                "{q:?}"
+            );
+        }
     }
 
     #[test]

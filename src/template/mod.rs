@@ -19,7 +19,6 @@
 //!
 //! See `docs/templates.md` for the family, the pictures and the quality table.
 
-mod angles;
 mod boundary;
 mod build;
 mod choice;
