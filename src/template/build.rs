@@ -532,6 +532,59 @@ mod tests {
     }
 
     #[test]
+    fn offset_hole_and_large_wec() {
+        let (b, h, w) = specs(8, 14.0);
+        let c = TemplateChoice::new(8, HoleOrientation::NodeOnAxis).unwrap();
+        let off = HoleSpec {
+            center: h.center + DVec2::new(0.8, -0.5),
+            ..h
+        };
+        let t = build(&b, &off, &w, &c).unwrap();
+        check(&t, &b, &off);
+        // Beyond the paper's 20: every Wec up to 64 builds at 1.3 times its smallest box.
+        for n in 21..=64 {
+            let w = WasherSpec { elements: n, ..w };
+            for o in [HoleOrientation::NodeOnAxis, HoleOrientation::EdgeOnAxis] {
+                let c = TemplateChoice::new(n, o).unwrap();
+                let d = smallest_box_side(h.radius, &w, &c).unwrap();
+                let b = BoxSpec { side: 1.3 * d, ..b };
+                let t = build(&b, &h, &w, &c).unwrap();
+                check(&t, &b, &h);
+            }
+        }
+    }
+
+    proptest::proptest! {
+        /// Any numbers in, a valid mesh or a named refusal out; never a panic.
+        #[test]
+        fn never_panics(
+            n in 0u32..70,
+            h in 1u32..4,
+            layers in 0u32..4,
+            t in -1.0f64..6.0,
+            side in -1.0f64..60.0,
+            angle in -7.0f64..7.0,
+            dx in -3.0f64..3.0,
+            extra in proptest::array::uniform4(0u32..4),
+            rows in 0u32..5,
+        ) {
+            let orientation = match h { 1 => HoleOrientation::NodeOnAxis, 2 => HoleOrientation::EdgeOnAxis, _ => HoleOrientation::Other };
+            let b = BoxSpec { center: DVec2::new(5.0, 7.0), side, angle };
+            let hole = HoleSpec { center: DVec2::new(5.0 + dx, 7.0), radius: 2.0 };
+            let w = WasherSpec { elements: n, layers, thickness: t };
+            let choice = TemplateChoice::new(n, orientation)
+                .and_then(|c| c.with_transitions(extra))
+                .and_then(|c| c.with_rows(rows));
+            if let Ok(c) = choice {
+                if let Ok(tm) = build(&b, &hole, &w, &c) {
+                    check(&tm, &b, &hole);
+                }
+                let _ = TemplateChoice::automatic(&b, &hole, &w, 0.3 * side.abs() + 0.1);
+            }
+        }
+    }
+
+    #[test]
     fn same_input_same_bits() {
         let (b, h, w) = specs(12, 11.0);
         let c = TemplateChoice::new(12, HoleOrientation::EdgeOnAxis)
