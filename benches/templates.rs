@@ -58,4 +58,24 @@ fn main() {
             us
         );
     }
+    println!();
+    println!(
+        "{:<28} {:>4} {:>22}",
+        "smallest_box_side", "Wnl", "us / search"
+    );
+    for name in ["TM_8_1_1_1", "TM_10_1_2_1", "TM_8_2_1_1", "TM_20_2_1_1"] {
+        let choice = TemplateChoice::from_name(name).expect("a valid name");
+        let washer = WasherSpec {
+            elements: choice.elements(),
+            layers: 1,
+            thickness: 3.0,
+        };
+        let runs = 500u32;
+        let start = Instant::now();
+        for _ in 0..runs {
+            black_box(smallest_box_side(black_box(hole.radius), &washer, &choice).ok());
+        }
+        let us = start.elapsed().as_secs_f64() * 1e6 / runs as f64;
+        println!("{:<28} {:>4} {:>22.1}", name, 1, us);
+    }
 }

@@ -263,8 +263,9 @@ pub fn build(
 
 /// The smallest box side (to a relative 1e-6) for which [`build`] accepts `choice` around a
 /// centred hole of `radius` with `washer`: where the box-sizing rule and the template's
-/// quality limits both hold. A search over whole builds (about 60, tens of microseconds),
-/// for the Imprinter's box sizing; Err when no box up to 8 times the washer diameter will do.
+/// quality limits both hold. A search over whole builds (steps of 10 %, then bisection: up
+/// to about 60 builds), for the Imprinter's box sizing; Err when no box up to 8 times the
+/// washer diameter will do.
 pub fn smallest_box_side(radius: f64, washer: &WasherSpec, choice: &TemplateChoice) -> Result<f64> {
     let outer = radius + washer.thickness;
     let floor = 2.0 * (outer + washer.thickness / washer.layers.max(1) as f64);

@@ -380,9 +380,11 @@ impl TemplateChoice {
         self.with_transitions(t)?.with_rows(rows as u32)
     }
 
-    /// Every buildable template for Wec = `elements` that is symmetric about both box axes
-    /// or as near as the ring allows (sides 0, 2 alike and sides 1, 3 alike, transitions
-    /// centred on each side), fewest box segments first. Empty when Wec is out of range.
+    /// Every template for Wec = `elements` (one mapping row) that is symmetric about both box
+    /// axes or as near as the ring allows (sides 0, 2 alike and sides 1, 3 alike, transitions
+    /// centred on each side), fewest box segments first: what the Imprinter can ask for.
+    /// Whether one builds depends on the box ([`crate::template::build`] says). Empty when
+    /// Wec is out of range.
     pub fn candidates(elements: u32) -> Vec<TemplateChoice> {
         let mut out = Vec::new();
         for h in [HoleOrientation::NodeOnAxis, HoleOrientation::EdgeOnAxis] {
