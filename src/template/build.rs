@@ -10,9 +10,9 @@ use crate::mesh::{corners, Element, Mesh};
 use crate::quality::element_metrics;
 use glam::DVec2;
 
-/// Where between its ring edge and the box a transition's inner nodes may sit (fractions
-/// of the way out, one for each inner node): every pair is tried, the best-shaped kept, so
-/// the construction stays a fixed amount of arithmetic and the same everywhere.
+/// Where between its inner edge and the box a transition's inner nodes may sit (fractions
+/// of the way out): a fixed set, so the construction stays a fixed amount of arithmetic and
+/// gives the same nodes everywhere.
 const TRANSITION_DEPTHS: [f64; 11] = [
     0.2, 0.26, 0.32, 0.38, 0.44, 0.5, 0.56, 0.62, 0.68, 0.74, 0.8,
 ];
@@ -67,11 +67,8 @@ pub fn build(
     let ring_step = washer.thickness / layers as f64;
     let outer_radius = hole.radius + washer.thickness;
     // Room: the nearest box side must leave one more ring's thickness outside the washer.
-    let offset = axis
-        .rotate(DVec2::new(1.0, 0.0))
-        .dot(hole.center - box_.center);
-    let offset_v = axis.perp().dot(hole.center - box_.center);
-    let clearance = 0.5 * box_.side - offset.abs().max(offset_v.abs());
+    let offset = hole.center - box_.center;
+    let clearance = 0.5 * box_.side - axis.dot(offset).abs().max(axis.perp().dot(offset).abs());
     let needed = outer_radius + ring_step;
     if clearance < needed * (1.0 - 1e-12) {
         return Err(bad(format!(
@@ -80,7 +77,7 @@ pub fn build(
         )));
     }
 
-    // Nodes: rings from the hole outwards, then the box, then transition inner nodes.
+    // Nodes: rings from the hole outwards, the box, then row loops and transition nodes.
     let angles = choice.hole_node_angles();
     let dirs: Vec<DVec2> = angles
         .iter()
@@ -159,72 +156,18 @@ pub fn build(
         row_loop = next;
     }
     for &(i, at, with_transition) in &spans {
-        {
-            let (a, b) = (row_loop[i], row_loop[(i + 1) % n]);
-            if !with_transition {
-                elements.push([a, boxn(at), boxn(at + 1), b]);
-                continue;
-            }
-            let (c, d, e2, f) = (boxn(at), boxn(at + 1), boxn(at + 2), boxn(at + 3));
-            let p = nodes.len() as u32;
-            let q = p + 1;
-            let quads = [[a, p, q, b], [a, c, d, p], [p, d, e2, q], [q, e2, f, b]];
-            let pos = |k: u32| nodes[k as usize];
-            let (pa, pb, pc, pf) = (pos(a), pos(b), pos(c), pos(f));
-            let (pd, pe) = (pos(d), pos(e2));
-            // Two placements of the inner nodes: on the line between the sector's spokes
-            // (right for a symmetric sector), or under the inner box nodes (right for a
-            // skewed one). For each, the best common depth, then each node's depth alone.
-            let score = |pp: DVec2, pq: DVec2| {
-                let [qa, qb, qc, qd] = [
-                    [pa, pp, pq, pb],
-                    [pa, pc, pd, pp],
-                    [pp, pd, pe, pq],
-                    [pq, pe, pf, pb],
-                ]
-                .map(|quad| min_corner_sine(&quad));
-                qa.min(qb).min(qc).min(qd)
-            };
-            let between = |dp: f64, dq: f64| {
-                let (ma, mb) = (pa.lerp(pc, dp), pb.lerp(pf, dq));
-                (ma.lerp(mb, 1.0 / 3.0), ma.lerp(mb, 2.0 / 3.0))
-            };
-            let under = |dp: f64, dq: f64| {
-                (
-                    pa.lerp(pb, 1.0 / 3.0).lerp(pd, dp),
-                    pa.lerp(pb, 2.0 / 3.0).lerp(pe, dq),
-                )
-            };
-            let mut best: Option<(f64, DVec2, DVec2)> = None;
-            let placements: [&dyn Fn(f64, f64) -> (DVec2, DVec2); 2] = [&between, &under];
-            for place in placements {
-                let mut try_at = |dp: f64, dq: f64| {
-                    let (pp, pq) = place(dp, dq);
-                    let sc = score(pp, pq);
-                    if best.map_or(true, |(s, _, _)| sc > s) {
-                        best = Some((sc, pp, pq));
-                    }
-                    sc
-                };
-                let pick = |f: &mut dyn FnMut(f64) -> f64| {
-                    let mut top = (f64::NEG_INFINITY, TRANSITION_DEPTHS[0]);
-                    for &d in &TRANSITION_DEPTHS {
-                        let sc = f(d);
-                        if sc > top.0 {
-                            top = (sc, d);
-                        }
-                    }
-                    top.1
-                };
-                let common = pick(&mut |d| try_at(d, d));
-                let dq = pick(&mut |d| try_at(common, d));
-                pick(&mut |d| try_at(d, dq));
-            }
-            let (_, pp, pq) = best.expect("TRANSITION_DEPTHS is not empty");
-            nodes.push(pp);
-            nodes.push(pq);
-            elements.extend_from_slice(&quads);
+        let (a, b) = (row_loop[i], row_loop[(i + 1) % n]);
+        if !with_transition {
+            elements.push([a, boxn(at), boxn(at + 1), b]);
+            continue;
         }
+        let (c, d, e, f) = (boxn(at), boxn(at + 1), boxn(at + 2), boxn(at + 3));
+        let (p, q) = (nodes.len() as u32, nodes.len() as u32 + 1);
+        let pos = |k: u32| nodes[k as usize];
+        let (pp, pq) = transition_nodes([pos(a), pos(b)], [pos(c), pos(d), pos(e), pos(f)]);
+        nodes.push(pp);
+        nodes.push(pq);
+        elements.extend_from_slice(&[[a, p, q, b], [a, c, d, p], [p, d, e, q], [q, e, f, b]]);
     }
 
     let quality = measure(&nodes, &elements);
@@ -317,10 +260,67 @@ pub fn smallest_box_side(radius: f64, washer: &WasherSpec, choice: &TemplateChoi
     Ok(hi)
 }
 
+/// The inner nodes (p, q) of a 1-to-3 transition from the inner edge (a, b) to the box nodes
+/// (c, d, e, f), c across from a and f across from b; its quads are (a, p, q, b),
+/// (a, c, d, p), (p, d, e, q), (q, e, f, b). Two placements, each at several depths: on the
+/// line between the sector's spokes (right for a symmetric sector), or under the inner box
+/// nodes (right for a skewed one); for each the best common depth, then each node's depth
+/// alone. The best-shaped candidate wins.
+fn transition_nodes([pa, pb]: [DVec2; 2], [pc, pd, pe, pf]: [DVec2; 4]) -> (DVec2, DVec2) {
+    let score = |pp: DVec2, pq: DVec2| {
+        [
+            [pa, pp, pq, pb],
+            [pa, pc, pd, pp],
+            [pp, pd, pe, pq],
+            [pq, pe, pf, pb],
+        ]
+        .iter()
+        .map(min_corner_sine)
+        .fold(f64::INFINITY, f64::min)
+    };
+    let between = |dp: f64, dq: f64| {
+        let (ma, mb) = (pa.lerp(pc, dp), pb.lerp(pf, dq));
+        (ma.lerp(mb, 1.0 / 3.0), ma.lerp(mb, 2.0 / 3.0))
+    };
+    let under = |dp: f64, dq: f64| {
+        (
+            pa.lerp(pb, 1.0 / 3.0).lerp(pd, dp),
+            pa.lerp(pb, 2.0 / 3.0).lerp(pe, dq),
+        )
+    };
+    let (p0, q0) = between(0.5, 0.5);
+    let mut best = (score(p0, q0), p0, q0);
+    let placements: [&dyn Fn(f64, f64) -> (DVec2, DVec2); 2] = [&between, &under];
+    for place in placements {
+        let mut try_at = |dp: f64, dq: f64| {
+            let (pp, pq) = place(dp, dq);
+            let sc = score(pp, pq);
+            if sc > best.0 {
+                best = (sc, pp, pq);
+            }
+            sc
+        };
+        let pick = |f: &mut dyn FnMut(f64) -> f64| {
+            let mut top = (f64::NEG_INFINITY, TRANSITION_DEPTHS[0]);
+            for &d in &TRANSITION_DEPTHS {
+                let sc = f(d);
+                if sc > top.0 {
+                    top = (sc, d);
+                }
+            }
+            top.1
+        };
+        let common = pick(&mut |d| try_at(d, d));
+        let dq = pick(&mut |d| try_at(common, d));
+        pick(&mut |d| try_at(d, dq));
+    }
+    (best.1, best.2)
+}
+
 /// The placement objective of a transition's inner nodes: the smallest corner sine of a
 /// counter-clockwise quad, negative at a reflex or inverted corner (maximising it maximises
 /// min(angle, 180 - angle)). It is the 2D scaled Jacobian, written out because the search
-/// evaluates it 264 times per transition and `element_metrics`, which measures the result,
+/// scores four quads for each of about 70 candidates per transition and `element_metrics`, which measures the result,
 /// computes every other metric too (30 times slower).
 fn min_corner_sine(q: &[DVec2; 4]) -> f64 {
     let mut lo = f64::INFINITY;
