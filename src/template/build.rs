@@ -320,8 +320,8 @@ fn transition_nodes([pa, pb]: [DVec2; 2], [pc, pd, pe, pf]: [DVec2; 4]) -> (DVec
 /// The placement objective of a transition's inner nodes: the smallest corner sine of a
 /// counter-clockwise quad, negative at a reflex or inverted corner (maximising it maximises
 /// min(angle, 180 - angle)). It is the 2D scaled Jacobian, written out because the search
-/// scores four quads for each of about 70 candidates per transition and `element_metrics`, which measures the result,
-/// computes every other metric too (30 times slower).
+/// scores four quads for each of about 70 candidates per transition, and `element_metrics`,
+/// which measures the result, computes every other metric too (30 times slower).
 fn min_corner_sine(q: &[DVec2; 4]) -> f64 {
     let mut lo = f64::INFINITY;
     for k in 0..4 {
