@@ -115,6 +115,8 @@ pub struct SweepRow {
     /// Largest over the ring thicknesses of d_min / (2 (r + Wlthk)): how much bigger than
     /// the washer the smallest accepted box is.
     pub smallest_box_ratio: f64,
+    /// Worst min angle over the largest boxes of the range (2.727 Eg): how much room buys.
+    pub largest_box_min_angle_deg: f64,
     pub names: BTreeSet<String>,
 }
 
@@ -138,6 +140,7 @@ pub fn run() -> Vec<SweepRow> {
                 min_scaled_jacobian: f64::INFINITY,
                 within_45_135: 0.0,
                 smallest_box_ratio: 0.0,
+                largest_box_min_angle_deg: f64::INFINITY,
                 names: BTreeSet::new(),
             });
         }
@@ -153,6 +156,10 @@ pub fn run() -> Vec<SweepRow> {
             Ok(t) => {
                 row.built += 1;
                 row.min_angle_deg = row.min_angle_deg.min(t.quality.min_angle_deg);
+                if case.step == BOX_STEPS - 1 {
+                    row.largest_box_min_angle_deg =
+                        row.largest_box_min_angle_deg.min(t.quality.min_angle_deg);
+                }
                 row.max_angle_deg = row.max_angle_deg.max(t.quality.max_angle_deg);
                 row.min_scaled_jacobian =
                     row.min_scaled_jacobian.min(t.quality.min_scaled_jacobian);
@@ -182,13 +189,13 @@ pub fn run() -> Vec<SweepRow> {
 /// The table of the documentation and of the snapshot test.
 pub fn markdown(rows: &[SweepRow]) -> String {
     let mut s = String::new();
-    s.push_str("| Wec | H | Wnl | smallest box / washer | built | refused | min angle | max angle | min scaled Jacobian | within 45..135 | templates |\n");
-    s.push_str("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+    s.push_str("| Wec | H | Wnl | smallest box / washer | built | refused | min angle | max angle | min scaled Jacobian | within 45..135 | min angle, largest boxes | templates |\n");
+    s.push_str("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
     for r in rows {
         if r.built == 0 {
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | - | 0 | {} | - | - | - | - | none: {} |",
+                "| {} | {} | {} | - | 0 | {} | - | - | - | - | - | none: {} |",
                 r.elements,
                 r.orientation.code(),
                 r.layers,
@@ -200,7 +207,7 @@ pub fn markdown(rows: &[SweepRow]) -> String {
         let names: Vec<&str> = r.names.iter().map(|n| n.as_str()).collect();
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {:.2} | {} | {} | {:.1} | {:.1} | {:.3} | {:.0} % | {} |",
+            "| {} | {} | {} | {:.2} | {} | {} | {:.1} | {:.1} | {:.3} | {:.0} % | {:.1} | {} |",
             r.elements,
             r.orientation.code(),
             r.layers,
@@ -211,6 +218,7 @@ pub fn markdown(rows: &[SweepRow]) -> String {
             r.max_angle_deg,
             r.min_scaled_jacobian,
             100.0 * r.within_45_135,
+            r.largest_box_min_angle_deg,
             names.join(", ")
         );
     }
