@@ -9,10 +9,15 @@
 //! - `Wnl` washer rings of `Wec` quads each, between concentric circles at radii
 //!   `r + k Wlthk / Wnl`, every ring's nodes on the same `Wec` rays from the hole centre, the
 //!   hole nodes at the angles of [`TemplateChoice::hole_node_angles`];
-//! - one mapping layer from the outer ring to the box boundary: each box corner is joined to
+//! - a mapping layer from the outer ring to the box boundary: each box corner is joined to
 //!   the outer-ring node nearest it in angle, and each outer-ring edge between two corner
 //!   spokes spans one box segment (a quad) or three (a 1-to-3 transition: four quads and two
-//!   inner nodes), so a box larger than the ring can span gets more side nodes, all-quad.
+//!   inner nodes), so a box larger than the ring can span gets more side nodes, all-quad;
+//!   a large box splits the mapping layer into rows so its spokes stay short.
+//!
+//! [`build`] refuses any template whose elements would leave 30..150 degrees or scaled
+//! Jacobian 0.6, so every template it returns meets them; [`smallest_box_side`] says from
+//! which box size on a template fits.
 //!
 //! Odd `Wec`: the template stays all-quad and its box boundary has an odd segment count;
 //! the residual (boolean) face absorbs the parity with one triangle of its own.
