@@ -138,7 +138,11 @@ pub fn mesh_face(face: &Face, options: &Options) -> Result<FaceMesh> {
         angle: axis,
         source,
     };
-    let imp = imprint(face, &valid, &turn, &ImprintParams::default())?;
+    let imprint_params = ImprintParams {
+        forced_template: options.washer_template.clone(),
+        ..ImprintParams::default()
+    };
+    let imp = imprint(face, &valid, &turn, &imprint_params)?;
     timing.imprint_s = t.elapsed().as_secs_f64();
 
     let t = Instant::now();

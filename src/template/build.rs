@@ -1,19 +1,21 @@
 //! The closed-form construction of one template mesh.
 
-use super::angles::shape;
 use super::boundary::{box_boundary_points, check_box};
 use super::{
     BoxSpec, HoleSpec, TemplateChoice, TemplateMesh, TemplateQuality, WasherSpec, MAX_ANGLE_DEG,
     MIN_ANGLE_DEG, MIN_SCALED_JACOBIAN,
 };
 use crate::error::{Error, Result};
-use crate::mesh::{Element, Mesh, NO_NODE};
+use crate::mesh::{corners, Element, Mesh};
+use crate::quality::element_metrics;
 use glam::DVec2;
 
-/// Where between the outer ring and the box a transition's inner nodes may sit (as a
-/// fraction of the spoke): tried in turn, the best-shaped kept. Fixed so the construction
-/// stays closed-form and the same everywhere.
-const TRANSITION_DEPTHS: [f64; 9] = [0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7];
+/// Where between its inner edge and the box a transition's inner nodes may sit (fractions
+/// of the way out): a fixed set, so the construction stays a fixed amount of arithmetic and
+/// gives the same nodes everywhere.
+const TRANSITION_DEPTHS: [f64; 11] = [
+    0.2, 0.26, 0.32, 0.38, 0.44, 0.5, 0.56, 0.62, 0.68, 0.74, 0.8,
+];
 
 /// Builds the template mesh of `choice` for one box, hole and washer control.
 ///
@@ -65,11 +67,8 @@ pub fn build(
     let ring_step = washer.thickness / layers as f64;
     let outer_radius = hole.radius + washer.thickness;
     // Room: the nearest box side must leave one more ring's thickness outside the washer.
-    let offset = axis
-        .rotate(DVec2::new(1.0, 0.0))
-        .dot(hole.center - box_.center);
-    let offset_v = axis.perp().dot(hole.center - box_.center);
-    let clearance = 0.5 * box_.side - offset.abs().max(offset_v.abs());
+    let offset = hole.center - box_.center;
+    let clearance = 0.5 * box_.side - axis.dot(offset).abs().max(axis.perp().dot(offset).abs());
     let needed = outer_radius + ring_step;
     if clearance < needed * (1.0 - 1e-12) {
         return Err(bad(format!(
@@ -78,7 +77,7 @@ pub fn build(
         )));
     }
 
-    // Nodes: rings from the hole outwards, then the box, then transition inner nodes.
+    // Nodes: rings from the hole outwards, the box, then row loops and transition nodes.
     let angles = choice.hole_node_angles();
     let dirs: Vec<DVec2> = angles
         .iter()
@@ -135,8 +134,15 @@ pub fn build(
     // Rows split every spoke evenly; all but the outermost are plain quads.
     let rows = choice.rows() as usize;
     let mut row_loop: Vec<u32> = (0..n).map(|i| ring(layers, i)).collect();
+    // A transition needs about two of its box segments of depth: with transitions the
+    // outermost row takes two shares of the spoke, the others one.
+    let shares = if transitions.iter().any(|&t| t > 0) {
+        rows + 1
+    } else {
+        rows
+    };
     for l in 1..rows {
-        let frac = l as f64 / rows as f64;
+        let frac = l as f64 / shares as f64;
         let start = nodes.len() as u32;
         for (i, &t) in target.iter().enumerate() {
             let p = nodes[ring(layers, i) as usize].lerp(box_pts[t], frac);
@@ -150,59 +156,27 @@ pub fn build(
         row_loop = next;
     }
     for &(i, at, with_transition) in &spans {
-        {
-            let (a, b) = (row_loop[i], row_loop[(i + 1) % n]);
-            if !with_transition {
-                elements.push([a, boxn(at), boxn(at + 1), b]);
-                continue;
-            }
-            let (c, d, e2, f) = (boxn(at), boxn(at + 1), boxn(at + 2), boxn(at + 3));
-            let p = nodes.len() as u32;
-            let q = p + 1;
-            let quads = [[a, p, q, b], [a, c, d, p], [p, d, e2, q], [q, e2, f, b]];
-            let pos = |k: u32| nodes[k as usize];
-            let (pa, pb, pc, pf) = (pos(a), pos(b), pos(c), pos(f));
-            let mut best: Option<(f64, DVec2, DVec2)> = None;
-            for &depth in &TRANSITION_DEPTHS {
-                let ma = pa.lerp(pc, depth);
-                let mb = pb.lerp(pf, depth);
-                let (pp, pq) = (ma.lerp(mb, 1.0 / 3.0), ma.lerp(mb, 2.0 / 3.0));
-                let at_node = |k: u32| {
-                    if k == p {
-                        pp
-                    } else if k == q {
-                        pq
-                    } else {
-                        pos(k)
-                    }
-                };
-                let score = quads
-                    .iter()
-                    .map(|qd| {
-                        let pts: Vec<DVec2> = qd.iter().map(|&k| at_node(k)).collect();
-                        let (lo, hi, _) = shape(&pts);
-                        lo.min(180.0 - hi)
-                    })
-                    .fold(f64::INFINITY, f64::min);
-                if best.is_none_or(|(s, _, _)| score > s) {
-                    best = Some((score, pp, pq));
-                }
-            }
-            let (_, pp, pq) = best.expect("TRANSITION_DEPTHS is not empty");
-            nodes.push(pp);
-            nodes.push(pq);
-            elements.extend_from_slice(&quads);
+        let (a, b) = (row_loop[i], row_loop[(i + 1) % n]);
+        if !with_transition {
+            elements.push([a, boxn(at), boxn(at + 1), b]);
+            continue;
         }
+        let (c, d, e, f) = (boxn(at), boxn(at + 1), boxn(at + 2), boxn(at + 3));
+        let (p, q) = (nodes.len() as u32, nodes.len() as u32 + 1);
+        let pos = |k: u32| nodes[k as usize];
+        let (pp, pq) = transition_nodes([pos(a), pos(b)], [pos(c), pos(d), pos(e), pos(f)]);
+        nodes.push(pp);
+        nodes.push(pq);
+        elements.extend_from_slice(&[[a, p, q, b], [a, c, d, p], [p, d, e, q], [q, e, f, b]]);
     }
 
     let quality = measure(&nodes, &elements);
-    if std::env::var_os("BXI_TEMPLATE_NOCHECK").is_none()
-        && (quality.min_angle_deg < MIN_ANGLE_DEG
-            || quality.max_angle_deg > MAX_ANGLE_DEG
-            || quality.min_scaled_jacobian < MIN_SCALED_JACOBIAN)
+    if quality.min_angle_deg < MIN_ANGLE_DEG
+        || quality.max_angle_deg > MAX_ANGLE_DEG
+        || quality.min_scaled_jacobian < MIN_SCALED_JACOBIAN
     {
         return Err(bad(format!(
-            "for box side {} and hole radius {} its elements would reach angles {:.1}..{:.1} degrees and scaled Jacobian {:.3} (the limits are {MIN_ANGLE_DEG}..{MAX_ANGLE_DEG} and {MIN_SCALED_JACOBIAN}); choose another template or box size",
+            "for box side {:.4} and hole radius {:.4} its elements would reach angles {:.1}..{:.1} degrees and scaled Jacobian {:.3} (the limits are {MIN_ANGLE_DEG}..{MAX_ANGLE_DEG} and {MIN_SCALED_JACOBIAN}); choose another template or box size",
             box_.side, hole.radius, quality.min_angle_deg, quality.max_angle_deg, quality.min_scaled_jacobian
         )));
     }
@@ -232,8 +206,9 @@ pub fn build(
 
 /// The smallest box side (to a relative 1e-6) for which [`build`] accepts `choice` around a
 /// centred hole of `radius` with `washer`: where the box-sizing rule and the template's
-/// quality limits both hold. A search over whole builds (about 60, tens of microseconds),
-/// for the Imprinter's box sizing; Err when no box up to 8 times the washer diameter will do.
+/// quality limits both hold. A search over whole builds (steps of 10 %, then bisection: up
+/// to about 60 builds), for the Imprinter's box sizing; Err when no box up to 8 times the
+/// washer diameter will do.
 pub fn smallest_box_side(radius: f64, washer: &WasherSpec, choice: &TemplateChoice) -> Result<f64> {
     let outer = radius + washer.thickness;
     let floor = 2.0 * (outer + washer.thickness / washer.layers.max(1) as f64);
@@ -285,6 +260,78 @@ pub fn smallest_box_side(radius: f64, washer: &WasherSpec, choice: &TemplateChoi
     Ok(hi)
 }
 
+/// The inner nodes (p, q) of a 1-to-3 transition from the inner edge (a, b) to the box nodes
+/// (c, d, e, f), c across from a and f across from b; its quads are (a, p, q, b),
+/// (a, c, d, p), (p, d, e, q), (q, e, f, b). Two placements, each at several depths: on the
+/// line between the sector's spokes (right for a symmetric sector), or under the inner box
+/// nodes (right for a skewed one); for each the best common depth, then each node's depth
+/// alone. The best-shaped candidate wins.
+fn transition_nodes([pa, pb]: [DVec2; 2], [pc, pd, pe, pf]: [DVec2; 4]) -> (DVec2, DVec2) {
+    let score = |pp: DVec2, pq: DVec2| {
+        [
+            [pa, pp, pq, pb],
+            [pa, pc, pd, pp],
+            [pp, pd, pe, pq],
+            [pq, pe, pf, pb],
+        ]
+        .iter()
+        .map(min_corner_sine)
+        .fold(f64::INFINITY, f64::min)
+    };
+    let between = |dp: f64, dq: f64| {
+        let (ma, mb) = (pa.lerp(pc, dp), pb.lerp(pf, dq));
+        (ma.lerp(mb, 1.0 / 3.0), ma.lerp(mb, 2.0 / 3.0))
+    };
+    let under = |dp: f64, dq: f64| {
+        (
+            pa.lerp(pb, 1.0 / 3.0).lerp(pd, dp),
+            pa.lerp(pb, 2.0 / 3.0).lerp(pe, dq),
+        )
+    };
+    let (p0, q0) = between(0.5, 0.5);
+    let mut best = (score(p0, q0), p0, q0);
+    let placements: [&dyn Fn(f64, f64) -> (DVec2, DVec2); 2] = [&between, &under];
+    for place in placements {
+        let mut try_at = |dp: f64, dq: f64| {
+            let (pp, pq) = place(dp, dq);
+            let sc = score(pp, pq);
+            if sc > best.0 {
+                best = (sc, pp, pq);
+            }
+            sc
+        };
+        let pick = |f: &mut dyn FnMut(f64) -> f64| {
+            let mut top = (f64::NEG_INFINITY, TRANSITION_DEPTHS[0]);
+            for &d in &TRANSITION_DEPTHS {
+                let sc = f(d);
+                if sc > top.0 {
+                    top = (sc, d);
+                }
+            }
+            top.1
+        };
+        let common = pick(&mut |d| try_at(d, d));
+        let dq = pick(&mut |d| try_at(common, d));
+        pick(&mut |d| try_at(d, dq));
+    }
+    (best.1, best.2)
+}
+
+/// The placement objective of a transition's inner nodes: the smallest corner sine of a
+/// counter-clockwise quad, negative at a reflex or inverted corner (maximising it maximises
+/// min(angle, 180 - angle)). It is the 2D scaled Jacobian, written out because the search
+/// scores four quads for each of about 70 candidates per transition, and `element_metrics`,
+/// which measures the result, computes every other metric too (30 times slower).
+fn min_corner_sine(q: &[DVec2; 4]) -> f64 {
+    let mut lo = f64::INFINITY;
+    for k in 0..4 {
+        let to_next = q[(k + 1) % 4] - q[k];
+        let to_prev = q[(k + 3) % 4] - q[k];
+        lo = lo.min(to_next.perp_dot(to_prev) / (to_next.length() * to_prev.length()));
+    }
+    lo
+}
+
 /// Which of a side's `edges` ring edges carry a transition: the `count` nearest the middle
 /// (the lower one first where two are equally near).
 fn transition_edges(edges: u32, count: u32) -> Vec<bool> {
@@ -304,12 +351,18 @@ fn measure(nodes: &[DVec2], elements: &[Element]) -> TemplateQuality {
         min_scaled_jacobian: f64::INFINITY,
     };
     for e in elements {
-        let k = if e[3] == NO_NODE { 3 } else { 4 };
-        let pts: Vec<DVec2> = e[..k].iter().map(|&i| nodes[i as usize]).collect();
-        let (lo, hi, j) = shape(&pts);
-        q.min_angle_deg = q.min_angle_deg.min(lo);
-        q.max_angle_deg = q.max_angle_deg.max(hi);
-        q.min_scaled_jacobian = q.min_scaled_jacobian.min(j);
+        let pts: Vec<glam::DVec3> = corners(e)
+            .iter()
+            .map(|&i| nodes[i as usize].extend(0.0))
+            .collect();
+        let m = element_metrics(&pts);
+        // NaN (a degenerate element) must not pass for good: min / max skip NaN.
+        if m.inverted {
+            q.min_scaled_jacobian = f64::NEG_INFINITY;
+        }
+        q.min_angle_deg = q.min_angle_deg.min(m.min_angle_deg);
+        q.max_angle_deg = q.max_angle_deg.max(m.max_angle_deg);
+        q.min_scaled_jacobian = q.min_scaled_jacobian.min(m.scaled_jacobian);
     }
     q
 }
@@ -391,13 +444,15 @@ mod tests {
             .unwrap()
             .with_transitions([1; 4])
             .unwrap();
-        // One row from the ring to a box eight times its size flares too much ...
-        let e = build(&b, &h, &w, &c).unwrap_err();
-        assert!(e.to_string().contains("angles"), "{e}");
-        // ... two rows do.
+        // A box eight times the hole: straight off the ring the transitions flare, ...
+        let one_row = build(&b, &h, &w, &c).unwrap();
+        check(&one_row, &b, &h);
+        assert_eq!(one_row.mesh.elements.len(), 4 + 16);
+        // ... a row of their own makes them the flat 1-to-3 pattern again.
         let c = c.with_rows(2).unwrap();
         let t = build(&b, &h, &w, &c).unwrap();
         check(&t, &b, &h);
+        assert!(t.quality.min_scaled_jacobian > one_row.quality.min_scaled_jacobian + 0.05);
         assert_eq!(t.mesh.elements.len(), 4 + 4 + 16);
         assert!(t.quality.min_angle_deg >= 30.0, "{:?}", t.quality);
     }
@@ -458,6 +513,76 @@ mod tests {
             &c
         )
         .is_err());
+    }
+
+    #[test]
+    fn placement_objective_is_the_scaled_jacobian() {
+        let quads = [
+            [(0., 0.), (3., 0.), (2., 1.), (1., 1.)],
+            [(0., 0.), (2., 0.), (1., 0.5), (1., 2.)],
+            [(0., 0.), (1., 0.), (1.2, 0.9), (-0.3, 1.1)],
+        ];
+        for q in quads {
+            let q = q.map(|(x, y)| DVec2::new(x, y));
+            let m = element_metrics(&q.map(|p| p.extend(0.0)));
+            assert!(
+                (min_corner_sine(&q) - m.scaled_jacobian).abs() < 1e-12,
+                "{q:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn offset_hole_and_large_wec() {
+        let (b, h, w) = specs(8, 14.0);
+        let c = TemplateChoice::new(8, HoleOrientation::NodeOnAxis).unwrap();
+        let off = HoleSpec {
+            center: h.center + DVec2::new(0.8, -0.5),
+            ..h
+        };
+        let t = build(&b, &off, &w, &c).unwrap();
+        check(&t, &b, &off);
+        // Beyond the paper's 20: every Wec up to 64 builds at 1.3 times its smallest box.
+        for n in 21..=64 {
+            let w = WasherSpec { elements: n, ..w };
+            for o in [HoleOrientation::NodeOnAxis, HoleOrientation::EdgeOnAxis] {
+                let c = TemplateChoice::new(n, o).unwrap();
+                let d = smallest_box_side(h.radius, &w, &c).unwrap();
+                let b = BoxSpec { side: 1.3 * d, ..b };
+                let t = build(&b, &h, &w, &c).unwrap();
+                check(&t, &b, &h);
+            }
+        }
+    }
+
+    proptest::proptest! {
+        /// Any numbers in, a valid mesh or a named refusal out; never a panic.
+        #[test]
+        fn never_panics(
+            n in 0u32..70,
+            h in 1u32..4,
+            layers in 0u32..4,
+            t in -1.0f64..6.0,
+            side in -1.0f64..60.0,
+            angle in -7.0f64..7.0,
+            dx in -3.0f64..3.0,
+            extra in proptest::array::uniform4(0u32..4),
+            rows in 0u32..5,
+        ) {
+            let orientation = match h { 1 => HoleOrientation::NodeOnAxis, 2 => HoleOrientation::EdgeOnAxis, _ => HoleOrientation::Other };
+            let b = BoxSpec { center: DVec2::new(5.0, 7.0), side, angle };
+            let hole = HoleSpec { center: DVec2::new(5.0 + dx, 7.0), radius: 2.0 };
+            let w = WasherSpec { elements: n, layers, thickness: t };
+            let choice = TemplateChoice::new(n, orientation)
+                .and_then(|c| c.with_transitions(extra))
+                .and_then(|c| c.with_rows(rows));
+            if let Ok(c) = choice {
+                if let Ok(tm) = build(&b, &hole, &w, &c) {
+                    check(&tm, &b, &hole);
+                }
+                let _ = TemplateChoice::automatic(&b, &hole, &w, 0.3 * side.abs() + 0.1);
+            }
+        }
     }
 
     #[test]
