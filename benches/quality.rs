@@ -1,6 +1,7 @@
 //! Quality evaluation speed: a 1.5 million element mesh (a jittered 1225 x 1225 quad grid,
 //! every 50th quad split into two triangles), in (u, v) and lifted to 3D.
-//! Run: cargo bench --bench quality
+//! Run: cargo bench --bench quality (under `cargo test` it runs once on a small mesh, so the
+//! test suite checks the benchmark works without paying for it).
 
 use boximprint::mesh::{Mesh, NO_NODE};
 use boximprint::quality::{evaluate, Thresholds};
@@ -83,7 +84,8 @@ fn time(label: &str, mesh: &Mesh) {
 }
 
 fn main() {
-    let mut m = mesh(1213);
+    let full = std::env::args().any(|a| a == "--bench");
+    let mut m = mesh(if full { 1213 } else { 40 });
     time("2D (u, v)", &m);
     m.xyz = Some(
         m.nodes

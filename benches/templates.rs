@@ -1,4 +1,5 @@
-//! Microseconds per template build: `cargo bench --bench templates`.
+//! Microseconds per template build: `cargo bench --bench templates` (under `cargo test` a
+//! few runs each, to check the benchmark works).
 
 use boximprint::template::{
     build, smallest_box_side, BoxSpec, HoleSpec, TemplateChoice, WasherSpec,
@@ -8,6 +9,12 @@ use std::hint::black_box;
 use std::time::Instant;
 
 fn main() {
+    // `cargo bench` passes --bench; `cargo test --all-targets` does not.
+    let runs_div: u32 = if std::env::args().any(|a| a == "--bench") {
+        1
+    } else {
+        1000
+    };
     let hole = HoleSpec {
         center: DVec2::new(120.0, 40.0),
         radius: 4.0,
@@ -44,7 +51,7 @@ fn main() {
             angle: 0.35,
         };
         let t = build(&box_, &hole, &washer, &choice).unwrap_or_else(|e| panic!("{e}"));
-        let runs = 20_000u32;
+        let runs = 20_000u32 / runs_div;
         let start = Instant::now();
         for _ in 0..runs {
             black_box(build(black_box(&box_), &hole, &washer, &choice).ok());
@@ -70,7 +77,7 @@ fn main() {
             layers: 1,
             thickness: 3.0,
         };
-        let runs = 500u32;
+        let runs = (500u32 / runs_div).max(1);
         let start = Instant::now();
         for _ in 0..runs {
             black_box(smallest_box_side(black_box(hole.radius), &washer, &choice).ok());
