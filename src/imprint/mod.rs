@@ -189,6 +189,11 @@ pub fn imprint(
     let mut turns: Vec<Option<BoxTurn>> = vec![None; n];
     // Why a washer hole gets no box before placement even starts (sizing failed).
     let mut no_template: Vec<Option<String>> = vec![None; n];
+    // Panels repeat the same bolt size many times: size each (radius, control) once.
+    let mut sized: std::collections::BTreeMap<
+        (u64, usize),
+        std::result::Result<sizing::Sizing, String>,
+    > = std::collections::BTreeMap::new();
     for (i, info) in valid.holes.iter().enumerate() {
         let fit = info.fit;
         reports.push(HoleReport {
@@ -218,7 +223,11 @@ pub fn imprint(
             thickness: c.thickness,
         };
         let forced_here = forced.as_ref().filter(|f| f.elements() == c.elements);
-        match size_box(fit.radius, &washer, eg, forced_here) {
+        let sizing = sized
+            .entry((fit.radius.to_bits(), ci))
+            .or_insert_with(|| size_box(fit.radius, &washer, eg, forced_here))
+            .clone();
+        match sizing {
             Ok(s) => {
                 let t = turn(fit.center, 0.5 * s.candidates[0].side);
                 turns[i] = Some(t);
@@ -273,6 +282,8 @@ pub fn imprint(
     let mut zone_meshes = Vec::new();
     let mut hole_boundaries = vec![HoleBoundary::Exact; n];
     let mut handled = vec![false; n];
+    let mut built: std::collections::BTreeMap<(u64, u64, u32, u32, u64, String), TemplateMesh> =
+        std::collections::BTreeMap::new();
 
     for (req, placement) in requests.iter().zip(placements) {
         let i = req.hole;
@@ -295,16 +306,37 @@ pub fn imprint(
                 corners,
                 choice: (choice, _),
             } => {
-                let bx = BoxSpec {
-                    center: req.center,
-                    side,
-                    angle,
+                // A template depends on its box only through the box frame: build each
+                // (size, washer, template) once at the origin, then place it rigidly.
+                let key = (
+                    req.radius.to_bits(),
+                    side.to_bits(),
+                    washer.elements,
+                    washer.layers,
+                    washer.thickness.to_bits(),
+                    choice.name(),
+                );
+                let local = match built.get(&key) {
+                    Some(t) => t,
+                    None => {
+                        let bx = BoxSpec {
+                            center: DVec2::ZERO,
+                            side,
+                            angle: 0.0,
+                        };
+                        let hole = HoleSpec {
+                            center: DVec2::ZERO,
+                            radius: req.radius,
+                        };
+                        let t = build(&bx, &hole, &washer, &choice)?;
+                        built.entry(key.clone()).or_insert(t)
+                    }
                 };
-                let hole = HoleSpec {
-                    center: req.center,
-                    radius: req.radius,
-                };
-                let tm: TemplateMesh = build(&bx, &hole, &washer, &choice)?;
+                let mut tm: TemplateMesh = local.clone();
+                let axis = DVec2::from_angle(angle);
+                for p in tm.mesh.nodes.iter_mut() {
+                    *p = req.center + axis.rotate(*p);
+                }
                 let hole_pts: Vec<DVec2> = tm
                     .hole_nodes
                     .iter()

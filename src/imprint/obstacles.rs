@@ -34,8 +34,10 @@ pub struct Obstacles {
     ny: usize,
     cells: Vec<Vec<u32>>,
     segments: Vec<(DVec2, DVec2, Owner)>,
-    /// First point of each registered loop, to find loops lying wholly inside a query.
+    /// First point of each registered loop, to find loops lying wholly inside a query,
+    /// bucketed in the same cells.
     loop_points: Vec<(DVec2, Owner)>,
+    point_cells: Vec<Vec<u32>>,
     /// Query stamps: a segment in several cells is measured once per query.
     seen: std::cell::RefCell<(Vec<u32>, u32)>,
 }
@@ -58,6 +60,7 @@ impl Obstacles {
             nx,
             ny,
             cells: vec![Vec::new(); nx * ny],
+            point_cells: vec![Vec::new(); nx * ny],
             segments: Vec::new(),
             loop_points: Vec::new(),
             seen: std::cell::RefCell::new((Vec::new(), 0)),
@@ -95,6 +98,8 @@ impl Obstacles {
             }
         }
         if n > 0 {
+            let (x, y, _, _) = self.cell_range(points[0], points[0]);
+            self.point_cells[y * self.nx + x].push(self.loop_points.len() as u32);
             self.loop_points.push((points[0], owner));
         }
     }
@@ -128,18 +133,22 @@ impl Obstacles {
                 }
             }
         });
-        for &(p, owner) in &self.loop_points {
-            if !ignore(owner)
-                && p.cmpge(lo).all()
-                && p.cmple(hi).all()
-                && contains(poly, p) == Containment::Inside
-                && best.is_none_or(|b| (0.0, owner) < (b.distance, b.owner))
-            {
-                best = Some(Hit {
-                    distance: 0.0,
-                    at: p,
-                    owner,
-                });
+        let (x0, y0, x1, y1) = self.cell_range(lo, hi);
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                for &k in &self.point_cells[y * self.nx + x] {
+                    let (p, owner) = self.loop_points[k as usize];
+                    if !ignore(owner)
+                        && contains(poly, p) == Containment::Inside
+                        && best.is_none_or(|b| (0.0, owner) < (b.distance, b.owner))
+                    {
+                        best = Some(Hit {
+                            distance: 0.0,
+                            at: p,
+                            owner,
+                        });
+                    }
+                }
             }
         }
         best

@@ -182,6 +182,18 @@ impl VirtualTopology {
                 }
             }
         }
+        // Uses of every edge, counted in one pass over the loops.
+        let mut uses = vec![(0usize, 0usize); self.edges.len()];
+        for u in self.faces.iter().flat_map(|f| f.loops.iter().flatten()) {
+            let Some(c) = uses.get_mut(u.edge) else {
+                return Err(format!("a loop uses edge {}, which does not exist", u.edge));
+            };
+            if u.reversed {
+                c.1 += 1;
+            } else {
+                c.0 += 1;
+            }
+        }
         for (ei, e) in self.edges.iter().enumerate() {
             let need = if e.is_closed() { 1 } else { 2 };
             if e.points.len() < need {
@@ -197,18 +209,7 @@ impl VirtualTopology {
             } else if e.points[0] != self.vertices[e.start].at {
                 return Err(format!("closed edge {ei} does not start at its vertex"));
             }
-            let (mut fwd, mut bwd) = (0, 0);
-            for f in &self.faces {
-                for u in f.loops.iter().flatten() {
-                    if u.edge == ei {
-                        if u.reversed {
-                            bwd += 1;
-                        } else {
-                            fwd += 1;
-                        }
-                    }
-                }
-            }
+            let (fwd, bwd) = uses[ei];
             let ok = match e.kind {
                 EdgeKind::Outer | EdgeKind::Hole { .. } => fwd + bwd == 1,
                 EdgeKind::BoxSide { .. } | EdgeKind::RingOuter { .. } => fwd == 1 && bwd == 1,
