@@ -176,3 +176,39 @@ fn pictures_of_the_zones() {
         std::fs::write(out.join(format!("{name}.svg")), svg).unwrap();
     }
 }
+
+#[test]
+fn a_washer_control_no_template_serves_gets_rings_and_says_why() {
+    // Wec = 5 has no template within the quality limits (docs/templates.md).
+    let mut face = Face::new(5.0);
+    face.outer = vec![
+        DVec2::new(0., 0.),
+        DVec2::new(80., 0.),
+        DVec2::new(80., 60.),
+        DVec2::new(0., 60.),
+    ];
+    face.holes = vec![(0..10)
+        .map(|i| {
+            DVec2::new(40.0, 30.0)
+                + 3.0 * DVec2::from_angle(i as f64 * std::f64::consts::TAU / 10.0)
+        })
+        .collect()];
+    face.washer_controls = vec![boximprint::WasherControl {
+        radius_min: 1.0,
+        radius_max: 5.0,
+        elements: 5,
+        layers: 1,
+        thickness: 2.0,
+    }];
+    let valid = face.validate(0.02).unwrap();
+    let uv = |_: DVec2, _: f64| BoxTurn {
+        angle: 0.0,
+        source: "uv",
+    };
+    let imp = imprint(&face, &valid, &uv, &ImprintParams::default()).unwrap();
+    let h = &imp.holes[0];
+    assert_eq!(h.status, HoleStatus::RingOnly, "{h:?}");
+    assert!(h.reason.as_ref().unwrap().contains("no template"), "{h:?}");
+    let fm = boximprint::mesh_face(&face, &boximprint::Options::default()).unwrap();
+    check_mesh_with(&face, &fm.mesh, &fm.imprint.hole_boundaries).unwrap();
+}

@@ -312,6 +312,49 @@ mod tests {
     }
 
     #[test]
+    fn a_box_turns_within_the_tolerance_to_clear_a_sloped_edge() {
+        // The bottom edge rises at 8 degrees; the hole sits 8.8 from it. An axis-parallel
+        // 12 box leaves 2.02 (< 2.5); turned by 7.5 degrees it leaves 2.75.
+        let slope = 8f64.to_radians();
+        let mut f = Face::new(5.0);
+        f.outer = vec![
+            DVec2::ZERO,
+            DVec2::new(100.0, 100.0 * slope.tan()),
+            DVec2::new(100.0, 60.0),
+            DVec2::new(0.0, 60.0),
+        ];
+        let c = DVec2::new(50.0, 50.0 * slope.tan() + 8.8 / slope.cos());
+        f.holes = vec![(0..8)
+            .map(|i| c + 3.0 * DVec2::from_angle(i as f64 * std::f64::consts::TAU / 8.0))
+            .collect()];
+        let r = Request {
+            hole: 0,
+            center: c,
+            radius: 3.0,
+            ring_radius: 5.0,
+            angle: 0.0,
+            candidates: vec![(12.0, 0u32)],
+        };
+        let out = place_boxes(&f, &[r.clone()], P);
+        match out[0] {
+            Placement::Boxed { turned_by, .. } => {
+                assert!((turned_by.to_degrees() - 7.5).abs() < 1e-9, "{turned_by}")
+            }
+            ref other => panic!("{other:?}"),
+        }
+        // Without the tolerance, the box cannot be placed.
+        let out = place_boxes(
+            &f,
+            &[r],
+            PlaceParams {
+                turn_tolerance: 0.0,
+                ..P
+            },
+        );
+        assert!(!matches!(out[0], Placement::Boxed { .. }), "{out:?}");
+    }
+
+    #[test]
     fn two_close_holes_larger_first_then_input_order() {
         // Holes 14 apart: two 12 boxes leave 2 < 2.5; the larger hole keeps its box.
         let f = plate(&[(40.0, 25.0, 3.0), (54.0, 25.0, 4.0)]);
