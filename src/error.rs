@@ -108,6 +108,11 @@ pub enum Error {
     #[error("template {template}: {what}")]
     InvalidTemplate { template: String, what: String },
 
+    #[error("option {name}: {what}")]
+    InvalidOption { name: &'static str, what: String },
+    #[error("cancelled by the caller")]
+    Cancelled,
+
     // ---- internal --------------------------------------------------------------------------
     #[error("internal error: {0}")]
     Internal(String),

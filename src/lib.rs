@@ -17,6 +17,7 @@
 
 #![deny(unsafe_code)]
 
+pub mod batch;
 pub mod demo;
 pub mod error;
 pub mod face;
