@@ -26,9 +26,12 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Mesh a face file (boximprint-face/1) into a mesh file (boximprint-mesh/1).
+    /// Mesh face files (boximprint-face/1) into mesh files (boximprint-mesh/1). One face
+    /// file: OUTPUT, --svg and --vtk are files. Several files or a folder: they are
+    /// directories, each face written as NAME.mesh.json (.svg, .vtk), meshed in parallel.
     Mesh {
-        face: PathBuf,
+        #[arg(required = true)]
+        faces: Vec<PathBuf>,
         #[arg(short, long)]
         output: PathBuf,
         /// Also draw the mesh as SVG.
@@ -37,6 +40,9 @@ enum Command {
         /// Also write legacy VTK for ParaView.
         #[arg(long)]
         vtk: Option<PathBuf>,
+        /// Worker threads for several faces (default: one per core).
+        #[arg(long)]
+        threads: Option<usize>,
     },
     /// Validate a face file and report each hole's circle fit and washer control.
     Check { face: PathBuf },
@@ -84,6 +90,100 @@ fn in_file(path: &Path, e: Error) -> Error {
     }
 }
 
+/// The face files named on the command line, folders expanded to their *.json files, in
+/// sorted order so a batch is the same batch on every machine.
+fn collect_faces(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
+    let mut out = Vec::new();
+    for p in inputs {
+        if p.is_dir() {
+            let mut v: Vec<PathBuf> = std::fs::read_dir(p)
+                .map_err(|e| Error::Io(format!("{}: {e}", p.display())))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|q| q.extension().is_some_and(|x| x == "json"))
+                .collect();
+            v.sort();
+            out.extend(v);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+fn mesh_many(
+    inputs: &[PathBuf],
+    out: &Path,
+    svg: Option<&Path>,
+    vtk: Option<&Path>,
+    threads: Option<usize>,
+    options: &Options,
+) -> Result<(), Error> {
+    let paths = collect_faces(inputs)?;
+    for d in [Some(out), svg, vtk].into_iter().flatten() {
+        std::fs::create_dir_all(d).map_err(|e| Error::Io(format!("{}: {e}", d.display())))?;
+    }
+    // Unreadable files are reported and left out; the rest are meshed.
+    let mut faces = Vec::new();
+    let mut failed = 0usize;
+    for p in &paths {
+        match read_face(p) {
+            Ok(f) => faces.push((p.clone(), f)),
+            Err(e) => {
+                eprintln!("boximprint: {e}");
+                failed += 1;
+            }
+        }
+    }
+    let bar = indicatif::ProgressBar::new(faces.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} faces {elapsed_precise}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let list: Vec<Face> = faces.iter().map(|(_, f)| f.clone()).collect();
+    let results = boximprint::batch::mesh_faces(&list, options, threads, &|done, _| {
+        bar.set_position(done as u64);
+        true
+    })?;
+    bar.finish_and_clear();
+    let mut elements = 0usize;
+    for ((path, face), r) in faces.iter().zip(results) {
+        let stem = path
+            .file_stem()
+            .map_or("face".into(), |s| s.to_string_lossy().to_string());
+        match r {
+            Ok(fm) => {
+                elements += fm.mesh.elements.len();
+                write(
+                    &out.join(format!("{stem}.mesh.json")),
+                    &mesh_to_json(&fm.mesh, fm.report_fields())?,
+                )?;
+                if let Some(d) = svg {
+                    write(&d.join(format!("{stem}.svg")), &picture(face, &fm, options))?;
+                }
+                if let Some(d) = vtk {
+                    write(&d.join(format!("{stem}.vtk")), &mesh_to_vtk(&fm.mesh))?;
+                }
+                println!("{}", summary(&fm));
+            }
+            Err(e) => {
+                eprintln!("boximprint: {}: {e}", path.display());
+                failed += 1;
+            }
+        }
+    }
+    println!(
+        "{} faces meshed, {failed} failed, {elements} elements",
+        paths.len() - failed
+    );
+    if failed > 0 {
+        return Err(Error::MeshingFailed(format!(
+            "{failed} of {} faces failed",
+            paths.len()
+        )));
+    }
+    Ok(())
+}
+
 /// One line a person reads after meshing a face.
 fn summary(fm: &FaceMesh) -> String {
     let q = &fm.quality;
@@ -122,15 +222,27 @@ fn run(cmd: Command) -> Result<(), Error> {
     let options = Options::default();
     match cmd {
         Command::Mesh {
-            face,
+            faces,
             output,
             svg,
             vtk,
+            threads,
         } => {
-            let f = read_face(&face)?;
+            if faces.len() > 1 || faces[0].is_dir() {
+                return mesh_many(
+                    &faces,
+                    &output,
+                    svg.as_deref(),
+                    vtk.as_deref(),
+                    threads,
+                    &options,
+                );
+            }
+            let face = &faces[0];
+            let f = read_face(face)?;
             let fm = mesh_face(&f, &options).map_err(|e| match e {
                 Error::NotImplemented(_) | Error::MeshingFailed(_) | Error::Internal(_) => e,
-                other => in_file(&face, other),
+                other => in_file(face, other),
             })?;
             write(&output, &mesh_to_json(&fm.mesh, fm.report_fields())?)?;
             if let Some(p) = vtk {
