@@ -1,7 +1,10 @@
 //! Plane geometry in the face's (u, v) parameter space: exact predicates, polygons,
-//! segment intersection search, circle fitting.
+//! segment intersection search, circle fitting, convex hull and the minimum-area oriented
+//! bounding box.
 
 pub mod circle;
+pub mod hull;
+pub mod mobb;
 pub mod polygon;
 pub mod predicates;
 pub mod segment_grid;
