@@ -45,6 +45,8 @@ pub enum Error {
     InvalidCrashDirection(f64, f64),
     #[error("washer control {index}: {what}")]
     InvalidWasherControl { index: usize, what: String },
+    #[error("option {name}: {what}")]
+    InvalidOption { name: &'static str, what: String },
 
     // ---- input: one loop ------------------------------------------------------------------
     #[error("{loop_id} has {count} points; a loop needs at least 3")]

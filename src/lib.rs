@@ -19,6 +19,7 @@
 
 pub mod error;
 pub mod face;
+pub mod field;
 pub mod geom;
 pub mod io;
 pub mod mesh;

@@ -61,7 +61,8 @@ pub fn angle_mod(a: f64, period: f64) -> f64 {
     if r >= period {
         0.0
     } else {
-        r
+        // + 0.0 turns -0.0 into 0.0, which prints without a sign.
+        r + 0.0
     }
 }
 
