@@ -11,6 +11,7 @@
 //! refinement, so the host's boundary points are the only boundary nodes. Adjacent triangles
 //! are then paired greedily into strictly convex quads, best shape first.
 
+use super::locate::BoxBins;
 use crate::error::{Error, Result};
 use crate::geom::predicates::{orient, segments_intersect};
 use crate::mesh::{Mesh, NO_NODE};
@@ -125,84 +126,28 @@ pub fn spacing(outer: &[DVec2], element_size: f64) -> f64 {
     (BACKGROUND_SPACING * element_size).min((width / 3.0).max(element_size))
 }
 
-/// A uniform grid over the outer loop's segments, for "is the boundary near" and "does
-/// this step cross the boundary" questions while marching points inward.
+/// The outer loop's segments binned in a grid, for "is the boundary near" and "does this
+/// step cross the boundary" questions while marching points inward.
 struct SegmentIndex<'a> {
     pts: &'a [DVec2],
-    lo: DVec2,
-    cell: f64,
-    nx: usize,
-    ny: usize,
-    start: Vec<u32>,
-    items: Vec<u32>,
+    bins: BoxBins,
 }
 
 impl<'a> SegmentIndex<'a> {
     fn new(pts: &'a [DVec2], min_cell: f64) -> SegmentIndex<'a> {
-        let (lo, hi) = crate::geom::polygon::bounds(pts);
-        let ext = (hi - lo).max(DVec2::splat(min_cell));
-        // About four cells per segment at most, and never finer than the query radius.
-        let cell = (ext.x * ext.y / (4.0 * pts.len() as f64))
-            .sqrt()
-            .max(min_cell);
-        let nx = (ext.x / cell) as usize + 1;
-        let ny = (ext.y / cell) as usize + 1;
-        let mut idx = SegmentIndex {
-            pts,
-            lo,
-            cell,
-            nx,
-            ny,
-            start: Vec::new(),
-            items: Vec::new(),
-        };
         let n = pts.len();
-        let mut pairs: Vec<(u32, u32)> = Vec::new();
+        let seg = |s: usize| (pts[s], pts[(s + 1) % n]);
+        let lengths = (0..n).map(|s| {
+            let (a, b) = seg(s);
+            a.distance(b)
+        });
+        let (sum, largest) = lengths.fold((0.0, 0.0f64), |(t, m), l| (t + l, m.max(l)));
+        let mut bins = BoxBins::new((sum / n as f64).max(min_cell), largest);
         for s in 0..n {
-            let (a, b) = (pts[s], pts[(s + 1) % n]);
-            let (x0, y0) = idx.cell_of(a.min(b));
-            let (x1, y1) = idx.cell_of(a.max(b));
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    pairs.push(((y * nx + x) as u32, s as u32));
-                }
-            }
+            let (a, b) = seg(s);
+            bins.insert(s as u32, a.min(b), a.max(b));
         }
-        pairs.sort_unstable();
-        idx.start = vec![0; nx * ny + 1];
-        for &(c, _) in &pairs {
-            idx.start[c as usize + 1] += 1;
-        }
-        for c in 0..nx * ny {
-            idx.start[c + 1] += idx.start[c];
-        }
-        idx.items = pairs.into_iter().map(|p| p.1).collect();
-        idx
-    }
-
-    fn cell_of(&self, p: DVec2) -> (usize, usize) {
-        let q = ((p - self.lo) / self.cell).floor();
-        (
-            (q.x.max(0.0) as usize).min(self.nx - 1),
-            (q.y.max(0.0) as usize).min(self.ny - 1),
-        )
-    }
-
-    /// Segments whose cells meet the box [lo, hi] (each segment possibly several times).
-    fn for_each_near(&self, lo: DVec2, hi: DVec2, mut f: impl FnMut(usize) -> bool) -> bool {
-        let (x0, y0) = self.cell_of(lo);
-        let (x1, y1) = self.cell_of(hi);
-        for y in y0..=y1 {
-            for x in x0..=x1 {
-                let c = y * self.nx + x;
-                for &s in &self.items[self.start[c] as usize..self.start[c + 1] as usize] {
-                    if f(s as usize) {
-                        return true;
-                    }
-                }
-            }
-        }
-        false
+        SegmentIndex { pts, bins }
     }
 
     fn segment(&self, s: usize) -> (DVec2, DVec2) {
@@ -210,14 +155,15 @@ impl<'a> SegmentIndex<'a> {
     }
 
     fn within(&self, p: DVec2, r: f64) -> bool {
-        self.for_each_near(p - DVec2::splat(r), p + DVec2::splat(r), |s| {
-            let (a, b) = self.segment(s);
-            point_segment_distance(p, a, b) < r
-        })
+        self.bins
+            .any_in(p - DVec2::splat(r), p + DVec2::splat(r), |s| {
+                let (a, b) = self.segment(s);
+                point_segment_distance(p, a, b) < r
+            })
     }
 
     fn crosses(&self, p: DVec2, q: DVec2) -> bool {
-        self.for_each_near(p.min(q), p.max(q), |s| {
+        self.bins.any_in(p.min(q), p.max(q), |s| {
             let (a, b) = self.segment(s);
             segments_intersect(p, q, a, b)
         })

@@ -10,67 +10,89 @@
 use crate::geom::predicates::orient;
 use crate::mesh::{corner_count, Mesh};
 use glam::DVec2;
+use std::collections::HashMap;
 
-/// Element bounding boxes in a uniform grid.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ElementLocator {
-    lo: DVec2,
+/// Boxes binned in a uniform grid of square cells, stored sparsely: only cells that hold
+/// something exist. The map is only looked up, never iterated, so its order decides nothing;
+/// within a cell the ids keep their insertion order.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub(crate) struct BoxBins {
     cell: f64,
-    nx: usize,
-    ny: usize,
-    start: Vec<u32>,
-    items: Vec<u32>,
+    map: HashMap<(i64, i64), Vec<u32>>,
 }
 
-impl ElementLocator {
-    /// Bins every element of `mesh` (which must have at least one element).
-    pub fn new(mesh: &Mesh) -> ElementLocator {
-        let (lo, hi) = crate::geom::polygon::bounds(&mesh.nodes);
-        let ext = (hi - lo).max(DVec2::splat(f64::MIN_POSITIVE));
-        let ne = mesh.elements.len().max(1) as f64;
-        // About two elements per cell on a uniform mesh.
-        let cell = (ext.x * ext.y / (0.5 * ne))
-            .sqrt()
-            .max(ext.x.max(ext.y) / 4096.0);
-        let nx = (ext.x / cell) as usize + 1;
-        let ny = (ext.y / cell) as usize + 1;
-        let mut loc = ElementLocator {
-            lo,
+impl BoxBins {
+    /// Bins for boxes of typical size `typical` whose largest is `largest`: cells of about
+    /// the typical size, but coarse enough that the largest box spans at most 64 cells a
+    /// side (a long diagonal CAD edge would otherwise fill thousands).
+    pub(crate) fn new(typical: f64, largest: f64) -> BoxBins {
+        let cell = typical.max(largest / 64.0).max(f64::MIN_POSITIVE);
+        BoxBins {
             cell,
-            nx,
-            ny,
-            start: Vec::new(),
-            items: Vec::new(),
-        };
-        let mut pairs: Vec<(u32, u32)> = Vec::new();
-        for e in 0..mesh.elements.len() {
-            let (a, b) = crate::geom::polygon::bounds(&mesh.element_uv(e).collect::<Vec<_>>());
-            let (x0, y0) = loc.cell_of(a);
-            let (x1, y1) = loc.cell_of(b);
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    pairs.push(((y * nx + x) as u32, e as u32));
+            map: HashMap::new(),
+        }
+    }
+
+    fn key(&self, p: DVec2) -> (i64, i64) {
+        // Saturating float-to-int casts: a far-away point gets an edge cell, never a panic.
+        (
+            (p.x / self.cell).floor() as i64,
+            (p.y / self.cell).floor() as i64,
+        )
+    }
+
+    pub(crate) fn insert(&mut self, id: u32, lo: DVec2, hi: DVec2) {
+        let (x0, y0) = self.key(lo);
+        let (x1, y1) = self.key(hi);
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                self.map.entry((x, y)).or_default().push(id);
+            }
+        }
+    }
+
+    /// The ids in the cell holding `p`.
+    pub(crate) fn at(&self, p: DVec2) -> &[u32] {
+        self.map.get(&self.key(p)).map_or(&[], |v| v.as_slice())
+    }
+
+    /// Whether `f` is true for any id in a cell meeting the box [lo, hi] (ids may repeat).
+    pub(crate) fn any_in(&self, lo: DVec2, hi: DVec2, mut f: impl FnMut(usize) -> bool) -> bool {
+        let (x0, y0) = self.key(lo);
+        let (x1, y1) = self.key(hi);
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                if let Some(v) = self.map.get(&(x, y)) {
+                    if v.iter().any(|&i| f(i as usize)) {
+                        return true;
+                    }
                 }
             }
         }
-        pairs.sort_unstable();
-        loc.start = vec![0; nx * ny + 1];
-        for &(c, _) in &pairs {
-            loc.start[c as usize + 1] += 1;
-        }
-        for c in 0..nx * ny {
-            loc.start[c + 1] += loc.start[c];
-        }
-        loc.items = pairs.into_iter().map(|p| p.1).collect();
-        loc
+        false
     }
+}
 
-    fn cell_of(&self, p: DVec2) -> (usize, usize) {
-        let q = ((p - self.lo) / self.cell).floor();
-        (
-            (q.x.max(0.0) as usize).min(self.nx - 1),
-            (q.y.max(0.0) as usize).min(self.ny - 1),
-        )
+/// Element bounding boxes (the paper's voxel cells) binned in a uniform grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElementLocator {
+    bins: BoxBins,
+}
+
+impl ElementLocator {
+    /// Bins every element of `mesh`.
+    pub fn new(mesh: &Mesh) -> ElementLocator {
+        let boxes: Vec<(DVec2, DVec2)> = (0..mesh.elements.len())
+            .map(|e| crate::geom::polygon::bounds(&mesh.element_uv(e).collect::<Vec<_>>()))
+            .collect();
+        let sizes = boxes.iter().map(|(a, b)| (*b - *a).max_element());
+        let (sum, largest) = sizes.fold((0.0, 0.0f64), |(s, m), x| (s + x, m.max(x)));
+        let typical = sum / boxes.len().max(1) as f64;
+        let mut bins = BoxBins::new(typical, largest);
+        for (e, (a, b)) in boxes.iter().enumerate() {
+            bins.insert(e as u32, *a, *b);
+        }
+        ElementLocator { bins }
     }
 
     /// The element holding `p` (inside or on its boundary), or `None` when `p` lies outside
@@ -79,13 +101,8 @@ impl ElementLocator {
         if !p.is_finite() {
             return None;
         }
-        let q = (p - self.lo) / self.cell;
-        if q.x < 0.0 || q.y < 0.0 || q.x >= self.nx as f64 || q.y >= self.ny as f64 {
-            return None;
-        }
-        let (x, y) = self.cell_of(p);
-        let c = y * self.nx + x;
-        self.items[self.start[c] as usize..self.start[c + 1] as usize]
+        self.bins
+            .at(p)
             .iter()
             .map(|&e| e as usize)
             .find(|&e| element_holds(mesh, e, p))
