@@ -12,8 +12,8 @@
 //! Mesh (result)
 //! ```
 //!
-//! Dependence runs from low to high: `geom`, `error` -> `face`, `mesh` -> `quality` ->
-//! `pipeline` -> `io`, `ffi`. Only `ffi` contains `unsafe` code.
+//! Dependence runs from low to high: `geom`, `error` -> `face`, `mesh` -> `field`, `quality`
+//! -> `pipeline` -> `io`, `ffi`. Only `ffi` contains `unsafe` code.
 
 #![deny(unsafe_code)]
 

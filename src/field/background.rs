@@ -21,6 +21,9 @@ use std::collections::HashMap;
 
 /// Interior point spacing of the background mesh, in units of Eg.
 pub const BACKGROUND_SPACING: f64 = 2.5;
+/// Interior points of the background mesh are about area / h^2; h grows to keep them below
+/// this.
+pub const MAX_INTERIOR_POINTS: f64 = 2.0e6;
 /// Closest two interior points may be, in units of h: above 1/sqrt 2, so rows marched from
 /// two sides of a corner cannot interleave into a lattice turned by 45 degrees (its
 /// diagonal spacing is h / sqrt 2), which would plant a false 45-degree cross.
@@ -119,11 +122,14 @@ pub fn background_mesh(outer: &[DVec2], element_size: f64) -> Result<Mesh> {
 
 /// The interior point spacing: `BACKGROUND_SPACING * Eg`, but never more than a third of
 /// the face's mean width 2 A / P (so a narrow band still gets rows of interior points,
-/// whose elements carry its direction) and never less than Eg.
+/// whose elements carry its direction), never less than Eg, and never so fine that the
+/// interior points exceed [`MAX_INTERIOR_POINTS`].
 pub fn spacing(outer: &[DVec2], element_size: f64) -> f64 {
-    let width =
-        2.0 * crate::geom::polygon::signed_area(outer) / crate::geom::polygon::perimeter(outer);
-    (BACKGROUND_SPACING * element_size).min((width / 3.0).max(element_size))
+    let area = crate::geom::polygon::signed_area(outer);
+    let width = 2.0 * area / crate::geom::polygon::perimeter(outer);
+    let h = (BACKGROUND_SPACING * element_size).min((width / 3.0).max(element_size));
+    // A face far larger than its element size still gets a background of bounded cost.
+    h.max((area / MAX_INTERIOR_POINTS).sqrt())
 }
 
 /// The outer loop's segments binned in a grid, for "is the boundary near" and "does this
