@@ -2,7 +2,8 @@
 //! (the inner loops suppressed).
 //!
 //! This is the "simplest valid means" until the residual-face mesher can be called here:
-//! interior points are marched inward from the boundary in layers of spacing
+//! interior points are marched inward from the boundary, all seeds one layer at a time so
+//! that the fronts from every side meet in the middle, in layers of spacing
 //! `h` ([`spacing`]: `BACKGROUND_SPACING * Eg`, less on narrow faces) along the loop's inward normals, so that their rows follow
 //! the boundary the way a paved mesh would (a uniform u-v grid would plant the parameter
 //! axes in the interior frames, the very bias the cross field exists to avoid). Points closer
@@ -182,7 +183,8 @@ fn point_segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
     p.distance(a + t * d)
 }
 
-/// Interior points in layers marched inward from seeds spaced `h` along the loop.
+/// Interior points in layers marched inward from seeds spaced `h` along the loop, every
+/// seed one layer per round.
 fn interior_points(outer: &[DVec2], h: f64) -> Vec<DVec2> {
     let n = outer.len();
     let index = SegmentIndex::new(outer, 0.5 * h);
@@ -202,6 +204,8 @@ fn interior_points(outer: &[DVec2], h: f64) -> Vec<DVec2> {
     let (lo, hi) = crate::geom::polygon::bounds(outer);
     // No march inside the loop is longer than its bounding box's diagonal.
     let max_layers = (lo.distance(hi) / h).ceil() as usize + 1;
+    // Seeds: a point on the loop and its inward normal, `step` apart along the loop.
+    let mut fronts: Vec<(DVec2, DVec2, DVec2)> = Vec::with_capacity(seeds);
     let mut seg = 0usize;
     let mut seg_start = 0.0;
     for j in 0..seeds {
@@ -216,13 +220,23 @@ fn interior_points(outer: &[DVec2], h: f64) -> Vec<DVec2> {
         let dir = (b - a) / len;
         let inward = dir.perp();
         let base = a + dir * (s - seg_start).clamp(0.0, len);
-        let mut prev = base + 1e-6 * h * inward;
-        for k in 1..=max_layers {
+        fronts.push((base, inward, base + 1e-6 * h * inward));
+    }
+    // All seeds advance one layer at a time, so the fronts from every side meet in the
+    // middle as a paver's would; marching seed by seed instead lets the first side's rows
+    // run across the whole face and plant its direction everywhere. A seed stops at the
+    // boundary or where it meets another front.
+    let mut active: Vec<usize> = (0..fronts.len()).collect();
+    for k in 1..=max_layers {
+        if active.is_empty() {
+            break;
+        }
+        active.retain(|&j| {
+            let (base, inward, prev) = fronts[j];
             let q = base + (k as f64 * h) * inward;
             if !q.is_finite() || index.crosses(prev, q) || index.within(q, 0.5 * h) {
-                break;
+                return false;
             }
-            prev = q;
             let (kx, ky) = key(q);
             let crowded = (-1..=1).any(|dy| {
                 (-1..=1).any(|dx| {
@@ -232,13 +246,16 @@ fn interior_points(outer: &[DVec2], h: f64) -> Vec<DVec2> {
                     })
                 })
             });
-            if !crowded {
-                near.entry((kx, ky))
-                    .or_default()
-                    .push(accepted.len() as u32);
-                accepted.push(q);
+            if crowded {
+                return false;
             }
-        }
+            near.entry((kx, ky))
+                .or_default()
+                .push(accepted.len() as u32);
+            accepted.push(q);
+            fronts[j].2 = q;
+            true
+        });
     }
     accepted
 }
