@@ -2,15 +2,15 @@
 //! (the inner loops suppressed).
 //!
 //! This is the "simplest valid means" until the residual-face mesher can be called here:
-//! interior points are marched inward from the boundary, all seeds one layer at a time so
-//! that the fronts from every side meet in the middle, in layers of spacing
-//! `h` ([`spacing`]: `BACKGROUND_SPACING * Eg`, less on narrow faces) along the loop's inward normals, so that their rows follow
-//! the boundary the way a paved mesh would (a uniform u-v grid would plant the parameter
-//! axes in the interior frames, the very bias the cross field exists to avoid). Points closer
-//! than `0.5 h` to the boundary or `0.85 h` to an earlier point are dropped. A constrained
-//! Delaunay triangulation (spade) of the outer loop and these points follows, without
-//! refinement, so the host's boundary points are the only boundary nodes. Adjacent triangles
-//! are then paired greedily into strictly convex quads, best shape first.
+//! interior points are marched inward from the boundary along the loop's inward normals in
+//! layers of spacing `h` ([`spacing`]: `BACKGROUND_SPACING * Eg`, less on narrow faces), all
+//! seeds one layer at a time so that the fronts from every side meet in the middle. Their
+//! rows follow the boundary the way a paved mesh would (a uniform u-v grid would plant the
+//! parameter axes in the interior frames, the very bias the cross field exists to avoid).
+//! Points closer than `0.5 h` to the boundary or `0.85 h` to an earlier point are dropped.
+//! A constrained Delaunay triangulation (spade) of the outer loop and these points follows,
+//! without refinement, so the host's boundary points are the only boundary nodes. Adjacent
+//! triangles are then paired greedily into strictly convex quads, best shape first.
 
 use super::locate::BoxBins;
 use crate::error::{Error, Result};
@@ -368,6 +368,17 @@ mod tests {
     use crate::face::Face;
     use crate::mesh::check::check_mesh;
 
+    /// The fraction of the mesh's area covered by quads.
+    fn quad_area_share(m: &Mesh) -> f64 {
+        let area =
+            |e: usize| crate::geom::polygon::signed_area(&m.element_uv(e).collect::<Vec<_>>());
+        let quads: f64 = (0..m.elements.len())
+            .filter(|&e| m.elements[e][3] != NO_NODE)
+            .map(area)
+            .sum();
+        quads / (0..m.elements.len()).map(area).sum::<f64>()
+    }
+
     fn outer_only(outer: Vec<DVec2>, eg: f64) -> Face {
         let mut f = Face::new(eg);
         f.outer = outer;
@@ -416,7 +427,10 @@ mod tests {
         let m = background_mesh(&outer, 5.0).unwrap();
         check_mesh(&face, &m).unwrap_or_else(|d| panic!("{d}"));
         assert!(m.nodes.len() > outer.len(), "no interior points");
-        eprintln!("{} quads, {} triangles", m.quad_count(), m.triangle_count());
+        // The boundary row is a fan of slivers (host points Eg apart against rows h apart),
+        // so quads dominate by area rather than by count.
+        let share = quad_area_share(&m);
+        assert!(share > 0.7, "quads cover only {share} of the face");
         // Deterministic, bit for bit.
         assert_eq!(m, background_mesh(&outer, 5.0).unwrap());
     }
@@ -431,6 +445,8 @@ mod tests {
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
             check_mesh(&outer_only(face.outer.clone(), face.element_size), &m)
                 .unwrap_or_else(|d| panic!("{name}: {d}"));
+            let share = quad_area_share(&m);
+            assert!(share > 0.5, "{name}: quads cover only {share} of the face");
         }
     }
 
