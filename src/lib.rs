@@ -12,8 +12,8 @@
 //! Mesh (result)
 //! ```
 //!
-//! Dependence runs from low to high: `geom`, `error` -> `face`, `mesh` -> `quality` ->
-//! `pipeline` -> `io`, `ffi`. Only `ffi` contains `unsafe` code.
+//! Dependence runs from low to high: `geom`, `error` -> `face`, `mesh` -> `field`, `quality`
+//! -> `pipeline` -> `io`, `ffi`. Only `ffi` contains `unsafe` code.
 
 #![deny(unsafe_code)]
 
@@ -21,6 +21,7 @@ pub mod batch;
 pub mod demo;
 pub mod error;
 pub mod face;
+pub mod field;
 pub mod geom;
 pub mod imprint;
 pub mod io;
