@@ -5,7 +5,8 @@
 //! Run: cargo bench --bench imprint (under `cargo test`: one small case).
 
 use boximprint::face::{Face, WasherControl};
-use boximprint::imprint::{imprint, BoxTurn, ImprintParams};
+use boximprint::field::{BoxTurn, DirectionSource};
+use boximprint::imprint::{imprint, ImprintParams};
 use boximprint::{mesh_face, Options};
 use glam::DVec2;
 use std::time::Instant;
@@ -90,8 +91,9 @@ fn main() {
         &[10]
     };
     let uv = |_: DVec2, _: f64| BoxTurn {
-        angle: 0.0,
-        source: "uv",
+        angle_deg: 0.0,
+        source: DirectionSource::Uv,
+        confidence: None,
     };
     println!(
         "{:>7} {:>12} {:>12} {:>9} {:>12} {:>8}",

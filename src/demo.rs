@@ -1,5 +1,5 @@
-//! The built-in example of `boximprint demo`: a curved flange (a band bent through 100
-//! degrees, so no single axis fits it) carrying a row of bolt holes of two sizes with
+//! The built-in example of `boximprint demo`: a curved flange (a band bent through 150
+//! degrees, so no single axis fits it: its MOBB fails the area test) carrying a row of bolt holes of two sizes with
 //! their washer controls, as a crash analyst would set them.
 
 use crate::face::{Face, WasherControl};
@@ -8,7 +8,7 @@ use glam::DVec2;
 pub fn demo_face() -> Face {
     let eg = 6.0;
     let (r_in, r_out) = (160.0, 220.0);
-    let (a0, a1) = (10f64.to_radians(), 110f64.to_radians());
+    let (a0, a1) = (15f64.to_radians(), 165f64.to_radians());
     let arc = |r: f64, from: f64, to: f64| -> Vec<DVec2> {
         let n = ((r * (to - from).abs()) / eg).round().max(1.0) as usize;
         (0..n)
@@ -35,8 +35,8 @@ pub fn demo_face() -> Face {
             .collect()
     };
     let mut holes = Vec::new();
-    for k in 0..6 {
-        let t = (20.0 + 16.0 * k as f64).to_radians();
+    for k in 0..8 {
+        let t = (26.0 + 18.0 * k as f64).to_radians();
         let r = if k % 2 == 0 { 3.5 } else { 5.5 };
         holes.push(hole(polar(0.5 * (r_in + r_out), t), r));
     }
@@ -77,5 +77,12 @@ mod tests {
             .validate(crate::geom::circle::DEFAULT_CIRCLE_TOLERANCE)
             .unwrap();
         assert!(v.holes.iter().all(|h| h.circular && h.control.is_some()));
+        let d = crate::field::face_direction(&f, &crate::Options::default()).unwrap();
+        assert_eq!(
+            d.report.method,
+            crate::field::DirectionSource::CrossField,
+            "{:?}",
+            d.report
+        );
     }
 }

@@ -4,13 +4,14 @@
 //! quad-dominant around them, stitch the zones through their shared nodes, check the result
 //! with the shared invariant checker, and report.
 //!
-//! Not yet here, and said so in the direction report and the notes: the MOBB and cross-field
-//! directions (faces follow a user crash direction or the parameter axes), and the
-//! transfinite mesher for map-meshable faces (they go to the quad-dominant mesher).
+//! Not yet here: the transfinite mesher for map-meshable faces (they go to the
+//! quad-dominant mesher).
 
 use crate::error::{Error, Result};
 use crate::face::Face;
-use crate::imprint::{imprint, BoxTurn, HoleReport, Imprint, ImprintParams};
+use crate::field::frame::angle_of_cross;
+use crate::field::{face_direction_of_valid, DirectionReport};
+use crate::imprint::{imprint, HoleReport, Imprint, ImprintParams};
 use crate::mesh::check::check_mesh_with;
 use crate::mesh::{corners, mesh_domain, Direction, Domain, Mesh, MeshParams, MeshStats, NO_NODE};
 use crate::options::Options;
@@ -19,18 +20,6 @@ use glam::DVec2;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::time::Instant;
-
-/// How the face's mesh flow was chosen (the mesh file's `direction`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct DirectionReport {
-    /// `user` or `uv` today; `mobb` and `cross_field` arrive with the directions work.
-    pub method: &'static str,
-    /// The face axis, degrees in [0, 90).
-    pub angle_deg: Option<f64>,
-    pub area_ratio: Option<f64>,
-    /// Why this method and not another.
-    pub note: String,
-}
 
 /// One entry of the mesh file's `zones`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -88,36 +77,6 @@ impl FaceMesh {
     }
 }
 
-/// The face's flow direction from what exists today: the user's crash direction, else the
-/// parameter axes.
-fn face_direction(face: &Face) -> (DirectionReport, f64, &'static str) {
-    match face.crash_direction {
-        Some(d) => {
-            let a = d.y.atan2(d.x).rem_euclid(std::f64::consts::FRAC_PI_2);
-            (
-                DirectionReport {
-                    method: "user",
-                    angle_deg: Some(a.to_degrees()),
-                    area_ratio: None,
-                    note: "the face's crash direction orients every box".to_string(),
-                },
-                a,
-                "user",
-            )
-        }
-        None => (
-            DirectionReport {
-                method: "uv",
-                angle_deg: Some(0.0),
-                area_ratio: None,
-                note: "no crash direction given; the MOBB and cross-field directions are not implemented yet, so boxes follow the parameter axes".to_string(),
-            },
-            0.0,
-            "uv",
-        ),
-    }
-}
-
 /// Meshes one face. Every mesh returned has passed the shared invariant checker; a face
 /// the library cannot mesh validly is an error, never a silently wrong mesh.
 pub fn mesh_face(face: &Face, options: &Options) -> Result<FaceMesh> {
@@ -130,14 +89,11 @@ pub fn mesh_face(face: &Face, options: &Options) -> Result<FaceMesh> {
     timing.validate_s = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    let (direction, axis, source) = face_direction(face);
+    let flow = face_direction_of_valid(face, &valid, options)?;
     timing.direction_s = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    let turn = move |_: DVec2, _: f64| BoxTurn {
-        angle: axis,
-        source,
-    };
+    let turn = |c: DVec2, half: f64| flow.box_angle(c, half);
     let imprint_params = ImprintParams {
         forced_template: options.washer_template.clone(),
         ..ImprintParams::default()
@@ -153,7 +109,18 @@ pub fn mesh_face(face: &Face, options: &Options) -> Result<FaceMesh> {
         inner: loops[1..].to_vec(),
     };
     let mut params = MeshParams::new(eg);
-    params.direction = Direction::Axis(axis);
+    // The residual mesher follows the same flow as the boxes: the face axis, or the cross
+    // field sampled where the mesher asks (the axes where the field has no sample).
+    let field_angle = |p: DVec2| {
+        flow.field()
+            .and_then(|f| f.sample(p))
+            .filter(|c| c.length_squared() > 0.0)
+            .map_or(0.0, angle_of_cross)
+    };
+    params.direction = match flow.field() {
+        Some(_) => Direction::Field(&field_angle),
+        None => Direction::Axis(flow.report.angle_deg.unwrap_or(0.0).to_radians()),
+    };
     let outcome = mesh_domain(&domain, &params)?;
     timing.mesh_s = t.elapsed().as_secs_f64();
 
@@ -200,7 +167,7 @@ pub fn mesh_face(face: &Face, options: &Options) -> Result<FaceMesh> {
         mesh,
         zones,
         holes: imp.holes.clone(),
-        direction,
+        direction: flow.report.clone(),
         quality,
         timing,
         boolean_stats: outcome.stats,

@@ -159,3 +159,16 @@ fn demo_writes_its_files_and_the_mesh_is_valid() {
         );
     }
 }
+
+#[test]
+fn field_draws_the_direction_and_prints_the_report() {
+    let f = data("faces/synthetic/c_arcstrip.json");
+    let svg = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("c_arcstrip.field.svg");
+    let (code, out, err) = run(&["field", f.to_str().unwrap(), "--svg", svg.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    // The arc strip has no single axis: its MOBB fails the area test.
+    assert_eq!(v["method"], "cross_field");
+    assert!(v["area_ratio"].as_f64().unwrap() > 2.2);
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<polygon"));
+}

@@ -3,9 +3,10 @@
 //! the clocked hole nodes sit at the template's angles.
 
 use boximprint::face::Face;
+use boximprint::field::{BoxTurn, DirectionSource};
 use boximprint::geom::distance::segment_segment;
 use boximprint::geom::polygon::{contains, Containment};
-use boximprint::imprint::{imprint, BoxTurn, HoleStatus, ImprintParams};
+use boximprint::imprint::{imprint, HoleStatus, ImprintParams};
 use boximprint::io::face_json::read_face;
 use boximprint::mesh::check::{check_mesh_with, HoleBoundary};
 use glam::DVec2;
@@ -45,8 +46,9 @@ fn min_distance(a: &[DVec2], b: &[DVec2]) -> f64 {
 #[test]
 fn boxes_are_valid_on_every_example_face() {
     let uv = |_: DVec2, _: f64| BoxTurn {
-        angle: 0.0,
-        source: "uv",
+        angle_deg: 0.0,
+        source: DirectionSource::Uv,
+        confidence: None,
     };
     let params = ImprintParams::default();
     let mut imprinted = 0;
@@ -157,8 +159,9 @@ fn boxes_are_valid_on_every_example_face() {
 #[test]
 fn pictures_of_the_zones() {
     let uv = |_: DVec2, _: f64| BoxTurn {
-        angle: 0.0,
-        source: "uv",
+        angle_deg: 0.0,
+        source: DirectionSource::Uv,
+        confidence: None,
     };
     let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("imprint");
     std::fs::create_dir_all(&out).unwrap();
@@ -202,8 +205,9 @@ fn a_washer_control_no_template_serves_gets_rings_and_says_why() {
     }];
     let valid = face.validate(0.02).unwrap();
     let uv = |_: DVec2, _: f64| BoxTurn {
-        angle: 0.0,
-        source: "uv",
+        angle_deg: 0.0,
+        source: DirectionSource::Uv,
+        confidence: None,
     };
     let imp = imprint(&face, &valid, &uv, &ImprintParams::default()).unwrap();
     let h = &imp.holes[0];

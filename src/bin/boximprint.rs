@@ -44,6 +44,13 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// Draw the face's mesh-flow direction: outer loop, holes, the background mesh, the
+    /// cross field as small crosses and each washer box's turn; print the direction report.
+    Field {
+        face: PathBuf,
+        #[arg(long)]
+        svg: PathBuf,
+    },
     /// Validate a face file and report each hole's circle fit and washer control.
     Check { face: PathBuf },
     /// Mesh the built-in example (a curved flange with washer holes): writes the mesh file,
@@ -59,6 +66,28 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// Output to stdout that stops quietly when the reader has gone (`boximprint ... | head`):
+/// a closed pipe is not an error worth a backtrace.
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write;
+        let mut out = std::io::stdout().lock();
+        if writeln!(out, $($t)*).is_err() {
+            std::process::exit(0);
+        }
+    }};
+}
+
+macro_rules! say_raw {
+    ($($t:tt)*) => {{
+        use std::io::Write;
+        let mut out = std::io::stdout().lock();
+        if write!(out, $($t)*).is_err() {
+            std::process::exit(0);
+        }
+    }};
 }
 
 fn main() -> ExitCode {
@@ -163,7 +192,7 @@ fn mesh_many(
                 if let Some(d) = vtk {
                     write(&d.join(format!("{stem}.vtk")), &mesh_to_vtk(&fm.mesh))?;
                 }
-                println!("{}", summary(&fm));
+                say!("{}", summary(&fm));
             }
             Err(e) => {
                 eprintln!("boximprint: {}: {e}", path.display());
@@ -171,7 +200,7 @@ fn mesh_many(
             }
         }
     }
-    println!(
+    say!(
         "{} faces meshed, {failed} failed, {elements} elements",
         paths.len() - failed
     );
@@ -251,7 +280,7 @@ fn run(cmd: Command) -> Result<(), Error> {
             if let Some(p) = svg {
                 write(&p, &picture(&f, &fm, &options))?;
             }
-            println!("{}", summary(&fm));
+            say!("{}", summary(&fm));
             Ok(())
         }
         Command::Demo { out } => {
@@ -270,9 +299,9 @@ fn run(cmd: Command) -> Result<(), Error> {
                 &out.join(format!("{name}.svg")),
                 &picture(&f, &fm, &options),
             )?;
-            println!("{}", summary(&fm));
+            say!("{}", summary(&fm));
             for h in &fm.holes {
-                println!(
+                say!(
                     "  hole {}: {:?}{}{}",
                     h.hole,
                     h.status,
@@ -284,10 +313,36 @@ fn run(cmd: Command) -> Result<(), Error> {
                         .map_or(String::new(), |r| format!(" ({r})"))
                 );
             }
-            print!("{}", format_table(&fm.quality));
-            println!(
+            say_raw!("{}", format_table(&fm.quality));
+            say!(
                 "wrote {}/{name}.{{face.json,mesh.json,vtk,svg}}",
                 out.display()
+            );
+            Ok(())
+        }
+        Command::Field { face, svg } => {
+            let f = read_face(&face)?;
+            let valid = f
+                .validate(options.circle_tolerance)
+                .map_err(|e| in_file(&face, e))?;
+            // Each washer hole's smallest box: the washer rings plus one more ring.
+            let boxes: Vec<(glam::DVec2, f64)> = valid
+                .holes
+                .iter()
+                .filter_map(|h| {
+                    let (fit, c) = (h.fit?, f.washer_controls[h.control?]);
+                    Some((
+                        fit.center,
+                        fit.radius + c.thickness * (1.0 + 1.0 / c.layers as f64),
+                    ))
+                })
+                .collect();
+            write(&svg, &boximprint::field::field_svg(&f, &options, &boxes)?)?;
+            let d = boximprint::field::face_direction(&f, &options)?;
+            say!(
+                "{}",
+                serde_json::to_string_pretty(&d.report)
+                    .map_err(|e| Error::Internal(e.to_string()))?
             );
             Ok(())
         }
@@ -297,9 +352,9 @@ fn run(cmd: Command) -> Result<(), Error> {
             if json {
                 let text = serde_json::to_string_pretty(&report)
                     .map_err(|e| Error::Internal(format!("writing the report: {e}")))?;
-                println!("{text}");
+                say!("{text}");
             } else {
-                print!("{}", format_table(&report));
+                say_raw!("{}", format_table(&report));
             }
             Ok(())
         }
@@ -308,7 +363,7 @@ fn run(cmd: Command) -> Result<(), Error> {
             let v = f
                 .validate(options.circle_tolerance)
                 .map_err(|e| in_file(&face, e))?;
-            println!(
+            say!(
                 "{}: valid; outer loop {} points, area {:.6}; {} hole(s); face area {:.6}",
                 face.display(),
                 f.outer.len(),
@@ -318,7 +373,7 @@ fn run(cmd: Command) -> Result<(), Error> {
             );
             for (i, h) in v.holes.iter().enumerate() {
                 match h.fit {
-                    Some(fit) => println!(
+                    Some(fit) => say!(
                         "  hole {i}: {} points, centre ({:.6}, {:.6}), radius {:.6}, max deviation {:.3e} ({:.3} %), {}, control {}",
                         f.holes[i].len(),
                         fit.center.x,
@@ -329,7 +384,7 @@ fn run(cmd: Command) -> Result<(), Error> {
                         if h.circular { "circular" } else { "not circular" },
                         h.control.map_or("none".to_string(), |c| c.to_string())
                     ),
-                    None => println!("  hole {i}: {} points, no circle fit", f.holes[i].len()),
+                    None => say!("  hole {i}: {} points, no circle fit", f.holes[i].len()),
                 }
             }
             Ok(())

@@ -3,7 +3,7 @@
 use super::cross::CrossField;
 use super::frame::angle_of_cross;
 use crate::error::{Error, Result};
-use crate::face::Face;
+use crate::face::{Face, ValidFace};
 use crate::geom::mobb::{angle_mod, min_area_box, Mobb};
 use crate::options::{DirectionMethod, Options};
 use glam::DVec2;
@@ -25,6 +25,18 @@ pub enum DirectionSource {
     User,
     /// The parameter axes (u, v).
     Uv,
+}
+
+impl std::fmt::Display for DirectionSource {
+    /// The name used in the mesh file (`mobb`, `cross_field`, `user`, `uv`).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            DirectionSource::Mobb => "mobb",
+            DirectionSource::CrossField => "cross_field",
+            DirectionSource::User => "user",
+            DirectionSource::Uv => "uv",
+        })
+    }
 }
 
 /// How the face's mesh flow was chosen: the mesh file's `direction` field.
@@ -120,13 +132,22 @@ impl FaceDirection {
 /// forced method is used as asked, crash direction or not: the option is the more explicit
 /// request. Forcing the cross field on a face where it cannot be built is an error.
 pub fn face_direction(face: &Face, options: &Options) -> Result<FaceDirection> {
+    let valid = face.validate(options.circle_tolerance)?;
+    face_direction_of_valid(face, &valid, options)
+}
+
+/// [`face_direction`] for a face already validated (the pipeline validates once).
+pub fn face_direction_of_valid(
+    face: &Face,
+    valid: &ValidFace,
+    options: &Options,
+) -> Result<FaceDirection> {
     if !(options.area_factor.is_finite() && options.area_factor > 0.0) {
         return Err(Error::InvalidOption {
             name: "area_factor",
             what: format!("must be finite and > 0, got {}", options.area_factor),
         });
     }
-    let valid = face.validate(options.circle_tolerance)?;
     let mobb = min_area_box(&face.outer);
     let loop_area = valid.outer_area;
     let area_ratio = mobb.map(|m| m.area / loop_area);

@@ -39,7 +39,8 @@ pub mod svg;
 
 pub use cross::{BoxSample, CrossField};
 pub use direction::{
-    face_direction, BoxTurn, DirectionReport, DirectionSource, FaceDirection, MIN_CONFIDENCE,
+    face_direction, face_direction_of_valid, BoxTurn, DirectionReport, DirectionSource,
+    FaceDirection, MIN_CONFIDENCE,
 };
 pub use svg::field_svg;
 

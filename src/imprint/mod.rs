@@ -17,6 +17,7 @@ pub mod topology;
 
 use crate::error::Result;
 use crate::face::{Face, ValidFace};
+use crate::field::{BoxTurn, DirectionSource};
 use crate::mesh::check::HoleBoundary;
 use crate::mesh::Mesh;
 use crate::template::{build, BoxSpec, HoleSpec, TemplateChoice, TemplateMesh, WasherSpec};
@@ -49,15 +50,6 @@ impl Default for ImprintParams {
             forced_template: None,
         }
     }
-}
-
-/// The turn the direction field asks of a box, and who decided it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BoxTurn {
-    /// Radians from the u axis, counter-clockwise.
-    pub angle: f64,
-    /// `mobb`, `cross_field`, `user` or `uv`, as in the mesh file.
-    pub source: &'static str,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -111,7 +103,10 @@ pub struct HoleReport {
     pub warnings: Vec<String>,
     #[serde(rename = "box")]
     pub box_: Option<BoxReport>,
-    pub direction_source: Option<&'static str>,
+    pub direction_source: Option<DirectionSource>,
+    /// For a box turned by the cross field: the length of its five-sample average (1 when
+    /// all agree).
+    pub direction_confidence: Option<f64>,
     pub template: Option<String>,
     /// Eq. 13 corrected: the clocking of the hole's first node from the geometry vertex,
     /// as a fraction of the loop, reduced modulo one node spacing to [-1/2N, 1/2N).
@@ -208,6 +203,7 @@ pub fn imprint(
             warnings: Vec::new(),
             box_: None,
             direction_source: None,
+            direction_confidence: None,
             template: None,
             clock_offset: None,
             ghost: None,
@@ -237,7 +233,7 @@ pub fn imprint(
                     center: fit.center,
                     radius: fit.radius,
                     ring_radius: fit.radius + c.thickness,
-                    angle: reduce_quarter(t.angle),
+                    angle: reduce_quarter(t.angle_deg.to_radians()),
                     candidates: s
                         .candidates
                         .into_iter()
@@ -254,7 +250,7 @@ pub fn imprint(
                     center: fit.center,
                     radius: fit.radius,
                     ring_radius: fit.radius + c.thickness,
-                    angle: reduce_quarter(t.angle),
+                    angle: reduce_quarter(t.angle_deg.to_radians()),
                     candidates: Vec::new(),
                 });
             }
@@ -296,6 +292,7 @@ pub fn imprint(
         };
         let t = turns[i].expect("every request has a turn");
         reports[i].direction_source = Some(t.source);
+        reports[i].direction_confidence = t.confidence;
         let rep = &mut reports[i];
         match placement {
             Placement::Boxed {

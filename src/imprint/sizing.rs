@@ -111,16 +111,32 @@ pub fn size_box(
                 Ok(plain.clone()),
             ],
         };
-        let mut built = None;
+        // Of the templates that build, the one whose box segments come nearest Eg (in
+        // ratio), those within [d_mel, d_max] first: a transition that halves the segments
+        // below d_mel would put failing elements on both sides of the box.
+        let mut built: Option<(bool, f64, TemplateChoice)> = None;
         for choice in tries {
             match choice.and_then(|c| build(&b, &hole, washer, &c).map(|_| c)) {
                 Ok(c) => {
-                    built = Some(c);
-                    break;
+                    let counts = c.side_counts();
+                    let segs: Vec<f64> = counts.iter().map(|&n| side / n as f64).collect();
+                    let inside = segs.iter().all(|&d| d >= d_mel && d <= d_max);
+                    let off = segs
+                        .iter()
+                        .map(|&d| (d / eg).ln().abs())
+                        .fold(0.0, f64::max);
+                    let better = match &built {
+                        None => true,
+                        Some((bi, bo, _)) => (inside, -off) > (*bi, -*bo),
+                    };
+                    if better {
+                        built = Some((inside, off, c));
+                    }
                 }
                 Err(e) => last_err = Some(e.to_string()),
             }
         }
+        let built = built.map(|(_, _, c)| c);
         if let Some(choice) = built {
             candidates.push(SizedBox { side, choice });
         }
