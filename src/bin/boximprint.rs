@@ -40,6 +40,12 @@ enum Command {
         /// Also write legacy VTK for ParaView.
         #[arg(long)]
         vtk: Option<PathBuf>,
+        /// Also write a Nastran bulk data deck (one face only).
+        #[arg(long)]
+        nastran: Option<PathBuf>,
+        /// Also write an LS-DYNA keyword deck (one face only).
+        #[arg(long)]
+        dyna: Option<PathBuf>,
         /// Worker threads for several faces (default: one per core).
         #[arg(long)]
         threads: Option<usize>,
@@ -255,9 +261,17 @@ fn run(cmd: Command) -> Result<(), Error> {
             output,
             svg,
             vtk,
+            nastran,
+            dyna,
             threads,
         } => {
             if faces.len() > 1 || faces[0].is_dir() {
+                if nastran.is_some() || dyna.is_some() {
+                    return Err(Error::Parse(
+                        "--nastran and --dyna take one face (a deck per face is not a model)"
+                            .to_string(),
+                    ));
+                }
                 return mesh_many(
                     &faces,
                     &output,
@@ -279,6 +293,16 @@ fn run(cmd: Command) -> Result<(), Error> {
             }
             if let Some(p) = svg {
                 write(&p, &picture(&f, &fm, &options))?;
+            }
+            let kinds: Vec<&str> = fm.zones.iter().map(|z| z.kind).collect();
+            if let Some(p) = nastran {
+                write(
+                    &p,
+                    &boximprint::io::decks::mesh_to_nastran(&fm.mesh, &kinds),
+                )?;
+            }
+            if let Some(p) = dyna {
+                write(&p, &boximprint::io::decks::mesh_to_lsdyna(&fm.mesh, &kinds))?;
             }
             say!("{}", summary(&fm));
             Ok(())
