@@ -29,6 +29,7 @@ pub mod mesh;
 pub mod options;
 pub mod pipeline;
 pub mod quality;
+pub mod surface;
 pub mod template;
 
 pub use error::{Error, LoopId, PointId, Result};

@@ -16,6 +16,7 @@ use crate::mesh::check::check_mesh_with;
 use crate::mesh::{corners, mesh_domain, Direction, Domain, Mesh, MeshParams, MeshStats, NO_NODE};
 use crate::options::Options;
 use crate::quality::{evaluate, QualityReport};
+use crate::surface::{map_nodes, SurfaceEval, TriangulatedSurface};
 use glam::DVec2;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -78,8 +79,22 @@ impl FaceMesh {
 }
 
 /// Meshes one face. Every mesh returned has passed the shared invariant checker; a face
-/// the library cannot mesh validly is an error, never a silently wrong mesh.
+/// the library cannot mesh validly is an error, never a silently wrong mesh. A face with a
+/// surface map gets 3D nodes and 3D quality.
 pub fn mesh_face(face: &Face, options: &Options) -> Result<FaceMesh> {
+    match &face.surface {
+        Some(map) => mesh_face_on(face, options, Some(&TriangulatedSurface::new(map))),
+        None => mesh_face_on(face, options, None),
+    }
+}
+
+/// [`mesh_face`] with the surface map given apart from the face (a host's callback), which
+/// takes the place of the face's own.
+pub fn mesh_face_on(
+    face: &Face,
+    options: &Options,
+    surface: Option<&dyn SurfaceEval>,
+) -> Result<FaceMesh> {
     let t_all = Instant::now();
     let mut timing = Timing::default();
     let eg = face.element_size;
@@ -125,7 +140,10 @@ pub fn mesh_face(face: &Face, options: &Options) -> Result<FaceMesh> {
     timing.mesh_s = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    let mesh = assemble(face, &imp, outcome.mesh)?;
+    let mut mesh = assemble(face, &imp, outcome.mesh)?;
+    if let Some(map) = surface {
+        mesh.xyz = Some(map_nodes(&mesh.nodes, map)?);
+    }
     timing.assemble_s = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
