@@ -264,7 +264,7 @@ fn main() {
             "target", "elements", "total_ms", "us/el"
         );
         for target in [100.0, 1e3, 1e4, 1e5, 1e6] {
-            let eg: f64 = (600_000.0 / target as f64).sqrt();
+            let eg: f64 = (600_000.0 / target).sqrt();
             let domain = plate(eg);
             let params = MeshParams::new(eg);
             let out = mesh_domain(&domain, &params).expect("mesher failed");

@@ -111,9 +111,16 @@ pub struct MeshParams<'a> {
     pub direction: Direction<'a>,
     /// Interior points are kept at least this many Eg from every loop segment.
     pub boundary_gap: f64,
+    /// Pave one row of points `row_depth` Eg inside every loop before the lattice
+    /// ([`super::paving`]); the lattice then keeps `row_gap` Eg from the rows.
+    pub paved_row: bool,
+    pub row_depth: f64,
+    pub row_gap: f64,
     /// Recombine triangles into quads; `false` gives the triangulation itself (the
     /// background mesh of the cross field).
     pub recombine: bool,
+    /// Smoothing sweeps over the triangulation before recombination (0: none).
+    pub presmooth_sweeps: usize,
     /// Smoothing sweeps over the interior nodes (0 turns smoothing off).
     pub smoothing_sweeps: usize,
 }
@@ -124,7 +131,11 @@ impl<'a> MeshParams<'a> {
             element_size,
             direction: Direction::Uv,
             boundary_gap: 0.6,
+            paved_row: true,
+            row_depth: 1.0,
+            row_gap: 0.7,
             recombine: true,
+            presmooth_sweeps: 3,
             smoothing_sweeps: 8,
         }
     }
@@ -139,6 +150,13 @@ impl<'a> MeshParams<'a> {
                 "boundary_gap must lie in (0, 1.5) Eg, got {}",
                 self.boundary_gap
             )));
+        }
+        for (what, v) in [("row_depth", self.row_depth), ("row_gap", self.row_gap)] {
+            if !(v.is_finite() && v > 0.0 && v <= 2.0) {
+                return Err(Error::MeshingFailed(format!(
+                    "{what} must lie in (0, 2] Eg, got {v}"
+                )));
+            }
         }
         if let Direction::Axis(a) = self.direction {
             if !a.is_finite() {

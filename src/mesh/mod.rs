@@ -2,6 +2,8 @@
 
 pub mod check;
 pub mod domain;
+pub mod gate;
+pub mod paving;
 pub mod placement;
 pub mod quad_dominant;
 pub mod recombine;

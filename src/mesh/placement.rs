@@ -66,8 +66,8 @@ impl SegmentIndex {
                 }
             }
         }
-        for c in 0..nx * ny {
-            idx.start[c + 1] = idx.start[c] + counts[c];
+        for (c, &k) in counts.iter().enumerate() {
+            idx.start[c + 1] = idx.start[c] + k;
         }
         idx.items = vec![0; idx.start[nx * ny] as usize];
         let mut fill = idx.start.clone();
@@ -136,8 +136,15 @@ pub fn point_segment_distance_sq(p: DVec2, a: DVec2, b: DVec2) -> f64 {
 /// along the axes at angle `theta`, anchored at the first point of the first loop (so a
 /// face whose boundary nodes already sit on the lattice gets a perfect grid), and at least
 /// `gap` from every segment. Rows are emitted bottom to top, points left to right in the
-/// rotated frame: the order is a function of the input alone.
-pub fn lattice_points(loops: &[&[DVec2]], h: f64, theta: f64, gap: f64) -> Vec<DVec2> {
+/// rotated frame: the order is a function of the input alone. Points are also kept
+/// `keep_off.1` away from the segments `keep_off.0` (the paved rows).
+pub fn lattice_points(
+    loops: &[&[DVec2]],
+    h: f64,
+    theta: f64,
+    gap: f64,
+    keep_off: (&[(DVec2, DVec2)], f64),
+) -> Vec<DVec2> {
     let e1 = DVec2::new(theta.cos(), theta.sin());
     let e2 = e1.perp();
     let Some(anchor) = loops.first().and_then(|l| l.first()).copied() else {
@@ -186,6 +193,8 @@ pub fn lattice_points(loops: &[&[DVec2]], h: f64, theta: f64, gap: f64) -> Vec<D
         }
     }
     let index = SegmentIndex::new(segs, gap.max(h * 0.5));
+    let rows = (!keep_off.0.is_empty())
+        .then(|| SegmentIndex::new(keep_off.0.to_vec(), keep_off.1.max(h * 0.5)));
     let mut out = Vec::new();
     let mut xs: Vec<f64> = Vec::new();
     for (r, ids) in row_segs.iter().enumerate() {
@@ -205,7 +214,9 @@ pub fn lattice_points(loops: &[&[DVec2]], h: f64, theta: f64, gap: f64) -> Vec<D
                     continue;
                 }
                 let p = from_frame(DVec2::new(x, y));
-                if !index.any_within(p, gap) {
+                if !index.any_within(p, gap)
+                    && !rows.as_ref().is_some_and(|r| r.any_within(p, keep_off.1))
+                {
                     out.push(p);
                 }
             }
@@ -240,7 +251,7 @@ mod tests {
     #[test]
     fn grid_square_gets_its_interior_lattice() {
         let sq = square(10.0, 10);
-        let pts = lattice_points(&[&sq], 1.0, 0.0, 0.6);
+        let pts = lattice_points(&[&sq], 1.0, 0.0, 0.6, (&[], 0.0));
         assert_eq!(pts.len(), 81);
         assert!(pts
             .iter()
@@ -254,7 +265,7 @@ mod tests {
             .iter()
             .map(|&(x, y)| DVec2::new(x, y))
             .collect();
-        let pts = lattice_points(&[&sq, &hole], 1.0, 0.0, 0.6);
+        let pts = lattice_points(&[&sq, &hole], 1.0, 0.0, 0.6, (&[], 0.0));
         // The hole removes the lattice point inside it and the 8 on its boundary; the
         // next ring is 1.0 away, beyond the gap.
         assert_eq!(pts.len(), 81 - 9);
@@ -265,7 +276,7 @@ mod tests {
     #[test]
     fn rotated_lattice_keeps_spacing() {
         let sq = square(20.0, 20);
-        let pts = lattice_points(&[&sq], 1.0, 0.3, 0.6);
+        let pts = lattice_points(&[&sq], 1.0, 0.3, 0.6, (&[], 0.0));
         assert!(pts.len() > 300);
         let e1 = DVec2::new(0.3f64.cos(), 0.3f64.sin());
         for p in &pts[..20] {

@@ -2,12 +2,13 @@
 //! graph (triangles are its vertices, interior edges whose two triangles form an acceptable
 //! quad are its edges).
 //!
-//! This version is greedy by cost (best quads first), then repairs the matching by
-//! augmenting paths: from each unmatched triangle a breadth-first search over alternating
-//! paths looks for another unmatched triangle, and flipping the path's pairs matches both.
-//! The search does not contract blossoms, so it can miss a path an exact matching would
-//! find (that triangle stays a triangle); it is bounded per triangle so the phase stays
-//! linear. A minimum-cost perfect matching (Blossom) is the planned replacement.
+//! This version is greedy by cost (best quads first) over quads within the angle limits,
+//! then repairs the matching by augmenting paths (Edmonds' search with blossom
+//! contraction): first over quads within the limits, then over any convex quad, which
+//! smoothing and the quality gate deal with afterwards. Each search is bounded so the phase
+//! stays near-linear; a triangle no bounded search can pair stays a triangle. The result is
+//! a maximal, not a minimum-cost, matching: a weighted perfect matching (Blossom V style)
+//! is the planned replacement.
 //!
 //! Parity: with an odd triangle count one triangle must remain. It is moved along an
 //! alternating path to a triangle none of whose corners lies on a loop, so it ends up away
@@ -22,7 +23,7 @@ use std::collections::VecDeque;
 const NONE: u32 = u32::MAX;
 
 /// How far one augmenting-path search may look (triangles visited).
-const SEARCH_LIMIT: usize = 4096;
+const SEARCH_LIMIT: usize = 1024;
 
 /// Weight of misalignment against shape in the pairing cost: a quad whose edges lie 45
 /// degrees off the cross loses this much of its score.
@@ -60,8 +61,8 @@ pub fn recombine(
         }
     }
     half.sort_unstable();
-    // (cost, t, u, quad)
-    let mut cands: Vec<(f64, u32, u32, [u32; 4])> = Vec::new();
+    // (cost, t, u, quad, within the angle limits)
+    let mut cands: Vec<(f64, u32, u32, [u32; 4], bool)> = Vec::new();
     let mut i = 0;
     while i + 1 < half.len() {
         if half[i].0 != half[i + 1].0 {
@@ -76,9 +77,10 @@ pub fn recombine(
         let d = tm.tris[u as usize][(ku + 2) % 3];
         let quad = [a, d, b, c];
         let qp = quad.map(|n| pts[n as usize]);
-        if !is_convex(&qp) || angle_score(&qp) <= 1.0 / 3.0 {
+        if !is_convex(&qp) {
             continue;
         }
+        let good = angle_score(&qp) > 1.0 / 3.0;
         let centre = 0.25 * (qp[0] + qp[1] + qp[2] + qp[3]);
         let theta = dir.angle_at(centre);
         let dev: f64 = (0..4)
@@ -86,34 +88,23 @@ pub fn recombine(
             .sum::<f64>()
             / 4.0;
         let cost = score(&qp, eg) - ALIGN_WEIGHT * dev / 45.0;
-        cands.push((cost, t.min(u), t.max(u), quad));
+        cands.push((cost, t.min(u), t.max(u), quad, good));
     }
     cands.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
 
-    // Dual adjacency restricted to acceptable pairs, in cost order (best first), so the
-    // searches below prefer good quads when they have a choice.
-    let mut adj_count = vec![0u32; nt + 1];
-    for c in &cands {
-        adj_count[c.1 as usize] += 1;
-        adj_count[c.2 as usize] += 1;
-    }
-    let mut start = vec![0u32; nt + 1];
-    for t in 0..nt {
-        start[t + 1] = start[t] + adj_count[t];
-    }
-    let mut fill = start.clone();
-    let mut adj = vec![0u32; start[nt] as usize];
-    for c in &cands {
-        adj[fill[c.1 as usize] as usize] = c.2;
-        fill[c.1 as usize] += 1;
-        adj[fill[c.2 as usize] as usize] = c.1;
-        fill[c.2 as usize] += 1;
-    }
-    let nbrs = |t: u32| &adj[start[t as usize] as usize..start[t as usize + 1] as usize];
+    // Dual adjacency in cost order (best first), so the searches below prefer good quads
+    // when they have a choice: once over quads within the angle limits, once over every
+    // convex quad (smoothing and the quality gate deal with those afterwards).
+    let (good_start, good_adj) = dual_adjacency(nt, cands.iter().filter(|c| c.4));
+    let (all_start, all_adj) = dual_adjacency(nt, cands.iter());
+    let good_nbrs =
+        |t: u32| &good_adj[good_start[t as usize] as usize..good_start[t as usize + 1] as usize];
+    let all_nbrs =
+        |t: u32| &all_adj[all_start[t as usize] as usize..all_start[t as usize + 1] as usize];
 
     let mut mate = vec![NONE; nt];
     let mut stats = RecombineStats::default();
-    for c in &cands {
+    for c in cands.iter().filter(|c| c.4) {
         if mate[c.1 as usize] == NONE && mate[c.2 as usize] == NONE {
             mate[c.1 as usize] = c.2;
             mate[c.2 as usize] = c.1;
@@ -121,16 +112,23 @@ pub fn recombine(
         }
     }
 
-    let mut search = Search::new(nt);
-    for r in 0..nt as u32 {
-        if mate[r as usize] != NONE {
-            continue;
-        }
-        if let Some((x, y)) = search.run(r, &mate, &nbrs, None) {
-            search.augment(r, x, y, &mut mate);
-            stats.augmentations += 1;
+    let mut blossom = Blossom::new(nt);
+    for pass in 0..2 {
+        for r in 0..nt as u32 {
+            if mate[r as usize] != NONE {
+                continue;
+            }
+            let found = if pass == 0 {
+                blossom.augment(r, &mut mate, &good_nbrs)
+            } else {
+                blossom.augment(r, &mut mate, &all_nbrs)
+            };
+            if found {
+                stats.augmentations += 1;
+            }
         }
     }
+    let mut search = Search::new(nt);
 
     // Parity: move a lone triangle that touches a loop to one that does not.
     let on_loop = |t: u32| tm.tris[t as usize].iter().any(|&n| (n as usize) < frozen);
@@ -140,7 +138,7 @@ pub fn recombine(
     if lone.len() % 2 == 1 {
         if let Some(&r) = lone.iter().find(|&&t| on_loop(t)) {
             let off_loop = |x: u32| !on_loop(x);
-            let target = search.run(r, &mate, &nbrs, Some(&off_loop));
+            let target = search.run(r, &mate, &all_nbrs, Some(&off_loop));
             if let Some((x, _)) = target {
                 search.shift(r, x, &mut mate);
                 stats.parity_moved = true;
@@ -164,6 +162,31 @@ pub fn recombine(
         }
     }
     (elements, stats)
+}
+
+/// The dual graph of `pairs` as flat adjacency (start offsets, neighbours), each list in
+/// the order of `pairs`.
+fn dual_adjacency<'c>(
+    nt: usize,
+    pairs: impl Iterator<Item = &'c (f64, u32, u32, [u32; 4], bool)> + Clone,
+) -> (Vec<u32>, Vec<u32>) {
+    let mut start = vec![0u32; nt + 1];
+    for c in pairs.clone() {
+        start[c.1 as usize + 1] += 1;
+        start[c.2 as usize + 1] += 1;
+    }
+    for t in 0..nt {
+        start[t + 1] += start[t];
+    }
+    let mut fill = start.clone();
+    let mut adj = vec![0u32; start[nt] as usize];
+    for c in pairs {
+        adj[fill[c.1 as usize] as usize] = c.2;
+        fill[c.1 as usize] += 1;
+        adj[fill[c.2 as usize] as usize] = c.1;
+        fill[c.2 as usize] += 1;
+    }
+    (start, adj)
 }
 
 /// Breadth-first search over alternating paths, with generation stamps so that each search
@@ -242,20 +265,6 @@ impl Search {
         None
     }
 
-    /// Flips the alternating path r .. x, y: afterwards r and y are matched too.
-    fn augment(&self, r: u32, mut x: u32, mut y: u32, mate: &mut [u32]) {
-        loop {
-            let next_y = if x == r { NONE } else { self.via[x as usize] };
-            mate[x as usize] = y;
-            mate[y as usize] = x;
-            if x == r {
-                break;
-            }
-            y = next_y;
-            x = self.from[y as usize];
-        }
-    }
-
     /// Shifts the unmatched triangle from r to outer triangle x along the search tree.
     fn shift(&self, r: u32, x: u32, mate: &mut [u32]) {
         let mut y = self.via[x as usize];
@@ -270,6 +279,183 @@ impl Search {
             }
             y = next_y;
         }
+    }
+}
+
+/// Edmonds' augmenting-path search with blossom contraction (the classic form: BFS from one
+/// unmatched vertex, odd cycles shrunk to their base), so that a path is found whenever one
+/// exists within the search budget. Per-search state lives behind generation stamps and a
+/// list of touched vertices, so one search costs what it visits, not the graph size.
+struct Blossom {
+    gen: u32,
+    used: Vec<u32>,
+    seen: Vec<u32>,
+    parent_gen: Vec<u32>,
+    parent: Vec<u32>,
+    base_gen: Vec<u32>,
+    base: Vec<u32>,
+    lca_mark: Vec<u32>,
+    lca_gen: u32,
+    in_blossom: Vec<u32>,
+    blossom_gen: u32,
+    touched: Vec<u32>,
+    queue: VecDeque<u32>,
+}
+
+impl Blossom {
+    fn new(n: usize) -> Blossom {
+        Blossom {
+            gen: 0,
+            used: vec![0; n],
+            seen: vec![0; n],
+            parent_gen: vec![0; n],
+            parent: vec![NONE; n],
+            base_gen: vec![0; n],
+            base: vec![0; n],
+            lca_mark: vec![0; n],
+            lca_gen: 0,
+            in_blossom: vec![0; n],
+            blossom_gen: 0,
+            touched: Vec::new(),
+            queue: VecDeque::new(),
+        }
+    }
+
+    fn base(&self, v: u32) -> u32 {
+        if self.base_gen[v as usize] == self.gen {
+            self.base[v as usize]
+        } else {
+            v
+        }
+    }
+
+    fn parent(&self, v: u32) -> u32 {
+        if self.parent_gen[v as usize] == self.gen {
+            self.parent[v as usize]
+        } else {
+            NONE
+        }
+    }
+
+    fn set_parent(&mut self, v: u32, p: u32) {
+        self.parent_gen[v as usize] = self.gen;
+        self.parent[v as usize] = p;
+    }
+
+    /// Records v as part of this search (for the blossom relabelling).
+    fn touch(&mut self, v: u32) {
+        if self.seen[v as usize] != self.gen {
+            self.seen[v as usize] = self.gen;
+            self.touched.push(v);
+        }
+    }
+
+    /// Makes v an outer vertex: queued to search on from.
+    fn visit(&mut self, v: u32) {
+        self.touch(v);
+        if self.used[v as usize] != self.gen {
+            self.used[v as usize] = self.gen;
+            self.queue.push_back(v);
+        }
+    }
+
+    fn lca(&mut self, mut a: u32, mut b: u32, mate: &[u32]) -> u32 {
+        self.lca_gen += 1;
+        let g = self.lca_gen;
+        loop {
+            a = self.base(a);
+            self.lca_mark[a as usize] = g;
+            if mate[a as usize] == NONE {
+                break;
+            }
+            a = self.parent(mate[a as usize]);
+        }
+        loop {
+            b = self.base(b);
+            if self.lca_mark[b as usize] == g {
+                return b;
+            }
+            b = self.parent(mate[b as usize]);
+        }
+    }
+
+    fn mark_path(&mut self, mut v: u32, b: u32, mut child: u32, mate: &[u32]) {
+        while self.base(v) != b {
+            let m = mate[v as usize];
+            let (bv, bm) = (self.base(v), self.base(m));
+            self.in_blossom[bv as usize] = self.blossom_gen;
+            self.in_blossom[bm as usize] = self.blossom_gen;
+            self.set_parent(v, child);
+            child = m;
+            v = self.parent(m);
+        }
+    }
+
+    /// Searches from unmatched `root`; on success flips the path and returns true.
+    fn augment<'n>(
+        &mut self,
+        root: u32,
+        mate: &mut [u32],
+        nbrs: &impl Fn(u32) -> &'n [u32],
+    ) -> bool {
+        self.gen += 1;
+        self.touched.clear();
+        self.queue.clear();
+        self.visit(root);
+        let mut steps = 0usize;
+        while let Some(v) = self.queue.pop_front() {
+            steps += 1;
+            if steps > SEARCH_LIMIT {
+                return false;
+            }
+            for &to in nbrs(v) {
+                if self.base(v) == self.base(to) || mate[v as usize] == to {
+                    continue;
+                }
+                let to_is_outer = to == root
+                    || (mate[to as usize] != NONE && self.parent(mate[to as usize]) != NONE);
+                if to_is_outer {
+                    let cur = self.lca(v, to, mate);
+                    self.blossom_gen += 1;
+                    self.mark_path(v, cur, to, mate);
+                    self.mark_path(to, cur, v, mate);
+                    let bg = self.blossom_gen;
+                    // Only vertices of this search can belong to the blossom; its inner
+                    // vertices become outer and the search goes on from them.
+                    let touched = std::mem::take(&mut self.touched);
+                    let mut pulled = Vec::new();
+                    for &i in &touched {
+                        if self.in_blossom[self.base(i) as usize] == bg {
+                            self.base_gen[i as usize] = self.gen;
+                            self.base[i as usize] = cur;
+                            pulled.push(i);
+                        }
+                    }
+                    self.touched = touched;
+                    for i in pulled {
+                        self.visit(i);
+                    }
+                } else if self.parent(to) == NONE {
+                    self.set_parent(to, v);
+                    self.touch(to);
+                    if mate[to as usize] == NONE {
+                        // Flip the path ending at `to`.
+                        let mut x = to;
+                        while x != NONE {
+                            let px = self.parent(x);
+                            let ppx = mate[px as usize];
+                            mate[x as usize] = px;
+                            mate[px as usize] = x;
+                            x = ppx;
+                        }
+                        return true;
+                    }
+                    let m = mate[to as usize];
+                    self.visit(m);
+                }
+            }
+        }
+        false
     }
 }
 

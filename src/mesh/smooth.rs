@@ -88,9 +88,16 @@ pub fn smooth(
     let inc = Incidence::new(nodes.len(), elements);
     let mut stats = SmoothStats::default();
     let mut nbr: Vec<u32> = Vec::new();
+    // Only nodes with a neighbour that moved in the last sweep can gain anything: later
+    // sweeps cost what changed, not the mesh size.
+    let mut active = vec![true; nodes.len()];
+    let mut next_active = vec![false; nodes.len()];
     for _ in 0..sweeps {
         let mut moved = 0;
         for v in frozen..nodes.len() {
+            if !active[v] {
+                continue;
+            }
             let star = inc.of(v);
             if star.is_empty() {
                 continue;
@@ -107,7 +114,9 @@ pub fn smooth(
             nbr.dedup();
             let target = nbr.iter().map(|&k| nodes[k as usize]).sum::<DVec2>() / nbr.len() as f64;
             let old = nodes[v];
-            if target == old {
+            // A node already at its neighbours' mean (the regular lattice interior) has
+            // nothing to gain; skipping it keeps later sweeps proportional to the changes.
+            if target.distance_squared(old) <= (1e-4 * eg) * (1e-4 * eg) {
                 continue;
             }
             let before = star_min(nodes, elements, star, eg);
@@ -123,10 +132,16 @@ pub fn smooth(
             }
             if accepted {
                 moved += 1;
+                next_active[v] = true;
+                for &k in &nbr {
+                    next_active[k as usize] = true;
+                }
             } else {
                 nodes[v] = old;
             }
         }
+        std::mem::swap(&mut active, &mut next_active);
+        next_active.iter_mut().for_each(|a| *a = false);
         stats.sweeps += 1;
         stats.moves += moved;
         if moved == 0 {

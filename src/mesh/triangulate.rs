@@ -69,11 +69,39 @@ pub fn triangulate(points: Vec<DVec2>, loop_sizes: &[usize]) -> Result<TriMesh> 
         }
     }
     let inside = classify(&tris, &constraints)?;
-    let tris = tris
+    let mut tris: Vec<[u32; 3]> = tris
         .into_iter()
         .zip(inside)
         .filter_map(|(t, keep)| keep.then_some(t))
         .collect();
+    let n_loop: usize = loop_sizes.iter().sum();
+    let mut used = vec![false; points.len()];
+    for t in &tris {
+        for &k in t {
+            used[k as usize] = true;
+        }
+    }
+    if let Some(k) = used[..n_loop].iter().position(|u| !u) {
+        return Err(Error::Internal(format!(
+            "loop node {k} is in no triangle of the domain"
+        )));
+    }
+    // An interior point that ended up outside (it should not) is dropped, not left as an
+    // orphan node.
+    if used.iter().any(|u| !u) {
+        let mut remap = vec![u32::MAX; points.len()];
+        let mut kept = Vec::with_capacity(points.len());
+        for (i, p) in points.iter().enumerate() {
+            if used[i] {
+                remap[i] = kept.len() as u32;
+                kept.push(*p);
+            }
+        }
+        for t in &mut tris {
+            *t = t.map(|k| remap[k as usize]);
+        }
+        return Ok(TriMesh { points: kept, tris });
+    }
     Ok(TriMesh { points, tris })
 }
 

@@ -1,0 +1,89 @@
+//! The quality gate after smoothing: a quad still outside the Table I angle limits is split
+//! into two triangles along a diagonal, but only when both triangles pass their own limits
+//! (angles 20..140 degrees, min_length, max_edge); otherwise the quad is kept as the lesser
+//! failure.
+
+use super::shape::{corner_angles_deg, max_edge, min_length, score};
+use super::{Element, NO_NODE};
+use glam::DVec2;
+
+/// Table I angle limits and size limits in Eg.
+const QUAD_MIN: f64 = 30.0;
+const QUAD_MAX: f64 = 150.0;
+const TRI_MIN: f64 = 20.0;
+const TRI_MAX: f64 = 140.0;
+
+fn angles_within(p: &[DVec2], lo: f64, hi: f64) -> bool {
+    let mut a = [0.0; 4];
+    let n = corner_angles_deg(p, &mut a);
+    a[..n].iter().all(|&x| x >= lo && x <= hi)
+}
+
+fn triangle_passes(p: &[DVec2; 3], eg: f64) -> bool {
+    (p[1] - p[0]).perp_dot(p[2] - p[0]) > 0.0
+        && angles_within(p, TRI_MIN, TRI_MAX)
+        && min_length(p) >= 0.5 * eg
+        && max_edge(p) <= 1.5 * eg
+}
+
+/// Splits failing quads of `elements` in place (new triangles replace the quad and are
+/// appended). Returns how many quads were split.
+pub fn split_failing_quads(nodes: &[DVec2], elements: &mut Vec<Element>, eg: f64) -> usize {
+    let mut split = 0;
+    let n = elements.len();
+    for ei in 0..n {
+        let e = elements[ei];
+        if e[3] == NO_NODE {
+            continue;
+        }
+        let p = e.map(|k| nodes[k as usize]);
+        if angles_within(&p, QUAD_MIN, QUAD_MAX) {
+            continue;
+        }
+        let mut best: Option<(f64, [Element; 2])> = None;
+        for d in 0..2 {
+            let (a, b, c, dd) = (d, d + 1, d + 2, (d + 3) % 4);
+            let t1 = [p[a], p[b], p[c]];
+            let t2 = [p[a], p[c], p[dd]];
+            if triangle_passes(&t1, eg) && triangle_passes(&t2, eg) {
+                let s = score(&t1, eg).min(score(&t2, eg));
+                if best.as_ref().map_or(true, |b| s > b.0) {
+                    best = Some((
+                        s,
+                        [[e[a], e[b], e[c], NO_NODE], [e[a], e[c], e[dd], NO_NODE]],
+                    ));
+                }
+            }
+        }
+        if let Some((_, [t1, t2])) = best {
+            elements[ei] = t1;
+            elements.push(t2);
+            split += 1;
+        }
+    }
+    split
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_kite_with_a_flat_corner_is_split_and_a_square_is_kept() {
+        let nodes = vec![
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, -0.05),
+            DVec2::new(2.0, 0.0),
+            DVec2::new(1.0, 1.2),
+            DVec2::new(0.0, 2.0),
+            DVec2::new(2.0, 2.0),
+        ];
+        // Quad 0-1-2-3 has a 174 degree corner at node 1.
+        let mut el = vec![[0, 1, 2, 3]];
+        assert_eq!(split_failing_quads(&nodes, &mut el, 1.2), 1);
+        assert_eq!(el.len(), 2);
+        assert!(el.iter().all(|e| e[3] == NO_NODE));
+        let mut sq = vec![[0, 2, 5, 4]];
+        assert_eq!(split_failing_quads(&nodes, &mut sq, 1.5), 0);
+    }
+}

@@ -1,0 +1,274 @@
+//! One paved row along every loop: a point offset into the domain from each loop node, so
+//! that after triangulation and recombination each loop segment carries a quad whose far
+//! side is the row. Crash analysts want these rows along free edges and around holes, and
+//! they move the lattice's ragged end off the boundary into the interior, where smoothing
+//! can even it out (row points are free nodes; loop nodes stay frozen).
+//!
+//! The offset is `depth` along the corner bisector, scaled so the point lies `depth` from
+//! both adjacent segments' lines. Corners sharper than [`MIN_CORNER_DEG`] get no row point
+//! (the corner takes a triangle or a wedge quad). A point is dropped when it would come
+//! closer than 0.9 depth to any loop segment (narrow parts, opposite sides), when its path
+//! from the loop passes near another segment, or when it lies within `min_spacing` of a
+//! row point kept before it (concave corners, neighbouring loops): first kept wins, in
+//! loop order, so the result is a function of the input alone.
+
+use super::placement::SegmentIndex;
+use glam::DVec2;
+
+/// Corners (interior angle, degrees) below this get no row point.
+pub const MIN_CORNER_DEG: f64 = 60.0;
+
+/// Row points of one face and the row polyline pieces between consecutive kept points.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Rows {
+    pub points: Vec<DVec2>,
+    /// Segments between consecutive kept row points of one loop (for keeping the lattice
+    /// off the row), plus a zero-length segment per isolated point.
+    pub segments: Vec<(DVec2, DVec2)>,
+}
+
+/// Whether the domain lies to the left of the loop as given: the outer loop is
+/// counter-clockwise (domain inside, left); a hole's domain is outside it.
+fn domain_on_left(points: &[DVec2], is_outer: bool) -> bool {
+    let ccw = crate::geom::polygon::signed_area(points) > 0.0;
+    if is_outer {
+        ccw
+    } else {
+        !ccw
+    }
+}
+
+/// The row at `depth` along each loop (`loops[0]` is the outer loop), points kept at least
+/// `min_spacing` apart (or 3/4 of the local loop spacing where that is finer) and
+/// consecutive row points at most `max_gap` apart.
+pub fn offset_rows(
+    loops: &[&[DVec2]],
+    index: &SegmentIndex,
+    depth: f64,
+    min_spacing: f64,
+    max_gap: f64,
+) -> Rows {
+    let mut rows = Rows::default();
+    let mut grid = PointGrid::new(loops, min_spacing);
+    for (li, lp) in loops.iter().enumerate() {
+        let n = lp.len();
+        let left = domain_on_left(lp, li == 0);
+        let mut kept: Vec<Option<DVec2>> = vec![None; n];
+        for i in 0..n {
+            let a = lp[(i + n - 1) % n];
+            let v = lp[i];
+            let b = lp[(i + 1) % n];
+            let t1 = (v - a).normalize_or_zero();
+            let t2 = (b - v).normalize_or_zero();
+            // Interior angle on the domain side.
+            let turn = t1.perp_dot(t2).atan2(t1.dot(t2)); // left turn positive
+            let interior = if left {
+                std::f64::consts::PI - turn
+            } else {
+                std::f64::consts::PI + turn
+            };
+            if interior.to_degrees() < MIN_CORNER_DEG {
+                continue;
+            }
+            let mut n_in = (t1 + t2).perp();
+            if n_in.length_squared() < 1e-24 {
+                continue;
+            }
+            n_in = n_in.normalize();
+            if !left {
+                n_in = -n_in;
+            }
+            let local = 0.5 * ((v - a).length() + (b - v).length());
+            let dist = depth / (0.5 * interior).sin();
+            let p = v + dist * n_in;
+            // Where the loop is finer than the row spacing, the row follows the loop's
+            // spacing: one row point per loop node, so each segment gets its quad.
+            let spacing = min_spacing.min(0.75 * local);
+            if !p.is_finite()
+                || index.any_within(p, 0.9 * depth)
+                || index.any_within(0.5 * (v + p), 0.49 * depth)
+                || grid.any_within(p, spacing)
+            {
+                continue;
+            }
+            grid.insert(p);
+            kept[i] = Some(p);
+            rows.points.push(p);
+        }
+        // Row pieces between consecutive kept points; a piece longer than `max_gap`
+        // (the row around a small hole is longer than the hole) gets evenly spaced extra
+        // points so no row edge exceeds it.
+        for i in 0..n {
+            let Some(p) = kept[i] else { continue };
+            match kept[(i + 1) % n] {
+                Some(q) if n > 1 => {
+                    let len = p.distance(q);
+                    let extra = (len / max_gap).ceil() as usize;
+                    let mut prev = p;
+                    for k in 1..extra {
+                        let m = p + (q - p) * (k as f64 / extra as f64);
+                        if !index.any_within(m, 0.9 * depth) && !grid.any_within(m, min_spacing) {
+                            grid.insert(m);
+                            rows.points.push(m);
+                            rows.segments.push((prev, m));
+                            prev = m;
+                        }
+                    }
+                    rows.segments.push((prev, q));
+                }
+                _ => {
+                    if kept[(i + n - 1) % n].is_none() {
+                        rows.segments.push((p, p));
+                    }
+                }
+            }
+        }
+    }
+    rows
+}
+
+/// Points binned on a uniform grid for "is any point closer than r" queries.
+struct PointGrid {
+    lo: DVec2,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    cells: Vec<Vec<DVec2>>,
+}
+
+impl PointGrid {
+    fn new(loops: &[&[DVec2]], cell: f64) -> PointGrid {
+        let mut lo = DVec2::splat(f64::INFINITY);
+        let mut hi = DVec2::splat(f64::NEG_INFINITY);
+        let mut count = 0usize;
+        for l in loops {
+            for &p in l.iter() {
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+            count += l.len();
+        }
+        if !lo.is_finite() {
+            lo = DVec2::ZERO;
+            hi = DVec2::ONE;
+        }
+        let ext = (hi - lo).max(DVec2::splat(1e-300));
+        let max_cells = (4 * count).max(16) as f64;
+        let mut cell = cell.max(1e-300);
+        if (ext.x / cell + 1.0) * (ext.y / cell + 1.0) > max_cells {
+            cell = (ext.x * ext.y / max_cells)
+                .sqrt()
+                .max(ext.x.max(ext.y) / max_cells);
+        }
+        let nx = (ext.x / cell) as usize + 1;
+        let ny = (ext.y / cell) as usize + 1;
+        PointGrid {
+            lo,
+            cell,
+            nx,
+            ny,
+            cells: vec![Vec::new(); nx * ny],
+        }
+    }
+
+    fn coord(&self, v: f64, lo: f64, n: usize) -> usize {
+        let c = ((v - lo) / self.cell).floor();
+        if c <= 0.0 {
+            0
+        } else {
+            (c as usize).min(n - 1)
+        }
+    }
+
+    fn insert(&mut self, p: DVec2) {
+        let x = self.coord(p.x, self.lo.x, self.nx);
+        let y = self.coord(p.y, self.lo.y, self.ny);
+        self.cells[y * self.nx + x].push(p);
+    }
+
+    fn any_within(&self, p: DVec2, r: f64) -> bool {
+        let x0 = self.coord(p.x - r, self.lo.x, self.nx);
+        let x1 = self.coord(p.x + r, self.lo.x, self.nx);
+        let y0 = self.coord(p.y - r, self.lo.y, self.ny);
+        let y1 = self.coord(p.y + r, self.lo.y, self.ny);
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                if self.cells[y * self.nx + x]
+                    .iter()
+                    .any(|q| q.distance_squared(p) < r * r)
+                {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn loop_segments(loops: &[&[DVec2]]) -> Vec<(DVec2, DVec2)> {
+        let mut s = Vec::new();
+        for l in loops {
+            for i in 0..l.len() {
+                s.push((l[i], l[(i + 1) % l.len()]));
+            }
+        }
+        s
+    }
+
+    #[test]
+    fn square_row_is_the_inner_ring() {
+        // 10 x 10 square, nodes every 1: the row at depth 1 is the ring of points at
+        // distance 1 from the sides, corners included (90 degrees >= 60).
+        let mut sq = Vec::new();
+        for i in 0..10 {
+            sq.push(DVec2::new(i as f64, 0.0));
+        }
+        for i in 0..10 {
+            sq.push(DVec2::new(10.0, i as f64));
+        }
+        for i in 0..10 {
+            sq.push(DVec2::new(10.0 - i as f64, 10.0));
+        }
+        for i in 0..10 {
+            sq.push(DVec2::new(0.0, 10.0 - i as f64));
+        }
+        let loops: [&[DVec2]; 1] = [&sq];
+        let idx = SegmentIndex::new(loop_segments(&loops), 1.0);
+        let rows = offset_rows(&loops, &idx, 1.0, 0.7, 1.4);
+        // Each side's end nodes next to a corner would land where the corner's own point
+        // goes: the first kept wins. The ring at distance 1 has 32 lattice positions.
+        assert_eq!(rows.points.len(), 32, "{:?}", rows.points);
+        for p in &rows.points {
+            let d = p.x.min(p.y).min(10.0 - p.x).min(10.0 - p.y);
+            assert!((d - 1.0).abs() < 1e-9, "{p}");
+        }
+    }
+
+    #[test]
+    fn hole_rows_point_away_from_the_hole() {
+        let outer = vec![
+            DVec2::new(-20.0, -20.0),
+            DVec2::new(20.0, -20.0),
+            DVec2::new(20.0, 20.0),
+            DVec2::new(-20.0, 20.0),
+        ];
+        for sign in [1.0, -1.0] {
+            let hole: Vec<DVec2> = (0..12)
+                .map(|i| {
+                    let a = sign * std::f64::consts::TAU * i as f64 / 12.0;
+                    4.0 * DVec2::new(a.cos(), a.sin())
+                })
+                .collect();
+            let loops: [&[DVec2]; 2] = [&outer, &hole];
+            let idx = SegmentIndex::new(loop_segments(&loops), 1.0);
+            let rows = offset_rows(&loops, &idx, 2.0, 1.4, 4.0);
+            let around: Vec<&DVec2> = rows.points.iter().filter(|p| p.length() < 10.0).collect();
+            assert_eq!(around.len(), 12);
+            assert!(around.iter().all(|p| p.length() > 5.9));
+        }
+    }
+}
