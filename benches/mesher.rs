@@ -263,7 +263,7 @@ fn main() {
             "{:>10} {:>10} {:>10} {:>9}",
             "target", "elements", "total_ms", "us/el"
         );
-        for target in [100.0, 1e3, 1e4, 1e5, 1e6] {
+        for target in [100.0f64, 1e3, 1e4, 1e5, 1e6] {
             let eg: f64 = (600_000.0 / target).sqrt();
             let domain = plate(eg);
             let params = MeshParams::new(eg);

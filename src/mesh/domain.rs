@@ -169,3 +169,21 @@ impl<'a> MeshParams<'a> {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mean_angle_of_a_field_is_taken_in_4_theta_space() {
+        let near_zero = |p: DVec2| FRAC_PI_2 + 0.02 * (p.x / 30.0).sin();
+        let pts: Vec<DVec2> = (0..200).map(|i| DVec2::new(i as f64, 0.0)).collect();
+        let m = Direction::Field(&near_zero).mean_angle(&pts);
+        let dev = m.min(FRAC_PI_2 - m);
+        assert!(dev < 0.02, "{m}");
+        // 0 and 90 degrees are one cross: their mean is not 45.
+        let split = |p: DVec2| if p.x < 100.0 { 0.0 } else { FRAC_PI_2 };
+        let m = Direction::Field(&split).mean_angle(&pts);
+        assert!(m.min(FRAC_PI_2 - m) < 1e-9, "{m}");
+    }
+}

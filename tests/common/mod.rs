@@ -1,0 +1,5 @@
+//! Helpers shared by the integration tests (and, by path, the benchmarks).
+#![allow(dead_code)]
+
+pub mod face_json;
+pub mod interim_quality;
