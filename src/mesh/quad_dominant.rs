@@ -122,9 +122,10 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
 
     let t = Instant::now();
     let mut tm = tm;
-    // Smoothing the triangles first makes more neighbouring pairs convex, which leaves
-    // recombination more quads to choose from (measured: 2.2 % -> 1.4 % triangles over
-    // the example faces, with fewer size failures).
+    // Smoothing the triangulation first makes more neighbouring pairs convex, which leaves
+    // recombination more quads to choose from. Measured over the example faces: 2.2 % ->
+    // 1.5 % triangles with fewer size failures; smoothing only the paved rows' points
+    // keeps the lattice more regular but leaves 2.0 % triangles.
     let t_pre = Instant::now();
     if params.recombine && params.presmooth_sweeps > 0 {
         let tris: Vec<super::Element> = tm
@@ -132,7 +133,8 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
             .iter()
             .map(|t| [t[0], t[1], t[2], NO_NODE])
             .collect();
-        smooth(&mut tm.points, &tris, frozen, eg, params.presmooth_sweeps);
+        let all = frozen..tm.points.len();
+        smooth(&mut tm.points, &tris, all, eg, params.presmooth_sweeps);
     }
     let presmooth_s = t_pre.elapsed().as_secs_f64();
     let elements = if params.recombine {
@@ -150,7 +152,8 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
     let t = Instant::now();
     let mut nodes = tm.points;
     let mut elements = elements;
-    stats.smooth = smooth(&mut nodes, &elements, frozen, eg, params.smoothing_sweeps);
+    let all = frozen..nodes.len();
+    stats.smooth = smooth(&mut nodes, &elements, all, eg, params.smoothing_sweeps);
     if params.recombine {
         stats.gate_splits = split_failing_quads(&nodes, &mut elements, eg);
     }

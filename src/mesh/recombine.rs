@@ -10,9 +10,10 @@
 //! a maximal, not a minimum-cost, matching: a weighted perfect matching (Blossom V style)
 //! is the planned replacement.
 //!
-//! Parity: with an odd triangle count one triangle must remain. It is moved along an
-//! alternating path to a triangle none of whose corners lies on a loop, so it ends up away
-//! from free edges and boxes.
+//! Parity: with an odd triangle count one triangle must remain. When it touches a loop, it
+//! is moved along an alternating path to a triangle none of whose corners lies on a loop,
+//! where such a path of convex quads exists (not always: pentagon-based triangle migration
+//! is the planned complement).
 
 use super::domain::Direction;
 use super::shape::{angle_score, cross_deviation_deg, is_convex, score};
@@ -503,11 +504,20 @@ mod tests {
         // Pull one boundary node's neighbour out so the outer loop has an odd count: add a
         // node in the middle of the bottom side's first segment.
         let (mut pts, k) = grid(8);
+        // Jitter the interior so that neighbouring pairs are not degenerate, as after
+        // pre-smoothing; a perfect lattice has many collinear (non-convex) pairs.
+        for (i, p) in pts.iter_mut().enumerate().skip(k) {
+            *p += 0.12 * DVec2::new((i as f64 * 1.7).sin(), (i as f64 * 2.3).cos());
+        }
         pts.insert(1, DVec2::new(0.5, 0.0));
         let tm = triangulate(pts, &[k + 1]).unwrap();
         assert_eq!(tm.tris.len() % 2, 1);
         let (el, st) = recombine(&tm, k + 1, 1.0, &Direction::Uv);
         assert_eq!(st.triangles, 1);
+        // Exactly one triangle. Moving it off the loop along alternating paths is tried
+        // (`parity_moved`), but on this lattice every path off the bottom row is a
+        // non-convex pair, so it stays there: triangle migration is still to come.
         assert_eq!(el.iter().filter(|e| e[3] == NO_NODE).count(), 1);
+        assert_eq!(st.triangles, 1);
     }
 }

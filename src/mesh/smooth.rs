@@ -1,7 +1,8 @@
 //! Guarded smoothing: each free node moves toward the mean of its edge neighbours
-//! (Laplacian), or half-way if the full step is refused, and a move is kept only if the
-//! worst element of its star gets no worse by [`score`] and every star element stays
-//! strictly convex by the exact predicate. Loop nodes never move.
+//! (Laplacian), or half-way if the full step is refused, and a move is kept only if its star
+//! improves by [`score`] (a better worst element, or the same worst and a better sum) and
+//! every star element stays strictly convex by the exact predicate. Stars already near
+//! ideal are not touched. Loop nodes never move.
 
 use super::shape::score;
 use super::{corners, Element};
@@ -41,6 +42,9 @@ impl Incidence {
     }
 }
 
+/// Stars whose worst element scores at least this are left alone.
+const GOOD_ENOUGH: f64 = 0.9;
+
 /// What smoothing did.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct SmoothStats {
@@ -53,14 +57,24 @@ fn element_pts(nodes: &[DVec2], e: &Element, buf: &mut Vec<DVec2>) {
     buf.extend(corners(e).iter().map(|&k| nodes[k as usize]));
 }
 
-fn star_min(nodes: &[DVec2], elements: &[Element], star: &[u32], eg: f64) -> f64 {
+/// The worst score of the star and the sum of its scores.
+fn star_min(nodes: &[DVec2], elements: &[Element], star: &[u32], eg: f64) -> (f64, f64) {
     let mut buf = Vec::with_capacity(4);
     let mut m = f64::INFINITY;
+    let mut sum = 0.0;
     for &ei in star {
         element_pts(nodes, &elements[ei as usize], &mut buf);
-        m = m.min(score(&buf, eg));
+        let s = score(&buf, eg);
+        m = m.min(s);
+        sum += s;
     }
-    m
+    (m, sum)
+}
+
+/// Better worst element, or the same worst element and a better star overall. Never "the
+/// same worst and a worse rest", which lets a regular lattice drift.
+fn improves(new: (f64, f64), old: (f64, f64)) -> bool {
+    new.0 > old.0 + 1e-9 || (new.0 >= old.0 - 1e-12 && new.1 > old.1 + 1e-9)
 }
 
 fn star_exactly_convex(nodes: &[DVec2], elements: &[Element], star: &[u32]) -> bool {
@@ -77,11 +91,12 @@ fn star_exactly_convex(nodes: &[DVec2], elements: &[Element], star: &[u32]) -> b
     })
 }
 
-/// Smooths nodes `frozen..` of `nodes` in place, `sweeps` Gauss-Seidel sweeps in index order.
+/// Smooths nodes `movable` of `nodes` in place (all others stay), `sweeps` Gauss-Seidel
+/// sweeps in index order.
 pub fn smooth(
     nodes: &mut [DVec2],
     elements: &[Element],
-    frozen: usize,
+    movable: std::ops::Range<usize>,
     eg: f64,
     sweeps: usize,
 ) -> SmoothStats {
@@ -94,7 +109,7 @@ pub fn smooth(
     let mut next_active = vec![false; nodes.len()];
     for _ in 0..sweeps {
         let mut moved = 0;
-        for v in frozen..nodes.len() {
+        for v in movable.clone() {
             if !active[v] {
                 continue;
             }
@@ -120,11 +135,16 @@ pub fn smooth(
                 continue;
             }
             let before = star_min(nodes, elements, star, eg);
+            // A star that is already near-ideal stays as it is: moving it could only trade
+            // its alignment and regularity for nothing (the lattice drifts otherwise).
+            if before.0 >= GOOD_ENOUGH {
+                continue;
+            }
             let mut accepted = false;
             for step in [1.0, 0.5] {
                 nodes[v] = old + step * (target - old);
                 if star_exactly_convex(nodes, elements, star)
-                    && star_min(nodes, elements, star, eg) >= before
+                    && improves(star_min(nodes, elements, star, eg), before)
                 {
                     accepted = true;
                     break;
@@ -181,7 +201,7 @@ mod tests {
                 el.push([id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y + 1)]);
             }
         }
-        let st = smooth(&mut nodes, &el, 8, 1.0, 10);
+        let st = smooth(&mut nodes, &el, 8..9, 1.0, 10);
         assert!(st.moves > 0);
         assert!(
             nodes[8].distance(DVec2::new(1.0, 1.0)) < 1e-6,
