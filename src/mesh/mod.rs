@@ -1,6 +1,7 @@
 //! The mesh a face becomes, and the checker every test runs on every mesh it makes.
 
 pub mod check;
+pub mod cleanup;
 pub mod domain;
 pub mod gate;
 pub mod paving;

@@ -6,13 +6,15 @@
 //! 2. triangulation: constrained Delaunay of loops plus points ([`super::triangulate`]);
 //! 3. recombination: the triangulation smoothed a little, then triangles paired into
 //!    quads ([`super::recombine`]);
-//! 4. smoothing: guarded, loop nodes frozen ([`super::smooth`]);
-//! 5. quality gate: quads still outside the angle limits split where both triangles pass
+//! 4. cleanup: triangles walked toward each other and merged ([`super::cleanup`]);
+//! 5. smoothing: guarded, loop nodes frozen ([`super::smooth`]);
+//! 6. quality gate: quads still outside the angle limits split where both triangles pass
 //!    ([`super::gate`]).
 //!
 //! Loop nodes come first in the mesh, outer loop then inner loops in input order, each
 //! exactly as given; interior nodes follow.
 
+use super::cleanup::migrate_triangles;
 use super::domain::{Domain, MeshParams};
 use super::gate::split_failing_quads;
 use super::paving::{offset_rows, Rows};
@@ -44,6 +46,8 @@ pub struct MeshStats {
     pub cdt_triangles: usize,
     pub recombine: RecombineStats,
     pub smooth: SmoothStats,
+    /// Triangle pairs walked together and merged by cleanup.
+    pub merged_triangle_pairs: usize,
     /// Quads outside the angle limits split by the quality gate.
     pub gate_splits: usize,
 }
@@ -152,6 +156,9 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
     let t = Instant::now();
     let mut nodes = tm.points;
     let mut elements = elements;
+    if params.recombine {
+        stats.merged_triangle_pairs = migrate_triangles(&nodes, &mut elements, frozen);
+    }
     let all = frozen..nodes.len();
     stats.smooth = smooth(&mut nodes, &elements, all, eg, params.smoothing_sweeps);
     if params.recombine {

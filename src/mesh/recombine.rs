@@ -16,7 +16,7 @@
 //! is the planned complement).
 
 use super::domain::Direction;
-use super::shape::{angle_score, cross_deviation_deg, is_convex, score};
+use super::shape::{angle_score, cross_deviation_deg, frozen_corners_ok, is_convex, score};
 use super::triangulate::TriMesh;
 use super::{Element, NO_NODE};
 use std::collections::VecDeque;
@@ -78,7 +78,7 @@ pub fn recombine(
         let d = tm.tris[u as usize][(ku + 2) % 3];
         let quad = [a, d, b, c];
         let qp = quad.map(|n| pts[n as usize]);
-        if !is_convex(&qp) {
+        if !is_convex(&qp) || !frozen_corners_ok(&quad, &qp, frozen) {
             continue;
         }
         let good = angle_score(&qp) > 1.0 / 3.0;

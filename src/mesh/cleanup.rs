@@ -1,0 +1,352 @@
+//! Topological cleanup after recombination: triangle migration. A triangle and a quad
+//! sharing an edge form a pentagon, which splits into a quad and a triangle in five ways;
+//! choosing the split whose triangle lies on the far side moves the triangle one element
+//! along. Two triangles are walked toward each other this way along the shortest element
+//! path between them, and merged into one quad when they meet. A walk is kept only if every
+//! quad it makes is strictly convex (exact predicate) and the final pair forms a convex
+//! quad; otherwise every element it touched is restored.
+
+use super::shape::{angle_score, frozen_corners_ok};
+use super::{corner_count, Element, NO_NODE};
+use crate::geom::predicates::orient;
+use glam::DVec2;
+use std::collections::{HashMap, VecDeque};
+
+/// Longest element path a walk may take.
+const MAX_PATH: usize = 8;
+
+const NONE: u32 = u32::MAX;
+
+fn key(a: u32, b: u32) -> (u32, u32) {
+    (a.min(b), a.max(b))
+}
+
+/// Edge -> the (up to two) elements using it. Looked up only, never iterated, so the hash
+/// order cannot influence the result.
+struct EdgeMap(HashMap<(u32, u32), [u32; 2]>);
+
+impl EdgeMap {
+    fn add(&mut self, id: u32, e: &Element) {
+        let n = corner_count(e);
+        for k in 0..n {
+            let s = self.0.entry(key(e[k], e[(k + 1) % n])).or_insert([NONE; 2]);
+            if s[0] == NONE {
+                s[0] = id;
+            } else {
+                s[1] = id;
+            }
+        }
+    }
+
+    fn remove(&mut self, id: u32, e: &Element) {
+        let n = corner_count(e);
+        for k in 0..n {
+            let kk = key(e[k], e[(k + 1) % n]);
+            if let Some(s) = self.0.get_mut(&kk) {
+                if s[0] == id {
+                    s[0] = s[1];
+                    s[1] = NONE;
+                } else if s[1] == id {
+                    s[1] = NONE;
+                }
+                if s[0] == NONE {
+                    self.0.remove(&kk);
+                }
+            }
+        }
+    }
+
+    fn other(&self, a: u32, b: u32, id: u32) -> u32 {
+        match self.0.get(&key(a, b)) {
+            Some(s) if s[0] == id => s[1],
+            Some(s) if s[1] == id => s[0],
+            _ => NONE,
+        }
+    }
+}
+
+fn convex(nodes: &[DVec2], c: &[u32]) -> bool {
+    let m = c.len();
+    (0..m).all(|k| {
+        orient(
+            nodes[c[k] as usize],
+            nodes[c[(k + 1) % m] as usize],
+            nodes[c[(k + 2) % m] as usize],
+        ) > 0
+    })
+}
+
+/// Whether two triangles' union `p` (4 corners) makes an acceptable quad.
+fn mergeable(nodes: &[DVec2], p: &[u32], frozen: usize) -> bool {
+    quad_ok(nodes, &[p[0], p[1], p[2], p[3]], frozen)
+}
+
+/// A quad cleanup may create: strictly convex, and no corner fixed outside the limits.
+fn quad_ok(nodes: &[DVec2], q: &[u32; 4], frozen: usize) -> bool {
+    let pts = q.map(|k| nodes[k as usize]);
+    convex(nodes, q) && angle_score(&pts) > 0.0 && frozen_corners_ok(q, &pts, frozen)
+}
+
+/// The union of triangle `t` and element `q` across their shared edge, counter-clockwise,
+/// starting after the shared edge on the triangle's side: for a triangle [u, v, w] sharing
+/// (u, v), [v, w, u, then q's other corners].
+fn union(t: &Element, q: &Element) -> Option<Vec<u32>> {
+    let tn = corner_count(t);
+    let qn = corner_count(q);
+    for i in 0..tn {
+        let (u, v) = (t[i], t[(i + 1) % tn]);
+        if let Some(j) = (0..qn).find(|&j| q[j] == v && q[(j + 1) % qn] == u) {
+            let mut p = Vec::with_capacity(tn + qn - 2);
+            for k in 0..tn {
+                p.push(t[(i + 1 + k) % tn]);
+            }
+            for k in 0..qn - 2 {
+                p.push(q[(j + 2 + k) % qn]);
+            }
+            return Some(p);
+        }
+    }
+    None
+}
+
+/// Walks triangles toward each other and merges them. Returns the number of merges; the
+/// elements vector is compacted (merged-away triangles removed).
+pub fn migrate_triangles(nodes: &[DVec2], elements: &mut Vec<Element>, frozen: usize) -> usize {
+    let mut map = EdgeMap(HashMap::with_capacity(elements.len() * 3));
+    for (i, e) in elements.iter().enumerate() {
+        map.add(i as u32, e);
+    }
+    let mut removed = vec![false; elements.len()];
+    let mut merges = 0;
+    let tris: Vec<u32> = (0..elements.len() as u32)
+        .filter(|&i| elements[i as usize][3] == NO_NODE)
+        .collect();
+    let mut alive_tri = vec![false; elements.len()];
+    for &t in &tris {
+        alive_tri[t as usize] = true;
+    }
+    for &start in &tris {
+        if !alive_tri[start as usize] {
+            continue;
+        }
+        let Some(path) = path_to_triangle(start, elements, &map, &alive_tri) else {
+            continue;
+        };
+        let goal = *path.last().unwrap();
+        let mut undo: Vec<(u32, Element)> = Vec::new();
+        let ok = walk(nodes, elements, &mut map, &path, &mut undo, frozen);
+        if let Some(t) = ok {
+            // Triangle now at slot t, adjacent to the goal triangle.
+            let (et, eg) = (elements[t as usize], elements[goal as usize]);
+            if let Some(p) = union(&et, &eg) {
+                if p.len() == 4 && mergeable(nodes, &p, frozen) {
+                    map.remove(t, &et);
+                    map.remove(goal, &eg);
+                    elements[t as usize] = [p[0], p[1], p[2], p[3]];
+                    map.add(t, &elements[t as usize]);
+                    removed[goal as usize] = true;
+                    alive_tri[start as usize] = false;
+                    alive_tri[t as usize] = false;
+                    alive_tri[goal as usize] = false;
+                    merges += 1;
+                    continue;
+                }
+            }
+        }
+        // Restore, newest first.
+        for (slot, old) in undo.into_iter().rev() {
+            map.remove(slot, &elements[slot as usize]);
+            elements[slot as usize] = old;
+            map.add(slot, &old);
+        }
+    }
+    if merges > 0 {
+        let mut k = 0;
+        elements.retain(|_| {
+            let keep = !removed[k];
+            k += 1;
+            keep
+        });
+    }
+    merges
+}
+
+/// Shortest element path (by shared edges) from triangle `start` through quads to another
+/// live triangle, at most MAX_PATH long; returns [start, quads..., goal].
+fn path_to_triangle(
+    start: u32,
+    elements: &[Element],
+    map: &EdgeMap,
+    alive_tri: &[bool],
+) -> Option<Vec<u32>> {
+    let mut prev: HashMap<u32, u32> = HashMap::new();
+    let mut queue = VecDeque::new();
+    queue.push_back((start, 0usize));
+    prev.insert(start, NONE);
+    while let Some((x, d)) = queue.pop_front() {
+        if d >= MAX_PATH {
+            continue;
+        }
+        let e = elements[x as usize];
+        let n = corner_count(&e);
+        for k in 0..n {
+            let y = map.other(e[k], e[(k + 1) % n], x);
+            if y == NONE || prev.contains_key(&y) {
+                continue;
+            }
+            prev.insert(y, x);
+            if alive_tri[y as usize] {
+                let mut path = vec![y];
+                let mut c = x;
+                while c != NONE {
+                    path.push(c);
+                    c = prev[&c];
+                }
+                path.reverse();
+                return Some(path);
+            }
+            if elements[y as usize][3] != NO_NODE {
+                queue.push_back((y, d + 1));
+            }
+        }
+    }
+    None
+}
+
+/// Moves the triangle at path[0] through the quads path[1..len-1]; returns the slot the
+/// triangle ends in (adjacent to the last path element), or None if a step is invalid.
+fn walk(
+    nodes: &[DVec2],
+    elements: &mut [Element],
+    map: &mut EdgeMap,
+    path: &[u32],
+    undo: &mut Vec<(u32, Element)>,
+    frozen: usize,
+) -> Option<u32> {
+    let mut t = path[0];
+    for w in 1..path.len() - 1 {
+        let q = path[w];
+        let next = path[w + 1];
+        let (et, eq) = (elements[t as usize], elements[q as usize]);
+        let p = union(&et, &eq)?;
+        if p.len() != 5 {
+            return None;
+        }
+        // The pentagon edge shared with `next`.
+        let k = (0..5).find(|&k| map.other(p[k], p[(k + 1) % 5], q) == next)?;
+        let mut best: Option<(f64, Element, Element)> = None;
+        for tri_start in [(k + 4) % 5, k] {
+            let tri = [p[tri_start], p[(tri_start + 1) % 5], p[(tri_start + 2) % 5]];
+            let quad = [
+                p[(tri_start + 2) % 5],
+                p[(tri_start + 3) % 5],
+                p[(tri_start + 4) % 5],
+                p[tri_start],
+            ];
+            if !convex(nodes, &tri) || !quad_ok(nodes, &quad, frozen) {
+                continue;
+            }
+            let qp = quad.map(|n| nodes[n as usize]);
+            let s = angle_score(&qp);
+            // The last step must leave a triangle that merges with the goal.
+            if w + 2 == path.len() {
+                let tri_el = [tri[0], tri[1], tri[2], NO_NODE];
+                let goal = elements[next as usize];
+                if !union(&tri_el, &goal)
+                    .is_some_and(|m| m.len() == 4 && mergeable(nodes, &m, frozen))
+                {
+                    continue;
+                }
+            }
+            if best.as_ref().map_or(true, |b| s > b.0) {
+                best = Some((s, [tri[0], tri[1], tri[2], NO_NODE], quad));
+            }
+        }
+        let (_, tri, quad) = best?;
+        undo.push((t, et));
+        undo.push((q, eq));
+        map.remove(t, &et);
+        map.remove(q, &eq);
+        // The triangle moves into the quad's slot, the quad into the triangle's.
+        elements[q as usize] = tri;
+        elements[t as usize] = quad;
+        map.add(q, &tri);
+        map.add(t, &quad);
+        t = q;
+    }
+    Some(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_triangles_three_quads_apart_merge() {
+        // A 5 x 1 strip of unit squares; the first and last split into triangles.
+        let mut nodes = Vec::new();
+        for x in 0..=5 {
+            nodes.push(DVec2::new(x as f64, 0.0));
+        }
+        for x in 0..=5 {
+            nodes.push(DVec2::new(x as f64, 1.0));
+        }
+        let (b, t) = (|x: u32| x, |x: u32| x + 6);
+        let mut el: Vec<Element> = Vec::new();
+        el.push([b(0), b(1), t(1), NO_NODE]);
+        el.push([b(0), t(1), t(0), NO_NODE]);
+        for x in 1..4 {
+            el.push([b(x), b(x + 1), t(x + 1), t(x)]);
+        }
+        el.push([b(4), b(5), t(5), NO_NODE]);
+        el.push([b(4), t(5), t(4), NO_NODE]);
+        // Four triangles: two pairs merge, directly or after a walk.
+        let merges = migrate_triangles(&nodes, &mut el, 0);
+        assert_eq!(merges, 2);
+        assert!(el.iter().all(|e| e[3] != NO_NODE), "{el:?}");
+        assert_eq!(el.len(), 5);
+    }
+
+    #[test]
+    fn pentagon_of_a_triangle_and_a_quad() {
+        let t: Element = [0, 1, 2, NO_NODE];
+        let q: Element = [1, 3, 4, 2];
+        assert_eq!(union(&t, &q).unwrap(), vec![2, 0, 1, 3, 4]);
+    }
+
+    #[test]
+    fn a_triangle_walks_through_quads_to_meet_another() {
+        // A strip over x in [0, 6] with one triangle at each end and quads between (top
+        // nodes t1 and t5 unused). The bottom zigzags a little so that no three nodes are
+        // collinear, as in a smoothed mesh.
+        let mut nodes = Vec::new();
+        for x in 0..=6 {
+            nodes.push(DVec2::new(x as f64, if x % 2 == 1 { -0.15 } else { 0.0 }));
+        }
+        for x in 0..=6 {
+            nodes.push(DVec2::new(x as f64, 1.0));
+        }
+        let (b, t) = (|x: u32| x, |x: u32| x + 7);
+        let mut el: Vec<Element> = vec![[b(0), b(1), t(0), NO_NODE], [b(1), b(2), t(2), t(0)]];
+        for x in 2..4 {
+            el.push([b(x), b(x + 1), t(x + 1), t(x)]);
+        }
+        el.push([b(4), b(5), t(6), t(4)]);
+        el.push([b(5), b(6), t(6), NO_NODE]);
+        assert!(el.iter().all(|e| convex(&nodes, &e[..corner_count(e)])));
+        let area: f64 = el.iter().map(|e| element_area(&nodes, e)).sum();
+        let merges = migrate_triangles(&nodes, &mut el, 0);
+        assert_eq!(merges, 1, "{el:?}");
+        assert_eq!(el.len(), 5);
+        assert!(el.iter().all(|e| e[3] != NO_NODE));
+        let after: f64 = el.iter().map(|e| element_area(&nodes, e)).sum();
+        assert!((after - area).abs() < 1e-12);
+        assert!(el.iter().all(|e| convex(&nodes, &e[..])));
+    }
+
+    fn element_area(nodes: &[DVec2], e: &Element) -> f64 {
+        let c = &e[..corner_count(e)];
+        let pts: Vec<DVec2> = c.iter().map(|&k| nodes[k as usize]).collect();
+        crate::geom::polygon::signed_area(&pts)
+    }
+}
