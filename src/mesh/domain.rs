@@ -116,6 +116,9 @@ pub struct MeshParams<'a> {
     pub paved_row: bool,
     pub row_depth: f64,
     pub row_gap: f64,
+    /// Mesh a hole-free four-sided face with equal opposite side counts by transfinite
+    /// interpolation (all quads) instead ([`super::transfinite`]).
+    pub transfinite: bool,
     /// Recombine triangles into quads; `false` gives the triangulation itself (the
     /// background mesh of the cross field).
     pub recombine: bool,
@@ -134,6 +137,7 @@ impl<'a> MeshParams<'a> {
             paved_row: true,
             row_depth: 1.0,
             row_gap: 0.7,
+            transfinite: true,
             recombine: true,
             presmooth_sweeps: 3,
             smoothing_sweeps: 8,

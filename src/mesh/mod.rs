@@ -10,6 +10,7 @@ pub mod quad_dominant;
 pub mod recombine;
 pub mod shape;
 pub mod smooth;
+pub mod transfinite;
 pub mod triangulate;
 
 pub use domain::{Direction, Domain, MeshParams};

@@ -11,6 +11,9 @@
 //! 6. quality gate: quads still outside the angle limits split where both triangles pass
 //!    ([`super::gate`]).
 //!
+//! A map-meshable face (no holes, four logical sides, equal opposite counts) goes to the
+//! transfinite mesher instead ([`super::transfinite`]).
+//!
 //! Loop nodes come first in the mesh, outer loop then inner loops in input order, each
 //! exactly as given; interior nodes follow.
 
@@ -21,6 +24,7 @@ use super::paving::{offset_rows, Rows};
 use super::placement::{lattice_points, SegmentIndex};
 use super::recombine::{recombine, RecombineStats};
 use super::smooth::{smooth, SmoothStats};
+use super::transfinite::transfinite_mesh;
 use super::triangulate::triangulate;
 use super::{Mesh, NO_NODE};
 use crate::error::{Error, Result};
@@ -46,6 +50,8 @@ pub struct MeshStats {
     pub cdt_triangles: usize,
     pub recombine: RecombineStats,
     pub smooth: SmoothStats,
+    /// The face was map-meshable and got the transfinite grid (the other figures are 0).
+    pub transfinite: bool,
     /// Triangle pairs walked together and merged by cleanup.
     pub merged_triangle_pairs: usize,
     /// Quads outside the angle limits split by the quality gate.
@@ -76,6 +82,16 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
         return Err(Error::MeshingFailed(format!(
             "{frozen} loop nodes do not fit 32-bit node indices"
         )));
+    }
+    if params.transfinite && params.recombine && domain.inner.is_empty() {
+        if let Some(mut mesh) = transfinite_mesh(&domain.outer, eg) {
+            mesh.name = domain.name.clone();
+            stats.loop_nodes = frozen;
+            stats.interior_points = mesh.nodes.len() - frozen;
+            stats.transfinite = true;
+            times.total_s = t_start.elapsed().as_secs_f64();
+            return Ok(MeshOutcome { mesh, stats, times });
+        }
     }
     let samples: Vec<glam::DVec2> = loops.iter().flat_map(|l| l.iter().copied()).collect();
     let theta = params.direction.mean_angle(&samples);
@@ -243,6 +259,25 @@ mod tests {
         let b = mesh_domain(&domain, &p).unwrap();
         check_mesh(&domain.to_face(4.0), &a.mesh).unwrap();
         assert_eq!(a.mesh, b.mesh);
+    }
+
+    #[test]
+    fn a_rectangle_goes_to_the_transfinite_mesher() {
+        let domain = Domain {
+            name: "rect".into(),
+            outer: rect(30.0, 20.0, 2.5),
+            inner: vec![],
+        };
+        let out = mesh_domain(&domain, &MeshParams::new(2.5)).unwrap();
+        check_mesh(&domain.to_face(2.5), &out.mesh).unwrap();
+        assert!(out.stats.transfinite);
+        assert_eq!(out.mesh.triangle_count(), 0);
+        assert_eq!(out.mesh.elements.len(), 12 * 8);
+        let mut p = MeshParams::new(2.5);
+        p.transfinite = false;
+        let free = mesh_domain(&domain, &p).unwrap();
+        assert!(!free.stats.transfinite);
+        check_mesh(&domain.to_face(2.5), &free.mesh).unwrap();
     }
 
     #[test]
