@@ -67,14 +67,48 @@ pub fn max_edge(pts: &[DVec2]) -> f64 {
 /// -1 marks an inverted or concave element. Taking the minimum of the terms makes the
 /// search fix whichever limit is closest to failing.
 pub fn score(pts: &[DVec2], eg: f64) -> f64 {
-    if !is_convex(pts) {
-        return -1.0;
+    // One pass with one inverse trigonometric call per element: smoothing evaluates this
+    // for every star it tries, so it is the mesher's hottest function. Equal to the
+    // composition of is_convex, angle_score, min_length and max_edge (tested).
+    let n = pts.len();
+    let mut e = [DVec2::ZERO; 4];
+    let mut len = [0.0; 4];
+    for k in 0..n {
+        e[k] = pts[(k + 1) % n] - pts[k];
+        len[k] = e[k].length();
     }
-    let l = min_length(pts) / eg;
+    let mut cmin = f64::INFINITY;
+    let mut cmax = f64::NEG_INFINITY;
+    for k in 0..n {
+        let (a, b) = (e[(k + n - 1) % n], e[k]);
+        let cross = a.perp_dot(b);
+        if cross <= 1e-12 * a.length_squared().max(b.length_squared()) {
+            return -1.0;
+        }
+        // Cosine of the interior angle at corner k, between -a and b.
+        let c = -a.dot(b) / (len[(k + n - 1) % n] * len[k]);
+        cmin = cmin.min(c);
+        cmax = cmax.max(c);
+    }
+    let angle_term = if n == 4 {
+        // The corner furthest from 90 degrees has the largest |cos|.
+        let m = cmax.max(-cmin).min(1.0);
+        1.0 - m.asin().to_degrees() / 90.0
+    } else {
+        let lo = cmax.clamp(-1.0, 1.0).acos().to_degrees();
+        let hi = cmin.clamp(-1.0, 1.0).acos().to_degrees();
+        (1.0 - (60.0 - lo).max(0.0) / 60.0).min(1.0 - (hi - 60.0).max(0.0) / 120.0)
+    };
+    let longest = len[..n].iter().cloned().fold(0.0, f64::max);
+    let a = area(pts);
+    let l = if n == 4 {
+        a / pts[0].distance(pts[2]).max(pts[1].distance(pts[3]))
+    } else {
+        2.0 * a / longest
+    } / eg;
     let size_term = (1.0 / 3.0 + (l - 0.5) / 0.2 * (2.0 / 3.0)).min(1.0);
-    let m = max_edge(pts) / eg;
-    let edge_term = (1.0 / 3.0 + (1.5 - m) / 0.3 * (2.0 / 3.0)).min(1.0);
-    angle_score(pts).min(size_term).min(edge_term)
+    let edge_term = (1.0 / 3.0 + (1.5 - longest / eg) / 0.3 * (2.0 / 3.0)).min(1.0);
+    angle_term.min(size_term).min(edge_term)
 }
 
 /// The angle term of [`score`] alone: 1 for right-angled quads and equilateral triangles,
@@ -151,6 +185,46 @@ mod tests {
         assert!((score(&t, 1.0) - 1.0).abs() < 1e-9);
         let r = [t[0], t[2], t[1]];
         assert_eq!(score(&r, 1.0), -1.0);
+    }
+
+    /// The composition `score` stands for.
+    fn score_reference(pts: &[DVec2], eg: f64) -> f64 {
+        if !is_convex(pts) {
+            return -1.0;
+        }
+        let l = min_length(pts) / eg;
+        let size_term = (1.0 / 3.0 + (l - 0.5) / 0.2 * (2.0 / 3.0)).min(1.0);
+        let m = max_edge(pts) / eg;
+        let edge_term = (1.0 / 3.0 + (1.5 - m) / 0.3 * (2.0 / 3.0)).min(1.0);
+        angle_score(pts).min(size_term).min(edge_term)
+    }
+
+    #[test]
+    fn fast_score_equals_its_definition() {
+        let mut seed = 12345u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for i in 0..2000 {
+            let n = if i % 3 == 0 { 3 } else { 4 };
+            let base = [p(0., 0.), p(1., 0.), p(1., 1.), p(0., 1.)];
+            let pts: Vec<DVec2> = (0..n)
+                .map(|k| {
+                    let b = if n == 3 {
+                        [p(0., 0.), p(1., 0.), p(0.5, 0.9)][k]
+                    } else {
+                        base[k]
+                    };
+                    b + 0.6 * DVec2::new(rnd() - 0.5, rnd() - 0.5)
+                })
+                .collect();
+            let eg = 0.5 + rnd();
+            let (a, b) = (score(&pts, eg), score_reference(&pts, eg));
+            assert!((a - b).abs() < 1e-9, "{pts:?}: {a} vs {b}");
+        }
     }
 
     #[test]

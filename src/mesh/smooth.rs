@@ -57,14 +57,23 @@ fn element_pts(nodes: &[DVec2], e: &Element, buf: &mut Vec<DVec2>) {
     buf.extend(corners(e).iter().map(|&k| nodes[k as usize]));
 }
 
-/// The worst score of the star and the sum of its scores.
-fn star_min(nodes: &[DVec2], elements: &[Element], star: &[u32], eg: f64) -> (f64, f64) {
+/// The worst score of the star and the sum of its scores; each element's score is left in
+/// `out`, in star order.
+fn star_scores(
+    nodes: &[DVec2],
+    elements: &[Element],
+    star: &[u32],
+    eg: f64,
+    out: &mut Vec<f64>,
+) -> (f64, f64) {
     let mut buf = Vec::with_capacity(4);
     let mut m = f64::INFINITY;
     let mut sum = 0.0;
+    out.clear();
     for &ei in star {
         element_pts(nodes, &elements[ei as usize], &mut buf);
         let s = score(&buf, eg);
+        out.push(s);
         m = m.min(s);
         sum += s;
     }
@@ -106,6 +115,16 @@ pub fn smooth(
     // Only nodes with a neighbour that moved in the last sweep can gain anything: later
     // sweeps cost what changed, not the mesh size.
     let mut active = vec![true; nodes.len()];
+    // Element scores, kept current as nodes move, so a node's "before" costs nothing.
+    let mut buf = Vec::with_capacity(4);
+    let mut cache: Vec<f64> = elements
+        .iter()
+        .map(|e| {
+            element_pts(nodes, e, &mut buf);
+            score(&buf, eg)
+        })
+        .collect();
+    let mut fresh: Vec<f64> = Vec::new();
     let mut next_active = vec![false; nodes.len()];
     for _ in 0..sweeps {
         let mut moved = 0;
@@ -134,7 +153,10 @@ pub fn smooth(
             if target.distance_squared(old) <= (1e-4 * eg) * (1e-4 * eg) {
                 continue;
             }
-            let before = star_min(nodes, elements, star, eg);
+            let before = star
+                .iter()
+                .map(|&e| cache[e as usize])
+                .fold((f64::INFINITY, 0.0), |(m, t), x| (m.min(x), t + x));
             // A star that is already near-ideal stays as it is: moving it could only trade
             // its alignment and regularity for nothing (the lattice drifts otherwise).
             if before.0 >= GOOD_ENOUGH {
@@ -144,13 +166,16 @@ pub fn smooth(
             for step in [1.0, 0.5] {
                 nodes[v] = old + step * (target - old);
                 if star_exactly_convex(nodes, elements, star)
-                    && improves(star_min(nodes, elements, star, eg), before)
+                    && improves(star_scores(nodes, elements, star, eg, &mut fresh), before)
                 {
                     accepted = true;
                     break;
                 }
             }
             if accepted {
+                for (&e, &x) in star.iter().zip(&fresh) {
+                    cache[e as usize] = x;
+                }
                 moved += 1;
                 next_active[v] = true;
                 for &k in &nbr {
