@@ -2,8 +2,8 @@
 //! graph (triangles are its vertices, interior edges whose two triangles form an acceptable
 //! quad are its edges).
 //!
-//! This version is greedy by cost (best quads first) over quads within the angle limits,
-//! then repairs the matching by augmenting paths (Edmonds' search with blossom
+//! This version is greedy by cost (best quads first) over quads within the Table I limits
+//! (angles, min_length, max_edge: [`score`] above 1/3), then repairs the matching by augmenting paths (Edmonds' search with blossom
 //! contraction): first over quads within the limits, then over any convex quad, which
 //! smoothing and the quality gate deal with afterwards. Each search is bounded so the phase
 //! stays near-linear; a triangle no bounded search can pair stays a triangle. The result is
@@ -62,7 +62,7 @@ pub fn recombine(
         }
     }
     half.sort_unstable();
-    // (cost, t, u, quad, within the angle limits)
+    // (cost, t, u, quad, within the Table I limits)
     let mut cands: Vec<(f64, u32, u32, [u32; 4], bool)> = Vec::new();
     let mut i = 0;
     while i + 1 < half.len() {
@@ -81,7 +81,7 @@ pub fn recombine(
         if !is_convex(&qp) || !frozen_corners_ok(&quad, &qp, frozen) {
             continue;
         }
-        let good = angle_score(&qp) > 1.0 / 3.0;
+        let good = score(&qp, eg) > 1.0 / 3.0;
         let centre = 0.25 * (qp[0] + qp[1] + qp[2] + qp[3]);
         let theta = dir.angle_at(centre);
         let dev: f64 = (0..4)
@@ -94,7 +94,7 @@ pub fn recombine(
     cands.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
 
     // Dual adjacency in cost order (best first), so the searches below prefer good quads
-    // when they have a choice: once over quads within the angle limits, once over every
+    // when they have a choice: once over quads within the Table I limits, once over every
     // convex quad (smoothing and the quality gate deal with those afterwards).
     let (good_start, good_adj) = dual_adjacency(nt, cands.iter().filter(|c| c.4));
     let (all_start, all_adj) = dual_adjacency(nt, cands.iter());
