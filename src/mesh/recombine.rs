@@ -16,7 +16,7 @@
 //! is the planned complement).
 
 use super::domain::Direction;
-use super::shape::{angle_score, cross_deviation_deg, frozen_corners_ok, is_convex, score};
+use super::shape::{cross_deviation_deg, frozen_corners_ok, is_convex, score};
 use super::triangulate::TriMesh;
 use super::{Element, NO_NODE};
 use std::collections::VecDeque;

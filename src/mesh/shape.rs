@@ -145,6 +145,21 @@ pub fn cross_deviation_deg(dir: DVec2, cross_angle: f64) -> f64 {
     r.min(q - r).to_degrees()
 }
 
+/// Whether every corner of the quad `q` (node ids, corners `pts`) that smoothing can never
+/// change, because the corner node and both its neighbours are frozen (ids below
+/// `frozen`), lies within the Table I quad angle limits. Such a corner (two loop segments
+/// folded into one quad side, at ~180 degrees) would fail for good.
+pub fn frozen_corners_ok(q: &[u32; 4], pts: &[DVec2; 4], frozen: usize) -> bool {
+    let mut ang = [0.0; 4];
+    corner_angles_deg(pts, &mut ang);
+    (0..4).all(|k| {
+        let fixed = [q[(k + 3) % 4], q[k], q[(k + 1) % 4]]
+            .iter()
+            .all(|&n| (n as usize) < frozen);
+        !fixed || (30.0..=150.0).contains(&ang[k])
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -234,19 +249,4 @@ mod tests {
         assert!((cross_deviation_deg(p(1., 1.), 0.0) - 45.0).abs() < 1e-12);
         assert!((cross_deviation_deg(p(1., 0.), 100f64.to_radians()) - 10.0).abs() < 1e-9);
     }
-}
-
-/// Whether every corner of the quad `q` (node ids, corners `pts`) that smoothing can never
-/// change, because the corner node and both its neighbours are frozen (ids below
-/// `frozen`), lies within the Table I quad angle limits. Such a corner (two loop segments
-/// folded into one quad side, at ~180 degrees) would fail for good.
-pub fn frozen_corners_ok(q: &[u32; 4], pts: &[DVec2; 4], frozen: usize) -> bool {
-    let mut ang = [0.0; 4];
-    corner_angles_deg(pts, &mut ang);
-    (0..4).all(|k| {
-        let fixed = [q[(k + 3) % 4], q[k], q[(k + 1) % 4]]
-            .iter()
-            .all(|&n| (n as usize) < frozen);
-        !fixed || (30.0..=150.0).contains(&ang[k])
-    })
 }
