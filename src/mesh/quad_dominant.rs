@@ -7,7 +7,8 @@
 //! 3. recombination: the triangulation smoothed a little, then triangles paired into
 //!    quads ([`super::recombine`]);
 //! 4. cleanup: triangles walked toward each other and merged ([`super::cleanup`]);
-//! 5. smoothing: guarded, loop nodes frozen ([`super::smooth`]);
+//! 5. smoothing: guarded, loop nodes frozen, then a local max-min search on the nodes of
+//!    elements still failing ([`super::smooth`]);
 //! 6. quality gate: quads still outside the angle limits split where both triangles pass
 //!    ([`super::gate`]).
 //!
@@ -23,7 +24,7 @@ use super::gate::split_failing_quads;
 use super::paving::{offset_rows, Rows};
 use super::placement::{lattice_points, SegmentIndex};
 use super::recombine::{recombine, RecombineStats};
-use super::smooth::{smooth, SmoothStats};
+use super::smooth::{optimize_failing, smooth, SmoothStats};
 use super::transfinite::transfinite_mesh;
 use super::triangulate::triangulate;
 use super::{Mesh, NO_NODE};
@@ -54,6 +55,8 @@ pub struct MeshStats {
     pub transfinite: bool,
     /// Triangle pairs walked together and merged by cleanup.
     pub merged_triangle_pairs: usize,
+    /// Nodes of failing elements moved by the local max-min optimisation.
+    pub optimized_nodes: usize,
     /// Quads outside the angle limits split by the quality gate.
     pub gate_splits: usize,
 }
@@ -178,6 +181,8 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
     let all = frozen..nodes.len();
     stats.smooth = smooth(&mut nodes, &elements, all, eg, params.smoothing_sweeps);
     if params.recombine {
+        let free = frozen..nodes.len();
+        stats.optimized_nodes = optimize_failing(&mut nodes, &elements, free, eg, 1.0 / 3.0);
         stats.gate_splits = split_failing_quads(&nodes, &mut elements, eg);
     }
     times.smoothing_s = t.elapsed().as_secs_f64() + presmooth_s;

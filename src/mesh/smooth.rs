@@ -196,6 +196,87 @@ pub fn smooth(
     stats
 }
 
+/// Local max-min optimisation on the free nodes of elements scoring below `below`: a
+/// compass search (eight directions, steps from 0.3 Eg down to 0.02 Eg) keeps each move
+/// that leaves fewer failing elements in the node's star, or as many and a better star
+/// (worst element first, then the sum), and every star element strictly convex. Runs where smoothing is stuck, so only few nodes.
+pub fn optimize_failing(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    movable: std::ops::Range<usize>,
+    eg: f64,
+    below: f64,
+) -> usize {
+    let inc = Incidence::new(nodes.len(), elements);
+    let mut buf = Vec::with_capacity(4);
+    let mut targets: Vec<u32> = Vec::new();
+    for e in elements {
+        element_pts(nodes, e, &mut buf);
+        if score(&buf, eg) < below {
+            targets.extend(
+                corners(e)
+                    .iter()
+                    .filter(|&&k| movable.contains(&(k as usize))),
+            );
+        }
+    }
+    targets.sort_unstable();
+    targets.dedup();
+    let dirs: [DVec2; 8] = [
+        DVec2::new(1.0, 0.0),
+        DVec2::new(0.0, 1.0),
+        DVec2::new(-1.0, 0.0),
+        DVec2::new(0.0, -1.0),
+        DVec2::new(0.7071, 0.7071),
+        DVec2::new(-0.7071, 0.7071),
+        DVec2::new(-0.7071, -0.7071),
+        DVec2::new(0.7071, -0.7071),
+    ];
+    let mut fresh = Vec::new();
+    let mut moved = 0;
+    for _round in 0..2 {
+        for &v in &targets {
+            let v = v as usize;
+            let star = inc.of(v);
+            let s0 = star_scores(nodes, elements, star, eg, &mut fresh);
+            let mut best = (fresh.iter().filter(|&&x| x < below).count(), s0);
+            let mut improved = false;
+            let mut step = 0.3 * eg;
+            while step >= 0.02 * eg {
+                let centre = nodes[v];
+                let mut best_here: Option<DVec2> = None;
+                for d in dirs {
+                    nodes[v] = centre + step * d;
+                    if !star_exactly_convex(nodes, elements, star) {
+                        continue;
+                    }
+                    let s = star_scores(nodes, elements, star, eg, &mut fresh);
+                    let fails = fresh.iter().filter(|&&x| x < below).count();
+                    // Fewer failing elements first; then the usual star improvement.
+                    if fails < best.0 || (fails == best.0 && improves(s, best.1)) {
+                        best = (fails, s);
+                        best_here = Some(nodes[v]);
+                    }
+                }
+                match best_here {
+                    Some(p) => {
+                        nodes[v] = p;
+                        improved = true;
+                    }
+                    None => {
+                        nodes[v] = centre;
+                        step *= 0.5;
+                    }
+                }
+            }
+            if improved {
+                moved += 1;
+            }
+        }
+    }
+    moved
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
