@@ -267,15 +267,26 @@ fn main() {
             let eg: f64 = (600_000.0 / target).sqrt();
             let domain = plate(eg);
             let params = MeshParams::new(eg);
-            let out = mesh_domain(&domain, &params).expect("mesher failed");
+            // Median of a few runs where a run is short enough to be noisy.
+            let runs = if target <= 1e5 { REPEAT } else { 1 };
+            let mut secs = Vec::new();
+            let mut last = None;
+            for _ in 0..runs {
+                let o = mesh_domain(&domain, &params).expect("mesher failed");
+                secs.push(o.times.total_s);
+                last = Some(o);
+            }
+            let out = last.expect("at least one run");
             check_mesh(&domain.to_face(eg), &out.mesh).expect("invalid mesh");
+            secs.sort_by(f64::total_cmp);
+            let total = secs[secs.len() / 2];
             let n = out.mesh.elements.len();
             println!(
                 "{:>10} {:>10} {:>10.1} {:>9.2}",
                 target,
                 n,
-                out.times.total_s * 1e3,
-                out.times.total_s * 1e6 / n as f64
+                total * 1e3,
+                total * 1e6 / n as f64
             );
         }
     }
