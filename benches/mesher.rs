@@ -11,15 +11,15 @@
 
 #[path = "../tests/common/face_json.rs"]
 mod face_json;
-#[path = "../tests/common/interim_quality.rs"]
-mod interim_quality;
+#[path = "../tests/common/mesh_figures.rs"]
+mod mesh_figures;
 
 use boximprint::io::svg::{colour, Style, SvgCanvas};
 use boximprint::mesh::check::check_mesh;
-use boximprint::mesh::shape::{corner_angles_deg, max_edge, min_length};
 use boximprint::mesh::{mesh_domain, Direction, Domain, Mesh, MeshOutcome, MeshParams};
+use boximprint::quality::{element_failures, Thresholds};
 use glam::DVec2;
-use interim_quality::{figures, Figures};
+use mesh_figures::{figures, Figures};
 use std::path::Path;
 use std::process::Command;
 
@@ -27,21 +27,22 @@ const REPEAT: usize = 5;
 
 fn header() {
     println!(
-        "{:<30} {:>6} {:>6} {:>5} {:>5} {:>5} {:>6} {:>5} {:>5} {:>5} {:>4} | {:>7} {:>7} {:>7} {:>7} {:>8} {:>6}",
-        "face", "elems", "tri%", "minL", "maxE", "angle", "irr%", "alM", "al95", "cond", "touch",
+        "{:<30} {:>6} {:>6} {:>5} {:>5} {:>5} {:>5} {:>6} {:>5} {:>5} {:>5} {:>4} | {:>7} {:>7} {:>7} {:>7} {:>8} {:>6}",
+        "face", "elems", "tri%", "minL", "maxE", "angle", "any", "irr%", "alM", "al95", "cond", "touch",
         "place", "cdt", "recomb", "smooth", "total_ms", "us/el"
     );
 }
 
 fn row(name: &str, f: &Figures, t: [f64; 5]) {
     println!(
-        "{:<30} {:>6} {:>6.2} {:>5} {:>5} {:>5} {:>6.1} {:>5.1} {:>5.1} {:>5.3} {:>4} | {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>6.2}",
+        "{:<30} {:>6} {:>6.2} {:>5} {:>5} {:>5} {:>5} {:>6.1} {:>5.1} {:>5.1} {:>5.3} {:>4} | {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>6.2}",
         name,
         f.elements,
         f.tria_percent,
         f.fail_min_length,
         f.fail_max_edge,
         f.fail_angle,
+        f.fail_any,
         f.irregular_percent,
         f.align_mean_deg,
         f.align_p95_deg,
@@ -56,29 +57,13 @@ fn row(name: &str, f: &Figures, t: [f64; 5]) {
     );
 }
 
-fn failing(mesh: &Mesh, e: usize) -> bool {
-    let eg = mesh.element_size;
-    let p: Vec<DVec2> = mesh.element_uv(e).collect();
-    let mut a = [0.0; 4];
-    let n = corner_angles_deg(&p, &mut a);
-    let (lo, hi) = (
-        a[..n].iter().cloned().fold(180.0, f64::min),
-        a[..n].iter().cloned().fold(0.0, f64::max),
-    );
-    let angle_bad = if n == 4 {
-        lo < 30.0 || hi > 150.0
-    } else {
-        lo < 20.0 || hi > 140.0
-    };
-    angle_bad || min_length(&p) < 0.5 * eg || max_edge(&p) > 1.5 * eg
-}
-
 fn write_svg(mesh: &Mesh, domain: &Domain, path: &Path) {
+    let masks = element_failures(mesh, &Thresholds::default());
     let mut c = SvgCanvas::fitting(domain.outer.iter().copied(), 1400.0);
     c.mesh(
         mesh,
         |e| {
-            if failing(mesh, e) {
+            if masks[e] != 0 {
                 colour::FAILED
             } else if mesh.elements[e][3] == boximprint::mesh::NO_NODE {
                 colour::TRIANGLE
@@ -179,7 +164,8 @@ fn main() {
     let svg_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/mesher-svg");
     let _ = std::fs::create_dir_all(&svg_dir);
     println!("# boximprint quad-dominant mesher, {REPEAT} runs per face (median times in ms)");
-    println!("# columns: failed elements per criterion (min_length < 0.5 Eg, max_edge > 1.5 Eg, angle outside Table I),");
+    println!("# columns: failed elements (crate::quality, Table I defaults): min_length, max_edge, any angle");
+    println!("# criterion, any criterion at all;");
     println!("# irr% irregular interior nodes, alM/al95 quad-edge deviation from the face axis (deg, mean / 95th pct),");
     println!("# cond eq. 18 condition number, touch = triangle pairs sharing an edge");
     header();
@@ -201,7 +187,7 @@ fn main() {
             println!("{:<30} INVALID MESH: {d}", face.name);
             continue;
         }
-        let f = figures(&out.mesh, face.element_size, &|_| axis);
+        let f = figures(&out.mesh, &|_| axis);
         let short: String = path
             .file_stem()
             .unwrap()
@@ -216,12 +202,13 @@ fn main() {
         total.fail_min_length += f.fail_min_length;
         total.fail_max_edge += f.fail_max_edge;
         total.fail_angle += f.fail_angle;
+        total.fail_any += f.fail_any;
         if with_gmsh {
             for algo in ["blossom-fdq", "blossom-delaunay"] {
                 let tmp = std::env::temp_dir().join(format!("bxi-gmsh-{short}-{algo}.json"));
                 match gmsh(&path, algo, &tmp) {
                     Some((m, secs)) => {
-                        let g = figures(&m, face.element_size, &|_| axis);
+                        let g = figures(&m, &|_| axis);
                         let tag = if algo == "blossom-fdq" {
                             "  gmsh fdq"
                         } else {
@@ -240,12 +227,13 @@ fn main() {
         }
     }
     println!(
-        "# all faces: {} elements, {:.2} % triangles, failed min_length {}, max_edge {}, angle {}",
+        "# all faces: {} elements, {:.2} % triangles, failed min_length {}, max_edge {}, angle {}, any criterion {}",
         total.elements,
         100.0 * total.triangles as f64 / total.elements.max(1) as f64,
         total.fail_min_length,
         total.fail_max_edge,
-        total.fail_angle
+        total.fail_angle,
+        total.fail_any
     );
     if with_gmsh && ours_s > 0.0 {
         println!(

@@ -7,7 +7,7 @@ mod common;
 use boximprint::mesh::check::check_mesh;
 use boximprint::mesh::{mesh_domain, Direction, Domain, MeshParams};
 use common::face_json::{example_faces, read_face};
-use common::interim_quality::figures;
+use common::mesh_figures::figures;
 
 #[test]
 fn every_example_face_meshes_valid() {
@@ -23,7 +23,7 @@ fn every_example_face_meshes_valid() {
         let out = mesh_domain(&Domain::from_face(&face), &params)
             .unwrap_or_else(|e| panic!("{}: {e}", face.name));
         check_mesh(&face, &out.mesh).unwrap_or_else(|d| panic!("{}: {d}", face.name));
-        let f = figures(&out.mesh, face.element_size, &|_| 0.0);
+        let f = figures(&out.mesh, &|_| 0.0);
         assert!(f.elements > 0);
         elements += f.elements;
         triangles += f.triangles;
@@ -49,11 +49,11 @@ fn a_cross_field_direction_is_followed_and_the_mesh_stays_valid() {
     check_mesh(&face, &a.mesh).unwrap();
     let b = mesh_domain(&domain, &params).unwrap();
     assert_eq!(a.mesh, b.mesh, "not deterministic");
-    let f = figures(&a.mesh, face.element_size, &field);
+    let f = figures(&a.mesh, &field);
     // The rings around the holes cannot follow any axis; the rest should, as well as
     // with the plain parameter axes that this field wavers about.
     let uv = mesh_domain(&domain, &MeshParams::new(face.element_size)).unwrap();
-    let g = figures(&uv.mesh, face.element_size, &|_| 0.0);
+    let g = figures(&uv.mesh, &|_| 0.0);
     assert!(
         f.align_mean_deg <= g.align_mean_deg + 1.0,
         "alignment {:.1} deg against the field, {:.1} with the u axis",

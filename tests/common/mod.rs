@@ -2,4 +2,4 @@
 #![allow(dead_code)]
 
 pub mod face_json;
-pub mod interim_quality;
+pub mod mesh_figures;

@@ -1,0 +1,115 @@
+//! Mesh figures for the mesher's tests and benchmark: the quality report's failure counts
+//! and condition number (crate::quality), plus what the report does not cover: irregular
+//! interior nodes, alignment with the cross field, triangles touching triangles.
+
+use boximprint::mesh::shape::cross_deviation_deg;
+use boximprint::mesh::{corners, Mesh};
+use boximprint::quality::{element_failures, evaluate, Thresholds, CRITERION_NAMES};
+use glam::DVec2;
+
+#[derive(Debug, Clone, Default)]
+pub struct Figures {
+    pub elements: usize,
+    pub triangles: usize,
+    pub tria_percent: f64,
+    pub fail_min_length: usize,
+    pub fail_max_edge: usize,
+    /// Elements failing any of the four angle criteria.
+    pub fail_angle: usize,
+    /// Elements failing any criterion of the report.
+    pub fail_any: usize,
+    pub irregular_percent: f64,
+    pub align_mean_deg: f64,
+    pub align_p95_deg: f64,
+    pub condition_number: f64,
+    /// Triangles sharing an edge with another triangle.
+    pub touching_triangles: usize,
+}
+
+/// Bit mask of the angle criteria in `element_failures` masks.
+pub fn angle_mask() -> u16 {
+    CRITERION_NAMES
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| n.contains("angle"))
+        .fold(0, |m, (i, _)| m | (1 << i))
+}
+
+/// Figures of `mesh` (its `element_size` is Eg), with the cross angle (radians) at a point
+/// from `cross`.
+pub fn figures(mesh: &Mesh, cross: &dyn Fn(DVec2) -> f64) -> Figures {
+    let th = Thresholds::default();
+    let report = evaluate(mesh, &th);
+    let masks = element_failures(mesh, &th);
+    let am = angle_mask();
+    let mut f = Figures {
+        elements: report.elements,
+        triangles: report.triangles,
+        tria_percent: report.tria_percent,
+        fail_min_length: report.criteria.min_length.failed,
+        fail_max_edge: report.criteria.max_edge.failed,
+        fail_angle: masks.iter().filter(|&&m| m & am != 0).count(),
+        fail_any: report.failed_elements,
+        condition_number: report.condition_number.unwrap_or(0.0),
+        ..Figures::default()
+    };
+    let mut devs: Vec<f64> = Vec::new();
+    for e in 0..mesh.elements.len() {
+        if mesh.elements[e][3] == boximprint::mesh::NO_NODE {
+            continue;
+        }
+        let p: Vec<DVec2> = mesh.element_uv(e).collect();
+        let c = 0.25 * p.iter().sum::<DVec2>();
+        let th = cross(c);
+        devs.push(
+            (0..4)
+                .map(|k| cross_deviation_deg(p[(k + 1) % 4] - p[k], th))
+                .sum::<f64>()
+                / 4.0,
+        );
+    }
+    devs.sort_by(f64::total_cmp);
+    if !devs.is_empty() {
+        f.align_mean_deg = devs.iter().sum::<f64>() / devs.len() as f64;
+        f.align_p95_deg = devs[((devs.len() as f64 * 0.95) as usize).min(devs.len() - 1)];
+    }
+
+    // Edges: boundary nodes, valences, touching triangles.
+    let mut edges: Vec<(u32, u32, u32)> = Vec::new();
+    for (ei, e) in mesh.elements.iter().enumerate() {
+        let c = corners(e);
+        for k in 0..c.len() {
+            let (a, b) = (c[k], c[(k + 1) % c.len()]);
+            edges.push((a.min(b), a.max(b), ei as u32));
+        }
+    }
+    edges.sort_unstable();
+    let nn = mesh.nodes.len();
+    let mut valence = vec![0u32; nn];
+    let mut boundary = vec![false; nn];
+    let mut i = 0;
+    while i < edges.len() {
+        let mut j = i + 1;
+        while j < edges.len() && edges[j].0 == edges[i].0 && edges[j].1 == edges[i].1 {
+            j += 1;
+        }
+        valence[edges[i].0 as usize] += 1;
+        valence[edges[i].1 as usize] += 1;
+        if j - i == 1 {
+            boundary[edges[i].0 as usize] = true;
+            boundary[edges[i].1 as usize] = true;
+        } else if j - i == 2 {
+            let tri = |e: u32| mesh.elements[e as usize][3] == boximprint::mesh::NO_NODE;
+            if tri(edges[i].2) && tri(edges[i + 1].2) {
+                f.touching_triangles += 1;
+            }
+        }
+        i = j;
+    }
+    let interior: Vec<usize> = (0..nn)
+        .filter(|&k| !boundary[k] && valence[k] > 0)
+        .collect();
+    let irregular = interior.iter().filter(|&&k| valence[k] != 4).count();
+    f.irregular_percent = 100.0 * irregular as f64 / interior.len().max(1) as f64;
+    f
+}
