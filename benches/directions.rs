@@ -72,12 +72,21 @@ fn ellipse(n: usize) -> Vec<DVec2> {
 }
 
 fn main() {
+    // `cargo bench` passes --bench; under `cargo test` the benchmark checks itself on the
+    // small sizes only.
+    let full = std::env::args().any(|a| a == "--bench");
+    let sizes: &[usize] = if full {
+        &[100, 1_000, 10_000, 100_000]
+    } else {
+        &[100, 1_000]
+    };
+    let hole_counts: &[usize] = if full { &[1, 10, 100, 1000] } else { &[1, 10] };
     println!("# MOBB (hull + rotating calipers)");
     println!(
         "{:>8} {:>12} {:>12} {:>14} {:>12} {:>14}",
         "points", "band_us", "band_ns/pt", "ns/(n log2 n)", "ellipse_us", "ns/(n log2 n)"
     );
-    for n in [100usize, 1_000, 10_000, 100_000] {
+    for &n in sizes {
         let (f, _, _) = band(n);
         let m = f.outer.len() as f64;
         let tb = time(|| min_area_box(&f.outer));
@@ -108,7 +117,7 @@ fn main() {
         "us/bg_elem",
         "auto_dir_ms"
     );
-    for n in [100usize, 1_000, 10_000, 100_000] {
+    for &n in sizes {
         let (f, _, _) = band(n);
         let field = CrossField::build(&f.outer, f.element_size).expect("band field");
         let tm = time(|| background_mesh(&f.outer, f.element_size).unwrap());
@@ -134,7 +143,7 @@ fn main() {
         "{:>6} {:>14} {:>14} {:>12}",
         "holes", "direction_ms", "boxes_us", "us/box"
     );
-    for holes in [1usize, 10, 100, 1000] {
+    for &holes in hole_counts {
         let (mut f, r1, r2) = band(10_000);
         let rm = 0.5 * (r1 + r2);
         let centers: Vec<DVec2> = (0..holes)

@@ -11,15 +11,15 @@
 
 #[path = "../tests/common/face_json.rs"]
 mod face_json;
-#[path = "../tests/common/interim_quality.rs"]
-mod interim_quality;
+#[path = "../tests/common/mesh_figures.rs"]
+mod mesh_figures;
 
 use boximprint::io::svg::{colour, Style, SvgCanvas};
 use boximprint::mesh::check::check_mesh;
-use boximprint::mesh::shape::{corner_angles_deg, max_edge, min_length};
 use boximprint::mesh::{mesh_domain, Direction, Domain, Mesh, MeshOutcome, MeshParams};
+use boximprint::quality::{element_failures, Thresholds};
 use glam::DVec2;
-use interim_quality::{figures, Figures};
+use mesh_figures::{figures, Figures};
 use std::path::Path;
 use std::process::Command;
 
@@ -27,21 +27,22 @@ const REPEAT: usize = 5;
 
 fn header() {
     println!(
-        "{:<30} {:>6} {:>6} {:>5} {:>5} {:>5} {:>6} {:>5} {:>5} {:>5} {:>4} | {:>7} {:>7} {:>7} {:>7} {:>8} {:>6}",
-        "face", "elems", "tri%", "minL", "maxE", "angle", "irr%", "alM", "al95", "cond", "touch",
+        "{:<30} {:>6} {:>6} {:>5} {:>5} {:>5} {:>5} {:>6} {:>5} {:>5} {:>5} {:>4} | {:>7} {:>7} {:>7} {:>7} {:>8} {:>6}",
+        "face", "elems", "tri%", "minL", "maxE", "angle", "any", "irr%", "alM", "al95", "cond", "touch",
         "place", "cdt", "recomb", "smooth", "total_ms", "us/el"
     );
 }
 
 fn row(name: &str, f: &Figures, t: [f64; 5]) {
     println!(
-        "{:<30} {:>6} {:>6.2} {:>5} {:>5} {:>5} {:>6.1} {:>5.1} {:>5.1} {:>5.3} {:>4} | {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>6.2}",
+        "{:<30} {:>6} {:>6.2} {:>5} {:>5} {:>5} {:>5} {:>6.1} {:>5.1} {:>5.1} {:>5.3} {:>4} | {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>6.2}",
         name,
         f.elements,
         f.tria_percent,
         f.fail_min_length,
         f.fail_max_edge,
         f.fail_angle,
+        f.fail_any,
         f.irregular_percent,
         f.align_mean_deg,
         f.align_p95_deg,
@@ -56,29 +57,13 @@ fn row(name: &str, f: &Figures, t: [f64; 5]) {
     );
 }
 
-fn failing(mesh: &Mesh, e: usize) -> bool {
-    let eg = mesh.element_size;
-    let p: Vec<DVec2> = mesh.element_uv(e).collect();
-    let mut a = [0.0; 4];
-    let n = corner_angles_deg(&p, &mut a);
-    let (lo, hi) = (
-        a[..n].iter().cloned().fold(180.0, f64::min),
-        a[..n].iter().cloned().fold(0.0, f64::max),
-    );
-    let angle_bad = if n == 4 {
-        lo < 30.0 || hi > 150.0
-    } else {
-        lo < 20.0 || hi > 140.0
-    };
-    angle_bad || min_length(&p) < 0.5 * eg || max_edge(&p) > 1.5 * eg
-}
-
 fn write_svg(mesh: &Mesh, domain: &Domain, path: &Path) {
+    let masks = element_failures(mesh, &Thresholds::default());
     let mut c = SvgCanvas::fitting(domain.outer.iter().copied(), 1400.0);
     c.mesh(
         mesh,
         |e| {
-            if failing(mesh, e) {
+            if masks[e] != 0 {
                 colour::FAILED
             } else if mesh.elements[e][3] == boximprint::mesh::NO_NODE {
                 colour::TRIANGLE
@@ -95,9 +80,16 @@ fn write_svg(mesh: &Mesh, domain: &Domain, path: &Path) {
     let _ = std::fs::write(path, c.finish());
 }
 
+/// Whether this is `cargo bench` (which passes --bench) rather than `cargo test`, where the
+/// benchmark only checks itself on a few faces, once each.
+fn full_run() -> bool {
+    std::env::args().any(|a| a == "--bench")
+}
+
 /// Median of REPEAT runs per phase (the mesh is the same every run).
 fn timed(domain: &Domain, params: &MeshParams) -> (MeshOutcome, [f64; 5]) {
-    let mut runs: Vec<MeshOutcome> = (0..REPEAT)
+    let repeat = if full_run() { REPEAT } else { 1 };
+    let mut runs: Vec<MeshOutcome> = (0..repeat)
         .map(|_| mesh_domain(domain, params).expect("mesher failed"))
         .collect();
     let mut t = [0.0; 5];
@@ -179,14 +171,16 @@ fn main() {
     let svg_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/mesher-svg");
     let _ = std::fs::create_dir_all(&svg_dir);
     println!("# boximprint quad-dominant mesher, {REPEAT} runs per face (median times in ms)");
-    println!("# columns: failed elements per criterion (min_length < 0.5 Eg, max_edge > 1.5 Eg, angle outside Table I),");
+    println!("# columns: failed elements (crate::quality, Table I defaults): min_length, max_edge, any angle");
+    println!("# criterion, any criterion at all;");
     println!("# irr% irregular interior nodes, alM/al95 quad-edge deviation from the face axis (deg, mean / 95th pct),");
     println!("# cond eq. 18 condition number, touch = triangle pairs sharing an edge");
     header();
     let mut total = Figures::default();
     let mut ours_s = 0.0;
     let mut gmsh_s = 0.0;
-    for path in face_json::example_faces() {
+    let limit = if full_run() { usize::MAX } else { 3 };
+    for path in face_json::example_faces().into_iter().take(limit) {
         let face = face_json::read_face(&path).expect("bad face file");
         let domain = Domain::from_face(&face);
         let axis = direction_of(&face);
@@ -201,7 +195,7 @@ fn main() {
             println!("{:<30} INVALID MESH: {d}", face.name);
             continue;
         }
-        let f = figures(&out.mesh, face.element_size, &|_| axis);
+        let f = figures(&out.mesh, &|_| axis);
         let short: String = path
             .file_stem()
             .unwrap()
@@ -216,12 +210,13 @@ fn main() {
         total.fail_min_length += f.fail_min_length;
         total.fail_max_edge += f.fail_max_edge;
         total.fail_angle += f.fail_angle;
+        total.fail_any += f.fail_any;
         if with_gmsh {
             for algo in ["blossom-fdq", "blossom-delaunay"] {
                 let tmp = std::env::temp_dir().join(format!("bxi-gmsh-{short}-{algo}.json"));
                 match gmsh(&path, algo, &tmp) {
                     Some((m, secs)) => {
-                        let g = figures(&m, face.element_size, &|_| axis);
+                        let g = figures(&m, &|_| axis);
                         let tag = if algo == "blossom-fdq" {
                             "  gmsh fdq"
                         } else {
@@ -240,12 +235,13 @@ fn main() {
         }
     }
     println!(
-        "# all faces: {} elements, {:.2} % triangles, failed min_length {}, max_edge {}, angle {}",
+        "# all faces: {} elements, {:.2} % triangles, failed min_length {}, max_edge {}, angle {}, any criterion {}",
         total.elements,
         100.0 * total.triangles as f64 / total.elements.max(1) as f64,
         total.fail_min_length,
         total.fail_max_edge,
-        total.fail_angle
+        total.fail_angle,
+        total.fail_any
     );
     if with_gmsh && ours_s > 0.0 {
         println!(
@@ -263,19 +259,30 @@ fn main() {
             "{:>10} {:>10} {:>10} {:>9}",
             "target", "elements", "total_ms", "us/el"
         );
-        for target in [100.0, 1e3, 1e4, 1e5, 1e6] {
-            let eg: f64 = (600_000.0 / target as f64).sqrt();
+        for target in [100.0f64, 1e3, 1e4, 1e5, 1e6] {
+            let eg: f64 = (600_000.0 / target).sqrt();
             let domain = plate(eg);
             let params = MeshParams::new(eg);
-            let out = mesh_domain(&domain, &params).expect("mesher failed");
+            // Median of a few runs where a run is short enough to be noisy.
+            let runs = if target <= 1e5 { REPEAT } else { 1 };
+            let mut secs = Vec::new();
+            let mut last = None;
+            for _ in 0..runs {
+                let o = mesh_domain(&domain, &params).expect("mesher failed");
+                secs.push(o.times.total_s);
+                last = Some(o);
+            }
+            let out = last.expect("at least one run");
             check_mesh(&domain.to_face(eg), &out.mesh).expect("invalid mesh");
+            secs.sort_by(f64::total_cmp);
+            let total = secs[secs.len() / 2];
             let n = out.mesh.elements.len();
             println!(
                 "{:>10} {:>10} {:>10.1} {:>9.2}",
                 target,
                 n,
-                out.times.total_s * 1e3,
-                out.times.total_s * 1e6 / n as f64
+                total * 1e3,
+                total * 1e6 / n as f64
             );
         }
     }

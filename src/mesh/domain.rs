@@ -111,9 +111,19 @@ pub struct MeshParams<'a> {
     pub direction: Direction<'a>,
     /// Interior points are kept at least this many Eg from every loop segment.
     pub boundary_gap: f64,
+    /// Pave one row of points `row_depth` Eg inside every loop before the lattice
+    /// ([`super::paving`]); the lattice then keeps `row_gap` Eg from the rows.
+    pub paved_row: bool,
+    pub row_depth: f64,
+    pub row_gap: f64,
+    /// Mesh a hole-free four-sided face with equal opposite side counts by transfinite
+    /// interpolation (all quads) instead ([`super::transfinite`]).
+    pub transfinite: bool,
     /// Recombine triangles into quads; `false` gives the triangulation itself (the
     /// background mesh of the cross field).
     pub recombine: bool,
+    /// Smoothing sweeps over the triangulation before recombination (0: none).
+    pub presmooth_sweeps: usize,
     /// Smoothing sweeps over the interior nodes (0 turns smoothing off).
     pub smoothing_sweeps: usize,
 }
@@ -124,7 +134,12 @@ impl<'a> MeshParams<'a> {
             element_size,
             direction: Direction::Uv,
             boundary_gap: 0.6,
+            paved_row: true,
+            row_depth: 1.0,
+            row_gap: 0.7,
+            transfinite: true,
             recombine: true,
+            presmooth_sweeps: 3,
             smoothing_sweeps: 8,
         }
     }
@@ -140,6 +155,13 @@ impl<'a> MeshParams<'a> {
                 self.boundary_gap
             )));
         }
+        for (what, v) in [("row_depth", self.row_depth), ("row_gap", self.row_gap)] {
+            if !(v.is_finite() && v > 0.0 && v <= 2.0) {
+                return Err(Error::MeshingFailed(format!(
+                    "{what} must lie in (0, 2] Eg, got {v}"
+                )));
+            }
+        }
         if let Direction::Axis(a) = self.direction {
             if !a.is_finite() {
                 return Err(Error::MeshingFailed(format!(
@@ -149,5 +171,23 @@ impl<'a> MeshParams<'a> {
         }
         domain.to_face(eg).validate(DEFAULT_CIRCLE_TOLERANCE)?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mean_angle_of_a_field_is_taken_in_4_theta_space() {
+        let near_zero = |p: DVec2| FRAC_PI_2 + 0.02 * (p.x / 30.0).sin();
+        let pts: Vec<DVec2> = (0..200).map(|i| DVec2::new(i as f64, 0.0)).collect();
+        let m = Direction::Field(&near_zero).mean_angle(&pts);
+        let dev = m.min(FRAC_PI_2 - m);
+        assert!(dev < 0.02, "{m}");
+        // 0 and 90 degrees are one cross: their mean is not 45.
+        let split = |p: DVec2| if p.x < 100.0 { 0.0 } else { FRAC_PI_2 };
+        let m = Direction::Field(&split).mean_angle(&pts);
+        assert!(m.min(FRAC_PI_2 - m) < 1e-9, "{m}");
     }
 }

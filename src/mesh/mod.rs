@@ -1,12 +1,16 @@
 //! The mesh a face becomes, and the checker every test runs on every mesh it makes.
 
 pub mod check;
+pub mod cleanup;
 pub mod domain;
+pub mod gate;
+pub mod paving;
 pub mod placement;
 pub mod quad_dominant;
 pub mod recombine;
 pub mod shape;
 pub mod smooth;
+pub mod transfinite;
 pub mod triangulate;
 
 pub use domain::{Direction, Domain, MeshParams};

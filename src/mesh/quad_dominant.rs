@@ -1,19 +1,31 @@
 //! The quad-dominant mesher for the boolean (residual) face, paper sections 7.4 and 8, by
 //! an indirect pipeline that inherits Delaunay robustness:
 //!
-//! 1. placement: interior points on a lattice aligned with the face direction
-//!    ([`super::placement`]);
+//! 1. placement: one paved row of points along every loop ([`super::paving`]), then
+//!    interior points on a lattice aligned with the face direction ([`super::placement`]);
 //! 2. triangulation: constrained Delaunay of loops plus points ([`super::triangulate`]);
-//! 3. recombination: triangles paired into quads ([`super::recombine`]);
-//! 4. smoothing: guarded, loop nodes frozen ([`super::smooth`]).
+//! 3. recombination: the triangulation smoothed a little, then triangles paired into
+//!    quads ([`super::recombine`]);
+//! 4. cleanup: triangles walked toward each other and merged ([`super::cleanup`]);
+//! 5. smoothing: guarded, loop nodes frozen, then a local max-min search on the nodes of
+//!    elements still failing ([`super::smooth`]);
+//! 6. quality gate: quads still outside the angle limits split where both triangles pass
+//!    ([`super::gate`]).
+//!
+//! A map-meshable face (no holes, four logical sides, equal opposite counts) goes to the
+//! transfinite mesher instead ([`super::transfinite`]).
 //!
 //! Loop nodes come first in the mesh, outer loop then inner loops in input order, each
 //! exactly as given; interior nodes follow.
 
+use super::cleanup::migrate_triangles;
 use super::domain::{Domain, MeshParams};
-use super::placement::lattice_points;
+use super::gate::split_failing_quads;
+use super::paving::{offset_rows, Rows};
+use super::placement::{lattice_points, SegmentIndex};
 use super::recombine::{recombine, RecombineStats};
-use super::smooth::{smooth, SmoothStats};
+use super::smooth::{optimize_failing, smooth, SmoothStats};
+use super::transfinite::transfinite_mesh;
 use super::triangulate::triangulate;
 use super::{Mesh, NO_NODE};
 use crate::error::{Error, Result};
@@ -39,6 +51,14 @@ pub struct MeshStats {
     pub cdt_triangles: usize,
     pub recombine: RecombineStats,
     pub smooth: SmoothStats,
+    /// The face was map-meshable and got the transfinite grid (the other figures are 0).
+    pub transfinite: bool,
+    /// Triangle pairs walked together and merged by cleanup.
+    pub merged_triangle_pairs: usize,
+    /// Nodes of failing elements moved by the local max-min optimisation.
+    pub optimized_nodes: usize,
+    /// Quads outside the angle limits split by the quality gate.
+    pub gate_splits: usize,
 }
 
 /// The mesh and how it was made.
@@ -66,6 +86,16 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
             "{frozen} loop nodes do not fit 32-bit node indices"
         )));
     }
+    if params.transfinite && params.recombine && domain.inner.is_empty() {
+        if let Some(mut mesh) = transfinite_mesh(&domain.outer, eg) {
+            mesh.name = domain.name.clone();
+            stats.loop_nodes = frozen;
+            stats.interior_points = mesh.nodes.len() - frozen;
+            stats.transfinite = true;
+            times.total_s = t_start.elapsed().as_secs_f64();
+            return Ok(MeshOutcome { mesh, stats, times });
+        }
+    }
     let samples: Vec<glam::DVec2> = loops.iter().flat_map(|l| l.iter().copied()).collect();
     let theta = params.direction.mean_angle(&samples);
     if !theta.is_finite() {
@@ -75,7 +105,27 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
     }
 
     let t = Instant::now();
-    let interior = lattice_points(&loops, eg, theta, params.boundary_gap * eg);
+    let mut loop_segs = Vec::with_capacity(frozen);
+    for l in &loops {
+        for i in 0..l.len() {
+            loop_segs.push((l[i], l[(i + 1) % l.len()]));
+        }
+    }
+    let rows = if params.paved_row {
+        let index = SegmentIndex::new(loop_segs, eg);
+        offset_rows(&loops, &index, params.row_depth * eg, 0.7 * eg, 1.3 * eg)
+    } else {
+        Rows::default()
+    };
+    let lattice = lattice_points(
+        &loops,
+        eg,
+        theta,
+        params.boundary_gap * eg,
+        (&rows.segments, params.row_gap * eg),
+    );
+    let mut interior = rows.points;
+    interior.extend(lattice);
     times.placement_s = t.elapsed().as_secs_f64();
     if frozen + interior.len() >= NO_NODE as usize {
         return Err(Error::MeshingFailed(format!(
@@ -94,6 +144,22 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
     stats.cdt_triangles = tm.tris.len();
 
     let t = Instant::now();
+    let mut tm = tm;
+    // Smoothing the triangulation first makes more neighbouring pairs convex, which leaves
+    // recombination more quads to choose from. Measured over the example faces: 2.2 % ->
+    // 1.5 % triangles with fewer size failures; smoothing only the paved rows' points
+    // keeps the lattice more regular but leaves 2.0 % triangles.
+    let t_pre = Instant::now();
+    if params.recombine && params.presmooth_sweeps > 0 {
+        let tris: Vec<super::Element> = tm
+            .tris
+            .iter()
+            .map(|t| [t[0], t[1], t[2], NO_NODE])
+            .collect();
+        let all = frozen..tm.points.len();
+        smooth(&mut tm.points, &tris, all, eg, params.presmooth_sweeps);
+    }
+    let presmooth_s = t_pre.elapsed().as_secs_f64();
     let elements = if params.recombine {
         let (el, rs) = recombine(&tm, frozen, eg, &params.direction);
         stats.recombine = rs;
@@ -104,12 +170,22 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
             .map(|t| [t[0], t[1], t[2], NO_NODE])
             .collect()
     };
-    times.recombination_s = t.elapsed().as_secs_f64();
+    times.recombination_s = t.elapsed().as_secs_f64() - presmooth_s;
 
     let t = Instant::now();
     let mut nodes = tm.points;
-    stats.smooth = smooth(&mut nodes, &elements, frozen, eg, params.smoothing_sweeps);
-    times.smoothing_s = t.elapsed().as_secs_f64();
+    let mut elements = elements;
+    if params.recombine {
+        stats.merged_triangle_pairs = migrate_triangles(&nodes, &mut elements, frozen);
+    }
+    let all = frozen..nodes.len();
+    stats.smooth = smooth(&mut nodes, &elements, all, eg, params.smoothing_sweeps);
+    if params.recombine {
+        let free = frozen..nodes.len();
+        stats.optimized_nodes = optimize_failing(&mut nodes, &elements, free, eg, 1.0 / 3.0);
+        stats.gate_splits = split_failing_quads(&nodes, &mut elements, eg);
+    }
+    times.smoothing_s = t.elapsed().as_secs_f64() + presmooth_s;
 
     times.total_s = t_start.elapsed().as_secs_f64();
     let mesh = Mesh {
@@ -170,7 +246,7 @@ mod tests {
         let out = mesh_domain(&domain, &MeshParams::new(5.0)).unwrap();
         check_mesh(&domain.to_face(5.0), &out.mesh).unwrap();
         let tri = out.mesh.triangle_count() as f64 / out.mesh.elements.len() as f64;
-        assert!(tri < 0.05, "triangle share {tri}");
+        assert!(tri < 0.05, "triangle share {tri}: {:?}", out.stats);
         // Loop nodes are untouched and first.
         assert_eq!(out.mesh.nodes[..domain.outer.len()], domain.outer[..]);
     }
@@ -188,6 +264,25 @@ mod tests {
         let b = mesh_domain(&domain, &p).unwrap();
         check_mesh(&domain.to_face(4.0), &a.mesh).unwrap();
         assert_eq!(a.mesh, b.mesh);
+    }
+
+    #[test]
+    fn a_rectangle_goes_to_the_transfinite_mesher() {
+        let domain = Domain {
+            name: "rect".into(),
+            outer: rect(30.0, 20.0, 2.5),
+            inner: vec![],
+        };
+        let out = mesh_domain(&domain, &MeshParams::new(2.5)).unwrap();
+        check_mesh(&domain.to_face(2.5), &out.mesh).unwrap();
+        assert!(out.stats.transfinite);
+        assert_eq!(out.mesh.triangle_count(), 0);
+        assert_eq!(out.mesh.elements.len(), 12 * 8);
+        let mut p = MeshParams::new(2.5);
+        p.transfinite = false;
+        let free = mesh_domain(&domain, &p).unwrap();
+        assert!(!free.stats.transfinite);
+        check_mesh(&domain.to_face(2.5), &free.mesh).unwrap();
     }
 
     #[test]
