@@ -73,6 +73,17 @@ pub fn size_box(
             "hole segment d_ec = {d_ec:.4} (2 pi r / Wec) is not above d_mel = {d_mel:.4} (eq. 15): the washer control forces short elements at the hole"
         ));
     }
+    // A ring quad of sides a and b has min_length a b / sqrt(a^2 + b^2): both sides must be
+    // about 0.71 Eg or more for eq. 17's 0.5 Eg.
+    let layer = washer.thickness / washer.layers as f64;
+    let (a, b) = (d_ec.min(layer), d_ec.max(layer));
+    let ring_min_length = a * b / (a * a + b * b).sqrt();
+    if ring_min_length < d_mel {
+        warnings.push(format!(
+            "washer rings of {} elements and {layer:.4} per layer give elements of min_length about {ring_min_length:.4}, below 0.5 Eg = {d_mel:.4} (eq. 17): the washer control forces it",
+            washer.elements
+        ));
+    }
     let ideal = (per_side * eg).clamp(lo16, hi16);
     let preferred = ideal.max(smallest);
     if preferred > hi16 {
