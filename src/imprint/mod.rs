@@ -9,6 +9,7 @@
 //! - `not_imprinted`: neither fits; the hole stays as the host gave it, with the reason;
 //! - `not_washer`: not a circle, or no washer control covers its radius.
 
+pub mod cache;
 pub mod obstacles;
 pub mod place;
 pub mod ring;
@@ -20,11 +21,11 @@ use crate::face::{Face, ValidFace};
 use crate::field::{BoxTurn, DirectionSource};
 use crate::mesh::check::HoleBoundary;
 use crate::mesh::Mesh;
-use crate::template::{build, BoxSpec, HoleSpec, TemplateChoice, TemplateMesh, WasherSpec};
+use crate::template::{TemplateChoice, TemplateMesh, WasherSpec};
 use glam::DVec2;
 use place::{place_boxes, PlaceParams, Placement, Request};
 use serde::Serialize;
-use sizing::{plain_choice, size_box};
+use sizing::plain_choice;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use topology::{EdgeKind, EdgeUse, VertexKind, VirtualFace, VirtualTopology, ZoneKind};
 
@@ -184,11 +185,6 @@ pub fn imprint(
     let mut turns: Vec<Option<BoxTurn>> = vec![None; n];
     // Why a washer hole gets no box before placement even starts (sizing failed).
     let mut no_template: Vec<Option<String>> = vec![None; n];
-    // Panels repeat the same bolt size many times: size each (radius, control) once.
-    let mut sized: std::collections::BTreeMap<
-        (u64, usize),
-        std::result::Result<sizing::Sizing, String>,
-    > = std::collections::BTreeMap::new();
     for (i, info) in valid.holes.iter().enumerate() {
         let fit = info.fit;
         reports.push(HoleReport {
@@ -219,11 +215,9 @@ pub fn imprint(
             thickness: c.thickness,
         };
         let forced_here = forced.as_ref().filter(|f| f.elements() == c.elements);
-        let sizing = sized
-            .entry((fit.radius.to_bits(), ci))
-            .or_insert_with(|| size_box(fit.radius, &washer, eg, forced_here))
-            .clone();
-        match sizing {
+        // Boxes are sized and templates built for the quantized radius (see `cache`).
+        let radius = cache::quantize_radius(fit.radius, eg);
+        match cache::sizing(radius, &washer, eg, forced_here) {
             Ok(s) => {
                 let t = turn(fit.center, 0.5 * s.candidates[0].side);
                 turns[i] = Some(t);
@@ -231,8 +225,8 @@ pub fn imprint(
                 requests.push(Request {
                     hole: i,
                     center: fit.center,
-                    radius: fit.radius,
-                    ring_radius: fit.radius + c.thickness,
+                    radius,
+                    ring_radius: radius + c.thickness,
                     angle: reduce_quarter(t.angle_deg.to_radians()),
                     candidates: s
                         .candidates
@@ -248,8 +242,8 @@ pub fn imprint(
                 requests.push(Request {
                     hole: i,
                     center: fit.center,
-                    radius: fit.radius,
-                    ring_radius: fit.radius + c.thickness,
+                    radius,
+                    ring_radius: radius + c.thickness,
                     angle: reduce_quarter(t.angle_deg.to_radians()),
                     candidates: Vec::new(),
                 });
@@ -278,8 +272,6 @@ pub fn imprint(
     let mut zone_meshes = Vec::new();
     let mut hole_boundaries = vec![HoleBoundary::Exact; n];
     let mut handled = vec![false; n];
-    let mut built: std::collections::BTreeMap<(u64, u64, u32, u32, u64, String), TemplateMesh> =
-        std::collections::BTreeMap::new();
 
     for (req, placement) in requests.iter().zip(placements) {
         let i = req.hole;
@@ -303,33 +295,10 @@ pub fn imprint(
                 corners,
                 choice: (choice, _),
             } => {
-                // A template depends on its box only through the box frame: build each
-                // (size, washer, template) once at the origin, then place it rigidly.
-                let key = (
-                    req.radius.to_bits(),
-                    side.to_bits(),
-                    washer.elements,
-                    washer.layers,
-                    washer.thickness.to_bits(),
-                    choice.name(),
-                );
-                let local = match built.get(&key) {
-                    Some(t) => t,
-                    None => {
-                        let bx = BoxSpec {
-                            center: DVec2::ZERO,
-                            side,
-                            angle: 0.0,
-                        };
-                        let hole = HoleSpec {
-                            center: DVec2::ZERO,
-                            radius: req.radius,
-                        };
-                        let t = build(&bx, &hole, &washer, &choice)?;
-                        built.entry(key.clone()).or_insert(t)
-                    }
-                };
-                let mut tm: TemplateMesh = local.clone();
+                // A template depends on its box only through the box frame: it is built
+                // at the origin (once per size and washer, see `cache`) and placed rigidly.
+                let mut tm: TemplateMesh =
+                    cache::template_at_origin(req.radius, side, &washer, &choice)?;
                 let axis = DVec2::from_angle(angle);
                 for p in tm.mesh.nodes.iter_mut() {
                     *p = req.center + axis.rotate(*p);
