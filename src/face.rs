@@ -232,7 +232,7 @@ impl Face {
     }
 }
 
-fn validate_control(index: usize, c: &WasherControl) -> Result<()> {
+pub(crate) fn validate_control(index: usize, c: &WasherControl) -> Result<()> {
     let bad = |what: String| Err(Error::InvalidWasherControl { index, what });
     if !(c.radius_min.is_finite() && c.radius_max.is_finite()) || c.radius_min < 0.0 {
         return bad(format!(

@@ -20,6 +20,7 @@
 pub mod demo;
 pub mod error;
 pub mod face;
+pub mod ffi;
 pub mod geom;
 pub mod imprint;
 pub mod io;
