@@ -1,7 +1,8 @@
 # C tests: strict C99 programs (one per C type), the header compiled alone as C99 and as
 # C++, the install-and-consume test, and memcheck runs when valgrind is found.
 set(BXI_C_FLAGS -Wall -Wextra -Werror -pedantic)
-set(BXI_C_TESTS test_version_status test_last_error test_face test_options test_mesh)
+set(BXI_C_TESTS test_version_status test_last_error test_face test_options test_mesh
+                 test_quality)
 
 foreach(t IN LISTS BXI_C_TESTS ITEMS header_c99)
   add_executable(${t} ${t}.c)

@@ -19,6 +19,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/**
+ * Number of `bxi_criterion` values (0 to BXI_CRITERION_COUNT - 1).
+ */
+#define BXI_CRITERION_COUNT 12
+
 #define BXI_VERSION_MAJOR 0
 
 #define BXI_VERSION_MINOR 1
@@ -29,6 +34,40 @@
  * `(major << 16) | (minor << 8) | patch`, as `bxi_version_number()` returns.
  */
 #define BXI_VERSION_NUMBER (((BXI_VERSION_MAJOR << 16) | (BXI_VERSION_MINOR << 8)) | BXI_VERSION_PATCH)
+
+/**
+ * The quality criteria, in report order (the rows of the quality table).
+ */
+enum bxi_criterion
+#ifdef __cplusplus
+  : uint32_t
+#endif // __cplusplus
+ {
+    /**
+     * Characteristic length of eq. 17 (d_MEL); fails below min_length_factor * Eg.
+     */
+    BXI_CRITERION_MIN_LENGTH = 0,
+    /**
+     * Shortest edge; reported only.
+     */
+    BXI_CRITERION_MIN_EDGE = 1,
+    /**
+     * Longest edge (d_MAXEL); fails above max_edge_factor * Eg.
+     */
+    BXI_CRITERION_MAX_EDGE = 2,
+    BXI_CRITERION_SCALED_JACOBIAN = 3,
+    BXI_CRITERION_ASPECT_RATIO = 4,
+    BXI_CRITERION_WARPAGE_DEG = 5,
+    BXI_CRITERION_SKEW_DEG = 6,
+    BXI_CRITERION_TAPER = 7,
+    BXI_CRITERION_QUAD_MIN_ANGLE_DEG = 8,
+    BXI_CRITERION_QUAD_MAX_ANGLE_DEG = 9,
+    BXI_CRITERION_TRIA_MIN_ANGLE_DEG = 10,
+    BXI_CRITERION_TRIA_MAX_ANGLE_DEG = 11,
+};
+#ifndef __cplusplus
+typedef uint32_t bxi_criterion;
+#endif // __cplusplus
 
 /**
  * How the mesh-flow direction of a face is chosen.
@@ -184,6 +223,16 @@ typedef struct bxi_mesh bxi_mesh;
 typedef struct bxi_options bxi_options;
 
 /**
+ * The quality report of one mesh: per-criterion failure statistics, triangle percentage,
+ * inverted elements, time step and condition number (../shared/quality.md).
+ *
+ * - Created by `bxi_mesh_quality`; freed by the caller with `bxi_quality_free`, exactly
+ *   once. Independent of the mesh and options it was made from.
+ * - Immutable: any number of threads may read one report at the same time.
+ */
+typedef struct bxi_quality bxi_quality;
+
+/**
  * Where in the input the last error was found.
  */
 typedef struct bxi_location {
@@ -231,6 +280,78 @@ typedef struct bxi_hole_fit {
      */
     int64_t control;
 } bxi_hole_fit;
+
+/**
+ * The whole-mesh figures of a quality report.
+ */
+typedef struct bxi_mesh_figures {
+    size_t elements;
+    size_t quads;
+    size_t triangles;
+    /**
+     * triangles / elements * 100 (0 for an empty mesh), its limit, and whether it fails.
+     */
+    double tria_percent;
+    double tria_percent_threshold;
+    bool tria_percent_failed;
+    /**
+     * Inverted, concave or degenerate elements; a valid mesh has none.
+     */
+    size_t inverted;
+    /**
+     * Elements failing at least one criterion.
+     */
+    size_t failed_elements;
+    /**
+     * The LS-DYNA time step (min_length / sound speed, seconds) and its controlling
+     * element; `has_time_step` is false for an empty mesh (then both are 0).
+     */
+    bool has_time_step;
+    double time_step;
+    size_t time_step_element;
+    /**
+     * Eq. 18; `has_condition_number` false for an empty mesh or weights that make no
+     * weighted mean (then 0).
+     */
+    bool has_condition_number;
+    double condition_number;
+    /**
+     * Its terms M_ang, M_s, M_dist, M_qd, each in [0, 1] (0 for an empty mesh).
+     */
+    double condition_angle;
+    double condition_size;
+    double condition_distortion;
+    double condition_quad;
+} bxi_mesh_figures;
+
+/**
+ * Statistics of one criterion over the elements it applies to.
+ */
+typedef struct bxi_criterion_stats {
+    /**
+     * The fail level in force (Eg applied); `has_threshold` false for a reported-only
+     * metric (then 0).
+     */
+    bool has_threshold;
+    double threshold;
+    /**
+     * min, max, mean over the finite values; `has_values` false when there are none
+     * (then 0).
+     */
+    bool has_values;
+    double min;
+    double max;
+    double mean;
+    /**
+     * Elements failing this criterion, and that as a percentage of all elements.
+     */
+    size_t failed;
+    double failed_percent;
+    /**
+     * How many ids `bxi_quality_copy_worst` writes for this criterion (at most 10).
+     */
+    size_t worst_count;
+} bxi_criterion_stats;
 
 #ifdef __cplusplus
 extern "C" {
@@ -588,6 +709,95 @@ bxi_status bxi_options_set_max_tria_percent(struct bxi_options *options, double 
  * Out of range: `BXI_STATUS_INVALID_ARGUMENT`, options unchanged.
  */
 bxi_status bxi_options_set_sound_speed(struct bxi_options *options, double value);
+
+/**
+ * Weight w1, on M_ang, in the mesh condition number (eq. 18); 0 leaves the term out.
+ * Default 1; range [0, inf).
+ * Out of range: `BXI_STATUS_INVALID_ARGUMENT`, options unchanged.
+ */
+bxi_status bxi_options_set_condition_weight_angle(struct bxi_options *options, double value);
+
+/**
+ * Weight w2, on M_s, in the mesh condition number (eq. 18); 0 leaves the term out.
+ * Default 1; range [0, inf).
+ * Out of range: `BXI_STATUS_INVALID_ARGUMENT`, options unchanged.
+ */
+bxi_status bxi_options_set_condition_weight_size(struct bxi_options *options, double value);
+
+/**
+ * Weight w3, on M_dist, in the mesh condition number (eq. 18); 0 leaves the term out.
+ * Default 1; range [0, inf).
+ * Out of range: `BXI_STATUS_INVALID_ARGUMENT`, options unchanged.
+ */
+bxi_status bxi_options_set_condition_weight_distortion(struct bxi_options *options, double value);
+
+/**
+ * Weight w4, on M_qd, in the mesh condition number (eq. 18); 0 leaves the term out.
+ * Default 1; range [0, inf).
+ * Out of range: `BXI_STATUS_INVALID_ARGUMENT`, options unchanged.
+ */
+bxi_status bxi_options_set_condition_weight_quad(struct bxi_options *options, double value);
+
+/**
+ * Evaluates a mesh's quality.
+ *
+ * - `options`: NULL means the default thresholds (Table I); length thresholds are factors
+ *   of the mesh's element size.
+ * - `quality_out`: required; receives the report on success (the caller frees it).
+ */
+bxi_status bxi_mesh_quality(const struct bxi_mesh *mesh,
+                            const struct bxi_options *options,
+                            struct bxi_quality **quality_out);
+
+/**
+ * Frees a quality report. NULL is a no-op; a freed or foreign handle changes nothing and
+ * sets the last error.
+ */
+void bxi_quality_free(struct bxi_quality *quality);
+
+/**
+ * Writes the whole-mesh figures. `summary_out`: required.
+ */
+bxi_status bxi_quality_summary(const struct bxi_quality *quality,
+                               struct bxi_mesh_figures *summary_out);
+
+/**
+ * Writes the statistics of `criterion` (a `bxi_criterion`; else
+ * `BXI_STATUS_INVALID_ARGUMENT`). `stats_out`: required.
+ */
+bxi_status bxi_quality_criterion(const struct bxi_quality *quality,
+                                 uint32_t criterion,
+                                 struct bxi_criterion_stats *stats_out);
+
+/**
+ * Copies the ids of the worst elements of `criterion`, worst first (inverted elements,
+ * then by how far they lie on the failing side): `worst_count` values of
+ * `bxi_quality_criterion`. `buf_len` counts `size_t`s; buffer rules as
+ * `bxi_mesh_copy_nodes`.
+ */
+bxi_status bxi_quality_copy_worst(const struct bxi_quality *quality,
+                                  uint32_t criterion,
+                                  size_t *buf,
+                                  size_t buf_len,
+                                  size_t *written_out);
+
+/**
+ * The name of a criterion as in the quality JSON and table ("min_length", ...), a static
+ * NUL-terminated string; NULL for a value that is not a `bxi_criterion`.
+ */
+const char *bxi_criterion_name(uint32_t criterion);
+
+/**
+ * Copies the report as a HyperMesh-style table (one row per criterion with threshold,
+ * min, max, failed count and percent; then the whole-mesh figures), NUL-terminated.
+ * Buffer rules as `bxi_last_error_message`: `needed_out` (required) receives the bytes
+ * needed including the NUL, also on `BXI_STATUS_BUFFER_TOO_SMALL`, when nothing is
+ * written into `buf`.
+ */
+bxi_status bxi_quality_format_table(const struct bxi_quality *quality,
+                                    char *buf,
+                                    size_t buf_len,
+                                    size_t *needed_out);
 
 /**
  * A static, NUL-terminated English description of a status code (any `uint32_t`;

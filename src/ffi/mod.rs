@@ -23,5 +23,6 @@ pub mod error;
 pub mod face;
 pub mod mesh;
 pub mod options;
+pub mod quality;
 pub mod status;
 pub mod version;

@@ -385,6 +385,78 @@ pub extern "C" fn bxi_options_set_sound_speed(options: *mut bxi_options, value: 
     )
 }
 
+/// Weight w1, on M_ang, in the mesh condition number (eq. 18); 0 leaves the term out.
+/// Default 1; range [0, inf).
+/// Out of range: `BXI_STATUS_INVALID_ARGUMENT`, options unchanged.
+#[no_mangle]
+pub extern "C" fn bxi_options_set_condition_weight_angle(
+    options: *mut bxi_options,
+    value: f64,
+) -> bxi_status {
+    set(
+        options,
+        "bxi_options_set_condition_weight_angle",
+        "condition weight angle",
+        value,
+        (0.0, f64::MAX),
+        |o, v| o.thresholds.condition_weights.angle = v,
+    )
+}
+
+/// Weight w2, on M_s, in the mesh condition number (eq. 18); 0 leaves the term out.
+/// Default 1; range [0, inf).
+/// Out of range: `BXI_STATUS_INVALID_ARGUMENT`, options unchanged.
+#[no_mangle]
+pub extern "C" fn bxi_options_set_condition_weight_size(
+    options: *mut bxi_options,
+    value: f64,
+) -> bxi_status {
+    set(
+        options,
+        "bxi_options_set_condition_weight_size",
+        "condition weight size",
+        value,
+        (0.0, f64::MAX),
+        |o, v| o.thresholds.condition_weights.size = v,
+    )
+}
+
+/// Weight w3, on M_dist, in the mesh condition number (eq. 18); 0 leaves the term out.
+/// Default 1; range [0, inf).
+/// Out of range: `BXI_STATUS_INVALID_ARGUMENT`, options unchanged.
+#[no_mangle]
+pub extern "C" fn bxi_options_set_condition_weight_distortion(
+    options: *mut bxi_options,
+    value: f64,
+) -> bxi_status {
+    set(
+        options,
+        "bxi_options_set_condition_weight_distortion",
+        "condition weight distortion",
+        value,
+        (0.0, f64::MAX),
+        |o, v| o.thresholds.condition_weights.distortion = v,
+    )
+}
+
+/// Weight w4, on M_qd, in the mesh condition number (eq. 18); 0 leaves the term out.
+/// Default 1; range [0, inf).
+/// Out of range: `BXI_STATUS_INVALID_ARGUMENT`, options unchanged.
+#[no_mangle]
+pub extern "C" fn bxi_options_set_condition_weight_quad(
+    options: *mut bxi_options,
+    value: f64,
+) -> bxi_status {
+    set(
+        options,
+        "bxi_options_set_condition_weight_quad",
+        "condition weight quad",
+        value,
+        (0.0, f64::MAX),
+        |o, v| o.thresholds.condition_weights.quad = v,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
