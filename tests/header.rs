@@ -76,3 +76,53 @@ fn header_version_is_cargo_version() {
         (major << 16) | (minor << 8) | patch
     );
 }
+
+/// The exported functions the header declares, in order.
+fn header_functions(header: &str) -> Vec<String> {
+    let mut names = Vec::new();
+    for line in header.lines() {
+        let line = line.trim_start();
+        if line.starts_with('*') || line.starts_with("/*") || line.starts_with('#') {
+            continue;
+        }
+        // A prototype starts "type name(": the identifier right before the first '('.
+        let Some(open) = line.find('(') else { continue };
+        let name = line[..open]
+            .rsplit(|c: char| c.is_whitespace() || c == '*')
+            .next()
+            .unwrap_or("");
+        if name.starts_with("bxi_") && !line.starts_with("typedef") {
+            names.push(name.to_string());
+        }
+    }
+    names
+}
+
+/// Whether `name` occurs in `text` as a whole identifier (a call, or a function pointer
+/// in a table of cases).
+fn mentions(text: &str, name: &str) -> bool {
+    text.match_indices(name).any(|(i, _)| {
+        let after = text[i + name.len()..].chars().next().unwrap_or(' ');
+        !(after.is_ascii_alphanumeric() || after == '_')
+    })
+}
+
+#[test]
+fn every_exported_function_is_called_by_a_c_test() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let header = std::fs::read_to_string(root.join("include/boximprint.h")).unwrap();
+    let functions = header_functions(&header);
+    assert!(functions.len() > 40, "found only {functions:?}");
+    let mut tests = String::new();
+    let mut entries: Vec<_> = std::fs::read_dir(root.join("c_tests"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "c"))
+        .collect();
+    entries.sort();
+    for p in entries {
+        tests.push_str(&std::fs::read_to_string(p).unwrap());
+    }
+    let missing: Vec<&String> = functions.iter().filter(|f| !mentions(&tests, f)).collect();
+    assert!(missing.is_empty(), "no C test calls {missing:?}");
+}

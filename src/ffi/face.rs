@@ -77,6 +77,14 @@ unsafe fn read_points(
             "stride is {stride} bytes; a (u, v) pair needs at least 16"
         )));
     }
+    if point_count
+        .checked_mul(stride)
+        .is_none_or(|bytes| bytes > isize::MAX as usize)
+    {
+        return Err(Fail::invalid(format!(
+            "{point_count} points at a stride of {stride} bytes exceed the address space"
+        )));
+    }
     if point_count > 0 && uv.is_null() {
         return Err(Fail::null("uv"));
     }

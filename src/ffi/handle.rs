@@ -174,4 +174,26 @@ mod tests {
         assert_ne!(first, second);
         remove::<A>(second, "a").unwrap();
     }
+
+    #[test]
+    fn handles_are_safe_to_use_from_many_threads() {
+        let shared = insert(A(5)).unwrap() as usize;
+        let workers: Vec<_> = (0..4)
+            .map(|t| {
+                std::thread::spawn(move || {
+                    for i in 0..200u32 {
+                        let own = insert(A(t * 1000 + i)).unwrap();
+                        assert_eq!(get::<A>(own, "a").unwrap().0, t * 1000 + i);
+                        assert_eq!(get::<A>(shared as *const a_c, "a").unwrap().0, 5);
+                        remove::<A>(own, "a").unwrap();
+                        assert!(get::<A>(own, "a").is_err());
+                    }
+                })
+            })
+            .collect();
+        for w in workers {
+            w.join().unwrap();
+        }
+        remove::<A>(shared as *const a_c, "a").unwrap();
+    }
 }
