@@ -154,6 +154,9 @@ static void test_strided_input(void) {
     CHECK_STATUS(bxi_face_add_hole_strided(face, plate, 4, 15, &index),
                  BXI_STATUS_INVALID_ARGUMENT);
     CHECK(bxi_face_hole_count(face) == 1);
+    CHECK_STATUS(bxi_face_set_outer_loop_strided(face, plate, 4, SIZE_MAX / 2),
+                 BXI_STATUS_INVALID_ARGUMENT);
+    CHECK_MESSAGE("address space");
     CHECK_STATUS(bxi_face_set_outer_loop_strided(face, NULL, 4, 16), BXI_STATUS_NULL_POINTER);
     CHECK_STATUS(bxi_face_add_hole_strided(face, NULL, 4, 16, &index), BXI_STATUS_NULL_POINTER);
     CHECK_STATUS(bxi_face_add_hole_strided(face, plate, 4, 16, NULL), BXI_STATUS_NULL_POINTER);

@@ -18,7 +18,8 @@ int main(void) {
     size_t needed = 0;
 
     if (bxi_version_number() != BXI_VERSION_NUMBER) {
-        fprintf(stderr, "header %s does not match library %s\n", "" , bxi_version());
+        fprintf(stderr, "header version %d.%d.%d does not match library %s\n",
+                BXI_VERSION_MAJOR, BXI_VERSION_MINOR, BXI_VERSION_PATCH, bxi_version());
         return 1;
     }
     if (bxi_face_new(2.0, &face) != BXI_STATUS_OK ||

@@ -77,10 +77,8 @@ unsafe fn read_points(
             "stride is {stride} bytes; a (u, v) pair needs at least 16"
         )));
     }
-    if point_count
-        .checked_mul(stride)
-        .is_none_or(|bytes| bytes > isize::MAX as usize)
-    {
+    let span = point_count.checked_mul(stride);
+    if !matches!(span, Some(bytes) if bytes <= isize::MAX as usize) {
         return Err(Fail::invalid(format!(
             "{point_count} points at a stride of {stride} bytes exceed the address space"
         )));
@@ -407,4 +405,81 @@ pub extern "C" fn bxi_face_hole_fit(
         // SAFETY: checked non-NULL at the start.
         unsafe { write_out(fit_out, out, "fit_out") }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Coordinates that include the awkward cases: repeats, NaN, infinities, huge values.
+    fn coordinate() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            4 => (-3i32..4).prop_map(f64::from),
+            2 => -1.0e3..1.0e3f64,
+            1 => Just(f64::NAN),
+            1 => Just(f64::INFINITY),
+            1 => Just(-f64::MAX),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        /// Whatever loops a host hands over, every call answers a status, never a panic,
+        /// and a failure always leaves a message naming the call.
+        #[test]
+        fn arbitrary_loops_never_panic(
+            outer in prop::collection::vec(coordinate(), 0..24),
+            holes in prop::collection::vec(prop::collection::vec(coordinate(), 0..16), 0..4),
+            eg in prop_oneof![Just(1.0), Just(0.0), Just(f64::NAN)],
+        ) {
+            let mut face: *mut bxi_face = std::ptr::null_mut();
+            let s = bxi_face_new(eg, &mut face);
+            if s != bxi_status::Ok {
+                prop_assert_eq!(s, bxi_status::InvalidElementSize);
+                return Ok(());
+            }
+            prop_assert_eq!(
+                bxi_face_set_outer_loop(face, outer.as_ptr(), outer.len() / 2),
+                bxi_status::Ok
+            );
+            for h in &holes {
+                let mut index = 0usize;
+                prop_assert_eq!(
+                    bxi_face_add_hole(face, h.as_ptr(), h.len() / 2, &mut index),
+                    bxi_status::Ok
+                );
+            }
+            let last = || crate::ffi::error::last_error().unwrap().message;
+            let v = bxi_face_validate(face, std::ptr::null());
+            prop_assert_ne!(v, bxi_status::Panic);
+            if v != bxi_status::Ok {
+                prop_assert!(last().starts_with("bxi_face_validate: "), "{}", last());
+            }
+            let mut mesh = std::ptr::null_mut();
+            let m = crate::ffi::mesh::bxi_mesh_face(face, std::ptr::null(), &mut mesh);
+            // Meshing validates first: an invalid face gets the same status, and a valid one
+            // a mesh, an honest "not implemented" or a meshing failure, nothing else.
+            if v == bxi_status::Ok {
+                prop_assert!(
+                    matches!(
+                        m,
+                        bxi_status::Ok | bxi_status::NotImplemented | bxi_status::MeshingFailed
+                    ),
+                    "{:?}",
+                    m
+                );
+            } else {
+                prop_assert_eq!(m, v);
+            }
+            prop_assert_eq!(mesh.is_null(), m != bxi_status::Ok);
+            if m == bxi_status::Ok {
+                crate::ffi::mesh::bxi_mesh_free(mesh);
+            } else {
+                prop_assert!(last().starts_with("bxi_mesh_face: "), "{}", last());
+            }
+            bxi_face_free(face);
+        }
+    }
 }
