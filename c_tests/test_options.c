@@ -34,6 +34,7 @@ int main(void) {
         {"tria_min_angle_deg", bxi_options_set_tria_min_angle_deg, 25.0, -1.0, 181.0},
         {"tria_max_angle_deg", bxi_options_set_tria_max_angle_deg, 130.0, -1.0, 181.0},
         {"max_tria_percent", bxi_options_set_max_tria_percent, 2.0, -1.0, 101.0},
+        {"goal_failed_percent", bxi_options_set_goal_failed_percent, 0.01, -0.1, 100.5},
         {"sound_speed", bxi_options_set_sound_speed, 5.0e6, 0.0, NAN},
     };
 

@@ -36,6 +36,7 @@ int main(void) {
     /* min_length of a square = area / longest diagonal = 1 / sqrt 2; steel c = 5.422e6 mm/s */
     CHECK(fabs(s.time_step * 5.422e6 - 1.0 / sqrt(2.0)) < 1e-3);
     CHECK(s.has_condition_number && s.condition_quad == 1.0);
+    CHECK(s.crash_goal_met);
     CHECK_OK(bxi_quality_criterion(q, BXI_CRITERION_MIN_LENGTH, &c));
     CHECK(c.has_threshold && NEAR(c.threshold, 0.5));
     CHECK(c.has_values && NEAR(c.min, 1.0 / sqrt(2.0)) && NEAR(c.max, c.min));
@@ -60,7 +61,7 @@ int main(void) {
     CHECK_OK(bxi_quality_copy_worst(q, BXI_CRITERION_MIN_LENGTH, worst, 16, &written));
     CHECK(written == 1 && worst[0] == 0);
     CHECK_OK(bxi_quality_summary(q, &s));
-    CHECK(s.failed_elements == 1);
+    CHECK(s.failed_elements == 1 && !s.crash_goal_met); /* a min_length failure */
     bxi_quality_free(q);
     /* Condition weights: leaving out all but the quad term gives exactly M_qd. */
     CHECK_OK(bxi_options_set_condition_weight_angle(options, 0.0));
@@ -84,7 +85,7 @@ int main(void) {
     CHECK_OK(bxi_quality_summary(q, &s));
     CHECK(s.elements == 3 && s.quads == 2 && s.triangles == 1);
     CHECK(NEAR(s.tria_percent, 100.0 / 3.0) && s.tria_percent_failed);
-    CHECK(s.inverted == 1);
+    CHECK(s.inverted == 1 && !s.crash_goal_met);
     CHECK(s.failed_elements >= 1);
     CHECK_OK(bxi_quality_criterion(q, BXI_CRITERION_TRIA_MAX_ANGLE_DEG, &c));
     CHECK(NEAR(c.max, 90.0) && c.failed == 0);

@@ -322,6 +322,11 @@ typedef struct bxi_mesh_figures {
     double condition_size;
     double condition_distortion;
     double condition_quad;
+    /**
+     * The paper's acceptance test: no criterion failed by more than the goal percentage
+     * of the elements, no min_length failure, the triangle share within its limit.
+     */
+    bool crash_goal_met;
 } bxi_mesh_figures;
 
 /**
@@ -702,6 +707,13 @@ bxi_status bxi_options_set_tria_max_angle_deg(struct bxi_options *options, doubl
  * Out of range: `BXI_STATUS_INVALID_ARGUMENT`, options unchanged.
  */
 bxi_status bxi_options_set_max_tria_percent(struct bxi_options *options, double value);
+
+/**
+ * The crash goal: at most this percentage of the elements may fail any one criterion
+ * (paper section 8). Default 0.005; range [0, 100].
+ * Out of range: `BXI_STATUS_INVALID_ARGUMENT`, options unchanged.
+ */
+bxi_status bxi_options_set_goal_failed_percent(struct bxi_options *options, double value);
 
 /**
  * Sound speed for the time step, length units per second. Default steel in mm,

@@ -370,6 +370,24 @@ pub extern "C" fn bxi_options_set_max_tria_percent(
     )
 }
 
+/// The crash goal: at most this percentage of the elements may fail any one criterion
+/// (paper section 8). Default 0.005; range [0, 100].
+/// Out of range: `BXI_STATUS_INVALID_ARGUMENT`, options unchanged.
+#[no_mangle]
+pub extern "C" fn bxi_options_set_goal_failed_percent(
+    options: *mut bxi_options,
+    value: f64,
+) -> bxi_status {
+    set(
+        options,
+        "bxi_options_set_goal_failed_percent",
+        "goal_failed_percent",
+        value,
+        (0.0, 100.0),
+        |o, v| o.thresholds.goal_failed_percent = v,
+    )
+}
+
 /// Sound speed for the time step, length units per second. Default steel in mm,
 /// 5.422e6; range (0, inf).
 /// Out of range: `BXI_STATUS_INVALID_ARGUMENT`, options unchanged.

@@ -127,6 +127,9 @@ pub struct bxi_mesh_figures {
     pub condition_size: f64,
     pub condition_distortion: f64,
     pub condition_quad: f64,
+    /// The paper's acceptance test: no criterion failed by more than the goal percentage
+    /// of the elements, no min_length failure, the triangle share within its limit.
+    pub crash_goal_met: bool,
 }
 
 /// Writes the whole-mesh figures. `summary_out`: required.
@@ -158,6 +161,7 @@ pub extern "C" fn bxi_quality_summary(
             condition_size: terms.map_or(0.0, |t| t.size),
             condition_distortion: terms.map_or(0.0, |t| t.distortion),
             condition_quad: terms.map_or(0.0, |t| t.quad),
+            crash_goal_met: r.crash_goal_met,
         };
         // SAFETY: checked non-NULL at the start.
         unsafe { write_out(summary_out, s, "summary_out") }
