@@ -179,6 +179,10 @@ enum bxi_status
     BXI_STATUS_NOT_IMPLEMENTED = 200,
     BXI_STATUS_MESHING_FAILED = 201,
     /**
+     * A washer template cannot be built as asked (its name, box, hole or washer).
+     */
+    BXI_STATUS_INVALID_TEMPLATE = 202,
+    /**
      * A panic was caught at the API boundary (a bug in boximprint; please report it).
      */
     BXI_STATUS_PANIC = 300,

@@ -57,6 +57,8 @@ pub enum bxi_status {
     /// The face is valid but a part of the pipeline it needs has not been built yet.
     NotImplemented = 200,
     MeshingFailed = 201,
+    /// A washer template cannot be built as asked (its name, box, hole or washer).
+    InvalidTemplate = 202,
 
     // ---- 300-399: internal -----------------------------------------------------------------
     /// A panic was caught at the API boundary (a bug in boximprint; please report it).
@@ -70,7 +72,7 @@ pub enum bxi_status {
 
 impl bxi_status {
     /// Every status, for tests and for `bxi_status_str`.
-    pub const ALL: [bxi_status; 31] = [
+    pub const ALL: [bxi_status; 32] = [
         bxi_status::Ok,
         bxi_status::NullPointer,
         bxi_status::BufferTooSmall,
@@ -98,6 +100,7 @@ impl bxi_status {
         bxi_status::NonFiniteNode,
         bxi_status::NotImplemented,
         bxi_status::MeshingFailed,
+        bxi_status::InvalidTemplate,
         bxi_status::Panic,
         bxi_status::Internal,
         bxi_status::Parse,
@@ -130,6 +133,7 @@ impl bxi_status {
             Error::Io(_) => bxi_status::Io,
             Error::NotImplemented(_) => bxi_status::NotImplemented,
             Error::MeshingFailed(_) => bxi_status::MeshingFailed,
+            Error::InvalidTemplate { .. } => bxi_status::InvalidTemplate,
             Error::Internal(_) => bxi_status::Internal,
         }
     }
@@ -163,6 +167,7 @@ impl bxi_status {
             bxi_status::NonFiniteNode => c"a mesh node has a non-finite coordinate",
             bxi_status::NotImplemented => c"not implemented yet",
             bxi_status::MeshingFailed => c"meshing failed",
+            bxi_status::InvalidTemplate => c"a washer template cannot be built as asked",
             bxi_status::Panic => c"internal panic caught at the API boundary",
             bxi_status::Internal => c"internal error",
             bxi_status::Parse => c"file could not be parsed",
