@@ -1,5 +1,5 @@
-/* Every bxi_mesh call: bxi_mesh_face (validation first, then NOT_IMPLEMENTED until the
- * meshers land, never a fake mesh), a host mesh from arrays, counts and copies with short
+/* Every bxi_mesh call: bxi_mesh_face (validation first, then a real mesh or, until the
+ * meshers land, NOT_IMPLEMENTED and no mesh), a host mesh from arrays, counts and copies with short
  * buffers of length 0 and 1, NULLs, freed and mistyped handles. */
 #include "boximprint.h"
 
@@ -17,6 +17,43 @@
 static const double uv[] = {0, 0, 1, 0, 2, 0, 0, 1, 1, 1, 0.5, 2};
 static const uint32_t elements[] = {0, 1, 4, 3, 1, 2, 4, UINT32_MAX, 3, 4, 5, UINT32_MAX};
 
+/* What bxi_mesh_face must give for the 100 x 50 plate: either no mesh with
+ * BXI_STATUS_NOT_IMPLEMENTED, or a mesh whose outer-loop nodes are the input points unmoved,
+ * in input order. Never a mesh together with an error, never an empty "success". */
+static void check_meshed_plate(bxi_status s, const bxi_mesh *mesh, const double *plate) {
+    if (s == BXI_STATUS_NOT_IMPLEMENTED) {
+        CHECK_MESSAGE("not implemented");
+        CHECK(mesh == NULL);
+        return;
+    }
+    CHECK_OK(s);
+    if (s != BXI_STATUS_OK || mesh == NULL) {
+        CHECK(mesh != NULL);
+        return;
+    }
+    {
+        size_t n = bxi_mesh_node_count(mesh), written = 0, k;
+        uint32_t outer[4];
+        static double nodes[2 * 100000];
+        CHECK(n >= 4 && 2 * n <= sizeof nodes / sizeof nodes[0]);
+        CHECK(bxi_mesh_element_count(mesh) >= 1);
+        CHECK(bxi_mesh_outer_node_count(mesh) == 4);
+        CHECK_OK(bxi_mesh_copy_outer_nodes(mesh, outer, 4, &written));
+        CHECK(written == 4);
+        if (2 * n > sizeof nodes / sizeof nodes[0]) {
+            return;
+        }
+        CHECK_OK(bxi_mesh_copy_nodes(mesh, nodes, 2 * n, &written));
+        for (k = 0; k < 4 && written == 2 * n; k++) {
+            CHECK(outer[k] < n);
+            if (outer[k] < n) {
+                CHECK(nodes[2 * outer[k]] == plate[2 * k]);
+                CHECK(nodes[2 * outer[k] + 1] == plate[2 * k + 1]);
+            }
+        }
+    }
+}
+
 static void test_mesh_face(void) {
     static const double plate[] = {0, 0, 100, 0, 100, 50, 0, 50};
     static const double cw[] = {0, 0, 0, 50, 100, 50, 100, 0};
@@ -31,14 +68,15 @@ static void test_mesh_face(void) {
     CHECK_OK(bxi_face_set_outer_loop(face, cw, 4));
     CHECK_STATUS(bxi_mesh_face(face, NULL, &mesh), BXI_STATUS_CLOCKWISE_OUTER_LOOP);
     CHECK(mesh == NULL);
-    /* A valid face: no mesher yet, so no mesh. */
+    /* A valid face: a real mesh, or (until the meshers land) NOT_IMPLEMENTED and no mesh. */
     CHECK_OK(bxi_face_set_outer_loop(face, plate, 4));
-    CHECK_STATUS(bxi_mesh_face(face, NULL, &mesh), BXI_STATUS_NOT_IMPLEMENTED);
-    CHECK_MESSAGE("not implemented");
-    CHECK(mesh == NULL);
+    check_meshed_plate(bxi_mesh_face(face, NULL, &mesh), mesh, plate);
+    bxi_mesh_free(mesh);
+    mesh = NULL;
     CHECK_OK(bxi_options_new(&options));
-    CHECK_STATUS(bxi_mesh_face(face, options, &mesh), BXI_STATUS_NOT_IMPLEMENTED);
-    CHECK(mesh == NULL);
+    check_meshed_plate(bxi_mesh_face(face, options, &mesh), mesh, plate);
+    bxi_mesh_free(mesh);
+    mesh = NULL;
     /* NULLs and bad handles. */
     CHECK_STATUS(bxi_mesh_face(face, NULL, NULL), BXI_STATUS_NULL_POINTER);
     CHECK_MESSAGE("mesh_out");

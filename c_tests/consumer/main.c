@@ -31,9 +31,16 @@ int main(void) {
         fprintf(stderr, "face: %s\n", msg);
         return 1;
     }
-    if (bxi_mesh_face(face, NULL, &mesh) != BXI_STATUS_NOT_IMPLEMENTED || mesh != NULL) {
-        fprintf(stderr, "bxi_mesh_face should say not implemented yet\n");
-        return 1;
+    {
+        /* Until the meshers land the answer is an honest "not implemented", never a mesh. */
+        bxi_status s = bxi_mesh_face(face, NULL, &mesh);
+        if (s == BXI_STATUS_OK ? mesh == NULL || bxi_mesh_element_count(mesh) == 0
+                               : s != BXI_STATUS_NOT_IMPLEMENTED || mesh != NULL) {
+            fprintf(stderr, "bxi_mesh_face: status %u, mesh %p\n", (unsigned)s, (void *)mesh);
+            return 1;
+        }
+        bxi_mesh_free(mesh);
+        mesh = NULL;
     }
     bxi_face_free(face);
     if (bxi_mesh_new_from_arrays(1.0, uv, 4, quad, 1, &mesh) != BXI_STATUS_OK ||
