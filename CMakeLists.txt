@@ -35,12 +35,20 @@ else()
   set(BXI_CARGO_OUT "${BXI_CARGO_TARGET_DIR}/release")
 endif()
 set(BXI_SHARED_LIB "${BXI_CARGO_OUT}/libboximprint.so")
+# The SONAME build.rs gives the library: before 1.0 every minor release may break the ABI.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(BXI_SONAME "libboximprint.so.0.${PROJECT_VERSION_MINOR}")
+else()
+  set(BXI_SONAME "libboximprint.so.${PROJECT_VERSION_MAJOR}")
+endif()
 set(BXI_STATIC_LIB "${BXI_CARGO_OUT}/libboximprint.a")
 
 # Cargo knows what is out of date, so it runs on every build and decides itself.
 add_custom_target(boximprint_cargo ALL
   COMMAND ${CMAKE_COMMAND} -E env "CARGO_TARGET_DIR=${BXI_CARGO_TARGET_DIR}"
           ${CARGO} build --lib ${BXI_CARGO_PROFILE_FLAG} --locked
+  # Executables record the SONAME, so the build tree needs a file of that name too.
+  COMMAND ${CMAKE_COMMAND} -E create_symlink libboximprint.so "${BXI_CARGO_OUT}/${BXI_SONAME}"
   WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
   BYPRODUCTS "${BXI_SHARED_LIB}" "${BXI_STATIC_LIB}"
   COMMENT "cargo build --lib ${BXI_CARGO_PROFILE_FLAG}"
@@ -53,8 +61,7 @@ set(BXI_STATIC_SYSTEM_LIBS gcc_s util rt pthread m dl c)
 add_library(boximprint_shared SHARED IMPORTED GLOBAL)
 set_target_properties(boximprint_shared PROPERTIES
   IMPORTED_LOCATION "${BXI_SHARED_LIB}"
-  # cargo sets no SONAME; link by name so executables record libboximprint.so, not a path.
-  IMPORTED_NO_SONAME TRUE
+  IMPORTED_SONAME "${BXI_SONAME}"
   INTERFACE_INCLUDE_DIRECTORIES "${CMAKE_CURRENT_SOURCE_DIR}/include")
 add_dependencies(boximprint_shared boximprint_cargo)
 
@@ -72,9 +79,17 @@ else()
 endif()
 
 # ---- install -----------------------------------------------------------------------------
+# libboximprint.so.X.Y.Z, with the SONAME link and the development link to it.
 install(FILES "${BXI_SHARED_LIB}" DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+        RENAME "libboximprint.so.${PROJECT_VERSION}"
         PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
                     WORLD_READ WORLD_EXECUTE)
+install(CODE "
+  set(_bxi_dir \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}\")
+  message(STATUS \"Installing: \${_bxi_dir}/${BXI_SONAME} -> libboximprint.so.${PROJECT_VERSION}\")
+  file(CREATE_LINK \"libboximprint.so.${PROJECT_VERSION}\" \"\${_bxi_dir}/${BXI_SONAME}\" SYMBOLIC)
+  file(CREATE_LINK \"${BXI_SONAME}\" \"\${_bxi_dir}/libboximprint.so\" SYMBOLIC)
+")
 install(FILES "${BXI_STATIC_LIB}" DESTINATION "${CMAKE_INSTALL_LIBDIR}")
 install(FILES include/boximprint.h DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
 

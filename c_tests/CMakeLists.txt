@@ -43,6 +43,8 @@ add_test(NAME install_and_consume
                  -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consume
                  -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+                 -DSONAME=${BXI_SONAME}
+                 -DVERSION=${PROJECT_VERSION}
                  -DC_COMPILER=${CMAKE_C_COMPILER}
                  -DPKG_CONFIG=${PKG_CONFIG}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)

@@ -12,7 +12,8 @@ set(prefix "${WORK_DIR}/prefix")
 file(REMOVE_RECURSE "${WORK_DIR}")
 run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
 
-foreach(f include/boximprint.h ${LIBDIR}/libboximprint.so ${LIBDIR}/libboximprint.a
+foreach(f include/boximprint.h ${LIBDIR}/libboximprint.so ${LIBDIR}/${SONAME}
+          ${LIBDIR}/libboximprint.so.${VERSION} ${LIBDIR}/libboximprint.a
           ${LIBDIR}/cmake/boximprint/boximprintConfig.cmake
           ${LIBDIR}/cmake/boximprint/boximprintConfigVersion.cmake
           ${LIBDIR}/pkgconfig/boximprint.pc)
