@@ -60,6 +60,7 @@ static void test_mesh_face(void) {
     bxi_face *face = NULL;
     bxi_options *options = NULL;
     bxi_mesh *mesh = NULL;
+    bxi_status status;
 
     CHECK_OK(bxi_face_new(5.0, &face));
     /* Invalid faces are reported as such, before anything else. */
@@ -70,11 +71,13 @@ static void test_mesh_face(void) {
     CHECK(mesh == NULL);
     /* A valid face: a real mesh, or (until the meshers land) NOT_IMPLEMENTED and no mesh. */
     CHECK_OK(bxi_face_set_outer_loop(face, plate, 4));
-    check_meshed_plate(bxi_mesh_face(face, NULL, &mesh), mesh, plate);
+    status = bxi_mesh_face(face, NULL, &mesh);
+    check_meshed_plate(status, mesh, plate);
     bxi_mesh_free(mesh);
     mesh = NULL;
     CHECK_OK(bxi_options_new(&options));
-    check_meshed_plate(bxi_mesh_face(face, options, &mesh), mesh, plate);
+    status = bxi_mesh_face(face, options, &mesh);
+    check_meshed_plate(status, mesh, plate);
     bxi_mesh_free(mesh);
     mesh = NULL;
     /* NULLs and bad handles. */

@@ -94,6 +94,35 @@ typedef uint32_t bxi_direction_method;
 #endif // __cplusplus
 
 /**
+ * What the Imprinter did with a hole.
+ */
+enum bxi_hole_status
+#ifdef __cplusplus
+  : uint32_t
+#endif // __cplusplus
+ {
+    /**
+     * A box was imprinted around it and meshed by a washer template.
+     */
+    BXI_HOLE_STATUS_IMPRINTED = 0,
+    /**
+     * No box fitted, but a washer ring was meshed around it.
+     */
+    BXI_HOLE_STATUS_RING_ONLY = 1,
+    /**
+     * A washer-hole candidate left as it is (the reason says why).
+     */
+    BXI_HOLE_STATUS_NOT_IMPRINTED = 2,
+    /**
+     * Not a washer hole (not circular, or no washer control covers its radius).
+     */
+    BXI_HOLE_STATUS_NOT_WASHER = 3,
+};
+#ifndef __cplusplus
+typedef uint32_t bxi_hole_status;
+#endif // __cplusplus
+
+/**
  * Which loop a `bxi_location` refers to.
  */
 enum bxi_loop_kind
@@ -195,6 +224,31 @@ typedef uint32_t bxi_status;
 #endif // __cplusplus
 
 /**
+ * What kind of zone (face of the virtual topology) a zone is.
+ */
+enum bxi_zone_kind
+#ifdef __cplusplus
+  : uint32_t
+#endif // __cplusplus
+ {
+    /**
+     * A box with its hole, meshed by a washer template.
+     */
+    BXI_ZONE_KIND_BOX_WITH_HOLE = 0,
+    /**
+     * A washer ring around a hole that got no box.
+     */
+    BXI_ZONE_KIND_WASHER_RING = 1,
+    /**
+     * The rest of the face, meshed by the quad-dominant mesher.
+     */
+    BXI_ZONE_KIND_BOOLEAN = 2,
+};
+#ifndef __cplusplus
+typedef uint32_t bxi_zone_kind;
+#endif // __cplusplus
+
+/**
  * A face in its 2D parameter space: outer loop, holes, washer controls, crash direction.
  *
  * - Created by `bxi_face_new`; freed by the caller with `bxi_face_free`, exactly once.
@@ -284,6 +338,89 @@ typedef struct bxi_hole_fit {
      */
     int64_t control;
 } bxi_hole_fit;
+
+/**
+ * One hole of a meshed face.
+ */
+typedef struct bxi_hole_report {
+    /**
+     * A `bxi_hole_status` value.
+     */
+    uint32_t status;
+    /**
+     * The circle fit (as `bxi_face_hole_fit`); numbers 0 when `has_fit` is false.
+     */
+    bool has_fit;
+    bool circular;
+    double center_u;
+    double center_v;
+    double radius;
+    double fit_max_deviation;
+    /**
+     * The washer control that applies, or -1.
+     */
+    int64_t control;
+    /**
+     * The imprinted box; all 0 when `has_box` is false.
+     */
+    bool has_box;
+    /**
+     * Corners counter-clockwise from the box's (-, -) corner, interleaved (u, v).
+     */
+    double box_corners[8];
+    double box_center_u;
+    double box_center_v;
+    double box_size;
+    /**
+     * Side 0's angle from the u axis, degrees in [0, 90).
+     */
+    double box_angle_deg;
+    /**
+     * How far the box was turned away from the direction field to fit, degrees.
+     */
+    double box_turned_deg;
+    /**
+     * Whether the box had to be smaller than its preferred size.
+     */
+    bool box_shrunk;
+    /**
+     * Segments on each side, side 0 from corner 0 to corner 1.
+     */
+    uint32_t box_segments[4];
+    /**
+     * Eq. 13: the clocking of the hole's first node, as a fraction of the loop; 0 when
+     * `has_clock_offset` is false.
+     */
+    bool has_clock_offset;
+    double clock_offset;
+    /**
+     * Number of warnings (`bxi_mesh_hole_warning`).
+     */
+    size_t warning_count;
+} bxi_hole_report;
+
+/**
+ * One zone of a meshed face.
+ */
+typedef struct bxi_zone_info {
+    /**
+     * A `bxi_zone_kind` value.
+     */
+    uint32_t kind;
+    /**
+     * The hole the zone belongs to, or -1 (the boolean face).
+     */
+    int64_t hole;
+    /**
+     * Elements in the zone (those with this zone id in `bxi_mesh_copy_element_zones`).
+     */
+    size_t element_count;
+    /**
+     * Loops bounding the zone: the outer one (counter-clockwise) first, then the inner
+     * ones (clockwise).
+     */
+    size_t loop_count;
+} bxi_zone_info;
 
 /**
  * The whole-mesh figures of a quality report.
@@ -504,9 +641,12 @@ bxi_status bxi_face_hole_fit(const struct bxi_face *face,
                              struct bxi_hole_fit *fit_out);
 
 /**
- * Meshes a face. The face is validated first (same statuses as `bxi_face_validate`).
- * Until the meshing stages land this answers `BXI_STATUS_NOT_IMPLEMENTED` for every valid
- * face; it never returns a partial or made-up mesh.
+ * Meshes a face: validation first (same statuses as `bxi_face_validate`), then direction,
+ * imprinting, washer templates, the quad-dominant mesher and assembly, and the assembled
+ * mesh is checked by the invariant checker before it is handed out. A stage that does not
+ * exist yet answers `BXI_STATUS_NOT_IMPLEMENTED`, a mesh that fails the checker
+ * `BXI_STATUS_MESHING_FAILED`; there is never a partial or made-up mesh. Hole reports and
+ * zone loops come with the mesh (`bxi_mesh_hole_report`, `bxi_mesh_zone_info`).
  *
  * - `options`: NULL means defaults.
  * - `mesh_out`: required; receives the mesh on success (the caller frees it).
@@ -553,7 +693,8 @@ size_t bxi_mesh_node_count(const struct bxi_mesh *mesh);
 size_t bxi_mesh_element_count(const struct bxi_mesh *mesh);
 
 /**
- * Number of zones (box-with-hole faces and the boolean face; zone ids run 0 to count - 1).
+ * Number of zones (box-with-hole faces, washer rings and the boolean face; zone ids run 0
+ * to count - 1; `bxi_mesh_zone_info` tells what each is).
  * 0 for a mesh without zones (one from `bxi_mesh_new_from_arrays`) and on a bad handle,
  * which sets the last error.
  */
@@ -609,6 +750,77 @@ bxi_status bxi_mesh_copy_outer_nodes(const struct bxi_mesh *mesh,
                                      size_t *written_out);
 
 /**
+ * Number of hole reports: the face's hole count for a mesh from `bxi_mesh_face`, 0 for a
+ * host's own mesh and on a bad handle (which sets the last error).
+ */
+size_t bxi_mesh_hole_count(const struct bxi_mesh *mesh);
+
+/**
+ * Writes the report of hole `hole` (index in the order the holes were added).
+ * `report_out`: required. `BXI_STATUS_INDEX_OUT_OF_RANGE` past `bxi_mesh_hole_count`.
+ */
+bxi_status bxi_mesh_hole_report(const struct bxi_mesh *mesh,
+                                size_t hole,
+                                struct bxi_hole_report *report_out);
+
+/**
+ * Copies why a hole got no box (or no washer), NUL-terminated; "" when it was imprinted.
+ * Buffer rules as `bxi_last_error_message` (`needed_out` required).
+ */
+bxi_status bxi_mesh_hole_reason(const struct bxi_mesh *mesh,
+                                size_t hole,
+                                char *buf,
+                                size_t buf_len,
+                                size_t *needed_out);
+
+/**
+ * Copies the name of the washer template that meshed the hole's box ("TM_8_1_1_1"),
+ * NUL-terminated; "" when there is none. Buffer rules as `bxi_last_error_message`.
+ */
+bxi_status bxi_mesh_hole_template(const struct bxi_mesh *mesh,
+                                  size_t hole,
+                                  char *buf,
+                                  size_t buf_len,
+                                  size_t *needed_out);
+
+/**
+ * Copies warning `warning` (< `warning_count` of the hole's report) of a hole,
+ * NUL-terminated. Buffer rules as `bxi_last_error_message`.
+ */
+bxi_status bxi_mesh_hole_warning(const struct bxi_mesh *mesh,
+                                 size_t hole,
+                                 size_t warning,
+                                 char *buf,
+                                 size_t buf_len,
+                                 size_t *needed_out);
+
+/**
+ * Writes what zone `zone` is (< `bxi_mesh_zone_count`). `info_out`: required.
+ */
+bxi_status bxi_mesh_zone_info(const struct bxi_mesh *mesh,
+                              size_t zone,
+                              struct bxi_zone_info *info_out);
+
+/**
+ * Writes the number of points of loop `loop_index` of zone `zone`. `count_out`: required.
+ */
+bxi_status bxi_mesh_zone_loop_point_count(const struct bxi_mesh *mesh,
+                                          size_t zone,
+                                          size_t loop_index,
+                                          size_t *count_out);
+
+/**
+ * Copies loop `loop_index` of zone `zone` as interleaved (u, v): 2 * its point count
+ * doubles. Buffer rules as `bxi_mesh_copy_nodes`.
+ */
+bxi_status bxi_mesh_copy_zone_loop(const struct bxi_mesh *mesh,
+                                   size_t zone,
+                                   size_t loop_index,
+                                   double *buf,
+                                   size_t buf_len,
+                                   size_t *written_out);
+
+/**
  * Makes options holding the defaults. `options_out`: required; the caller frees the
  * result with `bxi_options_free`.
  */
@@ -625,6 +837,15 @@ void bxi_options_free(struct bxi_options *options);
  * `BXI_STATUS_INVALID_ARGUMENT`.
  */
 bxi_status bxi_options_set_direction_method(struct bxi_options *options, uint32_t method);
+
+/**
+ * Forces the washer template of every box-with-hole face, by name (`TM_N_H_P_Q`, for
+ * example "TM_8_1_1_1", optionally with `_b<n0>-<n1>-<n2>-<n3>` and `_r<rows>`); NULL
+ * restores the default, the Imprinter's choice from Wec and the box size. A malformed
+ * name is `BXI_STATUS_INVALID_TEMPLATE` at once, options unchanged; whether the template
+ * fits a given hole is decided when meshing.
+ */
+bxi_status bxi_options_set_washer_template(struct bxi_options *options, const char *name);
 
 /**
  * A_FT of eq. 1: the MOBB axis is used when area(MOBB) / area(outer loop) <= this.

@@ -6,7 +6,9 @@ use super::face::{bxi_face, face_of};
 use super::handle::{self, Handle};
 use super::options::{bxi_options, options_or_default};
 use super::status::bxi_status;
+use crate::imprint::HoleReport;
 use crate::mesh::{Element, Mesh};
+use crate::pipeline::ZoneReport;
 use glam::DVec2;
 use std::sync::Arc;
 
@@ -21,7 +23,23 @@ pub struct bxi_mesh {
     _private: [u8; 0],
 }
 
-pub(crate) struct MeshHandle(pub Mesh);
+/// A mesh and, when `bxi_mesh_face` made it, what the pipeline reported about its holes and
+/// zones (empty for a host's own mesh).
+pub(crate) struct MeshHandle {
+    pub mesh: Mesh,
+    pub holes: Vec<HoleReport>,
+    pub zones: Vec<ZoneReport>,
+}
+
+impl MeshHandle {
+    fn bare(mesh: Mesh) -> MeshHandle {
+        MeshHandle {
+            mesh,
+            holes: Vec::new(),
+            zones: Vec::new(),
+        }
+    }
+}
 
 impl Handle for MeshHandle {
     type C = bxi_mesh;
@@ -32,9 +50,12 @@ pub(crate) fn mesh_of(mesh: *const bxi_mesh) -> FfiResult<Arc<MeshHandle>> {
     handle::get::<MeshHandle>(mesh, "mesh")
 }
 
-/// Meshes a face. The face is validated first (same statuses as `bxi_face_validate`).
-/// Until the meshing stages land this answers `BXI_STATUS_NOT_IMPLEMENTED` for every valid
-/// face; it never returns a partial or made-up mesh.
+/// Meshes a face: validation first (same statuses as `bxi_face_validate`), then direction,
+/// imprinting, washer templates, the quad-dominant mesher and assembly, and the assembled
+/// mesh is checked by the invariant checker before it is handed out. A stage that does not
+/// exist yet answers `BXI_STATUS_NOT_IMPLEMENTED`, a mesh that fails the checker
+/// `BXI_STATUS_MESHING_FAILED`; there is never a partial or made-up mesh. Hole reports and
+/// zone loops come with the mesh (`bxi_mesh_hole_report`, `bxi_mesh_zone_info`).
 ///
 /// - `options`: NULL means defaults.
 /// - `mesh_out`: required; receives the mesh on success (the caller frees it).
@@ -48,8 +69,12 @@ pub extern "C" fn bxi_mesh_face(
         need_out(mesh_out, "mesh_out")?;
         let face = face_of(face)?;
         let options = options_or_default(options)?;
-        let mesh = crate::pipeline::mesh_face(&face, &options)?;
-        let h = handle::insert(MeshHandle(mesh))?;
+        let meshed = crate::pipeline::mesh_face(&face, &options)?;
+        let h = handle::insert(MeshHandle {
+            mesh: meshed.mesh,
+            holes: meshed.holes,
+            zones: meshed.zones,
+        })?;
         // SAFETY: checked non-NULL at the start.
         unsafe { write_out(mesh_out, h, "mesh_out") }
     })
@@ -95,7 +120,7 @@ pub extern "C" fn bxi_mesh_new_from_arrays(
             .map(|e| [e[0], e[1], e[2], e[3]])
             .collect();
         let mesh = Mesh::from_parts(element_size, nodes, elements)?;
-        let h = handle::insert(MeshHandle(mesh))?;
+        let h = handle::insert(MeshHandle::bare(mesh))?;
         // SAFETY: checked non-NULL at the start.
         unsafe { write_out(mesh_out, h, "mesh_out") }
     })
@@ -114,7 +139,7 @@ pub extern "C" fn bxi_mesh_free(mesh: *mut bxi_mesh) {
 #[no_mangle]
 pub extern "C" fn bxi_mesh_node_count(mesh: *const bxi_mesh) -> usize {
     ffi_guard!("bxi_mesh_node_count", fallback = 0, {
-        Ok(mesh_of(mesh)?.0.nodes.len())
+        Ok(mesh_of(mesh)?.mesh.nodes.len())
     })
 }
 
@@ -122,18 +147,25 @@ pub extern "C" fn bxi_mesh_node_count(mesh: *const bxi_mesh) -> usize {
 #[no_mangle]
 pub extern "C" fn bxi_mesh_element_count(mesh: *const bxi_mesh) -> usize {
     ffi_guard!("bxi_mesh_element_count", fallback = 0, {
-        Ok(mesh_of(mesh)?.0.elements.len())
+        Ok(mesh_of(mesh)?.mesh.elements.len())
     })
 }
 
-/// Number of zones (box-with-hole faces and the boolean face; zone ids run 0 to count - 1).
+/// Number of zones (box-with-hole faces, washer rings and the boolean face; zone ids run 0
+/// to count - 1; `bxi_mesh_zone_info` tells what each is).
 /// 0 for a mesh without zones (one from `bxi_mesh_new_from_arrays`) and on a bad handle,
 /// which sets the last error.
 #[no_mangle]
 pub extern "C" fn bxi_mesh_zone_count(mesh: *const bxi_mesh) -> usize {
     ffi_guard!("bxi_mesh_zone_count", fallback = 0, {
         let m = mesh_of(mesh)?;
-        Ok(m.0.element_zone.iter().max().map_or(0, |&z| z as usize + 1))
+        let from_elements = m
+            .mesh
+            .element_zone
+            .iter()
+            .max()
+            .map_or(0, |&z| z as usize + 1);
+        Ok(m.zones.len().max(from_elements))
     })
 }
 
@@ -142,7 +174,7 @@ pub extern "C" fn bxi_mesh_zone_count(mesh: *const bxi_mesh) -> usize {
 #[no_mangle]
 pub extern "C" fn bxi_mesh_outer_node_count(mesh: *const bxi_mesh) -> usize {
     ffi_guard!("bxi_mesh_outer_node_count", fallback = 0, {
-        Ok(mesh_of(mesh)?.0.outer_nodes.len())
+        Ok(mesh_of(mesh)?.mesh.outer_nodes.len())
     })
 }
 
@@ -162,7 +194,7 @@ pub extern "C" fn bxi_mesh_copy_nodes(
     ffi_guard!("bxi_mesh_copy_nodes", {
         need_out(written_out, "written_out")?;
         let m = mesh_of(mesh)?;
-        let flat: Vec<f64> = m.0.nodes.iter().flat_map(|p| [p.x, p.y]).collect();
+        let flat: Vec<f64> = m.mesh.nodes.iter().flat_map(|p| [p.x, p.y]).collect();
         // SAFETY: as documented.
         unsafe { copy_out(&flat, buf, buf_len, written_out, "nodes") }
     })
@@ -181,7 +213,7 @@ pub extern "C" fn bxi_mesh_copy_elements(
     ffi_guard!("bxi_mesh_copy_elements", {
         need_out(written_out, "written_out")?;
         let m = mesh_of(mesh)?;
-        let flat: Vec<u32> = m.0.elements.iter().flatten().copied().collect();
+        let flat: Vec<u32> = m.mesh.elements.iter().flatten().copied().collect();
         // SAFETY: as documented.
         unsafe { copy_out(&flat, buf, buf_len, written_out, "elements") }
     })
@@ -203,7 +235,7 @@ pub extern "C" fn bxi_mesh_copy_element_zones(
         // SAFETY: as documented.
         unsafe {
             copy_out(
-                &m.0.element_zone,
+                &m.mesh.element_zone,
                 buf,
                 buf_len,
                 written_out,
@@ -227,6 +259,14 @@ pub extern "C" fn bxi_mesh_copy_outer_nodes(
         need_out(written_out, "written_out")?;
         let m = mesh_of(mesh)?;
         // SAFETY: as documented.
-        unsafe { copy_out(&m.0.outer_nodes, buf, buf_len, written_out, "outer nodes") }
+        unsafe {
+            copy_out(
+                &m.mesh.outer_nodes,
+                buf,
+                buf_len,
+                written_out,
+                "outer nodes",
+            )
+        }
     })
 }

@@ -22,6 +22,7 @@ pub(crate) mod handle;
 pub mod error;
 pub mod face;
 pub mod mesh;
+pub mod mesh_report;
 pub mod options;
 pub mod quality;
 pub mod status;

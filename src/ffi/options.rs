@@ -4,6 +4,8 @@ use super::boundary::{need_out, write_out, Fail, FfiResult};
 use super::handle::{self, Handle};
 use super::status::bxi_status;
 use crate::options::{DirectionMethod, Options};
+use crate::template::TemplateChoice;
+use std::ffi::{c_char, CStr};
 use std::sync::{Mutex, PoisonError};
 
 /// The tunables of validation, meshing and the quality report. Wherever a call takes a
@@ -116,6 +118,31 @@ fn check(name: &str, value: f64, lo: f64, hi: f64) -> FfiResult<()> {
 
 /// Smallest positive value a "> 0" parameter accepts.
 const POSITIVE: f64 = f64::MIN_POSITIVE;
+
+/// Forces the washer template of every box-with-hole face, by name (`TM_N_H_P_Q`, for
+/// example "TM_8_1_1_1", optionally with `_b<n0>-<n1>-<n2>-<n3>` and `_r<rows>`); NULL
+/// restores the default, the Imprinter's choice from Wec and the box size. A malformed
+/// name is `BXI_STATUS_INVALID_TEMPLATE` at once, options unchanged; whether the template
+/// fits a given hole is decided when meshing.
+#[no_mangle]
+pub extern "C" fn bxi_options_set_washer_template(
+    options: *mut bxi_options,
+    name: *const c_char,
+) -> bxi_status {
+    ffi_guard!("bxi_options_set_washer_template", {
+        let name = if name.is_null() {
+            None
+        } else {
+            // SAFETY: non-NULL and, as documented, NUL-terminated.
+            let s = unsafe { CStr::from_ptr(name) }
+                .to_str()
+                .map_err(|e| Fail::invalid(format!("name is not UTF-8: {e}")))?;
+            TemplateChoice::from_name(s)?;
+            Some(s.to_string())
+        };
+        update(options, |o| o.washer_template = name)
+    })
+}
 
 /// Checks and applies one tunable; an out-of-range, NaN or infinite value is
 /// `BXI_STATUS_INVALID_ARGUMENT` and leaves the options unchanged.

@@ -82,7 +82,7 @@ pub extern "C" fn bxi_mesh_quality(
         need_out(quality_out, "quality_out")?;
         let m = mesh_of(mesh)?;
         let options = options_or_default(options)?;
-        let report = evaluate(&m.0, &options.thresholds);
+        let report = evaluate(&m.mesh, &options.thresholds);
         let h = handle::insert(QualityHandle(report))?;
         // SAFETY: checked non-NULL at the start.
         unsafe { write_out(quality_out, h, "quality_out") }
