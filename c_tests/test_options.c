@@ -20,7 +20,7 @@ int main(void) {
     int local = 0;
     size_t i;
     const struct case_ cases[] = {
-        {"area_factor", bxi_options_set_area_factor, 3.0, 0.5, NAN},
+        {"area_factor", bxi_options_set_area_factor, 3.0, 0.0, NAN},
         {"circle_tolerance", bxi_options_set_circle_tolerance, 0.05, -0.01, 1.5},
         {"min_length_factor", bxi_options_set_min_length_factor, 0.4, 0.0, NAN},
         {"max_edge_factor", bxi_options_set_max_edge_factor, 2.0, -1.0, NAN},

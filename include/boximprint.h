@@ -203,6 +203,10 @@ enum bxi_status
      */
     BXI_STATUS_NON_FINITE_NODE = 117,
     /**
+     * An option value the pipeline cannot use (named in the message).
+     */
+    BXI_STATUS_INVALID_OPTION = 118,
+    /**
      * The face is valid but a part of the pipeline it needs has not been built yet.
      */
     BXI_STATUS_NOT_IMPLEMENTED = 200,
@@ -211,6 +215,10 @@ enum bxi_status
      * A washer template cannot be built as asked (its name, box, hole or washer).
      */
     BXI_STATUS_INVALID_TEMPLATE = 202,
+    /**
+     * A batch was cancelled by the caller's progress callback.
+     */
+    BXI_STATUS_CANCELLED = 203,
     /**
      * A panic was caught at the API boundary (a bug in boximprint; please report it).
      */
@@ -849,7 +857,7 @@ bxi_status bxi_options_set_washer_template(struct bxi_options *options, const ch
 
 /**
  * A_FT of eq. 1: the MOBB axis is used when area(MOBB) / area(outer loop) <= this.
- * Default 2.2; range [1, inf).
+ * Default 2.2; range (0, inf) (below 1 the MOBB never qualifies).
  * Out of range: `BXI_STATUS_INVALID_ARGUMENT`, options unchanged.
  */
 bxi_status bxi_options_set_area_factor(struct bxi_options *options, double value);

@@ -45,6 +45,8 @@ pub enum Error {
     InvalidCrashDirection(f64, f64),
     #[error("washer control {index}: {what}")]
     InvalidWasherControl { index: usize, what: String },
+    #[error("option {name}: {what}")]
+    InvalidOption { name: &'static str, what: String },
 
     // ---- input: one loop ------------------------------------------------------------------
     #[error("{loop_id} has {count} points; a loop needs at least 3")]
@@ -107,6 +109,9 @@ pub enum Error {
     /// A washer template that cannot be built as asked (name, box, hole or washer).
     #[error("template {template}: {what}")]
     InvalidTemplate { template: String, what: String },
+
+    #[error("cancelled by the caller")]
+    Cancelled,
 
     // ---- internal --------------------------------------------------------------------------
     #[error("internal error: {0}")]

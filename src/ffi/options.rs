@@ -164,7 +164,7 @@ fn set(
 // without expanding macros, and each one needs its own documented prototype in the header.
 
 /// A_FT of eq. 1: the MOBB axis is used when area(MOBB) / area(outer loop) <= this.
-/// Default 2.2; range [1, inf).
+/// Default 2.2; range (0, inf) (below 1 the MOBB never qualifies).
 /// Out of range: `BXI_STATUS_INVALID_ARGUMENT`, options unchanged.
 #[no_mangle]
 pub extern "C" fn bxi_options_set_area_factor(options: *mut bxi_options, value: f64) -> bxi_status {
@@ -173,7 +173,7 @@ pub extern "C" fn bxi_options_set_area_factor(options: *mut bxi_options, value: 
         "bxi_options_set_area_factor",
         "area_factor",
         value,
-        (1.0, f64::MAX),
+        (POSITIVE, f64::MAX),
         |o, v| o.area_factor = v,
     )
 }

@@ -52,6 +52,8 @@ pub enum bxi_status {
     InvalidElement = 116,
     /// A mesh handed in has a non-finite node coordinate.
     NonFiniteNode = 117,
+    /// An option value the pipeline cannot use (named in the message).
+    InvalidOption = 118,
 
     // ---- 200-299: meshing outcomes ----------------------------------------------------------
     /// The face is valid but a part of the pipeline it needs has not been built yet.
@@ -59,6 +61,8 @@ pub enum bxi_status {
     MeshingFailed = 201,
     /// A washer template cannot be built as asked (its name, box, hole or washer).
     InvalidTemplate = 202,
+    /// A batch was cancelled by the caller's progress callback.
+    Cancelled = 203,
 
     // ---- 300-399: internal -----------------------------------------------------------------
     /// A panic was caught at the API boundary (a bug in boximprint; please report it).
@@ -72,7 +76,7 @@ pub enum bxi_status {
 
 impl bxi_status {
     /// Every status, for tests and for `bxi_status_str`.
-    pub const ALL: [bxi_status; 32] = [
+    pub const ALL: [bxi_status; 34] = [
         bxi_status::Ok,
         bxi_status::NullPointer,
         bxi_status::BufferTooSmall,
@@ -98,9 +102,11 @@ impl bxi_status {
         bxi_status::InvalidSurface,
         bxi_status::InvalidElement,
         bxi_status::NonFiniteNode,
+        bxi_status::InvalidOption,
         bxi_status::NotImplemented,
         bxi_status::MeshingFailed,
         bxi_status::InvalidTemplate,
+        bxi_status::Cancelled,
         bxi_status::Panic,
         bxi_status::Internal,
         bxi_status::Parse,
@@ -129,6 +135,8 @@ impl bxi_status {
             Error::InvalidSurface(_) => bxi_status::InvalidSurface,
             Error::InvalidElement { .. } => bxi_status::InvalidElement,
             Error::NonFiniteNode { .. } => bxi_status::NonFiniteNode,
+            Error::InvalidOption { .. } => bxi_status::InvalidOption,
+            Error::Cancelled => bxi_status::Cancelled,
             Error::Parse(_) => bxi_status::Parse,
             Error::Io(_) => bxi_status::Io,
             Error::NotImplemented(_) => bxi_status::NotImplemented,
@@ -165,9 +173,11 @@ impl bxi_status {
             bxi_status::InvalidSurface => c"invalid surface map",
             bxi_status::InvalidElement => c"a mesh element has a missing or repeated node",
             bxi_status::NonFiniteNode => c"a mesh node has a non-finite coordinate",
+            bxi_status::InvalidOption => c"an option value cannot be used",
             bxi_status::NotImplemented => c"not implemented yet",
             bxi_status::MeshingFailed => c"meshing failed",
             bxi_status::InvalidTemplate => c"a washer template cannot be built as asked",
+            bxi_status::Cancelled => c"cancelled by the caller",
             bxi_status::Panic => c"internal panic caught at the API boundary",
             bxi_status::Internal => c"internal error",
             bxi_status::Parse => c"file could not be parsed",

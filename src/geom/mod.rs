@@ -1,8 +1,11 @@
 //! Plane geometry in the face's (u, v) parameter space: exact predicates, polygons,
-//! segment intersection search, circle fitting.
+//! segment intersection search, circle fitting, convex hull and the minimum-area oriented
+//! bounding box.
 
 pub mod circle;
 pub mod distance;
+pub mod hull;
+pub mod mobb;
 pub mod polygon;
 pub mod predicates;
 pub mod segment_grid;
