@@ -21,6 +21,7 @@ pub mod batch;
 pub mod demo;
 pub mod error;
 pub mod face;
+pub mod ffi;
 pub mod field;
 pub mod geom;
 pub mod imprint;
