@@ -4,8 +4,8 @@
 //! quad-dominant around them, stitch the zones through their shared nodes, check the result
 //! with the shared invariant checker, and report.
 //!
-//! Not yet here: the transfinite mesher for map-meshable faces (they go to the
-//! quad-dominant mesher).
+//! A map-meshable face (four logical sides, equal opposite counts, no holes) is meshed by
+//! the transfinite mesher inside `mesh_domain`; every other boolean face quad-dominant.
 
 use crate::error::{Error, Result};
 use crate::face::Face;
