@@ -337,8 +337,13 @@ pub fn imprint(
                     ));
                     at += m;
                 }
-                let vh = topo.add_vertex(VertexKind::HoleGhost { hole: i }, hole_pts[0]);
-                let eh = topo.add_edge(EdgeKind::Hole { hole: i }, vh, vh, hole_pts.clone());
+                let node_angles: Vec<f64> = choice
+                    .hole_node_angles()
+                    .iter()
+                    .map(|a| angle + a)
+                    .collect();
+                let eh = washer_hole(&mut topo, face, req, &node_angles, &hole_pts, rep);
+                hole_boundaries[i] = req.hole_boundary(hole_pts.len());
                 topo.faces.push(VirtualFace {
                     kind: ZoneKind::BoxWithHole,
                     hole: Some(i),
@@ -350,17 +355,6 @@ pub fn imprint(
                     hole: i,
                     mesh: tm.mesh.clone(),
                 });
-                let node_angles: Vec<f64> = choice
-                    .hole_node_angles()
-                    .iter()
-                    .map(|a| angle + a)
-                    .collect();
-                clock(face, i, req.center, &node_angles, &hole_pts, rep);
-                hole_boundaries[i] = HoleBoundary::OnCircle {
-                    center: req.center,
-                    radius: req.radius,
-                    count: hole_pts.len(),
-                };
                 rep.status = HoleStatus::Imprinted;
                 rep.template = Some(tm.name.clone());
                 rep.box_ = Some(BoxReport {
@@ -385,8 +379,8 @@ pub fn imprint(
                     ring::ring_mesh(req.center, req.radius, c.thickness, c.layers, &node_angles);
                 let vr = topo.add_vertex(VertexKind::RingStart { hole: i }, ring_pts[0]);
                 let er = topo.add_edge(EdgeKind::RingOuter { hole: i }, vr, vr, ring_pts);
-                let vh = topo.add_vertex(VertexKind::HoleGhost { hole: i }, hole_pts[0]);
-                let eh = topo.add_edge(EdgeKind::Hole { hole: i }, vh, vh, hole_pts.clone());
+                let eh = washer_hole(&mut topo, face, req, &node_angles, &hole_pts, rep);
+                hole_boundaries[i] = req.hole_boundary(hole_pts.len());
                 topo.faces.push(VirtualFace {
                     kind: ZoneKind::WasherRing,
                     hole: Some(i),
@@ -398,12 +392,6 @@ pub fn imprint(
                     hole: i,
                     mesh,
                 });
-                clock(face, i, req.center, &node_angles, &hole_pts, rep);
-                hole_boundaries[i] = HoleBoundary::OnCircle {
-                    center: req.center,
-                    radius: req.radius,
-                    count: hole_pts.len(),
-                };
                 rep.status = HoleStatus::RingOnly;
                 rep.reason = Some(no_template[i].clone().unwrap_or(reason));
             }
@@ -440,6 +428,23 @@ pub fn imprint(
         boolean_zone,
         hole_boundaries,
     })
+}
+
+/// The clocked hole of a washer: its ghost vertex and closed edge in the topology, and the
+/// clocking in the report. Returns the edge.
+fn washer_hole<C>(
+    topo: &mut VirtualTopology,
+    face: &Face,
+    req: &Request<C>,
+    node_angles: &[f64],
+    hole_pts: &[DVec2],
+    rep: &mut HoleReport,
+) -> usize {
+    let i = req.hole;
+    let vh = topo.add_vertex(VertexKind::HoleGhost { hole: i }, hole_pts[0]);
+    let eh = topo.add_edge(EdgeKind::Hole { hole: i }, vh, vh, hole_pts.to_vec());
+    clock(face, i, req.center, node_angles, hole_pts, rep);
+    eh
 }
 
 /// Eq. 12-13 corrected (paper-notes item 9): the new hole nodes sit at the angles the

@@ -26,6 +26,18 @@ pub struct Request<C> {
     pub candidates: Vec<(f64, C)>,
 }
 
+impl<C> Request<C> {
+    /// How the hole appears in the final mesh once its nodes are clocked: `count` nodes on
+    /// the circle the templates were built for.
+    pub fn hole_boundary(&self, count: usize) -> crate::mesh::check::HoleBoundary {
+        crate::mesh::check::HoleBoundary::OnCircle {
+            center: self.center,
+            radius: self.radius,
+            count,
+        }
+    }
+}
+
 /// Where a hole ended up.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Placement<C> {
