@@ -3,18 +3,25 @@
 //! `cargo bench --bench directions` prints, for outer loops of 100 to 100 000 points, the
 //! MOBB time (hull + rotating calipers; per point and per n log2 n, which stays flat when
 //! the cost is O(n log n)) and the cross-field time (background mesh, frames, smoothing,
-//! locator); then, on one face, the box-turning time for 1 to 1000 holes.
+//! locator); then, on one face, the box-turning time for 1 to 1000 holes; then, on every
+//! example face the cross field orients, its phases (background mesh, ground-truth frames,
+//! smoothing) and the whole direction step against `mesh_face`'s total: the issue's 5 %
+//! budget.
 //!
 //! The faces are annulus sectors of width 20 Eg with points about Eg apart (the MOBB does
 //! not fit them, so the auto method builds the cross field), and an ellipse whose every
 //! point is on the hull (the calipers' worst case).
 
 use boximprint::field::background::background_mesh;
-use boximprint::field::{face_direction, CrossField};
+use boximprint::field::frame::{element_crosses, nodal_average};
+use boximprint::field::smooth::screened_smooth;
+use boximprint::field::{face_direction, face_direction_of_valid, CrossField};
 use boximprint::geom::mobb::min_area_box;
-use boximprint::{Face, Options};
+use boximprint::io::face_json::read_face;
+use boximprint::{mesh_face, Face, Options};
 use glam::DVec2;
 use std::hint::black_box;
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 /// Seconds per call: the best of several timed batches of at least 50 ms each.
@@ -175,8 +182,85 @@ fn main() {
         );
     }
     println!();
+    example_face_budget(full);
+}
+
+/// Every example face of tests/data/faces, in sorted order.
+fn example_faces() -> Vec<Face> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/faces");
+    let mut out = Vec::new();
+    for sub in ["synthetic", "cad"] {
+        let mut paths: Vec<_> = std::fs::read_dir(dir.join(sub))
+            .expect("tests/data/faces")
+            .map(|e| e.expect("a directory entry").path())
+            .collect();
+        paths.sort();
+        for p in paths {
+            out.push(read_face(&p).expect("an example face"));
+        }
+    }
+    out
+}
+
+/// The cross field's phases and its share of the whole meshing time, on every example face
+/// whose direction the cross field decides (auto method).
+fn example_face_budget(full: bool) {
+    println!("# The 5 % budget: cross field (all of steps 1-5 and the locator) against mesh_face");
     println!(
-        "# The 5 % budget (cross field against the whole face meshing time) cannot be measured \
-         until the pipeline meshes faces; us/bg_elem above is the figure to compare."
+        "{:<28} {:>6} {:>6} {:>6} {:>7} {:>7} {:>7} {:>7} {:>7} {:>9} {:>7}",
+        "face",
+        "nodes",
+        "elems",
+        "tri%",
+        "bg_ms",
+        "gt_ms",
+        "sm_ms",
+        "sweeps",
+        "dir_ms",
+        "total_ms",
+        "share%"
     );
+    let opts = Options::default();
+    for f in example_faces() {
+        let d = face_direction(&f, &opts).expect("an example face's direction");
+        let Some(field) = d.field() else { continue };
+        let bg = time(|| background_mesh(&f.outer, f.element_size).unwrap());
+        let mesh = &field.mesh;
+        let gt = time(|| nodal_average(mesh, &element_crosses(mesh)));
+        let data = nodal_average(mesh, &element_crosses(mesh));
+        let mut fixed = vec![false; mesh.nodes.len()];
+        for &k in &mesh.outer_nodes {
+            fixed[k as usize] = true;
+        }
+        let sm = time(|| screened_smooth(mesh, &data, &fixed));
+        // The pipeline's direction step: the face is validated before it.
+        let valid = f
+            .validate(opts.circle_tolerance)
+            .expect("a valid example face");
+        let dir = time(|| face_direction_of_valid(&f, &valid, &opts).unwrap());
+        // The pipeline's own figure: best of a few whole runs.
+        let runs = if full { 5 } else { 1 };
+        let total = (0..runs)
+            .map(|_| {
+                mesh_face(&f, &opts)
+                    .expect("the example faces mesh")
+                    .timing
+                    .total_s
+            })
+            .fold(f64::INFINITY, f64::min);
+        println!(
+            "{:<28} {:>6} {:>6} {:>6.1} {:>7.3} {:>7.3} {:>7.3} {:>7} {:>7.3} {:>9.2} {:>7.2}",
+            f.name,
+            mesh.nodes.len(),
+            mesh.elements.len(),
+            100.0 * mesh.triangle_count() as f64 / mesh.elements.len() as f64,
+            bg * 1e3,
+            gt * 1e3,
+            sm * 1e3,
+            field.sweeps,
+            dir * 1e3,
+            total * 1e3,
+            100.0 * dir / total
+        );
+    }
 }

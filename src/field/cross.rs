@@ -2,8 +2,8 @@
 //! loop, sampled at points and averaged over boxes.
 
 use super::background::background_mesh;
-use super::frame::{element_crosses, loop_tangent_crosses, nodal_average};
-use super::locate::{shape_weights, ElementLocator};
+use super::frame::{cross_of_direction, loop_tangent_crosses, nodal_average};
+use super::locate::{shape_weights, BoxBins, ElementLocator};
 use super::smooth::screened_smooth;
 use crate::error::Result;
 use crate::mesh::{corners, Mesh};
@@ -18,7 +18,15 @@ pub struct CrossField {
     pub nodal: Vec<DVec2>,
     /// Gauss-Seidel sweeps the smoothing took.
     pub sweeps: usize,
+    /// For boundary node 2k of the background mesh, the host outer-loop point it is (odd
+    /// boundary nodes are chord midpoints).
+    pub kept: Vec<u32>,
+    /// Face points at most this far outside the background mesh (between a chord of the
+    /// coarse loop and the host loop) take the field of the nearest boundary edge.
+    pub reach: f64,
     locator: ElementLocator,
+    /// The background mesh's boundary edges binned, for the points within `reach` outside.
+    edges: BoxBins,
 }
 
 /// The five-sample average of the field over a box (eq. 9 in 4-theta form).
@@ -35,16 +43,22 @@ impl CrossField {
     /// Builds the field of the outer loop `outer` (counter-clockwise, validated) at global
     /// element size `element_size`.
     pub fn build(outer: &[DVec2], element_size: f64) -> Result<CrossField> {
-        let mesh = background_mesh(outer, element_size)?;
-        let ground_truth = nodal_average(&mesh, &element_crosses(&mesh));
+        let bg = background_mesh(outer, element_size)?;
+        let mesh = bg.mesh;
+        let ground_truth = nodal_average(&mesh, &bg.frames);
         let mut data = ground_truth;
         let mut fixed = vec![false; mesh.nodes.len()];
         // Dirichlet data: the boundary's own cross, which any mesh that conforms to the
         // loop has along it.
-        for (k, c) in loop_tangent_crosses(outer).into_iter().enumerate() {
-            let node = mesh.outer_nodes[k] as usize;
-            data[node] = c;
-            fixed[node] = true;
+        let tangents = loop_tangent_crosses(outer);
+        let m = bg.kept.len();
+        for (k, &host) in bg.kept.iter().enumerate() {
+            data[2 * k] = tangents[host as usize];
+            // A chord midpoint has the chord's own cross.
+            data[2 * k + 1] = cross_of_direction(mesh.nodes[2 * ((k + 1) % m)] - mesh.nodes[2 * k]);
+        }
+        for &node in &mesh.outer_nodes {
+            fixed[node as usize] = true;
         }
         let s = screened_smooth(&mesh, &data, &fixed);
         let nodal = s
@@ -60,18 +74,63 @@ impl CrossField {
             })
             .collect();
         let locator = ElementLocator::new(&mesh);
+        let m = mesh.outer_nodes.len();
+        let boxes: Vec<(DVec2, DVec2)> = (0..m)
+            .map(|k| {
+                let (a, b) = (mesh.nodes[k], mesh.nodes[(k + 1) % m]);
+                (a.min(b), a.max(b))
+            })
+            .collect();
+        let edges = BoxBins::build(&boxes, bg.spacing);
         Ok(CrossField {
             mesh,
             nodal,
             sweeps: s.sweeps,
+            kept: bg.kept,
+            reach: bg.reach,
             locator,
+            edges,
         })
     }
 
+    /// The coarse outer loop the background mesh is made of (a subset of the host points).
+    pub fn outline(&self) -> &[DVec2] {
+        &self.mesh.nodes[..self.mesh.outer_nodes.len()]
+    }
+
+    /// The field on the nearest boundary edge of the background mesh, for a point at most
+    /// `reach` outside it, interpolated linearly along the edge.
+    fn sample_near_boundary(&self, p: DVec2) -> Option<DVec2> {
+        if self.reach <= 0.0 || !p.is_finite() {
+            return None;
+        }
+        let m = self.mesh.outer_nodes.len();
+        let r = DVec2::splat(self.reach);
+        let mut best: Option<(f64, usize, f64)> = None;
+        self.edges.any_in(p - r, p + r, |k| {
+            let (a, b) = (self.mesh.nodes[k], self.mesh.nodes[(k + 1) % m]);
+            let d = b - a;
+            let t = ((p - a).dot(d) / d.length_squared()).clamp(0.0, 1.0);
+            let dist = p.distance(a + t * d);
+            // Ties go to the lower edge index, whatever order the bins hold them in.
+            if dist <= self.reach && best.map_or(true, |(bd, bk, _)| (dist, k) < (bd, bk)) {
+                best = Some((dist, k, t));
+            }
+            false
+        });
+        let (_, k, t) = best?;
+        let (a, b) = (self.nodal[k], self.nodal[(k + 1) % m]);
+        Some((1.0 - t) * a + t * b)
+    }
+
     /// The field at `p` interpolated with the element's shape functions, in 4-theta form
-    /// (length <= 1), or `None` outside the background mesh.
+    /// (length <= 1); for a point at most [`CrossField::reach`] outside the background mesh
+    /// (inside the face, beyond a chord of the coarse loop), the field of the nearest
+    /// boundary edge; `None` farther out.
     pub fn sample(&self, p: DVec2) -> Option<DVec2> {
-        let e = self.locator.locate(&self.mesh, p)?;
+        let Some(e) = self.locator.locate(&self.mesh, p) else {
+            return self.sample_near_boundary(p);
+        };
         let w = shape_weights(&self.mesh, e, p);
         Some(
             corners(&self.mesh.elements[e])

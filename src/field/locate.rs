@@ -10,63 +10,128 @@
 use crate::geom::predicates::orient;
 use crate::mesh::{corner_count, Mesh};
 use glam::DVec2;
-use std::collections::HashMap;
 
-/// Boxes binned in a uniform grid of square cells, stored sparsely: only cells that hold
-/// something exist. The map is only looked up, never iterated, so its order decides nothing;
-/// within a cell the ids keep their insertion order.
+/// Boxes binned in a dense uniform grid of square cells over their union, built at once in
+/// compressed rows (counts, prefix sums, fill): no hashing and one allocation per array,
+/// which made the cross field's locator and boundary index several times cheaper than a
+/// map of cells. Within a cell the ids keep their order, ascending.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct BoxBins {
     cell: f64,
-    map: HashMap<(i64, i64), Vec<u32>>,
+    origin: DVec2,
+    nx: usize,
+    ny: usize,
+    /// Cell c holds `ids[start[c]..start[c + 1]]`.
+    start: Vec<u32>,
+    ids: Vec<u32>,
 }
 
 impl BoxBins {
-    /// Bins for boxes of typical size `typical` whose largest is `largest`: cells of about
-    /// the typical size, but coarse enough that the largest box spans at most 64 cells a
-    /// side (a long diagonal CAD edge would otherwise fill thousands).
-    pub(crate) fn new(typical: f64, largest: f64) -> BoxBins {
-        let cell = typical.max(largest / 64.0).max(f64::MIN_POSITIVE);
-        BoxBins {
-            cell,
-            map: HashMap::new(),
+    /// Bins the boxes `(lo, hi)`, box i under id i, in cells of about `typical` a side, but
+    /// coarse enough that the largest box spans at most 64 cells a side (a long diagonal CAD
+    /// edge would otherwise fill thousands) and that there are at most 8 cells per box
+    /// (a thin diagonal face would otherwise have a mostly empty grid).
+    pub(crate) fn build(boxes: &[(DVec2, DVec2)], typical: f64) -> BoxBins {
+        if boxes.is_empty() {
+            return BoxBins::default();
         }
-    }
-
-    fn key(&self, p: DVec2) -> (i64, i64) {
-        // Saturating float-to-int casts: a far-away point gets an edge cell, never a panic.
-        (
-            (p.x / self.cell).floor() as i64,
-            (p.y / self.cell).floor() as i64,
-        )
-    }
-
-    pub(crate) fn insert(&mut self, id: u32, lo: DVec2, hi: DVec2) {
-        let (x0, y0) = self.key(lo);
-        let (x1, y1) = self.key(hi);
-        for y in y0..=y1 {
-            for x in x0..=x1 {
-                self.map.entry((x, y)).or_default().push(id);
+        let (mut lo, mut hi) = (boxes[0].0, boxes[0].1);
+        let mut largest = 0.0f64;
+        for (a, b) in boxes {
+            lo = lo.min(*a);
+            hi = hi.max(*b);
+            largest = largest.max((*b - *a).max_element());
+        }
+        let ext = hi - lo;
+        let cap = 8.0 * boxes.len() as f64 + 64.0;
+        let cell = typical
+            .max(largest / 64.0)
+            .max((ext.x * ext.y / cap).sqrt())
+            .max(ext.max_element() / cap)
+            .max(f64::MIN_POSITIVE);
+        let nx = ((ext.x / cell).floor() as usize + 1).max(1);
+        let ny = ((ext.y / cell).floor() as usize + 1).max(1);
+        let mut bins = BoxBins {
+            cell,
+            origin: lo,
+            nx,
+            ny,
+            start: vec![0; nx * ny + 1],
+            ids: Vec::new(),
+        };
+        let ranges: Vec<Option<[usize; 4]>> =
+            boxes.iter().map(|(a, b)| bins.range(*a, *b)).collect();
+        for r in ranges.iter().flatten() {
+            for y in r[2]..=r[3] {
+                for x in r[0]..=r[1] {
+                    bins.start[y * nx + x + 1] += 1;
+                }
             }
         }
+        for c in 0..nx * ny {
+            bins.start[c + 1] += bins.start[c];
+        }
+        let mut fill = bins.start.clone();
+        bins.ids = vec![0; bins.start[nx * ny] as usize];
+        for (id, r) in ranges.iter().enumerate() {
+            let Some(r) = r else { continue };
+            for y in r[2]..=r[3] {
+                for x in r[0]..=r[1] {
+                    let c = y * nx + x;
+                    bins.ids[fill[c] as usize] = id as u32;
+                    fill[c] += 1;
+                }
+            }
+        }
+        bins
+    }
+
+    /// The cells [x0, x1] x [y0, y1] meeting the box [lo, hi], or `None` when it misses the
+    /// grid or is not finite.
+    fn range(&self, lo: DVec2, hi: DVec2) -> Option<[usize; 4]> {
+        if self.nx == 0 {
+            return None;
+        }
+        let a = (lo - self.origin) / self.cell;
+        let b = (hi - self.origin) / self.cell;
+        if !(a.is_finite() && b.is_finite())
+            || b.x < 0.0
+            || b.y < 0.0
+            || a.x >= self.nx as f64
+            || a.y >= self.ny as f64
+        {
+            return None;
+        }
+        let clamp = |v: f64, n: usize| (v.floor().max(0.0) as usize).min(n - 1);
+        Some([
+            clamp(a.x, self.nx),
+            clamp(b.x, self.nx),
+            clamp(a.y, self.ny),
+            clamp(b.y, self.ny),
+        ])
     }
 
     /// The ids in the cell holding `p`.
     pub(crate) fn at(&self, p: DVec2) -> &[u32] {
-        self.map.get(&self.key(p)).map_or(&[], |v| v.as_slice())
+        match self.range(p, p) {
+            Some([x, _, y, _]) => {
+                let c = y * self.nx + x;
+                &self.ids[self.start[c] as usize..self.start[c + 1] as usize]
+            }
+            None => &[],
+        }
     }
 
     /// Whether `f` is true for any id in a cell meeting the box [lo, hi] (ids may repeat).
     pub(crate) fn any_in(&self, lo: DVec2, hi: DVec2, mut f: impl FnMut(usize) -> bool) -> bool {
-        let (x0, y0) = self.key(lo);
-        let (x1, y1) = self.key(hi);
+        let Some([x0, x1, y0, y1]) = self.range(lo, hi) else {
+            return false;
+        };
         for y in y0..=y1 {
-            for x in x0..=x1 {
-                if let Some(v) = self.map.get(&(x, y)) {
-                    if v.iter().any(|&i| f(i as usize)) {
-                        return true;
-                    }
-                }
+            let row = y * self.nx;
+            let cells = &self.ids[self.start[row + x0] as usize..self.start[row + x1 + 1] as usize];
+            if cells.iter().any(|&i| f(i as usize)) {
+                return true;
             }
         }
         false
@@ -82,17 +147,23 @@ pub struct ElementLocator {
 impl ElementLocator {
     /// Bins every element of `mesh`.
     pub fn new(mesh: &Mesh) -> ElementLocator {
-        let boxes: Vec<(DVec2, DVec2)> = (0..mesh.elements.len())
-            .map(|e| crate::geom::polygon::bounds(&mesh.element_uv(e).collect::<Vec<_>>()))
+        let boxes: Vec<(DVec2, DVec2)> = mesh
+            .elements
+            .iter()
+            .map(|e| {
+                let c = crate::mesh::corners(e);
+                let first = mesh.nodes[c[0] as usize];
+                c[1..].iter().fold((first, first), |(lo, hi), &k| {
+                    let p = mesh.nodes[k as usize];
+                    (lo.min(p), hi.max(p))
+                })
+            })
             .collect();
-        let sizes = boxes.iter().map(|(a, b)| (*b - *a).max_element());
-        let (sum, largest) = sizes.fold((0.0, 0.0f64), |(s, m), x| (s + x, m.max(x)));
+        let sum: f64 = boxes.iter().map(|(a, b)| (*b - *a).max_element()).sum();
         let typical = sum / boxes.len().max(1) as f64;
-        let mut bins = BoxBins::new(typical, largest);
-        for (e, (a, b)) in boxes.iter().enumerate() {
-            bins.insert(e as u32, *a, *b);
+        ElementLocator {
+            bins: BoxBins::build(&boxes, typical),
         }
-        ElementLocator { bins }
     }
 
     /// The element holding `p` (inside or on its boundary), or `None` when `p` lies outside

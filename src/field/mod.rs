@@ -186,6 +186,7 @@ pub(crate) mod tests {
             check_mesh(
                 &Face {
                     holes: vec![],
+                    outer: field.outline().to_vec(),
                     ..f.clone()
                 },
                 &field.mesh,
@@ -367,6 +368,7 @@ pub(crate) mod tests {
                 check_mesh(
                     &Face {
                         holes: vec![],
+                        outer: fl.outline().to_vec(),
                         ..face.clone()
                     },
                     &fl.mesh,

@@ -13,19 +13,29 @@
 //! keeps them but makes the answer depend on the sweep count and the mesh size. The screened
 //! solve converges to a unique answer that does keep them: `alpha` sets how strongly, and
 //! the boundary's influence decays over a few elements rather than reaching across the face.
-//! The length weights are the paper's "length-weighted" solver. Gauss-Seidel in node order
-//! (deterministic) contracts the error by at least 1 / (1 + alpha) per sweep, so the sweep
-//! count is bounded independently of the mesh size.
+//! The length weights are the paper's "length-weighted" solver. Over-relaxed Gauss-Seidel in
+//! node order (deterministic) converges on this symmetric positive definite system, at a
+//! rate set by alpha, not by the mesh size.
 
 use crate::mesh::{corners, Mesh};
 use glam::DVec2;
 
-/// The data weight `alpha` relative to the neighbours' total weight.
-pub const DATA_WEIGHT: f64 = 0.25;
-/// Stop when no node moves more than this (4-theta vectors have length <= 1).
-const TOLERANCE: f64 = 1e-9;
-/// A bound the contraction rate makes unreachable: (1 / 1.25)^200 < 1e-19.
-const MAX_SWEEPS: usize = 200;
+/// The data weight `alpha` relative to the neighbours' total weight. The interior data are
+/// kept over a screening length of about 1 / sqrt(alpha) ~ 4.5 elements: long enough that
+/// the exact boundary crosses reach the middle of a band a few elements wide (with 0.25, the
+/// noise of a coarse background's element frames stayed in the field: +-5 degrees along an
+/// annulus sector, against 1.8 with 0.05), short enough that the interior ground truth is
+/// not forgotten as in a plain Laplace solve.
+pub const DATA_WEIGHT: f64 = 0.05;
+/// Stop when no node moves more than this (4-theta vectors have length <= 1; 1e-6 is an
+/// angle error below 1e-5 degrees).
+const TOLERANCE: f64 = 1e-6;
+/// Over-relaxation factor of the Gauss-Seidel sweeps (SOR converges for any factor in
+/// (0, 2) on this symmetric positive definite system; 1.5 takes the sweep count on the
+/// example faces from about 80 to about 25).
+const RELAXATION: f64 = 1.5;
+/// A guard only: the sweeps converge well before it.
+const MAX_SWEEPS: usize = 1000;
 
 /// The smoothed nodal crosses.
 #[derive(Debug, Clone, PartialEq)]
@@ -84,7 +94,8 @@ pub fn screened_smooth(mesh: &Mesh, data: &[DVec2], fixed: &[bool]) -> Smoothed 
                 sum += w * x[j as usize];
                 wsum += w;
             }
-            let new = (sum + DATA_WEIGHT * wsum * data[i]) / ((1.0 + DATA_WEIGHT) * wsum);
+            let gs = (sum + DATA_WEIGHT * wsum * data[i]) / ((1.0 + DATA_WEIGHT) * wsum);
+            let new = x[i] + RELAXATION * (gs - x[i]);
             last_change = last_change.max(new.distance(x[i]));
             x[i] = new;
         }
@@ -125,37 +136,37 @@ mod tests {
 
     #[test]
     fn keeps_interior_data_and_converges() {
-        // Three chains of nodes: fix the two end columns at one cross, give the middle
+        // Two chains of nodes: fix the two end columns at one cross, give the middle
         // another; the middle keeps a share of its own data (plain Laplace would not).
-        let m = strip(20);
+        let m = strip(40);
         let n = m.nodes.len();
         let mut data = vec![DVec2::X; n];
         let mut fixed = vec![false; n];
-        for i in [0, 20, 21, 41] {
+        for i in [0, 40, 41, 81] {
             fixed[i] = true;
         }
-        // A coherent block of other ground truth in the middle (columns 7..=13). Plain
+        // A coherent block of other ground truth in the middle (columns 13..=27). Plain
         // Laplace with these boundary values would give X everywhere.
-        for x in 7..=13 {
+        for x in 13..=27 {
             data[x] = -DVec2::X;
-            data[21 + x] = -DVec2::X;
+            data[41 + x] = -DVec2::X;
         }
         let s = screened_smooth(&m, &data, &fixed);
         assert!(s.last_change <= TOLERANCE && s.sweeps < MAX_SWEEPS, "{s:?}");
         assert!(
-            s.values[10].x < -0.5,
+            s.values[20].x < -0.5,
             "interior data forgotten: {}",
-            s.values[10]
+            s.values[20]
         );
-        assert!(s.values[2].x > 0.5, "{}", s.values[2]);
-        assert!(s.values[0] == DVec2::X && s.values[41] == DVec2::X);
+        assert!(s.values[3].x > 0.5, "{}", s.values[3]);
+        assert!(s.values[0] == DVec2::X && s.values[81] == DVec2::X);
         // The answer solves the screened equations.
         let mut row = 3usize;
-        let nb = [2usize, 4, 24];
+        let nb = [2usize, 4, 44];
         let w: f64 = 3.0;
         let sum: DVec2 = nb.iter().map(|&j| s.values[j]).sum();
         let lhs = (sum + DATA_WEIGHT * w * data[row]) / ((1.0 + DATA_WEIGHT) * w);
-        assert!(lhs.distance(s.values[row]) < 1e-8);
+        assert!(lhs.distance(s.values[row]) < 1e-5);
         row = 0;
         assert_eq!(s.values[row], data[row]);
     }

@@ -29,7 +29,7 @@ pub fn field_svg(face: &Face, options: &Options, boxes: &[(DVec2, f64)]) -> Resu
     if let Some(f) = field {
         c.mesh(&f.mesh, |_| "#f7f7f7", 0.4);
         // One cross per background element, at its centroid, a third of the element size.
-        let arm = 0.35 * super::background::spacing(&face.outer, face.element_size);
+        let arm = 0.175 * super::background::spacing(&face.outer, face.element_size);
         for e in 0..f.mesh.elements.len() {
             let pts: Vec<DVec2> = f.mesh.element_uv(e).collect();
             let g = pts.iter().copied().sum::<DVec2>() / pts.len() as f64;
