@@ -13,7 +13,7 @@
 //! point is on the hull (the calipers' worst case).
 
 use boximprint::field::background::background_mesh;
-use boximprint::field::frame::{element_crosses, nodal_average};
+use boximprint::field::frame::nodal_average;
 use boximprint::field::smooth::screened_smooth;
 use boximprint::field::{face_direction, face_direction_of_valid, CrossField};
 use boximprint::geom::mobb::min_area_box;
@@ -225,9 +225,10 @@ fn example_face_budget(full: bool) {
         let d = face_direction(&f, &opts).expect("an example face's direction");
         let Some(field) = d.field() else { continue };
         let bg = time(|| background_mesh(&f.outer, f.element_size).unwrap());
+        let b = background_mesh(&f.outer, f.element_size).expect("a background mesh");
         let mesh = &field.mesh;
-        let gt = time(|| nodal_average(mesh, &element_crosses(mesh)));
-        let data = nodal_average(mesh, &element_crosses(mesh));
+        let gt = time(|| nodal_average(mesh, &b.frames));
+        let data = nodal_average(mesh, &b.frames);
         let mut fixed = vec![false; mesh.nodes.len()];
         for &k in &mesh.outer_nodes {
             fixed[k as usize] = true;

@@ -353,7 +353,8 @@ fn chord_reach(outer: &[DVec2], kept: &[u32]) -> f64 {
 /// but never more than w / 3 (so a band gets rows of interior points, whose elements carry
 /// its direction) nor less than 2 Eg; a strip narrower than `2 BACKGROUND_SPACING Eg` gets
 /// w itself, one quad across from side to side, which carries its direction by itself
-/// (rows of 2 Eg there made the background finer than the face's own mesh). Never so fine
+/// (rows of 2 Eg there made the background finer than the face's own mesh; 2 w made it too
+/// coarse to follow nx_piattello_face11's ring). Never so fine
 /// that the interior points exceed [`MAX_INTERIOR_POINTS`].
 pub fn spacing(outer: &[DVec2], element_size: f64) -> f64 {
     let area = crate::geom::polygon::signed_area(outer);
