@@ -94,6 +94,35 @@ typedef uint32_t bxi_direction_method;
 #endif // __cplusplus
 
 /**
+ * What oriented the face's mesh flow.
+ */
+enum bxi_direction_source
+#ifdef __cplusplus
+  : uint32_t
+#endif // __cplusplus
+ {
+    /**
+     * The longer side of the minimum-area oriented bounding box of the outer loop.
+     */
+    BXI_DIRECTION_SOURCE_MOBB = 0,
+    /**
+     * The ground-truth cross field: every box has its own angle (`bxi_mesh_hole_report`).
+     */
+    BXI_DIRECTION_SOURCE_CROSS_FIELD = 1,
+    /**
+     * The face's crash direction (`bxi_face_set_crash_direction`).
+     */
+    BXI_DIRECTION_SOURCE_USER = 2,
+    /**
+     * The parameter axes (u, v).
+     */
+    BXI_DIRECTION_SOURCE_UV = 3,
+};
+#ifndef __cplusplus
+typedef uint32_t bxi_direction_source;
+#endif // __cplusplus
+
+/**
  * What the Imprinter did with a hole.
  */
 enum bxi_hole_status
@@ -220,6 +249,10 @@ enum bxi_status
      */
     BXI_STATUS_CANCELLED = 203,
     /**
+     * Some faces of a batch failed; each one's status is in its slot of `statuses_out`.
+     */
+    BXI_STATUS_SOME_FACES_FAILED = 204,
+    /**
      * A panic was caught at the API boundary (a bug in boximprint; please report it).
      */
     BXI_STATUS_PANIC = 300,
@@ -297,6 +330,14 @@ typedef struct bxi_options bxi_options;
  * - Immutable: any number of threads may read one report at the same time.
  */
 typedef struct bxi_quality bxi_quality;
+
+/**
+ * Progress of a batch: called once after each face, with `done` rising by one from 1 to
+ * `total`. Calls come from the batch's worker threads but never two at once, so the
+ * callback need not be thread-safe, only callable from another thread. A non-zero return
+ * cancels the batch (`BXI_STATUS_CANCELLED`).
+ */
+typedef int (*bxi_progress_fn)(void *ctx, size_t done, size_t total);
 
 /**
  * Where in the input the last error was found.
@@ -431,6 +472,74 @@ typedef struct bxi_zone_info {
 } bxi_zone_info;
 
 /**
+ * The mesh-flow direction of a meshed face. A `has_*` flag false means the value beside
+ * it is 0 and was not computed.
+ */
+typedef struct bxi_direction_report {
+    /**
+     * A `bxi_direction_source` value.
+     */
+    uint32_t method;
+    /**
+     * The face axis from the u axis counter-clockwise, degrees in [0, 90); absent for the
+     * cross field, where each box has its own.
+     */
+    bool has_angle;
+    double angle_deg;
+    /**
+     * area(MOBB) / area(outer loop), the test against `area_factor`.
+     */
+    bool has_area_ratio;
+    double area_ratio;
+    bool has_mobb_area;
+    double mobb_area;
+    /**
+     * The MOBB's own axis, degrees in [0, 90), whichever method won.
+     */
+    bool has_mobb_angle;
+    double mobb_angle_deg;
+    /**
+     * Area enclosed by the outer loop.
+     */
+    double loop_area;
+    /**
+     * A_FT in force.
+     */
+    double area_factor;
+    /**
+     * Whether the MOBB passed area_ratio <= area_factor.
+     */
+    bool mobb_trusted;
+    /**
+     * Elements of the cross field's background mesh; 0 when no field was built.
+     */
+    size_t background_elements;
+} bxi_direction_report;
+
+/**
+ * Seconds spent per phase of `bxi_mesh_face` (wall clock; `total_s` covers them all).
+ */
+typedef struct bxi_timing {
+    double total_s;
+    double validate_s;
+    double direction_s;
+    double imprint_s;
+    /**
+     * The residual (boolean face) mesher.
+     */
+    double mesh_s;
+    /**
+     * Zone assembly, and the surface map when there is one.
+     */
+    double assemble_s;
+    /**
+     * The invariant checker.
+     */
+    double check_s;
+    double quality_s;
+} bxi_timing;
+
+/**
  * The whole-mesh figures of a quality report.
  */
 typedef struct bxi_mesh_figures {
@@ -507,9 +616,60 @@ typedef struct bxi_criterion_stats {
     size_t worst_count;
 } bxi_criterion_stats;
 
+/**
+ * A host surface map: writes the 3D point of parameter (u, v) into `xyz_out[0..3]` and
+ * returns 0, or returns non-zero where it cannot (the mesh call then fails with
+ * `BXI_STATUS_INVALID_SURFACE`, naming the value returned and the node). Writing a
+ * non-finite value, or returning 0 without writing all three, fails the same way.
+ *
+ * Called from the thread that meshes the face: the caller's thread for `bxi_mesh_face`,
+ * the worker threads of a batch for `bxi_mesh_faces`, where it may run on several threads
+ * at once and must be thread-safe.
+ */
+typedef int (*bxi_surface_fn)(void *ctx, double u, double v, double *xyz_out);
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
+
+/**
+ * Meshes `count` faces on `threads` worker threads, each exactly as `bxi_mesh_face` would
+ * (the results are bit-identical, whatever the thread count), with `options` for all.
+ *
+ * - `faces`: `count` face handles; NULL only when `count` is 0. A NULL, freed or foreign
+ *   handle fails only its own slot.
+ * - `options`: NULL means defaults.
+ * - `threads`: 0 means one per core; at most 1024.
+ * - `progress`: may be NULL; see `bxi_progress_fn`. `ctx` is passed to it unchanged.
+ * - `meshes_out`, `statuses_out`: `count` slots each, required when `count` > 0.
+ *
+ * Surface callbacks of the faces are called from the worker threads, several at once:
+ * they must be thread-safe.
+ *
+ * Returns:
+ * - `BXI_STATUS_OK`: every face meshed; every slot holds a mesh and `BXI_STATUS_OK`.
+ * - `BXI_STATUS_SOME_FACES_FAILED`: every slot holds its face's outcome: a mesh and
+ *   `BXI_STATUS_OK`, or NULL and the status `bxi_mesh_face` would return for that face.
+ *   The last error names how many failed and gives the first failure's message (and
+ *   `bxi_last_error_location` its location); meshing that face alone with
+ *   `bxi_mesh_face` gives the same status and message.
+ * - `BXI_STATUS_CANCELLED`: `progress` returned non-zero. Every mesh slot is NULL and
+ *   every status slot `BXI_STATUS_CANCELLED`: meshes made before the cancel are freed
+ *   inside, so the caller has nothing to free.
+ * - any other status (a NULL array, a bad `options`, `threads` too large, worker threads
+ *   that cannot start): nothing is written into either array.
+ *
+ * With `BXI_STATUS_OK` and `BXI_STATUS_SOME_FACES_FAILED` the caller frees every non-NULL
+ * mesh slot with `bxi_mesh_free`.
+ */
+bxi_status bxi_mesh_faces(const struct bxi_face *const *faces,
+                          size_t count,
+                          const struct bxi_options *options,
+                          size_t threads,
+                          bxi_progress_fn progress,
+                          void *ctx,
+                          struct bxi_mesh **meshes_out,
+                          bxi_status *statuses_out);
 
 /**
  * Copies the calling thread's last error message, NUL-terminated, into `buf`.
@@ -656,6 +816,12 @@ bxi_status bxi_face_hole_fit(const struct bxi_face *face,
  * `BXI_STATUS_MESHING_FAILED`; there is never a partial or made-up mesh. Hole reports and
  * zone loops come with the mesh (`bxi_mesh_hole_report`, `bxi_mesh_zone_info`).
  *
+ * With a surface map (`bxi_face_set_surface_mesh` or `bxi_face_set_surface_callback`)
+ * the nodes also get 3D coordinates (`bxi_mesh_copy_xyz`) and the quality report is
+ * measured in 3D; a node the map does not cover, a callback that returns non-zero or a
+ * non-finite point is `BXI_STATUS_INVALID_SURFACE` and no mesh. The callback is called on
+ * this thread.
+ *
  * - `options`: NULL means defaults.
  * - `mesh_out`: required; receives the mesh on success (the caller frees it).
  */
@@ -758,6 +924,22 @@ bxi_status bxi_mesh_copy_outer_nodes(const struct bxi_mesh *mesh,
                                      size_t *written_out);
 
 /**
+ * Whether the mesh has 3D node coordinates: a mesh of a face with a surface map. False for
+ * a 2D mesh and on a bad handle (which sets the last error).
+ */
+bool bxi_mesh_has_xyz(const struct bxi_mesh *mesh);
+
+/**
+ * Copies the 3D node coordinates as interleaved (x, y, z): 3 * `bxi_mesh_node_count`
+ * doubles when `bxi_mesh_has_xyz`, none (`*written_out` = 0) for a 2D mesh. Buffer rules as
+ * `bxi_mesh_copy_nodes` (`buf_len` counts doubles).
+ */
+bxi_status bxi_mesh_copy_xyz(const struct bxi_mesh *mesh,
+                             double *buf,
+                             size_t buf_len,
+                             size_t *written_out);
+
+/**
  * Number of hole reports: the face's hole count for a mesh from `bxi_mesh_face`, 0 for a
  * host's own mesh and on a bad handle (which sets the last error).
  */
@@ -827,6 +1009,28 @@ bxi_status bxi_mesh_copy_zone_loop(const struct bxi_mesh *mesh,
                                    double *buf,
                                    size_t buf_len,
                                    size_t *written_out);
+
+/**
+ * Writes how the mesh-flow direction was chosen. `report_out`: required.
+ * `BXI_STATUS_INVALID_ARGUMENT` for a mesh from `bxi_mesh_new_from_arrays`.
+ */
+bxi_status bxi_mesh_direction(const struct bxi_mesh *mesh, struct bxi_direction_report *report_out);
+
+/**
+ * Copies why a lower-priority direction method was used (for example why the MOBB was not
+ * trusted), NUL-terminated; "" when the first choice was used. Buffer rules as
+ * `bxi_last_error_message` (`needed_out` required).
+ */
+bxi_status bxi_mesh_direction_note(const struct bxi_mesh *mesh,
+                                   char *buf,
+                                   size_t buf_len,
+                                   size_t *needed_out);
+
+/**
+ * Writes the seconds spent per phase. `timing_out`: required.
+ * `BXI_STATUS_INVALID_ARGUMENT` for a mesh from `bxi_mesh_new_from_arrays`.
+ */
+bxi_status bxi_mesh_timing(const struct bxi_mesh *mesh, struct bxi_timing *timing_out);
 
 /**
  * Makes options holding the defaults. `options_out`: required; the caller frees the
@@ -1049,6 +1253,38 @@ bxi_status bxi_quality_format_table(const struct bxi_quality *quality,
  * unknown codes give "unknown status"). Never NULL; the string must not be freed.
  */
 const char *bxi_status_str(uint32_t status);
+
+/**
+ * Gives the face the format's piecewise-linear surface map: a triangulation of its
+ * parameter space with a 3D point per vertex. It replaces any surface map or callback set
+ * before. Checked at once (`BXI_STATUS_INVALID_SURFACE`, naming the point or triangle):
+ * finite coordinates, at least one triangle, every index below `point_count`. Whether it
+ * covers every mesh node is known only when meshing (then `BXI_STATUS_INVALID_SURFACE`
+ * naming the node). Points just outside every triangle (1e-6 of the map's extent) take the
+ * nearest one, since loops and triangulation are usually rounded apart.
+ *
+ * - `uv`: `point_count` interleaved (u, v) pairs; NULL only when `point_count` is 0.
+ * - `xyz`: `point_count` interleaved (x, y, z) triples, the 3D point of each (u, v).
+ * - `triangles`: `triangle_count` * 3 point indices (any orientation).
+ *
+ * The arrays are copied: they may be reused as soon as the call returns.
+ */
+bxi_status bxi_face_set_surface_mesh(struct bxi_face *face,
+                                     const double *uv,
+                                     const double *xyz,
+                                     size_t point_count,
+                                     const uint32_t *triangles,
+                                     size_t triangle_count);
+
+/**
+ * Gives the face a host surface map (see `bxi_surface_fn`, also for the threads it is
+ * called from). It replaces any surface map or callback set before; `map` NULL removes
+ * both, and the face's meshes are then 2D only.
+ *
+ * - `ctx`: passed to every call of `map` unchanged; boximprint never reads it. It must
+ *   stay valid as long as the face may be meshed (the face keeps the pointer, not a copy).
+ */
+bxi_status bxi_face_set_surface_callback(struct bxi_face *face, bxi_surface_fn map, void *ctx);
 
 /**
  * The library's version as `(major << 16) | (minor << 8) | patch`.

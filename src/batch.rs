@@ -19,6 +19,20 @@ pub fn mesh_faces(
     threads: Option<usize>,
     progress: &(dyn Fn(usize, usize) -> bool + Sync),
 ) -> Result<Vec<Result<FaceMesh>>> {
+    run_batch(faces.len(), threads, progress, &|i| {
+        mesh_face(&faces[i], options)
+    })
+}
+
+/// The batch machinery of [`mesh_faces`] for any per-item job (the C API meshes each face
+/// with its own surface callback): `job(i)` for every i in 0..total on `threads` workers,
+/// results in index order, progress and cancellation as in `mesh_faces`.
+pub fn run_batch<T: Send>(
+    total: usize,
+    threads: Option<usize>,
+    progress: &(dyn Fn(usize, usize) -> bool + Sync),
+    job: &(dyn Fn(usize) -> Result<T> + Sync),
+) -> Result<Vec<Result<T>>> {
     use rayon::prelude::*;
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
@@ -30,20 +44,32 @@ pub fn mesh_faces(
         }
         builder = builder.num_threads(n);
     }
-    let pool = builder
-        .build()
-        .map_err(|e| Error::Internal(format!("cannot start the worker threads: {e}")))?;
-    let total = faces.len();
     let done = Mutex::new(0usize);
     let cancelled = AtomicBool::new(false);
-    let results: Vec<Option<Result<FaceMesh>>> = pool.install(|| {
-        faces
-            .par_iter()
-            .map(|face| {
+    // The workers are our own threads, joined before this returns: no worker outlives the
+    // call, so a host that exits or unloads the library right after finds no thread of
+    // ours (memcheck counts a live thread's memory as lost). rayon's scoped pools would
+    // do the same but make std cache a thread handle in the caller's thread for good.
+    let workers = Mutex::new(Vec::new());
+    let pool = builder
+        .spawn_handler(|thread| {
+            let handle = std::thread::Builder::new().spawn(move || thread.run())?;
+            workers
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .push(handle);
+            Ok(())
+        })
+        .build()
+        .map_err(|e| Error::Internal(format!("cannot start the worker threads: {e}")))?;
+    let results: Vec<Option<Result<T>>> = pool.install(|| {
+        (0..total)
+            .into_par_iter()
+            .map(|i| {
                 if cancelled.load(Ordering::Relaxed) {
                     return None;
                 }
-                let r = mesh_face(face, options);
+                let r = job(i);
                 // One lock around the count and the callback: calls are serial and ordered.
                 let mut d = done.lock().unwrap_or_else(|p| p.into_inner());
                 *d += 1;
@@ -54,6 +80,12 @@ pub fn mesh_faces(
             })
             .collect()
     });
+    // Dropping the pool tells its threads to finish; they hold no work any more.
+    drop(pool);
+    for w in workers.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        // A worker's panic was already handed to `install`'s caller; nothing is left of it.
+        let _ = w.join();
+    }
     if cancelled.load(Ordering::Relaxed) {
         return Err(Error::Cancelled);
     }

@@ -11,6 +11,12 @@ use glam::{DVec2, DVec3};
 pub trait SurfaceEval: Sync {
     /// The 3D point at (u, v), or None when the map is not defined there.
     fn eval(&self, uv: DVec2) -> Option<DVec3>;
+
+    /// The 3D point at (u, v), or why there is none, in words that complete "the map ...
+    /// for node i" (a host callback says what it returned rather than "does not cover").
+    fn map_point(&self, uv: DVec2) -> std::result::Result<DVec3, String> {
+        self.eval(uv).ok_or_else(|| "does not cover".to_string())
+    }
 }
 
 /// Point location over the triangles of a `SurfaceMap`, by a uniform grid of their boxes.
@@ -123,14 +129,14 @@ pub fn map_nodes(nodes: &[DVec2], map: &dyn SurfaceEval) -> Result<Vec<DVec3>> {
     nodes
         .iter()
         .enumerate()
-        .map(|(i, &p)| match map.eval(p) {
-            Some(q) if q.is_finite() => Ok(q),
-            Some(q) => Err(Error::InvalidSurface(format!(
+        .map(|(i, &p)| match map.map_point(p) {
+            Ok(q) if q.is_finite() => Ok(q),
+            Ok(q) => Err(Error::InvalidSurface(format!(
                 "the map gives a non-finite point {q} for node {i} at ({}, {})",
                 p.x, p.y
             ))),
-            None => Err(Error::InvalidSurface(format!(
-                "the map does not cover node {i} at ({}, {})",
+            Err(why) => Err(Error::InvalidSurface(format!(
+                "the map {why} node {i} at ({}, {})",
                 p.x, p.y
             ))),
         })

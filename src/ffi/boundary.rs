@@ -53,7 +53,7 @@ fn record(function: &str, fail: Fail) -> bxi_status {
     fail.status
 }
 
-fn panic_fail(payload: Box<dyn std::any::Any + Send>) -> Fail {
+pub(crate) fn panic_fail(payload: Box<dyn std::any::Any + Send>) -> Fail {
     let what = payload
         .downcast_ref::<&str>()
         .map(|s| s.to_string())

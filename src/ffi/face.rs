@@ -5,6 +5,7 @@ use super::handle::{self, Handle};
 use super::options::bxi_options;
 use super::options::options_or_default;
 use super::status::bxi_status;
+use super::surface::SurfaceCallback;
 use crate::error::{Error, LoopId};
 use crate::face::{validate_control, Face, ValidFace, WasherControl, MAX_HOLES, MAX_LOOP_POINTS};
 use glam::DVec2;
@@ -21,9 +22,12 @@ pub struct bxi_face {
     _private: [u8; 0],
 }
 
-/// The face and what its last validation learned (cleared by every change).
+/// The face, the host's surface callback if it gave one, and what the last validation
+/// learned (cleared by every change).
 pub(crate) struct FaceState {
     pub face: Face,
+    /// Takes the place of `face.surface`: setting either clears the other.
+    pub callback: Option<SurfaceCallback>,
     valid: Option<ValidFace>,
 }
 
@@ -41,17 +45,31 @@ impl FaceHandle {
     }
 }
 
-/// A copy of the face behind a handle.
-pub(crate) fn face_of(face: *const bxi_face) -> FfiResult<Face> {
-    Ok(handle::get::<FaceHandle>(face, "face")?.lock().face.clone())
+/// A copy of the face behind a handle, with its surface callback. `param` names the
+/// argument in messages.
+pub(crate) fn face_of(
+    face: *const bxi_face,
+    param: &str,
+) -> FfiResult<(Face, Option<SurfaceCallback>)> {
+    let h = handle::get::<FaceHandle>(face, param)?;
+    let state = h.lock();
+    Ok((state.face.clone(), state.callback))
 }
 
 /// Applies a change to a face and forgets its last validation.
 fn change(face: *mut bxi_face, f: impl FnOnce(&mut Face) -> FfiResult<()>) -> FfiResult<()> {
+    change_state(face, |s| f(&mut s.face))
+}
+
+/// [`change`] for changes that also touch the surface callback.
+pub(crate) fn change_state(
+    face: *mut bxi_face,
+    f: impl FnOnce(&mut FaceState) -> FfiResult<()>,
+) -> FfiResult<()> {
     let h = handle::get::<FaceHandle>(face, "face")?;
     let mut state = h.lock();
     state.valid = None;
-    f(&mut state.face)
+    f(&mut state)
 }
 
 /// Reads `point_count` (u, v) pairs with `stride` bytes from one pair to the next.
@@ -113,6 +131,7 @@ pub extern "C" fn bxi_face_new(element_size: f64, face_out: *mut *mut bxi_face) 
         }
         let h = handle::insert(FaceHandle(Mutex::new(FaceState {
             face: Face::new(element_size),
+            callback: None,
             valid: None,
         })))?;
         // SAFETY: face_out checked non-NULL.

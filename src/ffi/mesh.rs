@@ -6,9 +6,11 @@ use super::face::{bxi_face, face_of};
 use super::handle::{self, Handle};
 use super::options::{bxi_options, options_or_default};
 use super::status::bxi_status;
+use super::surface::mesh_with_surface;
+use crate::field::DirectionReport;
 use crate::imprint::HoleReport;
 use crate::mesh::{Element, Mesh};
-use crate::pipeline::ZoneReport;
+use crate::pipeline::{FaceMesh, Timing, ZoneReport};
 use glam::DVec2;
 use std::sync::Arc;
 
@@ -29,6 +31,10 @@ pub(crate) struct MeshHandle {
     pub mesh: Mesh,
     pub holes: Vec<HoleReport>,
     pub zones: Vec<ZoneReport>,
+    /// How the mesh-flow direction was chosen; None for a host's own mesh.
+    pub direction: Option<DirectionReport>,
+    /// Seconds per phase; None for a host's own mesh.
+    pub timing: Option<Timing>,
 }
 
 impl MeshHandle {
@@ -37,6 +43,19 @@ impl MeshHandle {
             mesh,
             holes: Vec::new(),
             zones: Vec::new(),
+            direction: None,
+            timing: None,
+        }
+    }
+
+    /// What the C API keeps of a meshed face.
+    pub(crate) fn of_face_mesh(m: FaceMesh) -> MeshHandle {
+        MeshHandle {
+            mesh: m.mesh,
+            holes: m.holes,
+            zones: m.zones,
+            direction: Some(m.direction),
+            timing: Some(m.timing),
         }
     }
 }
@@ -57,6 +76,12 @@ pub(crate) fn mesh_of(mesh: *const bxi_mesh) -> FfiResult<Arc<MeshHandle>> {
 /// `BXI_STATUS_MESHING_FAILED`; there is never a partial or made-up mesh. Hole reports and
 /// zone loops come with the mesh (`bxi_mesh_hole_report`, `bxi_mesh_zone_info`).
 ///
+/// With a surface map (`bxi_face_set_surface_mesh` or `bxi_face_set_surface_callback`)
+/// the nodes also get 3D coordinates (`bxi_mesh_copy_xyz`) and the quality report is
+/// measured in 3D; a node the map does not cover, a callback that returns non-zero or a
+/// non-finite point is `BXI_STATUS_INVALID_SURFACE` and no mesh. The callback is called on
+/// this thread.
+///
 /// - `options`: NULL means defaults.
 /// - `mesh_out`: required; receives the mesh on success (the caller frees it).
 #[no_mangle]
@@ -67,14 +92,10 @@ pub extern "C" fn bxi_mesh_face(
 ) -> bxi_status {
     ffi_guard!("bxi_mesh_face", {
         need_out(mesh_out, "mesh_out")?;
-        let face = face_of(face)?;
+        let (face, callback) = face_of(face, "face")?;
         let options = options_or_default(options)?;
-        let meshed = crate::pipeline::mesh_face(&face, &options)?;
-        let h = handle::insert(MeshHandle {
-            mesh: meshed.mesh,
-            holes: meshed.holes,
-            zones: meshed.zones,
-        })?;
+        let meshed = mesh_with_surface(&face, callback.as_ref(), &options)?;
+        let h = handle::insert(MeshHandle::of_face_mesh(meshed))?;
         // SAFETY: checked non-NULL at the start.
         unsafe { write_out(mesh_out, h, "mesh_out") }
     })
@@ -268,5 +289,39 @@ pub extern "C" fn bxi_mesh_copy_outer_nodes(
                 "outer nodes",
             )
         }
+    })
+}
+
+/// Whether the mesh has 3D node coordinates: a mesh of a face with a surface map. False for
+/// a 2D mesh and on a bad handle (which sets the last error).
+#[no_mangle]
+pub extern "C" fn bxi_mesh_has_xyz(mesh: *const bxi_mesh) -> bool {
+    ffi_guard!("bxi_mesh_has_xyz", fallback = false, {
+        Ok(mesh_of(mesh)?.mesh.xyz.is_some())
+    })
+}
+
+/// Copies the 3D node coordinates as interleaved (x, y, z): 3 * `bxi_mesh_node_count`
+/// doubles when `bxi_mesh_has_xyz`, none (`*written_out` = 0) for a 2D mesh. Buffer rules as
+/// `bxi_mesh_copy_nodes` (`buf_len` counts doubles).
+#[no_mangle]
+pub extern "C" fn bxi_mesh_copy_xyz(
+    mesh: *const bxi_mesh,
+    buf: *mut f64,
+    buf_len: usize,
+    written_out: *mut usize,
+) -> bxi_status {
+    ffi_guard!("bxi_mesh_copy_xyz", {
+        need_out(written_out, "written_out")?;
+        let m = mesh_of(mesh)?;
+        let flat: Vec<f64> = m
+            .mesh
+            .xyz
+            .iter()
+            .flatten()
+            .flat_map(|p| p.to_array())
+            .collect();
+        // SAFETY: as documented.
+        unsafe { copy_out(&flat, buf, buf_len, written_out, "xyz coordinates") }
     })
 }

@@ -88,7 +88,7 @@ fn hole_of(m: &MeshHandle, hole: usize) -> FfiResult<&crate::imprint::HoleReport
 ///
 /// # Safety
 /// As `copy_out`; `needed_out` checked non-NULL by the caller.
-unsafe fn copy_string(
+pub(crate) unsafe fn copy_string(
     text: &str,
     buf: *mut c_char,
     buf_len: usize,

@@ -19,11 +19,14 @@
 pub(crate) mod boundary;
 pub(crate) mod handle;
 
+pub mod batch;
 pub mod error;
 pub mod face;
 pub mod mesh;
 pub mod mesh_report;
+pub mod mesh_run;
 pub mod options;
 pub mod quality;
 pub mod status;
+pub mod surface;
 pub mod version;

@@ -63,6 +63,8 @@ pub enum bxi_status {
     InvalidTemplate = 202,
     /// A batch was cancelled by the caller's progress callback.
     Cancelled = 203,
+    /// Some faces of a batch failed; each one's status is in its slot of `statuses_out`.
+    SomeFacesFailed = 204,
 
     // ---- 300-399: internal -----------------------------------------------------------------
     /// A panic was caught at the API boundary (a bug in boximprint; please report it).
@@ -76,7 +78,7 @@ pub enum bxi_status {
 
 impl bxi_status {
     /// Every status, for tests and for `bxi_status_str`.
-    pub const ALL: [bxi_status; 34] = [
+    pub const ALL: [bxi_status; 35] = [
         bxi_status::Ok,
         bxi_status::NullPointer,
         bxi_status::BufferTooSmall,
@@ -107,6 +109,7 @@ impl bxi_status {
         bxi_status::MeshingFailed,
         bxi_status::InvalidTemplate,
         bxi_status::Cancelled,
+        bxi_status::SomeFacesFailed,
         bxi_status::Panic,
         bxi_status::Internal,
         bxi_status::Parse,
@@ -178,6 +181,7 @@ impl bxi_status {
             bxi_status::MeshingFailed => c"meshing failed",
             bxi_status::InvalidTemplate => c"a washer template cannot be built as asked",
             bxi_status::Cancelled => c"cancelled by the caller",
+            bxi_status::SomeFacesFailed => c"some faces of the batch failed; see their statuses",
             bxi_status::Panic => c"internal panic caught at the API boundary",
             bxi_status::Internal => c"internal error",
             bxi_status::Parse => c"file could not be parsed",
