@@ -163,7 +163,7 @@ static void test_batch_is_one_by_one(void) {
         }
     }
 
-    /* Only good faces: OK. */
+    /* Only good faces: OK. A NULL slot fails alone. */
     {
         const bxi_face *good[3];
         good[0] = faces[0];
@@ -172,6 +172,15 @@ static void test_batch_is_one_by_one(void) {
         CHECK_OK(bxi_mesh_faces(good, 3, NULL, 0, NULL, NULL, again, st));
         for (i = 0; i < 3; i++) {
             CHECK(st[i] == BXI_STATUS_OK && again[i] != NULL);
+            bxi_mesh_free(again[i]);
+        }
+        good[1] = NULL;
+        CHECK_STATUS(bxi_mesh_faces(good, 3, NULL, 1, NULL, NULL, again, st),
+                     BXI_STATUS_SOME_FACES_FAILED);
+        CHECK_MESSAGE("1 of 3 faces failed; the first, faces[1]: faces[1] is NULL");
+        CHECK(st[0] == BXI_STATUS_OK && st[1] == BXI_STATUS_NULL_POINTER && st[2] == BXI_STATUS_OK);
+        CHECK(again[0] != NULL && again[1] == NULL && again[2] != NULL);
+        for (i = 0; i < 3; i++) {
             bxi_mesh_free(again[i]);
         }
     }

@@ -296,6 +296,8 @@ typedef uint32_t bxi_zone_kind;
  * - Holds copies of everything passed in: input arrays may be reused as soon as a call
  *   returns. Meshes made from it do not refer to it, so it may be freed before them.
  * - Thread-safe: calls on one face from several threads are serialised inside.
+ * - A surface callback's `ctx` is kept as a pointer, not copied: it must outlive every
+ *   mesh call on the face (`bxi_face_set_surface_callback`).
  */
 typedef struct bxi_face bxi_face;
 
@@ -335,7 +337,8 @@ typedef struct bxi_quality bxi_quality;
  * Progress of a batch: called once after each face, with `done` rising by one from 1 to
  * `total`. Calls come from the batch's worker threads but never two at once, so the
  * callback need not be thread-safe, only callable from another thread. A non-zero return
- * cancels the batch (`BXI_STATUS_CANCELLED`).
+ * cancels the batch (`BXI_STATUS_CANCELLED`). It must return normally (no C++ exception,
+ * no `longjmp`).
  */
 typedef int (*bxi_progress_fn)(void *ctx, size_t done, size_t total);
 
@@ -624,7 +627,8 @@ typedef struct bxi_criterion_stats {
  *
  * Called from the thread that meshes the face: the caller's thread for `bxi_mesh_face`,
  * the worker threads of a batch for `bxi_mesh_faces`, where it may run on several threads
- * at once and must be thread-safe.
+ * at once and must be thread-safe. It must return normally: a C++ exception or a
+ * `longjmp` out of it cannot be caught and is undefined behaviour.
  */
 typedef int (*bxi_surface_fn)(void *ctx, double u, double v, double *xyz_out);
 

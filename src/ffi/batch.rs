@@ -16,7 +16,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 /// Progress of a batch: called once after each face, with `done` rising by one from 1 to
 /// `total`. Calls come from the batch's worker threads but never two at once, so the
 /// callback need not be thread-safe, only callable from another thread. A non-zero return
-/// cancels the batch (`BXI_STATUS_CANCELLED`).
+/// cancels the batch (`BXI_STATUS_CANCELLED`). It must return normally (no C++ exception,
+/// no `longjmp`).
 pub type bxi_progress_fn =
     Option<unsafe extern "C" fn(ctx: *mut c_void, done: usize, total: usize) -> c_int>;
 

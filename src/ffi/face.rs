@@ -18,6 +18,8 @@ use std::sync::{Mutex, MutexGuard, PoisonError};
 /// - Holds copies of everything passed in: input arrays may be reused as soon as a call
 ///   returns. Meshes made from it do not refer to it, so it may be freed before them.
 /// - Thread-safe: calls on one face from several threads are serialised inside.
+/// - A surface callback's `ctx` is kept as a pointer, not copied: it must outlive every
+///   mesh call on the face (`bxi_face_set_surface_callback`).
 pub struct bxi_face {
     _private: [u8; 0],
 }

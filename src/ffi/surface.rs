@@ -20,7 +20,8 @@ use std::ffi::{c_int, c_void};
 ///
 /// Called from the thread that meshes the face: the caller's thread for `bxi_mesh_face`,
 /// the worker threads of a batch for `bxi_mesh_faces`, where it may run on several threads
-/// at once and must be thread-safe.
+/// at once and must be thread-safe. It must return normally: a C++ exception or a
+/// `longjmp` out of it cannot be caught and is undefined behaviour.
 pub type bxi_surface_fn =
     Option<unsafe extern "C" fn(ctx: *mut c_void, u: f64, v: f64, xyz_out: *mut f64) -> c_int>;
 
