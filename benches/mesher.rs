@@ -178,6 +178,8 @@ fn main() {
     header();
     let mut total = Figures::default();
     let mut ours_s = 0.0;
+    // (face, min_length failures, forced by short loop segments), from the mesher's stats.
+    let mut min_length: Vec<(String, usize, usize)> = Vec::new();
     let mut gmsh_s = 0.0;
     let limit = if full_run() { usize::MAX } else { 3 };
     for path in face_json::example_faces().into_iter().take(limit) {
@@ -204,6 +206,11 @@ fn main() {
             .take(30)
             .collect();
         row(&short, &f, t);
+        min_length.push((
+            short.clone(),
+            out.stats.min_length.failed,
+            out.stats.min_length.forced,
+        ));
         write_svg(&out.mesh, &domain, &svg_dir.join(format!("{short}.svg")));
         total.elements += f.elements;
         total.triangles += f.triangles;
@@ -251,6 +258,25 @@ fn main() {
             gmsh_s / ours_s
         );
     }
+    let failed: usize = min_length.iter().map(|m| m.1).sum();
+    let forced: usize = min_length.iter().map(|m| m.2).sum();
+    println!(
+        "# min_length (mesher's own count in uv): {failed} failed, {forced} forced by loop segments shorter than 0.71 Eg, {} avoidable",
+        failed - forced
+    );
+    let avoidable: Vec<String> = min_length
+        .iter()
+        .filter(|m| m.1 > m.2)
+        .map(|m| format!("{} {}", m.0, m.1 - m.2))
+        .collect();
+    println!(
+        "# avoidable min_length failures per face: {}",
+        if avoidable.is_empty() {
+            "none".to_string()
+        } else {
+            avoidable.join(", ")
+        }
+    );
     println!("# SVGs in {}", svg_dir.display());
 
     if std::env::var("BXI_SCALING").is_ok() {

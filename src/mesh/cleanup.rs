@@ -6,14 +6,17 @@
 //! quad it makes is strictly convex (exact predicate) and the final pair forms a convex
 //! quad; otherwise every element it touched is restored.
 
-use super::shape::{angle_score, frozen_corners_ok};
+use super::shape::{angle_score, corner_angles_deg, frozen_corners_ok, score};
 use super::{corner_count, Element, NO_NODE};
 use crate::geom::predicates::orient;
 use glam::DVec2;
 use std::collections::{HashMap, VecDeque};
 
 /// Longest element path a walk may take.
-const MAX_PATH: usize = 8;
+const MAX_PATH: usize = 10;
+
+/// How many triangles within reach one triangle tries to meet.
+const MAX_GOALS: usize = 6;
 
 const NONE: u32 = u32::MAX;
 
@@ -76,15 +79,30 @@ fn convex(nodes: &[DVec2], c: &[u32]) -> bool {
     })
 }
 
-/// Whether two triangles' union `p` (4 corners) makes an acceptable quad.
-fn mergeable(nodes: &[DVec2], p: &[u32], frozen: usize) -> bool {
-    quad_ok(nodes, &[p[0], p[1], p[2], p[3]], frozen)
+/// Whether two triangles' union `p` (4 corners) makes an acceptable quad: one
+/// [`quad_ok`] whose angle score is above `min_score` too.
+fn mergeable(nodes: &[DVec2], p: &[u32], frozen: usize, min_score: f64) -> bool {
+    let q = [p[0], p[1], p[2], p[3]];
+    quad_ok(nodes, &q, frozen) && angle_score(&q.map(|k| nodes[k as usize])) > min_score
 }
 
 /// A quad cleanup may create: strictly convex, and no corner fixed outside the limits.
+/// A corner at a loop node flatter than this (or sharper than 180 minus it) is refused:
+/// only the corner's free neighbours could open it up, and smoothing rarely manages.
+const LOOP_CORNER_MAX_DEG: f64 = 171.0;
+
 fn quad_ok(nodes: &[DVec2], q: &[u32; 4], frozen: usize) -> bool {
     let pts = q.map(|k| nodes[k as usize]);
-    convex(nodes, q) && angle_score(&pts) > 0.0 && frozen_corners_ok(q, &pts, frozen)
+    let mut ang = [0.0; 4];
+    corner_angles_deg(&pts, &mut ang);
+    let loop_corners_ok = (0..4).all(|k| {
+        (q[k] as usize) >= frozen
+            || (180.0 - LOOP_CORNER_MAX_DEG..=LOOP_CORNER_MAX_DEG).contains(&ang[k])
+    });
+    convex(nodes, q)
+        && angle_score(&pts) > 0.0
+        && loop_corners_ok
+        && frozen_corners_ok(q, &pts, frozen)
 }
 
 /// The union of triangle `t` and element `q` across their shared edge, counter-clockwise,
@@ -109,9 +127,15 @@ fn union(t: &Element, q: &Element) -> Option<Vec<u32>> {
     None
 }
 
-/// Walks triangles toward each other and merges them. Returns the number of merges; the
-/// elements vector is compacted (merged-away triangles removed).
-pub fn migrate_triangles(nodes: &[DVec2], elements: &mut Vec<Element>, frozen: usize) -> usize {
+/// Walks triangles toward each other and merges them where the merged quad's angle score
+/// ([`angle_score`]: 1 square, 1/3 at the Table I limits) is above `min_score`. Returns the
+/// number of merges; the elements vector is compacted (merged-away triangles removed).
+pub fn migrate_triangles(
+    nodes: &[DVec2],
+    elements: &mut Vec<Element>,
+    frozen: usize,
+    min_score: f64,
+) -> usize {
     let mut map = EdgeMap(HashMap::with_capacity(elements.len() * 3));
     for (i, e) in elements.iter().enumerate() {
         map.add(i as u32, e);
@@ -129,35 +153,44 @@ pub fn migrate_triangles(nodes: &[DVec2], elements: &mut Vec<Element>, frozen: u
         if !alive_tri[start as usize] {
             continue;
         }
-        let Some(path) = path_to_triangle(start, elements, &map, &alive_tri) else {
-            continue;
-        };
-        let goal = *path.last().unwrap();
-        let mut undo: Vec<(u32, Element)> = Vec::new();
-        let ok = walk(nodes, elements, &mut map, &path, &mut undo, frozen);
-        if let Some(t) = ok {
-            // Triangle now at slot t, adjacent to the goal triangle.
-            let (et, eg) = (elements[t as usize], elements[goal as usize]);
-            if let Some(p) = union(&et, &eg) {
-                if p.len() == 4 && mergeable(nodes, &p, frozen) {
-                    map.remove(t, &et);
-                    map.remove(goal, &eg);
-                    elements[t as usize] = [p[0], p[1], p[2], p[3]];
-                    map.add(t, &elements[t as usize]);
-                    removed[goal as usize] = true;
-                    alive_tri[start as usize] = false;
-                    alive_tri[t as usize] = false;
-                    alive_tri[goal as usize] = false;
-                    merges += 1;
-                    continue;
+        // Every live triangle within reach, nearest first; for each, the walk from this
+        // triangle to it and then the walk the other way, until one merges.
+        'goals: for path in paths_to_triangles(start, elements, &map, &alive_tri) {
+            for reverse in [false, true] {
+                let mut path = path.clone();
+                if reverse {
+                    path.reverse();
+                }
+                let goal = *path.last().unwrap();
+                let mut undo: Vec<(u32, Element)> = Vec::new();
+                let ok = walk(
+                    nodes, elements, &mut map, &path, &mut undo, frozen, min_score,
+                );
+                if let Some(t) = ok {
+                    // Triangle now at slot t, adjacent to the goal triangle.
+                    let (et, eg) = (elements[t as usize], elements[goal as usize]);
+                    if let Some(p) = union(&et, &eg) {
+                        if p.len() == 4 && mergeable(nodes, &p, frozen, min_score) {
+                            map.remove(t, &et);
+                            map.remove(goal, &eg);
+                            elements[t as usize] = [p[0], p[1], p[2], p[3]];
+                            map.add(t, &elements[t as usize]);
+                            removed[goal as usize] = true;
+                            alive_tri[path[0] as usize] = false;
+                            alive_tri[t as usize] = false;
+                            alive_tri[goal as usize] = false;
+                            merges += 1;
+                            break 'goals;
+                        }
+                    }
+                }
+                // Restore, newest first.
+                for (slot, old) in undo.into_iter().rev() {
+                    map.remove(slot, &elements[slot as usize]);
+                    elements[slot as usize] = old;
+                    map.add(slot, &old);
                 }
             }
-        }
-        // Restore, newest first.
-        for (slot, old) in undo.into_iter().rev() {
-            map.remove(slot, &elements[slot as usize]);
-            elements[slot as usize] = old;
-            map.add(slot, &old);
         }
     }
     if merges > 0 {
@@ -171,16 +204,18 @@ pub fn migrate_triangles(nodes: &[DVec2], elements: &mut Vec<Element>, frozen: u
     merges
 }
 
-/// Shortest element path (by shared edges) from triangle `start` through quads to another
-/// live triangle, at most MAX_PATH long; returns [start, quads..., goal].
-fn path_to_triangle(
+/// Shortest element paths (by shared edges) from triangle `start` through quads to every
+/// other live triangle at most MAX_PATH away, nearest first (breadth-first order, so
+/// deterministic); each is [start, quads..., goal].
+fn paths_to_triangles(
     start: u32,
     elements: &[Element],
     map: &EdgeMap,
     alive_tri: &[bool],
-) -> Option<Vec<u32>> {
+) -> Vec<Vec<u32>> {
     let mut prev: HashMap<u32, u32> = HashMap::new();
     let mut queue = VecDeque::new();
+    let mut paths = Vec::new();
     queue.push_back((start, 0usize));
     prev.insert(start, NONE);
     while let Some((x, d)) = queue.pop_front() {
@@ -203,14 +238,16 @@ fn path_to_triangle(
                     c = prev[&c];
                 }
                 path.reverse();
-                return Some(path);
-            }
-            if elements[y as usize][3] != NO_NODE {
+                paths.push(path);
+                if paths.len() >= MAX_GOALS {
+                    return paths;
+                }
+            } else if elements[y as usize][3] != NO_NODE {
                 queue.push_back((y, d + 1));
             }
         }
     }
-    None
+    paths
 }
 
 /// Moves the triangle at path[0] through the quads path[1..len-1]; returns the slot the
@@ -222,6 +259,7 @@ fn walk(
     path: &[u32],
     undo: &mut Vec<(u32, Element)>,
     frozen: usize,
+    min_score: f64,
 ) -> Option<u32> {
     let mut t = path[0];
     for w in 1..path.len() - 1 {
@@ -248,12 +286,15 @@ fn walk(
             }
             let qp = quad.map(|n| nodes[n as usize]);
             let s = angle_score(&qp);
+            if s <= min_score {
+                continue;
+            }
             // The last step must leave a triangle that merges with the goal.
             if w + 2 == path.len() {
                 let tri_el = [tri[0], tri[1], tri[2], NO_NODE];
                 let goal = elements[next as usize];
                 if !union(&tri_el, &goal)
-                    .is_some_and(|m| m.len() == 4 && mergeable(nodes, &m, frozen))
+                    .is_some_and(|m| m.len() == 4 && mergeable(nodes, &m, frozen, min_score))
                 {
                     continue;
                 }
@@ -275,6 +316,126 @@ fn walk(
         t = q;
     }
     Some(t)
+}
+
+/// How much a triangle's position costs in [`relocate_triangles`]: an edge shared with
+/// another triangle costs most (two triangles that touch are what crash analysts reject),
+/// an edge on a loop (a free edge or a box side) less, a corner on a loop least.
+fn placement_cost(
+    map: &EdgeMap,
+    elements: &[Element],
+    tri: &[u32; 3],
+    frozen: usize,
+    ignore: [u32; 2],
+) -> u32 {
+    let mut cost = 0;
+    for k in 0..3 {
+        let (a, b) = (tri[k], tri[(k + 1) % 3]);
+        // An edge not in the map is the new diagonal inside the pentagon.
+        let Some(s) = map.0.get(&key(a, b)).copied() else {
+            continue;
+        };
+        let mut others = s
+            .iter()
+            .copied()
+            .filter(|&x| x != NONE && !ignore.contains(&x));
+        match others.next() {
+            Some(x) if elements[x as usize][3] == NO_NODE => cost += 16,
+            Some(_) => {}
+            // Only the elements being rearranged use it: a boundary (loop) edge.
+            None => cost += 4,
+        }
+        if (a as usize) < frozen {
+            cost += 1;
+        }
+    }
+    cost
+}
+
+/// Moves triangles that touch another triangle, or lie on a loop, one element at a time:
+/// a triangle and a neighbouring quad form a pentagon, re-split into the quad and triangle
+/// that cost least by [`placement_cost`]. A step is taken only if it lowers the cost and
+/// both new elements pass the Table I limits (score above 1/3, so no failure is made);
+/// triangles are visited in element order and rounds repeat while steps are taken, so the
+/// result depends on the input alone. Returns the number of steps.
+pub fn relocate_triangles(
+    nodes: &[DVec2],
+    elements: &mut [Element],
+    frozen: usize,
+    eg: f64,
+) -> usize {
+    let mut map = EdgeMap(HashMap::with_capacity(elements.len() * 3));
+    for (i, e) in elements.iter().enumerate() {
+        map.add(i as u32, e);
+    }
+    let mut steps = 0;
+    for _round in 0..6 {
+        let mut moved = false;
+        for t in 0..elements.len() as u32 {
+            let et = elements[t as usize];
+            if et[3] != NO_NODE {
+                continue;
+            }
+            let here = placement_cost(&map, elements, &[et[0], et[1], et[2]], frozen, [t, NONE]);
+            if here == 0 {
+                continue;
+            }
+            // (cost, -quad score, quad slot, triangle, quad)
+            let mut best: Option<(u32, f64, u32, Element, Element)> = None;
+            for k in 0..3 {
+                let q = map.other(et[k], et[(k + 1) % 3], t);
+                if q == NONE || elements[q as usize][3] == NO_NODE {
+                    continue;
+                }
+                let eq = elements[q as usize];
+                let Some(p) = union(&et, &eq) else { continue };
+                if p.len() != 5 {
+                    continue;
+                }
+                let old_q = {
+                    let qp = eq.map(|n| nodes[n as usize]);
+                    score(&qp, eg)
+                };
+                for i in 1..5 {
+                    let tri = [p[i], p[(i + 1) % 5], p[(i + 2) % 5]];
+                    let quad = [p[(i + 2) % 5], p[(i + 3) % 5], p[(i + 4) % 5], p[i]];
+                    let tp = tri.map(|n| nodes[n as usize]);
+                    let qp = quad.map(|n| nodes[n as usize]);
+                    let (st, sq) = (score(&tp, eg), score(&qp, eg));
+                    if !convex(nodes, &tri)
+                        || !quad_ok(nodes, &quad, frozen)
+                        || st <= 1.0 / 3.0
+                        || sq <= (1.0 / 3.0f64).min(old_q)
+                    {
+                        continue;
+                    }
+                    let c = placement_cost(&map, elements, &tri, frozen, [t, q]);
+                    if c >= here {
+                        continue;
+                    }
+                    let better = best.as_ref().map_or(true, |b| (c, -sq) < (b.0, b.1));
+                    if better {
+                        best = Some((c, -sq, q, [tri[0], tri[1], tri[2], NO_NODE], quad));
+                    }
+                }
+            }
+            if let Some((_, _, q, tri, quad)) = best {
+                let eq = elements[q as usize];
+                map.remove(t, &et);
+                map.remove(q, &eq);
+                elements[t as usize] = tri;
+                elements[q as usize] = quad;
+                map.add(t, &tri);
+                map.add(q, &quad);
+                steps += 1;
+                moved = true;
+            }
+        }
+        if !moved {
+            break;
+        }
+    }
+    steps
 }
 
 #[cfg(test)]
@@ -301,7 +462,7 @@ mod tests {
         el.push([b(4), b(5), t(5), NO_NODE]);
         el.push([b(4), t(5), t(4), NO_NODE]);
         // Four triangles: two pairs merge, directly or after a walk.
-        let merges = migrate_triangles(&nodes, &mut el, 0);
+        let merges = migrate_triangles(&nodes, &mut el, 0, 0.0);
         assert_eq!(merges, 2);
         assert!(el.iter().all(|e| e[3] != NO_NODE), "{el:?}");
         assert_eq!(el.len(), 5);
@@ -335,7 +496,7 @@ mod tests {
         el.push([b(5), b(6), t(6), NO_NODE]);
         assert!(el.iter().all(|e| convex(&nodes, &e[..corner_count(e)])));
         let area: f64 = el.iter().map(|e| element_area(&nodes, e)).sum();
-        let merges = migrate_triangles(&nodes, &mut el, 0);
+        let merges = migrate_triangles(&nodes, &mut el, 0, 0.0);
         assert_eq!(merges, 1, "{el:?}");
         assert_eq!(el.len(), 5);
         assert!(el.iter().all(|e| e[3] != NO_NODE));

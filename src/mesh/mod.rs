@@ -3,6 +3,7 @@
 pub mod check;
 pub mod cleanup;
 pub mod domain;
+pub mod forced;
 pub mod gate;
 pub mod paving;
 pub mod placement;

@@ -18,8 +18,9 @@
 //! Loop nodes come first in the mesh, outer loop then inner loops in input order, each
 //! exactly as given; interior nodes follow.
 
-use super::cleanup::migrate_triangles;
+use super::cleanup::{migrate_triangles, relocate_triangles};
 use super::domain::{Domain, MeshParams};
+use super::forced::{min_length_failures, short_loop_segments, MinLengthFailures};
 use super::gate::split_failing_quads;
 use super::paving::{offset_rows, Rows};
 use super::placement::{lattice_points, SegmentIndex};
@@ -30,6 +31,13 @@ use super::triangulate::triangulate;
 use super::{Mesh, NO_NODE};
 use crate::error::{Error, Result};
 use std::time::Instant;
+
+/// The angle score every quad a walk or merge makes before smoothing must reach: any
+/// convex quad, smoothing brings most to the limits.
+const EARLY_MERGE_SCORE: f64 = 0.0;
+
+/// The angle score every quad a walk or merge makes after smoothing must reach ([`super::cleanup::migrate_triangles`]).
+const LATE_MERGE_SCORE: f64 = 0.2;
 
 /// Seconds spent per phase.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -59,6 +67,11 @@ pub struct MeshStats {
     pub optimized_nodes: usize,
     /// Quads outside the angle limits split by the quality gate.
     pub gate_splits: usize,
+    /// Single steps that moved a triangle away from another triangle or off a loop.
+    pub relocation_steps: usize,
+    /// Elements failing min_length, and those of them forced by loop segments shorter
+    /// than Eg / sqrt(2) ([`super::forced`]).
+    pub min_length: MinLengthFailures,
 }
 
 /// The mesh and how it was made.
@@ -92,6 +105,8 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
             stats.loop_nodes = frozen;
             stats.interior_points = mesh.nodes.len() - frozen;
             stats.transfinite = true;
+            let short = short_loop_segments(&mesh.nodes, &loop_sizes, eg);
+            stats.min_length = min_length_failures(&mesh.nodes, &mesh.elements, &short, eg);
             times.total_s = t_start.elapsed().as_secs_f64();
             return Ok(MeshOutcome { mesh, stats, times });
         }
@@ -176,15 +191,35 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
     let mut nodes = tm.points;
     let mut elements = elements;
     if params.recombine {
-        stats.merged_triangle_pairs = migrate_triangles(&nodes, &mut elements, frozen);
+        stats.merged_triangle_pairs =
+            migrate_triangles(&nodes, &mut elements, frozen, EARLY_MERGE_SCORE);
     }
     let all = frozen..nodes.len();
     stats.smooth = smooth(&mut nodes, &elements, all, eg, params.smoothing_sweeps);
     if params.recombine {
+        // Smoothing opens up walks that the raw recombined mesh refused: migrate again,
+        // then move the triangles left apart and off the loops.
+        // Smoothing will not run in full again, so these merges must come out near the
+        // limits already (angle score 0.2: corners within 18..162 degrees), and the stars
+        // they touch get a few more guarded sweeps.
+        stats.merged_triangle_pairs +=
+            migrate_triangles(&nodes, &mut elements, frozen, LATE_MERGE_SCORE);
+        stats.relocation_steps = relocate_triangles(&nodes, &mut elements, frozen, eg);
+        stats.merged_triangle_pairs +=
+            migrate_triangles(&nodes, &mut elements, frozen, LATE_MERGE_SCORE);
+        let free = frozen..nodes.len();
+        let s2 = smooth(&mut nodes, &elements, free, eg, 3);
+        stats.smooth.moves += s2.moves;
+        stats.smooth.sweeps += s2.sweeps;
         let free = frozen..nodes.len();
         stats.optimized_nodes = optimize_failing(&mut nodes, &elements, free, eg, 1.0 / 3.0);
         stats.gate_splits = split_failing_quads(&nodes, &mut elements, eg);
+        if stats.gate_splits > 0 {
+            stats.relocation_steps += relocate_triangles(&nodes, &mut elements, frozen, eg);
+        }
     }
+    let short = short_loop_segments(&nodes, &loop_sizes, eg);
+    stats.min_length = min_length_failures(&nodes, &elements, &short, eg);
     times.smoothing_s = t.elapsed().as_secs_f64() + presmooth_s;
 
     times.total_s = t_start.elapsed().as_secs_f64();
