@@ -13,7 +13,8 @@ use common::mesh_figures::figures;
 fn every_example_face_meshes_valid() {
     let faces = example_faces();
     assert!(faces.len() >= 30, "example faces missing: {}", faces.len());
-    let (mut elements, mut triangles) = (0usize, 0usize);
+    let (mut elements, mut triangles, mut touching) = (0usize, 0usize, 0usize);
+    let (mut min_failed, mut min_forced) = (0usize, 0usize);
     for path in faces {
         let face = read_face(&path).unwrap();
         let mut params = MeshParams::new(face.element_size);
@@ -27,9 +28,31 @@ fn every_example_face_meshes_valid() {
         assert!(f.elements > 0);
         elements += f.elements;
         triangles += f.triangles;
+        touching += f.touching_triangles;
+        let ml = out.stats.min_length;
+        assert!(ml.forced <= ml.failed, "{}: {ml:?}", face.name);
+        // The mesher's own count in (u, v) and the quality report's agree on these flat
+        // faces (the report may differ only by rounding at the 0.5 Eg limit).
+        assert!(
+            ml.failed.abs_diff(f.fail_min_length) <= 2,
+            "{}: mesher counts {} min_length failures, the report {}",
+            face.name,
+            ml.failed,
+            f.fail_min_length
+        );
+        min_failed += ml.failed;
+        min_forced += ml.forced;
     }
     let share = 100.0 * triangles as f64 / elements as f64;
-    assert!(share <= 5.0, "triangle share over all faces {share:.2} %");
+    assert!(share <= 1.0, "triangle share over all faces {share:.2} %");
+    // Measured: 8 triangle pairs sharing an edge over all faces (37 before triangles were
+    // moved apart), 727 min_length failures of which 521 forced by short loop segments.
+    assert!(touching <= 12, "{touching} triangle pairs share an edge");
+    assert!(
+        min_failed - min_forced <= 230,
+        "{} avoidable min_length failures ({min_failed} in all)",
+        min_failed - min_forced
+    );
 }
 
 #[test]

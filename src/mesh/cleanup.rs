@@ -6,7 +6,7 @@
 //! quad it makes is strictly convex (exact predicate) and the final pair forms a convex
 //! quad; otherwise every element it touched is restored.
 
-use super::shape::{angle_score, corner_angles_deg, frozen_corners_ok, score};
+use super::shape::{angle_score, frozen_corners_ok, score};
 use super::{corner_count, Element, NO_NODE};
 use crate::geom::predicates::orient;
 use glam::DVec2;
@@ -87,22 +87,9 @@ fn mergeable(nodes: &[DVec2], p: &[u32], frozen: usize, min_score: f64) -> bool 
 }
 
 /// A quad cleanup may create: strictly convex, and no corner fixed outside the limits.
-/// A corner at a loop node flatter than this (or sharper than 180 minus it) is refused:
-/// only the corner's free neighbours could open it up, and smoothing rarely manages.
-const LOOP_CORNER_MAX_DEG: f64 = 171.0;
-
 fn quad_ok(nodes: &[DVec2], q: &[u32; 4], frozen: usize) -> bool {
     let pts = q.map(|k| nodes[k as usize]);
-    let mut ang = [0.0; 4];
-    corner_angles_deg(&pts, &mut ang);
-    let loop_corners_ok = (0..4).all(|k| {
-        (q[k] as usize) >= frozen
-            || (180.0 - LOOP_CORNER_MAX_DEG..=LOOP_CORNER_MAX_DEG).contains(&ang[k])
-    });
-    convex(nodes, q)
-        && angle_score(&pts) > 0.0
-        && loop_corners_ok
-        && frozen_corners_ok(q, &pts, frozen)
+    convex(nodes, q) && angle_score(&pts) > 0.0 && frozen_corners_ok(q, &pts, frozen)
 }
 
 /// The union of triangle `t` and element `q` across their shared edge, counter-clockwise,
@@ -286,9 +273,6 @@ fn walk(
             }
             let qp = quad.map(|n| nodes[n as usize]);
             let s = angle_score(&qp);
-            if s <= min_score {
-                continue;
-            }
             // The last step must leave a triangle that merges with the goal.
             if w + 2 == path.len() {
                 let tri_el = [tri[0], tri[1], tri[2], NO_NODE];
@@ -438,8 +422,127 @@ pub fn relocate_triangles(
     steps
 }
 
+/// Dissolves doublets: a free node used by exactly two elements that share both its
+/// edges sits on a straight line between them (a corner near 180 degrees in each), which
+/// no smoothing can open. The two elements become one, their union without the node,
+/// where that is a strictly convex quad or triangle. Returns how many were dissolved; the
+/// node is left unused ([`drop_unused_nodes`]) and the elements vector compacted.
+pub fn dissolve_doublets(nodes: &[DVec2], elements: &mut Vec<Element>, frozen: usize) -> usize {
+    let mut uses: Vec<Vec<u32>> = vec![Vec::new(); nodes.len()];
+    for (i, e) in elements.iter().enumerate() {
+        for &k in &e[..corner_count(e)] {
+            if k as usize >= frozen {
+                uses[k as usize].push(i as u32);
+            }
+        }
+    }
+    let mut removed = vec![false; elements.len()];
+    let mut count = 0;
+    for n in frozen..nodes.len() {
+        let [e1, e2] = uses[n][..] else { continue };
+        if removed[e1 as usize] || removed[e2 as usize] {
+            continue;
+        }
+        // Each element's corners after n, n itself left out: [b, .., a] and [a, .., b].
+        let tail = |e: &Element| -> Vec<u32> {
+            let c = &e[..corner_count(e)];
+            let i = c.iter().position(|&k| k as usize == n).unwrap_or(0);
+            (1..c.len()).map(|j| c[(i + j) % c.len()]).collect()
+        };
+        let (t1, t2) = (tail(&elements[e1 as usize]), tail(&elements[e2 as usize]));
+        if t1.first() != t2.last() || t1.last() != t2.first() {
+            continue;
+        }
+        let mut p = t1.clone();
+        p.extend_from_slice(&t2[1..t2.len() - 1]);
+        let ok = match p.len() {
+            3 => convex(nodes, &p),
+            4 => quad_ok(nodes, &[p[0], p[1], p[2], p[3]], frozen),
+            _ => false,
+        };
+        if !ok {
+            continue;
+        }
+        elements[e1 as usize] = [p[0], p[1], p[2], *p.get(3).unwrap_or(&NO_NODE)];
+        removed[e2 as usize] = true;
+        count += 1;
+    }
+    if count > 0 {
+        let mut k = 0;
+        elements.retain(|_| {
+            let keep = !removed[k];
+            k += 1;
+            keep
+        });
+    }
+    count
+}
+
+/// Removes free nodes (ids from `frozen` on) that no element uses, renumbering the rest in
+/// their order; loop nodes keep their ids.
+pub fn drop_unused_nodes(nodes: &mut Vec<DVec2>, elements: &mut [Element], frozen: usize) {
+    let mut used = vec![false; nodes.len()];
+    for e in elements.iter() {
+        for &k in &e[..corner_count(e)] {
+            used[k as usize] = true;
+        }
+    }
+    if used[frozen..].iter().all(|&u| u) {
+        return;
+    }
+    let mut new_id = vec![NONE; nodes.len()];
+    let mut kept = frozen;
+    for i in 0..nodes.len() {
+        if i < frozen {
+            new_id[i] = i as u32;
+        } else if used[i] {
+            new_id[i] = kept as u32;
+            nodes[kept] = nodes[i];
+            kept += 1;
+        }
+    }
+    nodes.truncate(kept);
+    for e in elements.iter_mut() {
+        let n = corner_count(e);
+        for k in e[..n].iter_mut() {
+            *k = new_id[*k as usize];
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn a_doublet_node_is_dissolved_and_dropped() {
+        // A square cut along its diagonal 1-3 by two quads that share node 4 in the
+        // diagonal's middle: a straight corner in each.
+        let mut nodes = vec![
+            DVec2::new(0.0, 0.0),
+            DVec2::new(2.0, 0.0),
+            DVec2::new(2.0, 2.0),
+            DVec2::new(0.0, 2.0),
+            DVec2::new(1.0, 1.0),
+        ];
+        // Quad 0-1-4-3 and quad 1-2-3-4: node 4 between 1 and 3 in both.
+        let mut el: Vec<Element> = vec![[0, 1, 4, 3], [1, 2, 3, 4]];
+        assert_eq!(dissolve_doublets(&nodes, &mut el, 4), 1);
+        assert_eq!(el, vec![[3, 0, 1, 2]]);
+        let mut c = el[0].to_vec();
+        c.sort_unstable();
+        assert_eq!(c, vec![0, 1, 2, 3]);
+        drop_unused_nodes(&mut nodes, &mut el, 4);
+        assert_eq!(nodes.len(), 4);
+        // A node with three elements is no doublet.
+        let nodes = vec![
+            DVec2::new(0.0, 0.0),
+            DVec2::new(2.0, 0.0),
+            DVec2::new(1.0, 2.0),
+            DVec2::new(1.0, 0.7),
+        ];
+        let mut el: Vec<Element> = vec![[0, 1, 3, NO_NODE], [1, 2, 3, NO_NODE], [2, 0, 3, NO_NODE]];
+        assert_eq!(dissolve_doublets(&nodes, &mut el, 3), 0);
+    }
     use super::*;
 
     #[test]

@@ -18,14 +18,14 @@
 //! Loop nodes come first in the mesh, outer loop then inner loops in input order, each
 //! exactly as given; interior nodes follow.
 
-use super::cleanup::{migrate_triangles, relocate_triangles};
+use super::cleanup::{dissolve_doublets, drop_unused_nodes, migrate_triangles, relocate_triangles};
 use super::domain::{Domain, MeshParams};
 use super::forced::{min_length_failures, short_loop_segments, MinLengthFailures};
 use super::gate::split_failing_quads;
 use super::paving::{offset_rows, Rows};
 use super::placement::{lattice_points, SegmentIndex};
 use super::recombine::{recombine, RecombineStats};
-use super::smooth::{optimize_failing, smooth, SmoothStats};
+use super::smooth::{open_degenerate, optimize_failing, smooth, SmoothStats};
 use super::transfinite::transfinite_mesh;
 use super::triangulate::triangulate;
 use super::{Mesh, NO_NODE};
@@ -67,6 +67,8 @@ pub struct MeshStats {
     pub optimized_nodes: usize,
     /// Quads outside the angle limits split by the quality gate.
     pub gate_splits: usize,
+    /// Free nodes on a straight line between the two elements using them, dissolved.
+    pub doublets: usize,
     /// Single steps that moved a triangle away from another triangle or off a loop.
     pub relocation_steps: usize,
     /// Elements failing min_length, and those of them forced by loop segments shorter
@@ -193,6 +195,7 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
     if params.recombine {
         stats.merged_triangle_pairs =
             migrate_triangles(&nodes, &mut elements, frozen, EARLY_MERGE_SCORE);
+        stats.doublets = dissolve_doublets(&nodes, &mut elements, frozen);
     }
     let all = frozen..nodes.len();
     stats.smooth = smooth(&mut nodes, &elements, all, eg, params.smoothing_sweeps);
@@ -207,17 +210,21 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
         stats.relocation_steps = relocate_triangles(&nodes, &mut elements, frozen, eg);
         stats.merged_triangle_pairs +=
             migrate_triangles(&nodes, &mut elements, frozen, LATE_MERGE_SCORE);
+        stats.doublets += dissolve_doublets(&nodes, &mut elements, frozen);
         let free = frozen..nodes.len();
         let s2 = smooth(&mut nodes, &elements, free, eg, 3);
         stats.smooth.moves += s2.moves;
         stats.smooth.sweeps += s2.sweeps;
         let free = frozen..nodes.len();
-        stats.optimized_nodes = optimize_failing(&mut nodes, &elements, free, eg, 1.0 / 3.0);
+        stats.optimized_nodes = open_degenerate(&mut nodes, &elements, free, eg);
+        let free = frozen..nodes.len();
+        stats.optimized_nodes += optimize_failing(&mut nodes, &elements, free, eg, 1.0 / 3.0);
         stats.gate_splits = split_failing_quads(&nodes, &mut elements, eg);
         if stats.gate_splits > 0 {
             stats.relocation_steps += relocate_triangles(&nodes, &mut elements, frozen, eg);
         }
     }
+    drop_unused_nodes(&mut nodes, &mut elements, frozen);
     let short = short_loop_segments(&nodes, &loop_sizes, eg);
     stats.min_length = min_length_failures(&nodes, &elements, &short, eg);
     times.smoothing_s = t.elapsed().as_secs_f64() + presmooth_s;

@@ -4,7 +4,7 @@
 //! every star element stays strictly convex by the exact predicate. Stars already near
 //! ideal are not touched. Loop nodes never move.
 
-use super::shape::score;
+use super::shape::{angle_score, score};
 use super::{corners, Element};
 use crate::geom::predicates::orient;
 use glam::DVec2;
@@ -66,13 +66,25 @@ fn star_scores(
     eg: f64,
     out: &mut Vec<f64>,
 ) -> (f64, f64) {
+    star_measures(nodes, elements, star, eg, out, score)
+}
+
+/// [`star_scores`] by any per-element measure.
+fn star_measures(
+    nodes: &[DVec2],
+    elements: &[Element],
+    star: &[u32],
+    eg: f64,
+    out: &mut Vec<f64>,
+    measure: fn(&[DVec2], f64) -> f64,
+) -> (f64, f64) {
     let mut buf = Vec::with_capacity(4);
     let mut m = f64::INFINITY;
     let mut sum = 0.0;
     out.clear();
     for &ei in star {
         element_pts(nodes, &elements[ei as usize], &mut buf);
-        let s = score(&buf, eg);
+        let s = measure(&buf, eg);
         out.push(s);
         m = m.min(s);
         sum += s;
@@ -207,12 +219,50 @@ pub fn optimize_failing(
     eg: f64,
     below: f64,
 ) -> usize {
+    compass_search(nodes, elements, movable, eg, below, true, score)
+}
+
+/// Angle score below which an element is near degenerate: a corner within about 4
+/// degrees of 0 or 180.
+pub const DEGENERATE_SCORE: f64 = 0.05;
+
+/// The same compass search on the free nodes of near-degenerate elements (angle score
+/// below [`DEGENERATE_SCORE`]), judged by the star's worst angle alone. Such an element
+/// usually also fails a size limit its frozen corners fix (an edge across a narrow part),
+/// which dominates [`score`] whatever the free node does, so nothing else ever opens its
+/// flat corner.
+pub fn open_degenerate(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    movable: std::ops::Range<usize>,
+    eg: f64,
+) -> usize {
+    compass_search(
+        nodes,
+        elements,
+        movable,
+        eg,
+        DEGENERATE_SCORE,
+        false,
+        |p, _| angle_score(p),
+    )
+}
+
+fn compass_search(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    movable: std::ops::Range<usize>,
+    eg: f64,
+    below: f64,
+    count_failures_first: bool,
+    measure: fn(&[DVec2], f64) -> f64,
+) -> usize {
     let inc = Incidence::new(nodes.len(), elements);
     let mut buf = Vec::with_capacity(4);
     let mut targets: Vec<u32> = Vec::new();
     for e in elements {
         element_pts(nodes, e, &mut buf);
-        if score(&buf, eg) < below {
+        if measure(&buf, eg) < below {
             targets.extend(
                 corners(e)
                     .iter()
@@ -238,8 +288,13 @@ pub fn optimize_failing(
         for &v in &targets {
             let v = v as usize;
             let star = inc.of(v);
-            let s0 = star_scores(nodes, elements, star, eg, &mut fresh);
-            let mut best = (fresh.iter().filter(|&&x| x < below).count(), s0);
+            let s0 = star_measures(nodes, elements, star, eg, &mut fresh, measure);
+            let fails0 = if count_failures_first {
+                fresh.iter().filter(|&&x| x < below).count()
+            } else {
+                0
+            };
+            let mut best = (fails0, s0);
             let mut improved = false;
             let mut step = 0.3 * eg;
             while step >= 0.02 * eg {
@@ -250,8 +305,12 @@ pub fn optimize_failing(
                     if !star_exactly_convex(nodes, elements, star) {
                         continue;
                     }
-                    let s = star_scores(nodes, elements, star, eg, &mut fresh);
-                    let fails = fresh.iter().filter(|&&x| x < below).count();
+                    let s = star_measures(nodes, elements, star, eg, &mut fresh, measure);
+                    let fails = if count_failures_first {
+                        fresh.iter().filter(|&&x| x < below).count()
+                    } else {
+                        0
+                    };
                     // Fewer failing elements first; then the usual star improvement.
                     if fails < best.0 || (fails == best.0 && improves(s, best.1)) {
                         best = (fails, s);
