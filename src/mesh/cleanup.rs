@@ -438,8 +438,8 @@ pub fn dissolve_doublets(nodes: &[DVec2], elements: &mut Vec<Element>, frozen: u
     }
     let mut removed = vec![false; elements.len()];
     let mut count = 0;
-    for n in frozen..nodes.len() {
-        let [e1, e2] = uses[n][..] else { continue };
+    for (n, used_by) in uses.iter().enumerate().skip(frozen) {
+        let [e1, e2] = used_by[..] else { continue };
         if removed[e1 as usize] || removed[e2 as usize] {
             continue;
         }

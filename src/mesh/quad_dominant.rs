@@ -6,9 +6,12 @@
 //! 2. triangulation: constrained Delaunay of loops plus points ([`super::triangulate`]);
 //! 3. recombination: the triangulation smoothed a little, then triangles paired into
 //!    quads ([`super::recombine`]);
-//! 4. cleanup: triangles walked toward each other and merged ([`super::cleanup`]);
-//! 5. smoothing: guarded, loop nodes frozen, then a local max-min search on the nodes of
-//!    elements still failing ([`super::smooth`]);
+//! 4. cleanup: triangles walked toward each other and merged, doublets dissolved
+//!    ([`super::cleanup`]);
+//! 5. smoothing: guarded, loop nodes frozen ([`super::smooth`]); then cleanup again on the
+//!    smoothed mesh (walks and merges it opens up, triangles moved apart and off the
+//!    loops), a few more sweeps, a search that opens flat corners, and a local max-min
+//!    search on the nodes of elements still failing;
 //! 6. quality gate: quads still outside the angle limits split where both triangles pass
 //!    ([`super::gate`]).
 //!

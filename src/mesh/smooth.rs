@@ -8,6 +8,7 @@ use super::shape::{angle_score, score};
 use super::{corners, Element};
 use crate::geom::predicates::orient;
 use glam::DVec2;
+use std::f64::consts::FRAC_1_SQRT_2;
 
 /// Node-to-element incidence in one flat array.
 pub struct Incidence {
@@ -277,10 +278,10 @@ fn compass_search(
         DVec2::new(0.0, 1.0),
         DVec2::new(-1.0, 0.0),
         DVec2::new(0.0, -1.0),
-        DVec2::new(0.7071, 0.7071),
-        DVec2::new(-0.7071, 0.7071),
-        DVec2::new(-0.7071, -0.7071),
-        DVec2::new(0.7071, -0.7071),
+        DVec2::new(FRAC_1_SQRT_2, FRAC_1_SQRT_2),
+        DVec2::new(-FRAC_1_SQRT_2, FRAC_1_SQRT_2),
+        DVec2::new(-FRAC_1_SQRT_2, -FRAC_1_SQRT_2),
+        DVec2::new(FRAC_1_SQRT_2, -FRAC_1_SQRT_2),
     ];
     let mut fresh = Vec::new();
     let mut moved = 0;
