@@ -123,6 +123,9 @@ pub fn migrate_triangles(
     frozen: usize,
     min_score: f64,
 ) -> usize {
+    if elements.iter().filter(|e| e[3] == NO_NODE).take(2).count() < 2 {
+        return 0;
+    }
     let mut map = EdgeMap(HashMap::with_capacity(elements.len() * 3));
     for (i, e) in elements.iter().enumerate() {
         map.add(i as u32, e);
@@ -348,6 +351,9 @@ pub fn relocate_triangles(
     frozen: usize,
     eg: f64,
 ) -> usize {
+    if !elements.iter().any(|e| e[3] == NO_NODE) {
+        return 0;
+    }
     let mut map = EdgeMap(HashMap::with_capacity(elements.len() * 3));
     for (i, e) in elements.iter().enumerate() {
         map.add(i as u32, e);
