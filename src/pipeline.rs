@@ -101,6 +101,7 @@ pub fn mesh_face_on(
 
     let t = Instant::now();
     let valid = face.validate(options.circle_tolerance)?;
+    crate::mesh::check_mesh_size(valid.area, eg)?;
     timing.validate_s = t.elapsed().as_secs_f64();
 
     let t = Instant::now();

@@ -22,6 +22,25 @@ use glam::{DVec2, DVec3};
 /// Marks the unused fourth slot of a triangle (the C API's `UINT32_MAX`).
 pub const NO_NODE: u32 = u32::MAX;
 
+/// Largest node count a mesh may have: node indices are `u32`, and `NO_NODE` is taken.
+pub const MAX_MESH_NODES: usize = NO_NODE as usize - 1;
+
+/// Refuses a face of `area` at element size `eg` whose mesh could not be indexed by `u32`,
+/// before any stage allocates per-element work: a tiny Eg on a large face would otherwise
+/// run for hours and exhaust memory instead of failing. A mesh at size Eg has about one node
+/// per Eg^2 of area (quads of side Eg); the estimate errs high by at most a small factor,
+/// which the limit, far beyond any face a preprocessor hands over, absorbs.
+pub fn check_mesh_size(area: f64, eg: f64) -> Result<()> {
+    let estimate = area.abs() / (eg * eg);
+    if !(estimate <= MAX_MESH_NODES as f64) {
+        return Err(Error::MeshingFailed(format!(
+            "at element size {eg} the face (area {area}) needs about {estimate:.3e} elements, \
+             more than the limit of {MAX_MESH_NODES} (32-bit node indices)"
+        )));
+    }
+    Ok(())
+}
+
 /// One element: 4 node indices counter-clockwise, the 4th `NO_NODE` for a triangle.
 pub type Element = [u32; 4];
 
@@ -133,5 +152,23 @@ impl Mesh {
 
     pub fn triangle_count(&self) -> usize {
         self.elements.len() - self.quad_count()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mesh_size_limit_refuses_only_faces_past_u32_indices() {
+        assert!(check_mesh_size(100.0 * 50.0, 5.0).is_ok());
+        // 4.29e9 nodes fit, exactly at the limit; twice that does not.
+        assert!(check_mesh_size(MAX_MESH_NODES as f64, 1.0).is_ok());
+        let e = check_mesh_size(2.0 * MAX_MESH_NODES as f64, 1.0).unwrap_err();
+        assert!(e.to_string().contains("32-bit node indices"), "{e}");
+        let e = check_mesh_size(5000.0, 1e-9).unwrap_err();
+        assert!(e.to_string().contains("5.000e21 elements"), "{e}");
+        // A size so small its square underflows is refused, not divided by zero into NaN.
+        assert!(check_mesh_size(5000.0, 1e-200).is_err());
     }
 }
