@@ -103,7 +103,11 @@ pub fn offset_rows(
             match kept[(i + 1) % n] {
                 Some(q) if n > 1 => {
                     let len = p.distance(q);
-                    let extra = (len / max_gap).ceil() as usize;
+                    // A piece whose length overflowed (points near the float range)
+                    // gets no extra points: the cast would saturate to usize::MAX and the
+                    // loop below would never end.
+                    let extra = (len / max_gap).ceil();
+                    let extra = if extra.is_finite() { extra as usize } else { 1 };
                     let mut prev = p;
                     for k in 1..extra {
                         let m = p + (q - p) * (k as f64 / extra as f64);
