@@ -207,6 +207,11 @@ enum bxi_status
      */
     BXI_STATUS_INVALID_OPTION = 118,
     /**
+     * A loop point has a coordinate beyond +-1e100 (`MAX_COORDINATE`), where the mesher's
+     * arithmetic would overflow.
+     */
+    BXI_STATUS_COORDINATE_OUT_OF_RANGE = 119,
+    /**
      * The face is valid but a part of the pipeline it needs has not been built yet.
      */
     BXI_STATUS_NOT_IMPLEMENTED = 200,

@@ -59,9 +59,19 @@ pub enum Error {
     },
     #[error("{at} has a non-finite coordinate ({u}, {v})")]
     NonFiniteCoordinate { at: PointId, u: f64, v: f64 },
+    #[error("{at} has a coordinate beyond +-{limit:e} ({u}, {v})")]
+    CoordinateOutOfRange {
+        at: PointId,
+        u: f64,
+        v: f64,
+        limit: f64,
+    },
     #[error("{at} repeats the point before it ({u}, {v})")]
     RepeatedPoint { at: PointId, u: f64, v: f64 },
-    #[error("{loop_id} encloses zero area (all its points are collinear)")]
+    #[error(
+        "{loop_id} encloses zero area (its points are collinear, or too close together for \
+         the area to be represented)"
+    )]
     ZeroAreaLoop { loop_id: LoopId },
     #[error("{loop_id} intersects itself: segment {segment} meets segment {other}")]
     SelfIntersectingLoop {
@@ -123,7 +133,9 @@ impl Error {
     /// host can highlight the offending node in its own model.
     pub fn location(&self) -> Option<PointId> {
         match self {
-            Error::NonFiniteCoordinate { at, .. } | Error::RepeatedPoint { at, .. } => Some(*at),
+            Error::NonFiniteCoordinate { at, .. }
+            | Error::CoordinateOutOfRange { at, .. }
+            | Error::RepeatedPoint { at, .. } => Some(*at),
             Error::SelfIntersectingLoop {
                 loop_id, segment, ..
             } => Some(PointId {

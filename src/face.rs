@@ -12,6 +12,11 @@ use glam::{DVec2, DVec3};
 /// Largest number of points accepted on one loop. Mesh indices are `u32`; this leaves room
 /// for the interior nodes of the largest face a body-in-white contains, many times over.
 pub const MAX_LOOP_POINTS: usize = 1 << 24;
+/// Largest coordinate magnitude accepted on a loop. The pipeline forms products of up to
+/// three coordinate differences (areas times lengths in the quality metrics, determinants
+/// in the predicates' error bounds), which stay finite below (f64::MAX)^(1/3) = 5.6e102;
+/// past it a face would overflow to infinities deep inside the mesher.
+pub const MAX_COORDINATE: f64 = 1e100;
 /// Largest number of holes accepted on one face.
 pub const MAX_HOLES: usize = 1 << 20;
 
@@ -283,6 +288,17 @@ fn validate_loop_points(loop_id: LoopId, pts: &[DVec2]) -> Result<()> {
                 v: p.y,
             });
         }
+    }
+    if let Some(point) = pts
+        .iter()
+        .position(|p| p.abs().max_element() > MAX_COORDINATE)
+    {
+        return Err(Error::CoordinateOutOfRange {
+            at: PointId { loop_id, point },
+            u: pts[point].x,
+            v: pts[point].y,
+            limit: MAX_COORDINATE,
+        });
     }
     let n = pts.len();
     for point in 0..n {

@@ -54,6 +54,9 @@ pub enum bxi_status {
     NonFiniteNode = 117,
     /// An option value the pipeline cannot use (named in the message).
     InvalidOption = 118,
+    /// A loop point has a coordinate beyond +-1e100 (`MAX_COORDINATE`), where the mesher's
+    /// arithmetic would overflow.
+    CoordinateOutOfRange = 119,
 
     // ---- 200-299: meshing outcomes ----------------------------------------------------------
     /// The face is valid but a part of the pipeline it needs has not been built yet.
@@ -76,7 +79,7 @@ pub enum bxi_status {
 
 impl bxi_status {
     /// Every status, for tests and for `bxi_status_str`.
-    pub const ALL: [bxi_status; 34] = [
+    pub const ALL: [bxi_status; 35] = [
         bxi_status::Ok,
         bxi_status::NullPointer,
         bxi_status::BufferTooSmall,
@@ -103,6 +106,7 @@ impl bxi_status {
         bxi_status::InvalidElement,
         bxi_status::NonFiniteNode,
         bxi_status::InvalidOption,
+        bxi_status::CoordinateOutOfRange,
         bxi_status::NotImplemented,
         bxi_status::MeshingFailed,
         bxi_status::InvalidTemplate,
@@ -136,6 +140,7 @@ impl bxi_status {
             Error::InvalidElement { .. } => bxi_status::InvalidElement,
             Error::NonFiniteNode { .. } => bxi_status::NonFiniteNode,
             Error::InvalidOption { .. } => bxi_status::InvalidOption,
+            Error::CoordinateOutOfRange { .. } => bxi_status::CoordinateOutOfRange,
             Error::Cancelled => bxi_status::Cancelled,
             Error::Parse(_) => bxi_status::Parse,
             Error::Io(_) => bxi_status::Io,
@@ -174,6 +179,7 @@ impl bxi_status {
             bxi_status::InvalidElement => c"a mesh element has a missing or repeated node",
             bxi_status::NonFiniteNode => c"a mesh node has a non-finite coordinate",
             bxi_status::InvalidOption => c"an option value cannot be used",
+            bxi_status::CoordinateOutOfRange => c"a loop point has a coordinate beyond 1e100",
             bxi_status::NotImplemented => c"not implemented yet",
             bxi_status::MeshingFailed => c"meshing failed",
             bxi_status::InvalidTemplate => c"a washer template cannot be built as asked",
