@@ -317,7 +317,7 @@ fn validate_loop_points(loop_id: LoopId, pts: &[DVec2]) -> Result<()> {
     Ok(())
 }
 
-fn validate_surface(s: &SurfaceMap) -> Result<()> {
+pub(crate) fn validate_surface(s: &SurfaceMap) -> Result<()> {
     if s.uv.len() != s.xyz.len() {
         return Err(Error::InvalidSurface(format!(
             "{} uv points but {} xyz points",

@@ -83,7 +83,12 @@ impl FaceMesh {
 /// surface map gets 3D nodes and 3D quality.
 pub fn mesh_face(face: &Face, options: &Options) -> Result<FaceMesh> {
     match &face.surface {
-        Some(map) => mesh_face_on(face, options, Some(&TriangulatedSurface::new(map))),
+        // The point location indexes the map's triangles: a map that refers to points it
+        // does not have must be refused before it is built, not panic inside it.
+        Some(map) => {
+            crate::face::validate_surface(map)?;
+            mesh_face_on(face, options, Some(&TriangulatedSurface::new(map)))
+        }
         None => mesh_face_on(face, options, None),
     }
 }
