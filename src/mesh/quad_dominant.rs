@@ -74,7 +74,11 @@ pub struct MeshOutcome {
 pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
     params.validate(domain)?;
     let area = crate::geom::polygon::signed_area(&domain.outer)
-        - domain.inner.iter().map(|l| crate::geom::polygon::signed_area(l).abs()).sum::<f64>();
+        - domain
+            .inner
+            .iter()
+            .map(|l| crate::geom::polygon::signed_area(l).abs())
+            .sum::<f64>();
     super::check_mesh_size(area, params.element_size)?;
     let t_start = Instant::now();
     let eg = params.element_size;
