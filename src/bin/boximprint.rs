@@ -101,10 +101,16 @@ fn main() -> ExitCode {
     match run(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("boximprint: {e}");
+            eprintln!("boximprint: {}", one_line(&e));
             ExitCode::from(exit_code(&e))
         }
     }
+}
+
+/// The error as one line: a list of mesh defects spans several, and a host's log parser or
+/// a batch script reads one line per failure.
+fn one_line(e: &Error) -> String {
+    e.to_string().replace('\n', ";")
 }
 
 fn exit_code(e: &Error) -> u8 {
@@ -164,7 +170,7 @@ fn mesh_many(
         match read_face(p) {
             Ok(f) => faces.push((p.clone(), f)),
             Err(e) => {
-                eprintln!("boximprint: {e}");
+                eprintln!("boximprint: {}", one_line(&e));
                 failed += 1;
             }
         }
@@ -201,7 +207,7 @@ fn mesh_many(
                 say!("{}", summary(&fm));
             }
             Err(e) => {
-                eprintln!("boximprint: {}: {e}", path.display());
+                eprintln!("boximprint: {}: {}", path.display(), one_line(&e));
                 failed += 1;
             }
         }
