@@ -19,6 +19,18 @@ target_compile_options(header_cxx PRIVATE ${BXI_C_FLAGS})
 target_link_libraries(header_cxx PRIVATE boximprint::boximprint)
 add_test(NAME header_cxx COMMAND header_cxx)
 
+# Reliability (issue 8): the C side of the bad-input catalogue and the thread test, in a
+# list of their own so edits of the main list do not collide with them.
+find_package(Threads REQUIRED)
+set(BXI_C_TESTS_RELIABILITY test_bad_input test_threads)
+foreach(t IN LISTS BXI_C_TESTS_RELIABILITY)
+  add_executable(${t} ${t}.c)
+  set_target_properties(${t} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(${t} PRIVATE ${BXI_C_FLAGS})
+  target_link_libraries(${t} PRIVATE boximprint::boximprint m Threads::Threads)
+  add_test(NAME ${t} COMMAND ${t})
+endforeach()
+
 find_program(VALGRIND valgrind)
 if(VALGRIND)
   foreach(t IN LISTS BXI_C_TESTS ITEMS header_cxx)
@@ -32,6 +44,13 @@ if(VALGRIND)
   endforeach()
 else()
   message(STATUS "valgrind not found: the memcheck tests are not registered")
+endif()
+if(VALGRIND)
+  foreach(t IN LISTS BXI_C_TESTS_RELIABILITY)
+    add_test(NAME memcheck_${t}
+             COMMAND ${VALGRIND} --tool=memcheck --leak-check=full --error-exitcode=1
+                     --quiet $<TARGET_FILE:${t}> --quick)
+  endforeach()
 endif()
 
 # Installs this build into a scratch prefix, then builds and runs c_tests/consumer against
