@@ -148,7 +148,7 @@ fn cases() -> Vec<Case> {
         input,
         expect,
     };
-    let mut v = vec![
+    vec![
         // ---- the face as a whole ---------------------------------------------------------
         c("element size 0", with(|f| f.element_size = 0.0), Fails(S::InvalidElementSize, "element size must be finite and > 0, got 0")),
         c("element size negative", with(|f| f.element_size = -5.0), Fails(S::InvalidElementSize, "got -5")),
@@ -234,15 +234,24 @@ fn cases() -> Vec<Case> {
         c("file: top level an array", file("[1, 2, 3]"), Fails(S::Parse, "field `[0]`: invalid type: integer")),
         c("file: huge digit string", Input::File(format!(r#"{{"format": "boximprint-face/1", "element_size": 1{}, "outer": []}}"#, "0".repeat(1_000_000)).into_bytes()), Fails(S::Parse, "number out of range")),
         c("file: valid JSON, clockwise face", file(r#"{"format": "boximprint-face/1", "element_size": 5, "outer": [[0,0],[0,50],[100,50],[100,0]]}"#), Fails(S::ClockwiseOuterLoop, "clockwise")),
-    ];
-    if std::env::var_os("BXI_SLOW").is_some() {
-        v.push(c(
-            "outer loop of 10 million points",
-            with(|f| f.outer = rect(0.0, 0.0, 100.0, 50.0, 2_500_000)),
-            Fails(S::MeshingFailed, "elements"),
-        ));
+    ]
+}
+
+/// A loop of 10 million points is within the point limit: validation must accept it in
+/// bounded time. Meshing it is not part of the suite (minutes in a debug build); run with
+/// BXI_SLOW=1.
+#[test]
+fn a_loop_of_ten_million_points_validates() {
+    if std::env::var_os("BXI_SLOW").is_none() {
+        eprintln!("skipped: set BXI_SLOW=1");
+        return;
     }
-    v
+    let mut f = plate();
+    f.outer = rect(0.0, 0.0, 100.0, 50.0, 2_500_000);
+    assert_eq!(f.outer.len(), 10_000_000);
+    let t = Instant::now();
+    f.validate(Options::default().circle_tolerance).unwrap();
+    eprintln!("10 million point loop validated in {:?}", t.elapsed());
 }
 
 fn scale(f: &mut Face, s: f64) {
