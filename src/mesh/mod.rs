@@ -28,11 +28,12 @@ pub const MAX_MESH_NODES: usize = NO_NODE as usize - 1;
 /// Refuses a face of `area` at element size `eg` whose mesh could not be indexed by `u32`,
 /// before any stage allocates per-element work: a tiny Eg on a large face would otherwise
 /// run for hours and exhaust memory instead of failing. A mesh at size Eg has about one node
-/// per Eg^2 of area (quads of side Eg); the estimate errs high by at most a small factor,
-/// which the limit, far beyond any face a preprocessor hands over, absorbs.
+/// per Eg^2 of area (quads of side Eg). Only an estimate: the mesher checks the exact count
+/// again once its points are placed, before it indexes them.
 pub fn check_mesh_size(area: f64, eg: f64) -> Result<()> {
     let estimate = area.abs() / (eg * eg);
-    if !(estimate <= MAX_MESH_NODES as f64) {
+    // NaN (an underflowed Eg^2 of zero over zero area) is refused too.
+    if estimate.is_nan() || estimate > MAX_MESH_NODES as f64 {
         return Err(Error::MeshingFailed(format!(
             "at element size {eg} the face (area {area}) needs about {estimate:.3e} elements, \
              more than the limit of {MAX_MESH_NODES} (32-bit node indices)"
