@@ -83,7 +83,12 @@ impl FaceMesh {
 /// surface map gets 3D nodes and 3D quality.
 pub fn mesh_face(face: &Face, options: &Options) -> Result<FaceMesh> {
     match &face.surface {
-        Some(map) => mesh_face_on(face, options, Some(&TriangulatedSurface::new(map))),
+        // The point location indexes the map's triangles: a map that refers to points it
+        // does not have must be refused before it is built, not panic inside it.
+        Some(map) => {
+            crate::face::validate_surface(map)?;
+            mesh_face_on(face, options, Some(&TriangulatedSurface::new(map)))
+        }
         None => mesh_face_on(face, options, None),
     }
 }
@@ -101,6 +106,7 @@ pub fn mesh_face_on(
 
     let t = Instant::now();
     let valid = face.validate(options.circle_tolerance)?;
+    crate::mesh::check_mesh_size(valid.area, eg)?;
     timing.validate_s = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
