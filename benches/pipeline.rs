@@ -5,25 +5,18 @@
 //! Run: cargo bench --bench pipeline (under `cargo test`: the table only, small batch).
 
 use boximprint::batch::mesh_faces;
-use boximprint::io::face_json::read_face;
+use boximprint::io::face_json::{face_files, read_face};
 use boximprint::{mesh_face, Face, Options};
 use std::path::PathBuf;
 use std::time::Instant;
 
 fn faces() -> Vec<Face> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/faces");
-    let mut out = Vec::new();
-    for sub in ["synthetic", "cad"] {
-        let mut paths: Vec<_> = std::fs::read_dir(dir.join(sub))
-            .expect("tests/data/faces")
-            .map(|e| e.expect("a directory entry").path())
-            .collect();
-        paths.sort();
-        for p in paths {
-            out.push(read_face(&p).expect("an example face"));
-        }
-    }
-    out
+    face_files(&[dir.join("synthetic"), dir.join("cad")])
+        .expect("tests/data/faces")
+        .iter()
+        .map(|p| read_face(p).expect("an example face"))
+        .collect()
 }
 
 /// Peak resident memory of this process (VmHWM), in MiB, where /proc tells.

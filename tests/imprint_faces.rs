@@ -7,26 +7,21 @@ use boximprint::field::{BoxTurn, DirectionSource};
 use boximprint::geom::distance::segment_segment;
 use boximprint::geom::polygon::{contains, Containment};
 use boximprint::imprint::{imprint, HoleStatus, ImprintParams};
-use boximprint::io::face_json::read_face;
+use boximprint::io::face_json::{face_files, read_face};
 use boximprint::mesh::check::{check_mesh_with, HoleBoundary};
 use glam::DVec2;
 use std::path::PathBuf;
 
 fn faces() -> Vec<(PathBuf, Face)> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/faces");
-    let mut out = Vec::new();
-    for sub in ["synthetic", "cad"] {
-        let mut paths: Vec<_> = std::fs::read_dir(dir.join(sub))
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .collect();
-        paths.sort();
-        for p in paths {
+    face_files(&[dir.join("synthetic"), dir.join("cad")])
+        .unwrap()
+        .into_iter()
+        .map(|p| {
             let f = read_face(&p).unwrap();
-            out.push((p, f));
-        }
-    }
-    out
+            (p, f)
+        })
+        .collect()
 }
 
 fn loop_segments(pts: &[DVec2]) -> impl Iterator<Item = (DVec2, DVec2)> + '_ {

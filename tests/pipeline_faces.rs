@@ -3,7 +3,7 @@
 //! run, hole reports for every hole, and a mesh file that reads back.
 
 use boximprint::imprint::HoleStatus;
-use boximprint::io::face_json::read_face;
+use boximprint::io::face_json::{face_files, read_face};
 use boximprint::io::mesh_json::{mesh_to_json, parse_mesh};
 use boximprint::mesh::check::check_mesh_with;
 use boximprint::{mesh_face, Options};
@@ -11,16 +11,7 @@ use std::path::PathBuf;
 
 fn face_paths() -> Vec<PathBuf> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/faces");
-    let mut out = Vec::new();
-    for sub in ["synthetic", "cad"] {
-        let mut paths: Vec<_> = std::fs::read_dir(dir.join(sub))
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .collect();
-        paths.sort();
-        out.extend(paths);
-    }
-    out
+    face_files(&[dir.join("synthetic"), dir.join("cad")]).unwrap()
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! Every failure is one line on stderr naming the file and field, and a non-zero exit:
 //! 2 for unusable input, 1 when the input is fine but the work could not be done.
 
-use boximprint::io::face_json::{face_to_json, read_face};
+use boximprint::io::face_json::{face_files, face_to_json, read_face};
 use boximprint::io::mesh_json::{mesh_to_json, read_mesh};
 use boximprint::io::picture::{face_picture, Layers};
 use boximprint::io::vtk::mesh_to_vtk;
@@ -131,26 +131,6 @@ fn in_file(path: &Path, e: Error) -> Error {
     }
 }
 
-/// The face files named on the command line, folders expanded to their *.json files, in
-/// sorted order so a batch is the same batch on every machine.
-fn collect_faces(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
-    let mut out = Vec::new();
-    for p in inputs {
-        if p.is_dir() {
-            let mut v: Vec<PathBuf> = std::fs::read_dir(p)
-                .map_err(|e| Error::Io(format!("{}: {e}", p.display())))?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|q| q.extension().is_some_and(|x| x == "json"))
-                .collect();
-            v.sort();
-            out.extend(v);
-        } else {
-            out.push(p.clone());
-        }
-    }
-    Ok(out)
-}
-
 fn mesh_many(
     inputs: &[PathBuf],
     out: &Path,
@@ -159,7 +139,7 @@ fn mesh_many(
     threads: Option<usize>,
     options: &Options,
 ) -> Result<(), Error> {
-    let paths = collect_faces(inputs)?;
+    let paths = face_files(inputs)?;
     for d in [Some(out), svg, vtk].into_iter().flatten() {
         std::fs::create_dir_all(d).map_err(|e| Error::Io(format!("{}: {e}", d.display())))?;
     }

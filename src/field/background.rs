@@ -627,28 +627,7 @@ mod tests {
         f
     }
 
-    /// The band between radii r1 < r2 over angles [0, deg], counter-clockwise, points
-    /// about `eg` apart.
-    fn annulus_sector(r1: f64, r2: f64, deg: f64, eg: f64) -> Vec<DVec2> {
-        let mut v = Vec::new();
-        let arc = |r: f64| ((r * deg.to_radians()) / eg).ceil() as usize;
-        let (n1, n2) = (arc(r1), arc(r2));
-        let nr = ((r2 - r1) / eg).ceil() as usize;
-        let e = DVec2::from_angle(deg.to_radians());
-        for i in 0..n2 {
-            v.push(r2 * DVec2::from_angle((deg * i as f64 / n2 as f64).to_radians()));
-        }
-        for i in 0..nr {
-            v.push((r2 - (r2 - r1) * i as f64 / nr as f64) * e);
-        }
-        for i in 0..n1 {
-            v.push(r1 * DVec2::from_angle((deg * (1.0 - i as f64 / n1 as f64)).to_radians()));
-        }
-        for i in 0..nr {
-            v.push((r1 + (r2 - r1) * i as f64 / nr as f64) * DVec2::X);
-        }
-        v
-    }
+    use crate::field::tests::annulus_sector;
 
     /// The coarse loop as a face, for the invariant checker.
     fn outline_face(b: &Background, eg: f64) -> Face {

@@ -140,8 +140,8 @@ pub(crate) mod tests {
     }
 
     /// The band between radii r1 < r2 over angles [0, deg], counter-clockwise, points
-    /// about `eg` apart.
-    fn annulus_sector(r1: f64, r2: f64, deg: f64, eg: f64) -> Vec<DVec2> {
+    /// about `eg` apart (the known-answer shape of the field tests).
+    pub(crate) fn annulus_sector(r1: f64, r2: f64, deg: f64, eg: f64) -> Vec<DVec2> {
         let mut v = Vec::new();
         let arc = |r: f64| ((r * deg.to_radians()) / eg).ceil() as usize;
         let (n1, n2) = (arc(r1), arc(r2));

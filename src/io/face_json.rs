@@ -156,6 +156,26 @@ pub fn read_face(path: &std::path::Path) -> Result<Face> {
     })
 }
 
+/// The face files named by `inputs`: files as given, folders expanded to their `*.json`
+/// files in sorted order, so a batch is the same batch on every machine.
+pub fn face_files(inputs: &[std::path::PathBuf]) -> Result<Vec<std::path::PathBuf>> {
+    let mut out = Vec::new();
+    for p in inputs {
+        if p.is_dir() {
+            let mut v: Vec<std::path::PathBuf> = std::fs::read_dir(p)
+                .map_err(|e| Error::Io(format!("{}: {e}", p.display())))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|q| q.extension().is_some_and(|x| x == "json"))
+                .collect();
+            v.sort();
+            out.extend(v);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -242,20 +262,12 @@ mod tests {
     #[test]
     fn every_example_face_reads_and_validates() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/faces");
-        let mut count = 0;
-        for sub in ["synthetic", "cad"] {
-            let mut paths: Vec<_> = std::fs::read_dir(dir.join(sub))
-                .unwrap()
-                .map(|e| e.unwrap().path())
-                .collect();
-            paths.sort();
-            for p in paths {
-                let f = read_face(&p).unwrap();
-                f.validate(crate::geom::circle::DEFAULT_CIRCLE_TOLERANCE)
-                    .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-                count += 1;
-            }
+        let paths = face_files(&[dir.join("synthetic"), dir.join("cad")]).unwrap();
+        for p in &paths {
+            let f = read_face(p).unwrap();
+            f.validate(crate::geom::circle::DEFAULT_CIRCLE_TOLERANCE)
+                .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
         }
-        assert_eq!(count, 32);
+        assert_eq!(paths.len(), 32);
     }
 }
