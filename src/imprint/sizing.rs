@@ -125,10 +125,13 @@ pub fn size_box(
         // Of the templates that build, the one whose box segments come nearest Eg (in
         // ratio), those within [d_mel, d_max] first: a transition that halves the segments
         // below d_mel would put failing elements on both sides of the box.
-        let mut built: Option<(bool, f64, TemplateChoice)> = None;
+        // Rank what builds: fewest template elements failing min_length or max_edge first
+        // (rows that split a short mid-side spoke make thin elements), then box segments
+        // within [d_mel, d_max], then nearest Eg.
+        let mut built: Option<((usize, bool, f64), TemplateChoice)> = None;
         for choice in tries {
-            match choice.and_then(|c| build(&b, &hole, washer, &c).map(|_| c)) {
-                Ok(c) => {
+            match choice.and_then(|c| build(&b, &hole, washer, &c).map(|t| (c, t))) {
+                Ok((c, t)) => {
                     let counts = c.side_counts();
                     let segs: Vec<f64> = counts.iter().map(|&n| side / n as f64).collect();
                     let inside = segs.iter().all(|&d| d >= d_mel && d <= d_max);
@@ -136,18 +139,20 @@ pub fn size_box(
                         .iter()
                         .map(|&d| (d / eg).ln().abs())
                         .fold(0.0, f64::max);
+                    let fails = size_failures(&t.mesh, d_mel, d_max);
+                    let key = (fails, !inside, off);
                     let better = match &built {
                         None => true,
-                        Some((bi, bo, _)) => (inside, -off) > (*bi, -*bo),
+                        Some((k, _)) => (key.0, key.1, key.2) < (k.0, k.1, k.2),
                     };
                     if better {
-                        built = Some((inside, off, c));
+                        built = Some((key, c));
                     }
                 }
                 Err(e) => last_err = Some(e.to_string()),
             }
         }
-        let built = built.map(|(_, _, c)| c);
+        let built = built.map(|(_, c)| c);
         if let Some(choice) = built {
             candidates.push(SizedBox { side, choice });
         }
@@ -184,6 +189,16 @@ pub fn size_box(
         candidates,
         warnings,
     })
+}
+
+/// Elements of a template mesh failing min_length (< d_mel) or max_edge (> d_max).
+fn size_failures(mesh: &crate::mesh::Mesh, d_mel: f64, d_max: f64) -> usize {
+    (0..mesh.elements.len())
+        .filter(|&e| {
+            let m = crate::quality::element_metrics(&mesh.element_points(e));
+            m.min_length < d_mel || m.max_edge > d_max
+        })
+        .count()
 }
 
 /// The plain template for Wec: the hole orientation whose box sides are most even, node on
