@@ -17,7 +17,7 @@ use boximprint::field::frame::nodal_average;
 use boximprint::field::smooth::screened_smooth;
 use boximprint::field::{face_direction, face_direction_of_valid, CrossField};
 use boximprint::geom::mobb::min_area_box;
-use boximprint::io::face_json::read_face;
+use boximprint::io::face_json::{face_files, read_face};
 use boximprint::{mesh_face, Face, Options};
 use glam::DVec2;
 use std::hint::black_box;
@@ -188,18 +188,11 @@ fn main() {
 /// Every example face of tests/data/faces, in sorted order.
 fn example_faces() -> Vec<Face> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/faces");
-    let mut out = Vec::new();
-    for sub in ["synthetic", "cad"] {
-        let mut paths: Vec<_> = std::fs::read_dir(dir.join(sub))
-            .expect("tests/data/faces")
-            .map(|e| e.expect("a directory entry").path())
-            .collect();
-        paths.sort();
-        for p in paths {
-            out.push(read_face(&p).expect("an example face"));
-        }
-    }
-    out
+    face_files(&[dir.join("synthetic"), dir.join("cad")])
+        .expect("tests/data/faces")
+        .iter()
+        .map(|p| read_face(p).expect("an example face"))
+        .collect()
 }
 
 /// The cross field's phases and its share of the whole meshing time, on every example face

@@ -14,7 +14,7 @@ use boximprint::ffi::face::{
 use boximprint::ffi::mesh::{bxi_mesh, bxi_mesh_element_count, bxi_mesh_face, bxi_mesh_free};
 use boximprint::ffi::status::bxi_status;
 use boximprint::ffi::surface::{bxi_face_set_surface_callback, bxi_face_set_surface_mesh};
-use boximprint::io::face_json::read_face;
+use boximprint::io::face_json::{face_files, read_face};
 use boximprint::{Face, Options};
 use std::ffi::{c_int, c_void};
 use std::path::PathBuf;
@@ -22,18 +22,11 @@ use std::time::Instant;
 
 fn faces() -> Vec<Face> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/faces");
-    let mut out = Vec::new();
-    for sub in ["synthetic", "cad"] {
-        let mut paths: Vec<_> = std::fs::read_dir(dir.join(sub))
-            .expect("tests/data/faces")
-            .map(|e| e.expect("a directory entry").path())
-            .collect();
-        paths.sort();
-        for p in paths {
-            out.push(read_face(&p).expect("an example face"));
-        }
-    }
-    out
+    face_files(&[dir.join("synthetic"), dir.join("cad")])
+        .expect("tests/data/faces")
+        .iter()
+        .map(|p| read_face(p).expect("an example face"))
+        .collect()
 }
 
 fn ok(s: bxi_status) {
