@@ -12,11 +12,13 @@ use crate::geom::predicates::orient;
 use glam::DVec2;
 use std::collections::{HashMap, VecDeque};
 
-/// Longest element path a walk may take.
-const MAX_PATH: usize = 10;
+/// Longest element path a walk may take. Measured over the example faces: 10 -> 24 (with
+/// 12 goals instead of 6) takes the triangles from 0.63 % to 0.57 % (rotor_face136 2.84 ->
+/// 0.96 %, rotor_face287 8.6 -> 6.8 %); 40 merged no more pairs on a long strip.
+const MAX_PATH: usize = 24;
 
 /// How many triangles within reach one triangle tries to meet.
-const MAX_GOALS: usize = 6;
+const MAX_GOALS: usize = 12;
 
 const NONE: u32 = u32::MAX;
 

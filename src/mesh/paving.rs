@@ -11,12 +11,26 @@
 //! from the loop passes near another segment, or when it lies within `min_spacing` of a
 //! row point kept before it (concave corners, neighbouring loops): first kept wins, in
 //! loop order, so the result is a function of the input alone.
+//!
+//! Narrow strips: the width across each node is measured along its bisector (a ray to the
+//! first other segment). A strip narrower than `strip.0` gets no row point from that node
+//! (one element across); up to `strip.1` the node's point goes to mid-width instead, so
+//! the strip has two layers. One layer between sides of unequal segment counts must take
+//! the difference in triangles (a quad over two segments of a hole has a reflex corner);
+//! two layers take it on free row nodes, and the triangulation has a perfect matching.
+//! The mid row follows the finer side: points from the coarser side only fill its gaps.
+//! Measured on caxif_pm2_rotor_face287 (a band 1.3-2.4 Eg wide between a big hole and the
+//! outer loop): 16.95 % -> 8.6 % triangles.
 
 use super::placement::SegmentIndex;
 use glam::DVec2;
 
 /// Corners (interior angle, degrees) below this get no row point.
 pub const MIN_CORNER_DEG: f64 = 60.0;
+
+/// A loop node whose interior angle differs from 180 degrees by more than this (radians)
+/// is a corner: its mid-strip point only fills gaps left by the straight parts.
+const CORNER_TOLERANCE: f64 = std::f64::consts::PI / 6.0;
 
 /// Row points of one face and the row polyline pieces between consecutive kept points.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -40,20 +54,25 @@ fn domain_on_left(points: &[DVec2], is_outer: bool) -> bool {
 
 /// The row at `depth` along each loop (`loops[0]` is the outer loop), points kept at least
 /// `min_spacing` apart (or 3/4 of the local loop spacing where that is finer) and
-/// consecutive row points at most `max_gap` apart.
+/// consecutive row points at most `max_gap` apart; across strips between `strip.0` and
+/// `strip.1` wide, one row at mid-width (module doc).
 pub fn offset_rows(
     loops: &[&[DVec2]],
     index: &SegmentIndex,
     depth: f64,
     min_spacing: f64,
     max_gap: f64,
+    strip: (f64, f64),
 ) -> Rows {
     let mut rows = Rows::default();
     let mut grid = PointGrid::new(loops, min_spacing);
+    let mut kept: Vec<Vec<Option<DVec2>>> = loops.iter().map(|l| vec![None; l.len()]).collect();
+    // Mid-row points from the coarser side of a strip: tried after every loop's own
+    // points, in loop order, so they only fill gaps the finer side left.
+    let mut deferred: Vec<(usize, usize, DVec2, f64)> = Vec::new();
     for (li, lp) in loops.iter().enumerate() {
         let n = lp.len();
         let left = domain_on_left(lp, li == 0);
-        let mut kept: Vec<Option<DVec2>> = vec![None; n];
         for i in 0..n {
             let a = lp[(i + n - 1) % n];
             let v = lp[i];
@@ -79,22 +98,67 @@ pub fn offset_rows(
                 n_in = -n_in;
             }
             let local = 0.5 * ((v - a).length() + (b - v).length());
-            let dist = depth / (0.5 * interior).sin();
+            let mut dist = depth / (0.5 * interior).sin();
+            // How far the point must stay from every segment: 0.9 depth for a row, 3/4
+            // of the half-width across a strip (the strip's own ends may come closer
+            // than its sides).
+            let mut clear = 0.9 * depth;
+            let mut path_clear = 0.49 * depth;
+            // Across a strip too narrow for a row on each side, one row at mid-width:
+            // two layers whose triangulation has a perfect matching even where the two
+            // sides carry different segment counts (one layer cannot absorb the
+            // difference without triangles).
+            let mut coarse_side = false;
+            if let Some((w, far)) = index.ray_hit(v, n_in, 1e-9 * depth, strip.1) {
+                if w < strip.0 {
+                    continue;
+                }
+                if w < 2.0 * dist + 0.9 * depth {
+                    dist = 0.5 * w;
+                    let half = 0.5 * w * (0.5 * interior).sin();
+                    clear = 0.75 * half;
+                    path_clear = 0.49 * half;
+                    // The mid row follows the finer side: its layer then needs no fan of
+                    // two loop segments (a reflex corner on a hole), and the coarser
+                    // side's layer takes the difference on free row nodes.
+                    // A corner's bisector crosses the strip at a slant: its point would
+                    // take the place of its neighbours' own, so it only fills gaps too.
+                    coarse_side = local > 1.1 * far
+                        || (interior - std::f64::consts::PI).abs() > CORNER_TOLERANCE;
+                }
+            }
             let p = v + dist * n_in;
             // Where the loop is finer than the row spacing, the row follows the loop's
             // spacing: one row point per loop node, so each segment gets its quad.
             let spacing = min_spacing.min(0.75 * local);
             if !p.is_finite()
-                || index.any_within(p, 0.9 * depth)
-                || index.any_within(0.5 * (v + p), 0.49 * depth)
-                || grid.any_within(p, spacing)
+                || index.any_within(p, clear)
+                || index.any_within(0.5 * (v + p), path_clear)
             {
                 continue;
             }
+            if coarse_side {
+                deferred.push((li, i, p, spacing));
+                continue;
+            }
+            if grid.any_within(p, spacing) {
+                continue;
+            }
             grid.insert(p);
-            kept[i] = Some(p);
+            kept[li][i] = Some(p);
             rows.points.push(p);
         }
+    }
+    for (li, i, p, spacing) in deferred {
+        if !grid.any_within(p, spacing) {
+            grid.insert(p);
+            kept[li][i] = Some(p);
+            rows.points.push(p);
+        }
+    }
+    for (li, lp) in loops.iter().enumerate() {
+        let n = lp.len();
+        let kept = &kept[li];
         // Row pieces between consecutive kept points; a piece longer than `max_gap`
         // (the row around a small hole is longer than the hole) gets evenly spaced extra
         // points so no row edge exceeds it.
@@ -242,7 +306,7 @@ mod tests {
         }
         let loops: [&[DVec2]; 1] = [&sq];
         let idx = SegmentIndex::new(loop_segments(&loops), 1.0);
-        let rows = offset_rows(&loops, &idx, 1.0, 0.7, 1.4);
+        let rows = offset_rows(&loops, &idx, 1.0, 0.7, 1.4, (1.2, 2.5));
         // Each side's end nodes next to a corner would land where the corner's own point
         // goes: the first kept wins. The ring at distance 1 has 32 lattice positions.
         assert_eq!(rows.points.len(), 32, "{:?}", rows.points);
@@ -269,7 +333,7 @@ mod tests {
                 .collect();
             let loops: [&[DVec2]; 2] = [&outer, &hole];
             let idx = SegmentIndex::new(loop_segments(&loops), 1.0);
-            let rows = offset_rows(&loops, &idx, 2.0, 1.4, 4.0);
+            let rows = offset_rows(&loops, &idx, 2.0, 1.4, 4.0, (2.4, 5.0));
             let around: Vec<&DVec2> = rows.points.iter().filter(|p| p.length() < 10.0).collect();
             assert_eq!(around.len(), 12);
             assert!(around.iter().all(|p| p.length() > 5.9));

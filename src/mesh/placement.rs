@@ -121,6 +121,41 @@ impl SegmentIndex {
     }
 }
 
+impl SegmentIndex {
+    /// Distance from `p` along the unit direction `d` to the first segment the ray meets
+    /// beyond `min_t` and within `max_t`, and that segment's length, or `None`. Used to
+    /// measure how wide the domain is across a loop node and how finely the far side is
+    /// divided (the ray starts on the loop, so its own segments are met at t = 0 and
+    /// skipped by `min_t`).
+    pub fn ray_hit(&self, p: DVec2, d: DVec2, min_t: f64, max_t: f64) -> Option<(f64, f64)> {
+        let q = p + max_t * d;
+        let (x0, y0, x1, y1) = self.cell_range(p.min(q), p.max(q));
+        let mut best: Option<(f64, f64)> = None;
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                let c = y * self.nx + x;
+                for &si in &self.items[self.start[c] as usize..self.start[c + 1] as usize] {
+                    let (a, b) = self.segs[si as usize];
+                    let ab = b - a;
+                    let den = d.perp_dot(ab);
+                    if den == 0.0 {
+                        continue;
+                    }
+                    let ap = a - p;
+                    let t = ap.perp_dot(ab) / den;
+                    let u = ap.perp_dot(d) / den;
+                    if t > min_t && t <= max_t && (0.0..=1.0).contains(&u) {
+                        if best.map_or(true, |b: (f64, f64)| t < b.0) {
+                            best = Some((t, ab.length()));
+                        }
+                    }
+                }
+            }
+        }
+        best
+    }
+}
+
 pub fn point_segment_distance_sq(p: DVec2, a: DVec2, b: DVec2) -> f64 {
     let ab = b - a;
     let l2 = ab.length_squared();

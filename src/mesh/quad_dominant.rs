@@ -42,6 +42,11 @@ const EARLY_MERGE_SCORE: f64 = 0.0;
 /// The angle score every quad a walk or merge makes after smoothing must reach ([`super::cleanup::migrate_triangles`]).
 const LATE_MERGE_SCORE: f64 = 0.2;
 
+/// Strips (width across a loop node, in Eg) narrower than STRIP_MIN get no row point (one
+/// element across); up to STRIP_MAX, one row at mid-width ([`super::paving`]).
+const STRIP_MIN: f64 = 1.2;
+const STRIP_MAX: f64 = 2.5;
+
 /// Seconds spent per phase.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PhaseTimes {
@@ -140,7 +145,14 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
     }
     let rows = if params.paved_row {
         let index = SegmentIndex::new(loop_segs, eg);
-        offset_rows(&loops, &index, params.row_depth * eg, 0.7 * eg, 1.3 * eg)
+        offset_rows(
+            &loops,
+            &index,
+            params.row_depth * eg,
+            0.7 * eg,
+            1.3 * eg,
+            (STRIP_MIN * eg, STRIP_MAX * eg),
+        )
     } else {
         Rows::default()
     };
