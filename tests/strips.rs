@@ -116,3 +116,15 @@ fn the_example_rotor_band_keeps_its_triangles_down() {
     assert!(f.tria_percent <= 8.0, "{:.2} % triangles", f.tria_percent);
     assert_eq!(f.touching_triangles, 0);
 }
+#[test]
+fn a_ring_between_unequal_loops_is_all_quads() {
+    // A 1.6 Eg ring, 70 segments outside, 90 on the hole: the mid-width row follows the
+    // hole, and the outer layer takes the difference in quads over two row segments whose
+    // middle node recombination moves to open its corner (14 triangles of 177 before).
+    let (out, f, _) = mesh_checked(
+        ring(DVec2::ZERO, 11.6, 70, true),
+        vec![ring(DVec2::ZERO, 10.0, 90, false)],
+    );
+    assert_eq!(f.triangles, 0, "{:?}", out.stats);
+    assert!(out.stats.recombine.fixed_reflex > 0, "{:?}", out.stats);
+}

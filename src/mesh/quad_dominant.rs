@@ -200,7 +200,7 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
     }
     let presmooth_s = t_pre.elapsed().as_secs_f64();
     let elements = if params.recombine {
-        let (el, rs) = recombine(&tm, frozen, eg, &params.direction);
+        let (el, rs) = recombine(&mut tm, frozen, eg, &params.direction);
         stats.recombine = rs;
         el
     } else {

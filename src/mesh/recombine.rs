@@ -5,7 +5,13 @@
 //! This version is greedy by cost (best quads first) over quads within the Table I limits
 //! (angles, min_length, max_edge: [`score`] above 1/3), then repairs the matching by augmenting paths (Edmonds' search with blossom
 //! contraction): first over quads within the limits, then over any convex quad, which
-//! smoothing and the quality gate deal with afterwards. Each search is bounded so the phase
+//! smoothing and the quality gate deal with afterwards, and last over pairs whose one
+//! reflex corner is a free node no more than 200 degrees open: after the matching, that
+//! node moves back across the line of its two neighbours to the position whose star is
+//! convex and scores best, or the pair is split again. Where a strip's two layers differ
+//! in count, the difference needs quads over two segments of the mid-width row, whose
+//! middle node the row's curvature puts on the wrong side (a 1.6 Eg ring 70/90: 14
+//! triangles -> 0; over the example faces 0.54 -> 0.51 %, rotor_face142, 147 and 158 to 0). Each search is bounded so the phase
 //! stays near-linear; a triangle no bounded search can pair stays a triangle. The result is
 //! a maximal, not a minimum-cost, matching: a weighted perfect matching (Blossom V style)
 //! is the planned replacement.
@@ -18,7 +24,9 @@
 use super::domain::Direction;
 use super::shape::{cross_deviation_deg, frozen_corners_ok, is_convex, score};
 use super::triangulate::TriMesh;
-use super::{Element, NO_NODE};
+use super::{corners, Element, NO_NODE};
+use crate::geom::predicates::orient;
+use glam::DVec2;
 use std::collections::VecDeque;
 
 const NONE: u32 = u32::MAX;
@@ -41,12 +49,14 @@ pub struct RecombineStats {
     pub augmentations: usize,
     /// Whether the odd-count triangle was moved off the loops.
     pub parity_moved: bool,
+    /// Pairs with one reflex free corner made convex by moving that node.
+    pub fixed_reflex: usize,
 }
 
 /// Pairs triangles of `tm` into quads. Nodes below `frozen` are loop nodes. Returns the
 /// elements (quads, then the triangles left) and statistics.
 pub fn recombine(
-    tm: &TriMesh,
+    tm: &mut TriMesh,
     frozen: usize,
     eg: f64,
     dir: &Direction,
@@ -64,6 +74,8 @@ pub fn recombine(
     half.sort_unstable();
     // (cost, t, u, quad, within the Table I limits)
     let mut cands: Vec<(f64, u32, u32, [u32; 4], bool)> = Vec::new();
+    // (t, u, quad, its one reflex corner), a free node: see [`fixable_corner`].
+    let mut fixable: Vec<(u32, u32, [u32; 4], usize)> = Vec::new();
     let mut i = 0;
     while i + 1 < half.len() {
         if half[i].0 != half[i + 1].0 {
@@ -78,7 +90,13 @@ pub fn recombine(
         let d = tm.tris[u as usize][(ku + 2) % 3];
         let quad = [a, d, b, c];
         let qp = quad.map(|n| pts[n as usize]);
-        if !is_convex(&qp) || !frozen_corners_ok(&quad, &qp, frozen) {
+        if !frozen_corners_ok(&quad, &qp, frozen) {
+            continue;
+        }
+        if !is_convex(&qp) {
+            if let Some(k) = fixable_corner(&quad, &qp, frozen) {
+                fixable.push((t.min(u), t.max(u), quad, k));
+            }
             continue;
         }
         let good = score(&qp, eg) > 1.0 / 3.0;
@@ -98,6 +116,15 @@ pub fn recombine(
     // convex quad (smoothing and the quality gate deal with those afterwards).
     let (good_start, good_adj) = dual_adjacency(nt, cands.iter().filter(|c| c.4));
     let (all_start, all_adj) = dual_adjacency(nt, cands.iter());
+    // Last resort, after every convex pair: pairs whose one reflex corner is a free node,
+    // made convex below by moving that node (or split again where no move works).
+    let fix_cands: Vec<(f64, u32, u32, [u32; 4], bool)> = fixable
+        .iter()
+        .map(|f| (-2.0, f.0, f.1, f.2, false))
+        .collect();
+    let (fix_start, fix_adj) = dual_adjacency(nt, cands.iter().chain(fix_cands.iter()));
+    let fix_nbrs =
+        |t: u32| &fix_adj[fix_start[t as usize] as usize..fix_start[t as usize + 1] as usize];
     let good_nbrs =
         |t: u32| &good_adj[good_start[t as usize] as usize..good_start[t as usize + 1] as usize];
     let all_nbrs =
@@ -114,15 +141,18 @@ pub fn recombine(
     }
 
     let mut blossom = Blossom::new(nt);
-    for pass in 0..2 {
+    for pass in 0..3 {
+        if pass == 2 && fixable.is_empty() {
+            break;
+        }
         for r in 0..nt as u32 {
             if mate[r as usize] != NONE {
                 continue;
             }
-            let found = if pass == 0 {
-                blossom.augment(r, &mut mate, &good_nbrs)
-            } else {
-                blossom.augment(r, &mut mate, &all_nbrs)
+            let found = match pass {
+                0 => blossom.augment(r, &mut mate, &good_nbrs),
+                1 => blossom.augment(r, &mut mate, &all_nbrs),
+                _ => blossom.augment(r, &mut mate, &fix_nbrs),
             };
             if found {
                 stats.augmentations += 1;
@@ -147,22 +177,150 @@ pub fn recombine(
         }
     }
 
-    let mut quad_of: Vec<(u32, u32, [u32; 4])> = Vec::new();
+    // A pair may be both a convex candidate and (never) fixable: convex wins.
+    let mut quad_of: Vec<(u32, u32, [u32; 4], Option<usize>)> = Vec::new();
     for c in &cands {
         if mate[c.1 as usize] == c.2 {
-            quad_of.push((c.1, c.2, c.3));
+            quad_of.push((c.1, c.2, c.3, None));
+        }
+    }
+    for f in &fixable {
+        if mate[f.0 as usize] == f.1 {
+            quad_of.push((f.0, f.1, f.2, Some(f.3)));
         }
     }
     quad_of.sort_unstable_by_key(|q| q.0);
-    let mut elements: Vec<Element> = quad_of.iter().map(|q| q.2).collect();
-    stats.quads = elements.len();
+    let mut elements: Vec<Element> = Vec::with_capacity(nt / 2 + 1);
+    let mut pending: Vec<(usize, u32, u32, usize)> = Vec::new();
+    for q in &quad_of {
+        if let Some(k) = q.3 {
+            pending.push((elements.len(), q.0, q.1, k));
+        }
+        elements.push(q.2);
+    }
     for (t, tri) in tm.tris.iter().enumerate() {
         if mate[t] == NONE {
             elements.push([tri[0], tri[1], tri[2], NO_NODE]);
-            stats.triangles += 1;
         }
     }
+    if !pending.is_empty() {
+        stats.fixed_reflex = repair_reflex(&mut tm.points, &mut elements, &pending, &tm.tris, eg);
+    }
+    stats.quads = elements.iter().filter(|e| e[3] != NO_NODE).count();
+    stats.triangles = elements.len() - stats.quads;
     (elements, stats)
+}
+
+/// Largest interior angle (degrees) a reflex corner of a fixable pair may have: a free
+/// node this little past straight moves a short way to open it.
+const MAX_FIXABLE_DEG: f64 = 200.0;
+
+/// The one corner of a non-convex quad that is reflex (or straight), when it is a free
+/// node no more than MAX_FIXABLE_DEG open and every other corner is convex: moving that
+/// node back across the line through its neighbours makes the quad convex.
+fn fixable_corner(quad: &[u32; 4], qp: &[DVec2; 4], frozen: usize) -> Option<usize> {
+    let mut bad = None;
+    for k in 0..4 {
+        let (a, b, c) = (qp[(k + 3) % 4], qp[k], qp[(k + 1) % 4]);
+        let cross = (b - a).perp_dot(c - b);
+        if cross > 1e-12 * (b - a).length_squared().max((c - b).length_squared()) {
+            continue;
+        }
+        if bad.is_some() || (quad[k] as usize) < frozen {
+            return None;
+        }
+        let (u, v) = (a - b, c - b);
+        let inner = 360.0 - u.perp_dot(v).atan2(u.dot(v)).to_degrees().rem_euclid(360.0);
+        if inner > MAX_FIXABLE_DEG {
+            return None;
+        }
+        bad = Some(k);
+    }
+    bad
+}
+
+/// Makes each pending quad (slot, its two triangles, its reflex corner) convex by moving
+/// its reflex free node across the line through its two neighbours, away from the
+/// opposite corner, to the position whose star (every
+/// element using the node) is strictly convex by the exact predicate and scores best.
+/// A quad no such move opens is split back into its two triangles. Returns how many were
+/// opened. Quads are taken in slot order, so the result depends on the input alone.
+fn repair_reflex(
+    points: &mut [DVec2],
+    elements: &mut Vec<Element>,
+    pending: &[(usize, u32, u32, usize)],
+    tris: &[[u32; 3]],
+    eg: f64,
+) -> usize {
+    let mut uses: Vec<Vec<u32>> = vec![Vec::new(); points.len()];
+    for (i, e) in elements.iter().enumerate() {
+        for &k in corners(e) {
+            uses[k as usize].push(i as u32);
+        }
+    }
+    let star_ok = |points: &[DVec2], elements: &[Element], star: &[u32], node: u32| {
+        let mut worst = f64::INFINITY;
+        for &ei in star {
+            let e = &elements[ei as usize];
+            let c = corners(e);
+            if !c.contains(&node) {
+                continue;
+            }
+            let m = c.len();
+            let convex = (0..m).all(|k| {
+                orient(
+                    points[c[k] as usize],
+                    points[c[(k + 1) % m] as usize],
+                    points[c[(k + 2) % m] as usize],
+                ) > 0
+            });
+            if !convex {
+                return None;
+            }
+            let pts: Vec<DVec2> = c.iter().map(|&k| points[k as usize]).collect();
+            worst = worst.min(score(&pts, eg));
+        }
+        Some(worst)
+    };
+    let mut opened = 0;
+    for &(slot, t, u, k) in pending {
+        let q = elements[slot];
+        let r = q[k];
+        let (p, nq, s) = (q[(k + 3) % 4], q[(k + 1) % 4], q[(k + 2) % 4]);
+        let m = 0.5 * (points[p as usize] + points[nq as usize]);
+        let old = points[r as usize];
+        // A reflex corner lies on the far corner's side of the line through its two
+        // neighbours: it opens on the other side.
+        let away = m - points[s as usize];
+        let star = uses[r as usize].clone();
+        let mut best: Option<(f64, DVec2)> = None;
+        for alpha in [0.1, 0.2, 0.3, 0.4] {
+            let cand = m + alpha * away;
+            points[r as usize] = cand;
+            if let Some(w) = star_ok(points, elements, &star, r) {
+                if best.map_or(true, |b| w > b.0) {
+                    best = Some((w, cand));
+                }
+            }
+        }
+        match best {
+            Some((_, pos)) => {
+                points[r as usize] = pos;
+                opened += 1;
+            }
+            None => {
+                points[r as usize] = old;
+                let (a, b) = (tris[t as usize], tris[u as usize]);
+                elements[slot] = [a[0], a[1], a[2], NO_NODE];
+                let ub = elements.len() as u32;
+                elements.push([b[0], b[1], b[2], NO_NODE]);
+                for &n in &b {
+                    uses[n as usize].push(ub);
+                }
+            }
+        }
+    }
+    opened
 }
 
 /// The dual graph of `pairs` as flat adjacency (start offsets, neighbours), each list in
@@ -492,11 +650,43 @@ mod tests {
     #[test]
     fn lattice_recombines_into_all_squares() {
         let (pts, k) = grid(6);
-        let tm = triangulate(pts, &[k]).unwrap();
-        let (el, st) = recombine(&tm, k, 1.0, &Direction::Uv);
+        let mut tm = triangulate(pts, &[k]).unwrap();
+        let (el, st) = recombine(&mut tm, k, 1.0, &Direction::Uv);
         assert_eq!(st.triangles, 0);
         assert_eq!(st.quads, 36);
         assert_eq!(el.len(), 36);
+    }
+
+    #[test]
+    fn a_pair_reflex_at_a_free_node_is_opened_by_moving_it() {
+        // Quad 0-1-2-3 with node 3 inside triangle 0-1-2: reflex at 3 (190 degrees), a
+        // free node.
+        let p = |x: f64, y: f64| DVec2::new(x, y);
+        let mut pts = vec![p(0., 0.), p(2., 0.), p(2., 2.), p(1., 0.85)];
+        let quad = [0, 1, 2, 3];
+        let qp = quad.map(|k| pts[k as usize]);
+        assert!(!is_convex(&qp));
+        assert_eq!(fixable_corner(&quad, &qp, 3), Some(3));
+        // A frozen reflex corner cannot move.
+        assert_eq!(fixable_corner(&quad, &qp, 4), None);
+        let tris = [[0, 1, 3], [1, 2, 3]];
+        let mut el: Vec<Element> = vec![quad];
+        assert_eq!(
+            repair_reflex(&mut pts, &mut el, &[(0, 0, 1, 3)], &tris, 2.0),
+            1
+        );
+        assert_eq!(el, vec![quad]);
+        assert!(is_convex(&quad.map(|k| pts[k as usize])), "{:?}", pts[3]);
+        assert_eq!(pts[..3], [p(0., 0.), p(2., 0.), p(2., 2.)]);
+        // Where the node's other elements forbid every move, the pair is split again:
+        // a triangle 3-0-4 hugging node 3 from the side it would move to.
+        let mut pts = vec![p(0., 0.), p(2., 0.), p(2., 2.), p(1., 0.85), p(0.3, 0.6)];
+        let mut el: Vec<Element> = vec![quad, [3, 2, 4, NO_NODE], [0, 3, 4, NO_NODE]];
+        let n = repair_reflex(&mut pts, &mut el, &[(0, 0, 1, 3)], &tris, 2.0);
+        assert_eq!(n, 0);
+        assert_eq!(pts[3], p(1., 0.85));
+        assert_eq!(el.len(), 4);
+        assert!(el.iter().all(|e| e[3] == NO_NODE));
     }
 
     #[test]
@@ -510,9 +700,9 @@ mod tests {
             *p += 0.12 * DVec2::new((i as f64 * 1.7).sin(), (i as f64 * 2.3).cos());
         }
         pts.insert(1, DVec2::new(0.5, 0.0));
-        let tm = triangulate(pts, &[k + 1]).unwrap();
+        let mut tm = triangulate(pts, &[k + 1]).unwrap();
         assert_eq!(tm.tris.len() % 2, 1);
-        let (el, st) = recombine(&tm, k + 1, 1.0, &Direction::Uv);
+        let (el, st) = recombine(&mut tm, k + 1, 1.0, &Direction::Uv);
         assert_eq!(st.triangles, 1);
         // Exactly one triangle. Moving it off the loop along alternating paths is tried
         // (`parity_moved`), but on this lattice every path off the bottom row is a
