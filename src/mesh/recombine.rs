@@ -116,15 +116,6 @@ pub fn recombine(
     // convex quad (smoothing and the quality gate deal with those afterwards).
     let (good_start, good_adj) = dual_adjacency(nt, cands.iter().filter(|c| c.4));
     let (all_start, all_adj) = dual_adjacency(nt, cands.iter());
-    // Last resort, after every convex pair: pairs whose one reflex corner is a free node,
-    // made convex below by moving that node (or split again where no move works).
-    let fix_cands: Vec<(f64, u32, u32, [u32; 4], bool)> = fixable
-        .iter()
-        .map(|f| (-2.0, f.0, f.1, f.2, false))
-        .collect();
-    let (fix_start, fix_adj) = dual_adjacency(nt, cands.iter().chain(fix_cands.iter()));
-    let fix_nbrs =
-        |t: u32| &fix_adj[fix_start[t as usize] as usize..fix_start[t as usize + 1] as usize];
     let good_nbrs =
         |t: u32| &good_adj[good_start[t as usize] as usize..good_start[t as usize + 1] as usize];
     let all_nbrs =
@@ -141,20 +132,34 @@ pub fn recombine(
     }
 
     let mut blossom = Blossom::new(nt);
-    for pass in 0..3 {
-        if pass == 2 && fixable.is_empty() {
-            break;
-        }
+    for pass in 0..2 {
         for r in 0..nt as u32 {
             if mate[r as usize] != NONE {
                 continue;
             }
-            let found = match pass {
-                0 => blossom.augment(r, &mut mate, &good_nbrs),
-                1 => blossom.augment(r, &mut mate, &all_nbrs),
-                _ => blossom.augment(r, &mut mate, &fix_nbrs),
+            let found = if pass == 0 {
+                blossom.augment(r, &mut mate, &good_nbrs)
+            } else {
+                blossom.augment(r, &mut mate, &all_nbrs)
             };
             if found {
+                stats.augmentations += 1;
+            }
+        }
+    }
+    // Last resort, after every convex pair and only where triangles remain: pairs whose
+    // one reflex corner is a free node, made convex below by moving that node (or split
+    // again where no move works).
+    if !fixable.is_empty() && mate.iter().filter(|&&m| m == NONE).take(2).count() == 2 {
+        let fix_cands: Vec<(f64, u32, u32, [u32; 4], bool)> = fixable
+            .iter()
+            .map(|f| (-2.0, f.0, f.1, f.2, false))
+            .collect();
+        let (fix_start, fix_adj) = dual_adjacency(nt, cands.iter().chain(fix_cands.iter()));
+        let fix_nbrs =
+            |t: u32| &fix_adj[fix_start[t as usize] as usize..fix_start[t as usize + 1] as usize];
+        for r in 0..nt as u32 {
+            if mate[r as usize] == NONE && blossom.augment(r, &mut mate, &fix_nbrs) {
                 stats.augmentations += 1;
             }
         }
