@@ -144,10 +144,12 @@ impl SegmentIndex {
                     let ap = a - p;
                     let t = ap.perp_dot(ab) / den;
                     let u = ap.perp_dot(d) / den;
-                    if t > min_t && t <= max_t && (0.0..=1.0).contains(&u) {
-                        if best.map_or(true, |b: (f64, f64)| t < b.0) {
-                            best = Some((t, ab.length()));
-                        }
+                    if t > min_t
+                        && t <= max_t
+                        && (0.0..=1.0).contains(&u)
+                        && best.is_none_or(|b: (f64, f64)| t < b.0)
+                    {
+                        best = Some((t, ab.length()));
                     }
                 }
             }

@@ -303,7 +303,7 @@ fn repair_reflex(
             let cand = m + alpha * away;
             points[r as usize] = cand;
             if let Some(w) = star_ok(points, elements, &star, r) {
-                if best.map_or(true, |b| w > b.0) {
+                if best.is_none_or(|b| w > b.0) {
                     best = Some((w, cand));
                 }
             }
