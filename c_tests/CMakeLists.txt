@@ -2,7 +2,7 @@
 # C++, the install-and-consume test, and memcheck runs when valgrind is found.
 set(BXI_C_FLAGS -Wall -Wextra -Werror -pedantic)
 set(BXI_C_TESTS test_version_status test_last_error test_face test_options test_mesh
-                 test_quality test_imprint test_surface test_batch readme_example)
+                 test_quality test_imprint test_surface test_surface_metric test_batch readme_example)
 
 foreach(t IN LISTS BXI_C_TESTS ITEMS header_c99)
   add_executable(${t} ${t}.c)

@@ -89,7 +89,8 @@ static void test_callback(void) {
     CHECK_OK(bxi_face_set_surface_callback(face, cylinder_map, &c));
     CHECK_OK(bxi_mesh_face(face, NULL, &mesh));
     n = mesh ? copy_mesh(mesh) : 0;
-    CHECK(c.calls == n);
+    /* Once per node, and four times per sample of its metric (central differences). */
+    CHECK(c.calls > n && (c.calls - n) % 4 == 0);
     /* Every node is exactly the callback's point of its (u, v), and the (u, v) mesh is the
      * flat one: the map only adds coordinates. */
     for (i = 0; i < n; i++) {
@@ -115,7 +116,7 @@ static void test_callback(void) {
     CHECK_STATUS(bxi_mesh_face(face, NULL, &mesh), BXI_STATUS_INVALID_SURFACE);
     CHECK(mesh == NULL);
     CHECK_MESSAGE("bxi_mesh_face: ");
-    CHECK_MESSAGE("surface callback) returned 7 for node");
+    CHECK_MESSAGE("surface callback) returned 7 for the point");
     c.fail_above_u = 1e300;
     c.write_nan = 1;
     CHECK_STATUS(bxi_mesh_face(face, NULL, &mesh), BXI_STATUS_INVALID_SURFACE);

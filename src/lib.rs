@@ -27,6 +27,7 @@ pub mod geom;
 pub mod imprint;
 pub mod io;
 pub mod mesh;
+pub mod metric;
 pub mod options;
 pub mod pipeline;
 pub mod quality;

@@ -12,8 +12,9 @@ use crate::face::Face;
 use crate::field::frame::angle_of_cross;
 use crate::field::{face_direction_of_valid, DirectionReport};
 use crate::imprint::{imprint, HoleReport, Imprint, ImprintParams};
-use crate::mesh::check::check_mesh_with;
+use crate::mesh::check::{check_mesh_with, HoleBoundary};
 use crate::mesh::{corners, mesh_domain, Direction, Domain, Mesh, MeshParams, MeshStats, NO_NODE};
+use crate::metric::{Correction, MetricReport};
 use crate::options::Options;
 use crate::quality::{evaluate, QualityReport};
 use crate::surface::{map_nodes, SurfaceEval, TriangulatedSurface};
@@ -58,6 +59,9 @@ pub struct FaceMesh {
     pub boolean_stats: MeshStats,
     /// The imprint decisions, for pictures and the C API's per-zone queries.
     pub imprint: Imprint,
+    /// For a face with a surface map: its metric, the correction the face was meshed in,
+    /// and a warning where the stretch varies.
+    pub surface_metric: Option<MetricReport>,
 }
 
 impl FaceMesh {
@@ -74,6 +78,9 @@ impl FaceMesh {
         put("direction", serde_json::to_value(&self.direction));
         put("quality", serde_json::to_value(&self.quality));
         put("timing", serde_json::to_value(self.timing));
+        if let Some(r) = &self.surface_metric {
+            put("surface_metric", serde_json::to_value(r));
+        }
         m
     }
 }
@@ -94,8 +101,104 @@ pub fn mesh_face(face: &Face, options: &Options) -> Result<FaceMesh> {
 }
 
 /// [`mesh_face`] with the surface map given apart from the face (a host's callback), which
-/// takes the place of the face's own.
+/// takes the place of the face's own. Where the map stretches, the face is meshed in the
+/// corrected frame of [`crate::metric`] so that Eg is Eg in 3D.
 pub fn mesh_face_on(
+    face: &Face,
+    options: &Options,
+    surface: Option<&dyn SurfaceEval>,
+) -> Result<FaceMesh> {
+    let Some(map) = surface else {
+        return mesh_face_in(face, options, None);
+    };
+    let t = Instant::now();
+    // Errors in the caller's terms first, and loops sound enough to sample the map inside.
+    face.validate(options.circle_tolerance)?;
+    let report = crate::metric::survey(face, map)?;
+    let survey_s = t.elapsed().as_secs_f64();
+    let mut fm = match report.correction_matrix() {
+        None => mesh_face_in(face, options, Some(map))?,
+        Some(a) => {
+            let c = Correction::new(a, face)?;
+            let fm = mesh_face_in(&c.face(face), options, Some(&c.surface(map)))?;
+            uncorrected(fm, face, &c)?
+        }
+    };
+    fm.timing.validate_s += survey_s;
+    fm.timing.total_s += survey_s;
+    fm.surface_metric = Some(report);
+    Ok(fm)
+}
+
+/// A mesh made in the corrected frame, in the caller's (u, v): every node and reported
+/// position mapped back (loop nodes to the caller's points bit for bit), then checked
+/// again against the caller's face, with washer holes on their circles seen through the
+/// correction.
+fn uncorrected(mut fm: FaceMesh, face: &Face, c: &Correction) -> Result<FaceMesh> {
+    let t = Instant::now();
+    let back = |p: &mut DVec2| *p = c.back(*p);
+    let back_arr = |p: &mut [f64; 2]| {
+        let q = c.back(DVec2::from_array(*p));
+        *p = q.to_array();
+    };
+    fm.mesh.nodes.iter_mut().for_each(back);
+    for z in &mut fm.zones {
+        z.loops.iter_mut().flatten().for_each(back_arr);
+    }
+    for h in &mut fm.holes {
+        if let Some(ctr) = &mut h.center {
+            back_arr(ctr);
+        }
+        if let Some(b) = &mut h.box_ {
+            back_arr(&mut b.center);
+            b.corners.iter_mut().for_each(back_arr);
+        }
+        if let Some(g) = &mut h.ghost {
+            back_arr(&mut g.vertex);
+            back_arr(&mut g.at);
+        }
+    }
+    let imp = &mut fm.imprint;
+    imp.holes = fm.holes.clone();
+    imp.topology
+        .vertices
+        .iter_mut()
+        .for_each(|v| back(&mut v.at));
+    for e in &mut imp.topology.edges {
+        e.points.iter_mut().for_each(back);
+    }
+    for zm in &mut imp.zone_meshes {
+        zm.mesh.nodes.iter_mut().for_each(back);
+    }
+    for hb in &mut imp.hole_boundaries {
+        if let HoleBoundary::OnCircle {
+            center,
+            radius,
+            count,
+        } = *hb
+        {
+            *hb = HoleBoundary::OnMappedCircle {
+                center: c.back(center),
+                radius,
+                count,
+                to_circle: c.matrix(),
+            };
+        }
+    }
+    check_mesh_with(face, &fm.mesh, &imp.hole_boundaries).map_err(|d| {
+        Error::MeshingFailed(format!(
+            "the mesh made in the surface metric's corrected frame is not valid in (u, v), \
+             refusing it: {d}"
+        ))
+    })?;
+    let s = t.elapsed().as_secs_f64();
+    fm.timing.check_s += s;
+    fm.timing.total_s += s;
+    Ok(fm)
+}
+
+/// The pipeline in the face's own coordinates.
+fn mesh_face_in(
     face: &Face,
     options: &Options,
     surface: Option<&dyn SurfaceEval>,
@@ -196,6 +299,7 @@ pub fn mesh_face_on(
         timing,
         boolean_stats: outcome.stats,
         imprint: imp,
+        surface_metric: None,
     })
 }
 

@@ -17,6 +17,12 @@ pub trait SurfaceEval: Sync {
     fn map_point(&self, uv: DVec2) -> std::result::Result<DVec3, String> {
         self.eval(uv).ok_or_else(|| "does not cover".to_string())
     }
+
+    /// The format's piecewise-linear map behind this one, when it is one: its metric is
+    /// then known exactly per triangle (`crate::metric`), not by sampling.
+    fn triangulation(&self) -> Option<&SurfaceMap> {
+        None
+    }
 }
 
 /// Point location over the triangles of a `SurfaceMap`, by a uniform grid of their boxes.
@@ -96,6 +102,10 @@ fn barycentric(a: DVec2, b: DVec2, c: DVec2, p: DVec2) -> Option<[f64; 3]> {
 }
 
 impl SurfaceEval for TriangulatedSurface<'_> {
+    fn triangulation(&self) -> Option<&SurfaceMap> {
+        Some(self.map)
+    }
+
     fn eval(&self, p: DVec2) -> Option<DVec3> {
         let (x, y) = self.cell_of(p);
         // The triangle holding p, else the one it lies nearest outside of (within tolerance).

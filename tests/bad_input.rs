@@ -209,7 +209,7 @@ fn cases() -> Vec<Case> {
         c("surface map triangle past the points", with(|f| { let mut m = square_map(); m.triangles[1][2] = 9; f.surface = Some(m) }), Fails(S::InvalidSurface, "triangle 1 refers to point 9")),
         c("surface map without triangles", with(|f| { let mut m = square_map(); m.triangles.clear(); f.surface = Some(m) }), Fails(S::InvalidSurface, "no triangles")),
         c("surface map not covering the face", with(|f| { let mut m = square_map(); m.uv[2] = DVec2::new(60.0, 51.0); f.surface = Some(m) }), Fails(S::InvalidSurface, "does not cover node")),
-        c("surface callback refusing every point", Input::FaceOn(plate(), Box::new(Uncovered)), Fails(S::InvalidSurface, "the map does not cover node 0")),
+        c("surface callback refusing every point", Input::FaceOn(plate(), Box::new(Uncovered)), Fails(S::InvalidSurface, "the map does not cover the point")),
         c("surface callback answering NaN", Input::FaceOn(plate(), Box::new(NanSurface)), Fails(S::InvalidSurface, "non-finite point")),
         // ---- options ---------------------------------------------------------------------
         c("unknown washer template", Input::FaceWith(plate(), Options { washer_template: Some("TM_nonsense".into()), ..Options::default() }), Fails(S::InvalidTemplate, "TM_nonsense")),

@@ -207,7 +207,10 @@ mod tests {
         );
         assert!(mesh.is_null());
         let m = crate::ffi::error::last_error().unwrap().message;
-        assert!(m.contains("surface callback) returned 7 for node"), "{m}");
+        assert!(
+            m.contains("surface callback) returned 7 for the point"),
+            "{m}"
+        );
         bxi_face_free(face);
         // SAFETY: made by Box::into_raw above; the face that used it is gone.
         drop(unsafe { Box::from_raw(limit) });

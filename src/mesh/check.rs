@@ -16,7 +16,7 @@ use super::{corners, Mesh};
 use crate::face::Face;
 use crate::geom::polygon::signed_area;
 use crate::geom::predicates::orient;
-use glam::DVec2;
+use glam::{DMat2, DVec2};
 use std::collections::BTreeMap;
 use std::fmt;
 
@@ -30,6 +30,15 @@ pub enum HoleBoundary {
         center: DVec2,
         radius: f64,
         count: usize,
+    },
+    /// Re-discretized on a circle seen through a linear map (a washer hole sized where the
+    /// surface map stretches, see `crate::metric`): `count` nodes p with
+    /// |to_circle (p - center)| = radius.
+    OnMappedCircle {
+        center: DVec2,
+        radius: f64,
+        count: usize,
+        to_circle: DMat2,
     },
 }
 
@@ -303,13 +312,24 @@ fn check_into(face: &Face, mesh: &Mesh, holes: &[HoleBoundary], s: &mut Sink) {
                 center,
                 radius,
                 count,
+            }
+            | HoleBoundary::OnMappedCircle {
+                center,
+                radius,
+                count,
+                ..
             } => {
+                let to_circle = match *expect {
+                    HoleBoundary::OnMappedCircle { to_circle, .. } => to_circle,
+                    _ => DMat2::IDENTITY,
+                };
                 let tol = (1e-6 * radius).max(1e-9 * mesh.element_size);
                 let found = (0..loops.len()).find(|&li| {
                     !claimed[li]
                         && loops[li].len() == count
                         && loops[li].iter().all(|&k| {
-                            (mesh.nodes[k as usize].distance(center) - radius).abs() <= tol
+                            let d = to_circle * (mesh.nodes[k as usize] - center);
+                            (d.length() - radius).abs() <= tol
                         })
                 });
                 match found {
