@@ -7,6 +7,7 @@
 #include "check.h"
 
 #include <math.h>
+#include <string.h>
 
 #define PI 3.14159265358979323846
 #define EG 5.0
@@ -40,6 +41,8 @@ static void mesh_cylinder(int with_hole) {
     bxi_face *face = NULL;
     bxi_mesh *mesh = NULL;
     bxi_hole_report report;
+    bxi_surface_metric metric;
+    char warning[512];
     int exact = 1;
     CHECK_OK(bxi_face_new(EG, &face));
     CHECK_OK(bxi_face_set_outer_loop(face, outer, n));
@@ -93,12 +96,57 @@ static void mesh_cylinder(int with_hole) {
     } else {
         CHECK(lo > 0.5 && hi < 1.5);
     }
+    /* The face was meshed in the frame (40 u, v): the map's constant stretch. */
+    CHECK_OK(bxi_mesh_surface_metric(mesh, &metric));
+    CHECK(metric.corrected && fabs(metric.correction[0] - 40) < 1e-6);
+    CHECK(fabs(metric.correction[1]) < 1e-6 && fabs(metric.correction[3] - 1) < 1e-6);
+    CHECK(fabs(metric.stretch_max - 40) < 1e-6 && fabs(metric.worst_ratio - 1) < 1e-6);
+    CHECK_OK(bxi_mesh_surface_warning(mesh, warning, sizeof warning, &written));
+    CHECK(written == 1 && warning[0] == '\0');
+    CHECK_STATUS(bxi_mesh_surface_metric(mesh, NULL), BXI_STATUS_NULL_POINTER);
     bxi_mesh_free(mesh);
+    bxi_face_free(face);
+}
+
+/* A cone (radius 30 + v / 4 over v in [0, 60]): the stretch varies by half, which the mesh
+ * reports with a warning naming the worst ratio; a face without a map has no metric. */
+static int cone(void *ctx, double u, double v, double xyz_out[3]) {
+    double r = 30 + 0.25 * v;
+    (void)ctx;
+    xyz_out[0] = r * cos(u);
+    xyz_out[1] = r * sin(u);
+    xyz_out[2] = v;
+    return 0;
+}
+
+static void varying_stretch(void) {
+    static const double outer[] = {0, 0, 1.2, 0, 1.2, 60, 0, 60};
+    bxi_face *face = NULL;
+    bxi_mesh *mesh = NULL, *flat = NULL;
+    bxi_surface_metric metric;
+    char warning[512];
+    size_t needed = 0;
+    CHECK_OK(bxi_face_new(EG, &face));
+    CHECK_OK(bxi_face_set_outer_loop(face, outer, 4));
+    CHECK_OK(bxi_mesh_face(face, NULL, &flat));
+    CHECK_STATUS(bxi_mesh_surface_metric(flat, &metric), BXI_STATUS_INVALID_ARGUMENT);
+    CHECK_OK(bxi_mesh_surface_warning(flat, warning, sizeof warning, &needed));
+    CHECK(needed == 1);
+    CHECK_OK(bxi_face_set_surface_callback(face, cone, NULL));
+    CHECK_OK(bxi_mesh_face(face, NULL, &mesh));
+    CHECK_OK(bxi_mesh_surface_metric(mesh, &metric));
+    CHECK(metric.corrected && metric.worst_ratio > 1.15 && metric.worst_ratio < 1.3);
+    CHECK_OK(bxi_mesh_surface_warning(mesh, warning, sizeof warning, &needed));
+    CHECK(strstr(warning, "departs from the corrected mean by a factor up to") != NULL);
+    printf("cone: worst ratio %.3f: %s\n", metric.worst_ratio, warning);
+    bxi_mesh_free(mesh);
+    bxi_mesh_free(flat);
     bxi_face_free(face);
 }
 
 int main(void) {
     mesh_cylinder(0);
     mesh_cylinder(1);
+    varying_stretch();
     return check_report("test_surface_metric");
 }

@@ -637,6 +637,41 @@ typedef struct bxi_criterion_stats {
  */
 typedef int (*bxi_surface_fn)(void *ctx, double u, double v, double *xyz_out);
 
+/**
+ * How the surface map of a meshed face stretches (see `bxi_mesh_surface_metric`).
+ */
+typedef struct bxi_surface_metric {
+    /**
+     * The area-weighted mean metric [[e, f], [f, g]] of (u, v): e, f, g.
+     */
+    double mean_metric[3];
+    /**
+     * Length factors of the mean metric (3D length per unit of (u, v)), least first.
+     */
+    double stretch_min;
+    double stretch_max;
+    /**
+     * Whether the face was meshed in the corrected frame s = A (u, v) so that element
+     * sizes are 3D sizes; then hole radii and box sizes are 3D lengths.
+     */
+    bool corrected;
+    /**
+     * A by rows (a00, a01, a10, a11); the identity when not corrected.
+     */
+    double correction[4];
+    /**
+     * The worst factor by which a length of the (corrected) frame differs from its 3D
+     * length anywhere on the face: 1 for a constant-stretch map, and above 1.1 the mesh
+     * carries a warning (`bxi_mesh_surface_warning`).
+     */
+    double worst_ratio;
+    /**
+     * Where that is, in (u, v).
+     */
+    double worst_u;
+    double worst_v;
+} bxi_surface_metric;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -1294,6 +1329,25 @@ bxi_status bxi_face_set_surface_mesh(struct bxi_face *face,
  *   stay valid as long as the face may be meshed (the face keeps the pointer, not a copy).
  */
 bxi_status bxi_face_set_surface_callback(struct bxi_face *face, bxi_surface_fn map, void *ctx);
+
+/**
+ * Writes how the face's surface map stretches and whether the face was meshed in a
+ * corrected frame. `metric_out`: required. `BXI_STATUS_INVALID_ARGUMENT` for a mesh made
+ * without a surface map or by `bxi_mesh_new_from_arrays`.
+ */
+bxi_status bxi_mesh_surface_metric(const struct bxi_mesh *mesh,
+                                   struct bxi_surface_metric *metric_out);
+
+/**
+ * Copies the warning about a surface map whose stretch varies over the face (how far the
+ * local metric departs from the corrected mean, and where), NUL-terminated; "" when there
+ * is none or the face had no map. Buffer rules as `bxi_last_error_message` (`needed_out`
+ * required).
+ */
+bxi_status bxi_mesh_surface_warning(const struct bxi_mesh *mesh,
+                                    char *buf,
+                                    size_t buf_len,
+                                    size_t *needed_out);
 
 /**
  * The library's version as `(major << 16) | (minor << 8) | patch`.

@@ -14,6 +14,14 @@
 //! Where M varies over the face (a cone) one A cannot be right everywhere: the report says
 //! how far the local metric departs from the corrected mean (the worst factor by which a
 //! length in s differs from its 3D length), and warns above [`STRETCH_WARNING`].
+//!
+//! Why not one affine correction per region: two regions with different A would give the
+//! nodes of their shared border two images, so the zones could not be stitched (or one
+//! side's border would be bent, which the mesher cannot see). A sound local correction
+//! has to be one continuous, injective change of parameters over the whole face, a
+//! flattening (piecewise linear on a triangulation, every triangle kept counter-clockwise,
+//! loop points mapped back through the same table as here), or a size field measured
+//! with M(u, v) inside the mesher; both are open, the second belongs to `crate::mesh`.
 
 use crate::error::{Error, Result};
 use crate::face::{Face, SurfaceMap};

@@ -10,6 +10,7 @@ use super::surface::mesh_with_surface;
 use crate::field::DirectionReport;
 use crate::imprint::HoleReport;
 use crate::mesh::{Element, Mesh};
+use crate::metric::MetricReport;
 use crate::pipeline::{FaceMesh, Timing, ZoneReport};
 use glam::DVec2;
 use std::sync::Arc;
@@ -35,6 +36,8 @@ pub(crate) struct MeshHandle {
     pub direction: Option<DirectionReport>,
     /// Seconds per phase; None for a host's own mesh.
     pub timing: Option<Timing>,
+    /// The surface map's metric; None without a map.
+    pub surface_metric: Option<MetricReport>,
 }
 
 impl MeshHandle {
@@ -45,6 +48,7 @@ impl MeshHandle {
             zones: Vec::new(),
             direction: None,
             timing: None,
+            surface_metric: None,
         }
     }
 
@@ -56,6 +60,7 @@ impl MeshHandle {
             zones: m.zones,
             direction: Some(m.direction),
             timing: Some(m.timing),
+            surface_metric: m.surface_metric,
         }
     }
 }

@@ -3,15 +3,17 @@
 //! either, mesh nodes get 3D coordinates (`bxi_mesh_copy_xyz`) and quality is measured in
 //! 3D. A map that fails for any node fails the whole call: there is never a half-mapped mesh.
 
-use super::boundary::{input, Fail};
+use super::boundary::{input, need_out, write_out, Fail};
 use super::face::{bxi_face, change_state};
+use super::mesh::{bxi_mesh, mesh_of};
+use super::mesh_report::copy_string;
 use super::status::bxi_status;
 use crate::face::{validate_surface, Face, SurfaceMap};
 use crate::options::Options;
 use crate::pipeline::{mesh_face, mesh_face_on, FaceMesh};
 use crate::surface::SurfaceEval;
 use glam::{DVec2, DVec3};
-use std::ffi::{c_int, c_void};
+use std::ffi::{c_char, c_int, c_void};
 
 /// A host surface map: writes the 3D point of parameter (u, v) into `xyz_out[0..3]` and
 /// returns 0, or returns non-zero where it cannot (the mesh call then fails with
@@ -142,6 +144,83 @@ pub extern "C" fn bxi_face_set_surface_callback(
             s.face.surface = None;
             Ok(())
         })
+    })
+}
+
+/// How the surface map of a meshed face stretches (see `bxi_mesh_surface_metric`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct bxi_surface_metric {
+    /// The area-weighted mean metric [[e, f], [f, g]] of (u, v): e, f, g.
+    pub mean_metric: [f64; 3],
+    /// Length factors of the mean metric (3D length per unit of (u, v)), least first.
+    pub stretch_min: f64,
+    pub stretch_max: f64,
+    /// Whether the face was meshed in the corrected frame s = A (u, v) so that element
+    /// sizes are 3D sizes; then hole radii and box sizes are 3D lengths.
+    pub corrected: bool,
+    /// A by rows (a00, a01, a10, a11); the identity when not corrected.
+    pub correction: [f64; 4],
+    /// The worst factor by which a length of the (corrected) frame differs from its 3D
+    /// length anywhere on the face: 1 for a constant-stretch map, and above 1.1 the mesh
+    /// carries a warning (`bxi_mesh_surface_warning`).
+    pub worst_ratio: f64,
+    /// Where that is, in (u, v).
+    pub worst_u: f64,
+    pub worst_v: f64,
+}
+
+/// Writes how the face's surface map stretches and whether the face was meshed in a
+/// corrected frame. `metric_out`: required. `BXI_STATUS_INVALID_ARGUMENT` for a mesh made
+/// without a surface map or by `bxi_mesh_new_from_arrays`.
+#[no_mangle]
+pub extern "C" fn bxi_mesh_surface_metric(
+    mesh: *const bxi_mesh,
+    metric_out: *mut bxi_surface_metric,
+) -> bxi_status {
+    ffi_guard!("bxi_mesh_surface_metric", {
+        need_out(metric_out, "metric_out")?;
+        let m = mesh_of(mesh)?;
+        let r = m.surface_metric.as_ref().ok_or_else(|| {
+            Fail::invalid("the mesh was not made by bxi_mesh_face on a face with a surface map")
+        })?;
+        let a = r.correction.unwrap_or([[1.0, 0.0], [0.0, 1.0]]);
+        let out = bxi_surface_metric {
+            mean_metric: r.mean_metric,
+            stretch_min: r.stretch[0],
+            stretch_max: r.stretch[1],
+            corrected: r.correction.is_some(),
+            correction: [a[0][0], a[0][1], a[1][0], a[1][1]],
+            worst_ratio: r.worst_ratio,
+            worst_u: r.worst_at[0],
+            worst_v: r.worst_at[1],
+        };
+        // SAFETY: checked non-NULL at the start.
+        unsafe { write_out(metric_out, out, "metric_out") }
+    })
+}
+
+/// Copies the warning about a surface map whose stretch varies over the face (how far the
+/// local metric departs from the corrected mean, and where), NUL-terminated; "" when there
+/// is none or the face had no map. Buffer rules as `bxi_last_error_message` (`needed_out`
+/// required).
+#[no_mangle]
+pub extern "C" fn bxi_mesh_surface_warning(
+    mesh: *const bxi_mesh,
+    buf: *mut c_char,
+    buf_len: usize,
+    needed_out: *mut usize,
+) -> bxi_status {
+    ffi_guard!("bxi_mesh_surface_warning", {
+        need_out(needed_out, "needed_out")?;
+        let m = mesh_of(mesh)?;
+        let text = m
+            .surface_metric
+            .as_ref()
+            .and_then(|r| r.warning.as_deref())
+            .unwrap_or("");
+        // SAFETY: as documented; needed_out checked above.
+        unsafe { copy_string(text, buf, buf_len, needed_out, "warning bytes") }
     })
 }
 
