@@ -6,6 +6,7 @@
 
 use boximprint::face::{Face, SurfaceMap, WasherControl};
 use boximprint::imprint::HoleStatus;
+use boximprint::io::mesh_json::{mesh_to_json, parse_mesh};
 use boximprint::mesh::check::check_mesh_with;
 use boximprint::mesh::corners;
 use boximprint::pipeline::{mesh_face_on, FaceMesh};
@@ -321,6 +322,11 @@ fn a_plane_with_u_scaled_gets_elements_of_eg_in_3d() {
             for fm in [&a, &b] {
                 assert_eq!(fm.holes[0].status, HoleStatus::Imprinted, "{name}");
                 assert!((fm.holes[0].radius.unwrap() - 4.0).abs() < 1e-6, "{name}");
+                // Its Wec = 8 new nodes lie on the 3D circle, not on a (u, v) circle.
+                let centre = DVec3::new(50.0, 25.0, 0.0);
+                let on_circle = fm.mesh.xyz.as_ref().unwrap().iter();
+                let on_circle = on_circle.filter(|q| (q.distance(centre) - 4.0).abs() < 1e-6);
+                assert_eq!(on_circle.count(), 8, "{name}");
                 assert_as_developed(&name, fm, &developed(&plane_face(true), 2.5));
                 eprintln!(
                     "  meshed in (u, v): {:?}",
@@ -385,6 +391,12 @@ fn a_cone_is_meshed_and_its_varying_stretch_reported() {
         m.worst_ratio
     );
     let w = m.warning.as_ref().expect("a warning");
+    // The mesh file carries the report, and reads back.
+    let text = mesh_to_json(&fm.mesh, fm.report_fields()).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(json["surface_metric"]["warning"].as_str(), Some(w.as_str()));
+    assert!(json["surface_metric"]["correction"].is_array());
+    assert_eq!(parse_mesh(&text).unwrap().nodes, fm.mesh.nodes);
     eprintln!(
         "cone: worst ratio {:.3}, stretch {:?}: {w}",
         m.worst_ratio, m.stretch
