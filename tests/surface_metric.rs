@@ -403,3 +403,65 @@ fn a_cone_is_meshed_and_its_varying_stretch_reported() {
     );
     assert!(w.contains("departs"), "{w}");
 }
+
+/// The 3D circle of radius 4 about (u, v) = (10, 20) on the sheared plane:
+/// c + 4 R^-1 (cos t, sin t) with M = R^T R.
+fn sheared_hole() -> Vec<DVec2> {
+    let (e, f, g) = (4.25f64, 1.6, 1.64);
+    let (r11, r12) = (e.sqrt(), f / e.sqrt());
+    let r22 = (g - r12 * r12).sqrt();
+    let c = DVec2::new(10.0, 20.0);
+    (0..16)
+        .map(|k| {
+            let t = TAU * k as f64 / 16.0;
+            let w = 4.0 * DVec2::new(t.cos(), t.sin());
+            c + DVec2::new(w.x / r11 - r12 * w.y / (r11 * r22), w.y / r22)
+        })
+        .collect()
+}
+
+/// x = 2u + 0.8v, y = v, z = 0.5u: a plane whose metric [[4.25, 1.6], [1.6, 1.64]] shears,
+/// so the correction is a full matrix, not a scaling of u.
+fn sheared(p: DVec2) -> DVec3 {
+    DVec3::new(2.0 * p.x + 0.8 * p.y, p.y, 0.5 * p.x)
+}
+
+#[test]
+fn a_sheared_plane_gets_its_washer_hole_on_the_3d_circle() {
+    let c = DVec2::new(10.0, 20.0);
+    let hole = sheared_hole();
+    let fm = mesh_callback(
+        face("sheared", rectangle(20.0, 40.0, 8, 9, 10), vec![hole]),
+        sheared,
+    );
+    let m = fm.surface_metric.as_ref().unwrap();
+    let a = m.correction.expect("a correction");
+    assert!(
+        a[0][1].abs() > 0.1 && (a[0][1] - a[1][0]).abs() < 1e-9,
+        "{a:?}"
+    );
+    assert_eq!(fm.holes[0].status, HoleStatus::Imprinted);
+    assert!((fm.holes[0].radius.unwrap() - 4.0).abs() < 1e-6);
+    let centre = sheared(c);
+    let on_circle = fm.mesh.xyz.as_ref().unwrap().iter();
+    let on_circle = on_circle.filter(|q| (q.distance(centre) - 4.0).abs() < 1e-6);
+    assert_eq!(on_circle.count(), 8);
+    // It meshes as the face drawn in 3D plane coordinates does (A is an isometry onto them).
+    let input = face(
+        "sheared",
+        rectangle(20.0, 40.0, 8, 9, 10),
+        vec![sheared_hole()],
+    );
+    let to_plane =
+        |p: &DVec2| DVec2::new(a[0][0] * p.x + a[0][1] * p.y, a[1][0] * p.x + a[1][1] * p.y);
+    let developed = Face {
+        outer: input.outer.iter().map(to_plane).collect(),
+        holes: input
+            .holes
+            .iter()
+            .map(|h| h.iter().map(to_plane).collect())
+            .collect(),
+        ..input.clone()
+    };
+    assert_as_developed("sheared", &fm, &developed);
+}
