@@ -284,14 +284,17 @@ fn grid_samples(face: &Face, map: &dyn SurfaceEval, n: usize) -> Result<Vec<(DVe
     let mut out = Vec::new();
     for j in 0..n {
         let y = lo.y + (j as f64 + 0.5) * cell.y;
-        let cuts = crossings(&loops, y);
+        // The rows through the stencil's upper and lower points too: a sample must be
+        // inside on all three, away from every crossing, so that no evaluation steps out
+        // of the face (a host map may be defined on the face alone).
+        let rows = [y - h, y, y + h].map(|r| crossings(&loops, r));
         for i in 0..n {
             let x = lo.x + (i as f64 + 0.5) * cell.x;
-            // Inside the face (even-odd over all loops), and not so near a loop that the
-            // stencil could step out of it.
-            let left = cuts.partition_point(|&c| c < x);
-            let near = cuts.iter().any(|&c| (c - x).abs() <= 2.0 * h);
-            if left % 2 == 0 || near {
+            let inside = rows.iter().all(|cuts| {
+                let left = cuts.partition_point(|&c| c < x);
+                left % 2 == 1 && cuts.iter().all(|&c| (c - x).abs() > 2.0 * h)
+            });
+            if !inside {
                 continue;
             }
             let p = DVec2::new(x, y);
@@ -506,6 +509,37 @@ mod tests {
         let r = survey(&face, &Formula(|p| DVec3::new(3.0 * p.x, p.y, 0.0))).unwrap();
         assert!(r.samples >= MIN_SAMPLES, "{}", r.samples);
         assert!((r.mean_metric[0] - 9.0).abs() < 1e-6 && r.mean_metric[1].abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_map_defined_on_the_face_alone_is_never_sampled_outside_it() {
+        // An L whose inner edge runs 1e-7 above a row of grid centres (h = 2e-6).
+        let y0 = 8.5 / 16.0 + 1e-7;
+        let outer: Vec<DVec2> = [
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (2.0, y0),
+            (1.0, y0),
+            (1.0, 2.0),
+            (0.0, 2.0),
+        ]
+        .iter()
+        .map(|&(x, y)| DVec2::new(x, y))
+        .collect();
+        struct OnFace(Vec<DVec2>);
+        impl SurfaceEval for OnFace {
+            fn eval(&self, p: DVec2) -> Option<DVec3> {
+                let out = crate::geom::polygon::contains(&self.0, p)
+                    == crate::geom::polygon::Containment::Outside;
+                (!out).then_some(DVec3::new(2.0 * p.x, p.y, 0.0))
+            }
+        }
+        let face = Face {
+            outer: outer.clone(),
+            ..square_face()
+        };
+        let r = survey(&face, &OnFace(outer)).unwrap();
+        assert!((r.mean_metric[0] - 4.0).abs() < 1e-6, "{:?}", r.mean_metric);
     }
 
     #[test]
