@@ -178,8 +178,9 @@ fn main() {
     header();
     let mut total = Figures::default();
     let mut ours_s = 0.0;
-    // (face, min_length failures, forced by short loop segments), from the mesher's stats.
-    let mut min_length: Vec<(String, usize, usize)> = Vec::new();
+    // (face, min_length failures, forced by short loop segments, across narrow parts),
+    // from the mesher's stats.
+    let mut min_length: Vec<(String, usize, usize, usize)> = Vec::new();
     let mut gmsh_s = 0.0;
     let limit = if full_run() { usize::MAX } else { 3 };
     for path in face_json::example_faces().into_iter().take(limit) {
@@ -210,6 +211,7 @@ fn main() {
             short.clone(),
             out.stats.min_length.failed,
             out.stats.min_length.forced,
+            out.stats.min_length.narrow,
         ));
         write_svg(&out.mesh, &domain, &svg_dir.join(format!("{short}.svg")));
         total.elements += f.elements;
@@ -260,14 +262,15 @@ fn main() {
     }
     let failed: usize = min_length.iter().map(|m| m.1).sum();
     let forced: usize = min_length.iter().map(|m| m.2).sum();
+    let narrow: usize = min_length.iter().map(|m| m.3).sum();
     println!(
-        "# min_length (mesher's own count in uv): {failed} failed, {forced} forced by loop segments shorter than 0.71 Eg, {} avoidable",
-        failed - forced
+        "# min_length (mesher's own count in uv): {failed} failed, {forced} forced by loop segments shorter than 0.71 Eg, {narrow} across parts of the face that narrow (a chord that short between loop nodes), {} avoidable",
+        failed - forced - narrow
     );
     let avoidable: Vec<String> = min_length
         .iter()
-        .filter(|m| m.1 > m.2)
-        .map(|m| format!("{} {}", m.0, m.1 - m.2))
+        .filter(|m| m.1 > m.2 + m.3)
+        .map(|m| format!("{} {}", m.0, m.1 - m.2 - m.3))
         .collect();
     println!(
         "# avoidable min_length failures per face: {}",

@@ -118,7 +118,7 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
             stats.interior_points = mesh.nodes.len() - frozen;
             stats.transfinite = true;
             let short = short_loop_segments(&mesh.nodes, &loop_sizes, eg);
-            stats.min_length = min_length_failures(&mesh.nodes, &mesh.elements, &short, eg);
+            stats.min_length = min_length_failures(&mesh.nodes, &mesh.elements, &short, frozen, eg);
             times.total_s = t_start.elapsed().as_secs_f64();
             return Ok(MeshOutcome { mesh, stats, times });
         }
@@ -236,7 +236,7 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
     }
     drop_unused_nodes(&mut nodes, &mut elements, frozen);
     let short = short_loop_segments(&nodes, &loop_sizes, eg);
-    stats.min_length = min_length_failures(&nodes, &elements, &short, eg);
+    stats.min_length = min_length_failures(&nodes, &elements, &short, frozen, eg);
     times.smoothing_s = t.elapsed().as_secs_f64() + presmooth_s;
 
     times.total_s = t_start.elapsed().as_secs_f64();

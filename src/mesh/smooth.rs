@@ -1,10 +1,17 @@
 //! Guarded smoothing: each free node moves toward the mean of its edge neighbours
 //! (Laplacian), or half-way if the full step is refused, and a move is kept only if its star
-//! improves by [`score`] (a better worst element, or the same worst and a better sum) and
-//! every star element stays strictly convex by the exact predicate. Stars already near
-//! ideal are not touched. Loop nodes never move.
+//! improves by the element score (a better worst element, or the same worst and a better
+//! sum) and every star element stays strictly convex by the exact predicate. Stars already
+//! near ideal are not touched. Fixed nodes (loop nodes, and whatever else the caller does
+//! not list as movable) never move.
+//!
+//! Elements are judged by [`score`]. The compass searches ([`optimize_failing`],
+//! [`open_degenerate`]) work only on the nodes of failing elements, and a later round
+//! only where a star changed and still fails; candidate stars are scored element by
+//! element and dropped at the first element that rules them out, and the exact convexity
+//! test runs only for a move that would be kept.
 
-use super::shape::{angle_score, score};
+use super::shape::{angle_score, is_convex, score};
 use super::{corners, Element};
 use crate::geom::predicates::orient;
 use glam::DVec2;
@@ -53,44 +60,131 @@ pub struct SmoothStats {
     pub moves: usize,
 }
 
-fn element_pts(nodes: &[DVec2], e: &Element, buf: &mut Vec<DVec2>) {
-    buf.clear();
-    buf.extend(corners(e).iter().map(|&k| nodes[k as usize]));
+/// What a search maximises per element.
+#[derive(Clone, Copy, PartialEq)]
+enum Measure {
+    /// [`score`].
+    Score,
+    /// The angle term alone, -1 for an element that is not convex by a clear margin.
+    Angle,
 }
 
-/// The worst score of the star and the sum of its scores; each element's score is left in
-/// `out`, in star order.
-fn star_scores(
+/// Per element, whether it has a side between two fixed nodes shorter than Eg / sqrt(2):
+/// the sides [`super::forced`] counts as forcing a min_length failure.
+pub fn on_short_fixed_side(
     nodes: &[DVec2],
     elements: &[Element],
-    star: &[u32],
+    movable: &[bool],
     eg: f64,
-    out: &mut Vec<f64>,
-) -> (f64, f64) {
-    star_measures(nodes, elements, star, eg, out, score)
+) -> Vec<bool> {
+    elements
+        .iter()
+        .map(|e| {
+            let c = corners(e);
+            let m = c.len();
+            (0..m).any(|k| {
+                let (a, b) = (c[k] as usize, c[(k + 1) % m] as usize);
+                !movable[a] && !movable[b] && nodes[a].distance(nodes[b]) < eg * FRAC_1_SQRT_2
+            })
+        })
+        .collect()
 }
 
-/// [`star_scores`] by any per-element measure.
-fn star_measures(
-    nodes: &[DVec2],
-    elements: &[Element],
-    star: &[u32],
+/// The elements, their incidence and which lie on short fixed sides: what every star
+/// evaluation needs.
+struct Stars<'a> {
+    elements: &'a [Element],
+    inc: Incidence,
     eg: f64,
-    out: &mut Vec<f64>,
-    measure: fn(&[DVec2], f64) -> f64,
-) -> (f64, f64) {
-    let mut buf = Vec::with_capacity(4);
-    let mut m = f64::INFINITY;
-    let mut sum = 0.0;
-    out.clear();
-    for &ei in star {
-        element_pts(nodes, &elements[ei as usize], &mut buf);
-        let s = measure(&buf, eg);
-        out.push(s);
-        m = m.min(s);
-        sum += s;
+    on_short_side: Vec<bool>,
+}
+
+impl<'a> Stars<'a> {
+    fn new(nodes: &[DVec2], elements: &'a [Element], movable: &[bool], eg: f64) -> Stars<'a> {
+        Stars {
+            elements,
+            inc: Incidence::new(nodes.len(), elements),
+            eg,
+            on_short_side: on_short_fixed_side(nodes, elements, movable, eg),
+        }
     }
-    (m, sum)
+
+    fn measure(&self, nodes: &[DVec2], ei: usize, how: Measure) -> f64 {
+        let c = corners(&self.elements[ei]);
+        let mut p = [DVec2::ZERO; 4];
+        for (k, &n) in c.iter().enumerate() {
+            p[k] = nodes[n as usize];
+        }
+        let p = &p[..c.len()];
+        match how {
+            Measure::Score => score(p, self.eg),
+            Measure::Angle => {
+                if is_convex(p) {
+                    angle_score(p)
+                } else {
+                    -1.0
+                }
+            }
+        }
+    }
+
+    /// The failure cost, worst value and sum of values of the star as it is now, if that
+    /// beats `best`: a lower cost, or the same cost and [`improves`]. `None` as soon as it
+    /// cannot (the cost only grows and the worst only falls as elements are added), or
+    /// when an element is not convex by a clear margin.
+    fn bounded(
+        &self,
+        nodes: &[DVec2],
+        star: &[u32],
+        how: Measure,
+        below: f64,
+        fail_cost: &[usize],
+        best: (usize, (f64, f64)),
+    ) -> Option<(usize, (f64, f64))> {
+        let mut cost = 0;
+        let mut m = f64::INFINITY;
+        let mut sum = 0.0;
+        for &e in star {
+            let x = self.measure(nodes, e as usize, how);
+            if x <= -1.0 {
+                return None;
+            }
+            if x < below {
+                cost += fail_cost[e as usize];
+            }
+            m = m.min(x);
+            sum += x;
+            if cost > best.0 || (cost == best.0 && m < best.1 .0 - 1e-12) {
+                return None;
+            }
+        }
+        (cost < best.0 || improves((m, sum), best.1)).then_some((cost, (m, sum)))
+    }
+
+    /// Whether the star's scores as it is now [`improves`] on `before`, every element
+    /// convex by a clear margin; the scores are left in `out`, in star order, when it does.
+    /// Stops at the first element that rules it out.
+    fn improving(
+        &self,
+        nodes: &[DVec2],
+        star: &[u32],
+        before: (f64, f64),
+        out: &mut Vec<f64>,
+    ) -> bool {
+        out.clear();
+        let mut m = f64::INFINITY;
+        let mut sum = 0.0;
+        for &e in star {
+            let x = self.measure(nodes, e as usize, Measure::Score);
+            m = m.min(x);
+            if x <= -1.0 || m < before.0 - 1e-12 {
+                return false;
+            }
+            sum += x;
+            out.push(x);
+        }
+        improves((m, sum), before)
+    }
 }
 
 /// Better worst element, or the same worst element and a better star overall. Never "the
@@ -113,6 +207,18 @@ fn star_exactly_convex(nodes: &[DVec2], elements: &[Element], star: &[u32]) -> b
     })
 }
 
+fn flags(n: usize, movable: &[u32]) -> Vec<bool> {
+    let mut f = vec![false; n];
+    for &v in movable {
+        f[v as usize] = true;
+    }
+    f
+}
+
+fn range_list(r: std::ops::Range<usize>) -> Vec<u32> {
+    r.map(|v| v as u32).collect()
+}
+
 /// Smooths nodes `movable` of `nodes` in place (all others stay), `sweeps` Gauss-Seidel
 /// sweeps in index order.
 pub fn smooth(
@@ -122,31 +228,47 @@ pub fn smooth(
     eg: f64,
     sweeps: usize,
 ) -> SmoothStats {
-    let inc = Incidence::new(nodes.len(), elements);
+    smooth_nodes(nodes, elements, &range_list(movable), eg, sweeps)
+}
+
+/// [`smooth`] on the listed nodes, visited in list order; every other node is fixed.
+pub fn smooth_nodes(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    movable: &[u32],
+    eg: f64,
+    sweeps: usize,
+) -> SmoothStats {
+    let stars = Stars::new(nodes, elements, &flags(nodes.len(), movable), eg);
     let mut stats = SmoothStats::default();
     let mut nbr: Vec<u32> = Vec::new();
     // Only nodes with a neighbour that moved in the last sweep can gain anything: later
     // sweeps cost what changed, not the mesh size.
     let mut active = vec![true; nodes.len()];
     // Element scores, kept current as nodes move, so a node's "before" costs nothing.
-    let mut buf = Vec::with_capacity(4);
-    let mut cache: Vec<f64> = elements
-        .iter()
-        .map(|e| {
-            element_pts(nodes, e, &mut buf);
-            score(&buf, eg)
-        })
+    let mut cache: Vec<f64> = (0..elements.len())
+        .map(|e| stars.measure(nodes, e, Measure::Score))
         .collect();
     let mut fresh: Vec<f64> = Vec::new();
     let mut next_active = vec![false; nodes.len()];
     for _ in 0..sweeps {
         let mut moved = 0;
-        for v in movable.clone() {
+        for &v in movable {
+            let v = v as usize;
             if !active[v] {
                 continue;
             }
-            let star = inc.of(v);
+            let star = stars.inc.of(v);
             if star.is_empty() {
+                continue;
+            }
+            let before = star
+                .iter()
+                .map(|&e| cache[e as usize])
+                .fold((f64::INFINITY, 0.0), |(m, t), x| (m.min(x), t + x));
+            // A star that is already near-ideal stays as it is: moving it could only trade
+            // its alignment and regularity for nothing (the lattice drifts otherwise).
+            if before.0 >= GOOD_ENOUGH {
                 continue;
             }
             nbr.clear();
@@ -166,20 +288,13 @@ pub fn smooth(
             if target.distance_squared(old) <= (1e-4 * eg) * (1e-4 * eg) {
                 continue;
             }
-            let before = star
-                .iter()
-                .map(|&e| cache[e as usize])
-                .fold((f64::INFINITY, 0.0), |(m, t), x| (m.min(x), t + x));
-            // A star that is already near-ideal stays as it is: moving it could only trade
-            // its alignment and regularity for nothing (the lattice drifts otherwise).
-            if before.0 >= GOOD_ENOUGH {
-                continue;
-            }
             let mut accepted = false;
             for step in [1.0, 0.5] {
                 nodes[v] = old + step * (target - old);
-                if star_exactly_convex(nodes, elements, star)
-                    && improves(star_scores(nodes, elements, star, eg, &mut fresh), before)
+                // The floating-point scores first (an element that is not convex by a
+                // clear margin scores -1): the exact test only for a move worth keeping.
+                if stars.improving(nodes, star, before, &mut fresh)
+                    && star_exactly_convex(nodes, elements, star)
                 {
                     accepted = true;
                     break;
@@ -212,7 +327,8 @@ pub fn smooth(
 /// Local max-min optimisation on the free nodes of elements scoring below `below`: a
 /// compass search (eight directions, steps from 0.3 Eg down to 0.02 Eg) keeps each move
 /// that leaves fewer failing elements in the node's star, or as many and a better star
-/// (worst element first, then the sum), and every star element strictly convex. Runs where smoothing is stuck, so only few nodes.
+/// (worst element first, then the sum), and every star element strictly convex. Runs where
+/// smoothing is stuck, so only few nodes.
 pub fn optimize_failing(
     nodes: &mut [DVec2],
     elements: &[Element],
@@ -220,7 +336,18 @@ pub fn optimize_failing(
     eg: f64,
     below: f64,
 ) -> usize {
-    compass_search(nodes, elements, movable, eg, below, true, score)
+    optimize_failing_nodes(nodes, elements, &range_list(movable), eg, below)
+}
+
+/// [`optimize_failing`] on the listed nodes; every other node is fixed.
+pub fn optimize_failing_nodes(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    movable: &[u32],
+    eg: f64,
+    below: f64,
+) -> usize {
+    compass_search(nodes, elements, movable, eg, below, true, Measure::Score)
 }
 
 /// Angle score below which an element is near degenerate: a corner within about 4
@@ -230,12 +357,22 @@ pub const DEGENERATE_SCORE: f64 = 0.05;
 /// The same compass search on the free nodes of near-degenerate elements (angle score
 /// below [`DEGENERATE_SCORE`]), judged by the star's worst angle alone. Such an element
 /// usually also fails a size limit its frozen corners fix (an edge across a narrow part),
-/// which dominates [`score`] whatever the free node does, so nothing else ever opens its
+/// which dominates the score whatever the free node does, so nothing else ever opens its
 /// flat corner.
 pub fn open_degenerate(
     nodes: &mut [DVec2],
     elements: &[Element],
     movable: std::ops::Range<usize>,
+    eg: f64,
+) -> usize {
+    open_degenerate_nodes(nodes, elements, &range_list(movable), eg)
+}
+
+/// [`open_degenerate`] on the listed nodes; every other node is fixed.
+pub fn open_degenerate_nodes(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    movable: &[u32],
     eg: f64,
 ) -> usize {
     compass_search(
@@ -245,31 +382,42 @@ pub fn open_degenerate(
         eg,
         DEGENERATE_SCORE,
         false,
-        |p, _| angle_score(p),
+        Measure::Angle,
     )
 }
+
+/// What an avoidable failure (an element with no short fixed side) costs the compass
+/// search, against 1 for an element on a short fixed side. Measured over the example
+/// faces: 2 trades 30 avoidable min_length failures for 70 more forced ones; 1 keeps the
+/// total lowest.
+const AVOIDABLE_COST: usize = 1;
+
+/// Rounds of the compass search; a node is searched again only if its star changed since.
+const COMPASS_ROUNDS: usize = 6;
 
 fn compass_search(
     nodes: &mut [DVec2],
     elements: &[Element],
-    movable: std::ops::Range<usize>,
+    movable: &[u32],
     eg: f64,
     below: f64,
     count_failures_first: bool,
-    measure: fn(&[DVec2], f64) -> f64,
+    how: Measure,
 ) -> usize {
-    let inc = Incidence::new(nodes.len(), elements);
-    let mut buf = Vec::with_capacity(4);
+    let is_movable = flags(nodes.len(), movable);
+    let stars = Stars::new(nodes, elements, &is_movable, eg);
+    // Element values, kept current as nodes move.
+    let mut value: Vec<f64> = (0..elements.len())
+        .map(|e| stars.measure(nodes, e, how))
+        .collect();
     let mut targets: Vec<u32> = Vec::new();
-    for e in elements {
-        element_pts(nodes, e, &mut buf);
-        if measure(&buf, eg) < below {
-            targets.extend(
-                corners(e)
-                    .iter()
-                    .filter(|&&k| movable.contains(&(k as usize))),
-            );
+    for (e, &x) in elements.iter().zip(&value) {
+        if x < below {
+            targets.extend(corners(e).iter().filter(|&&k| is_movable[k as usize]));
         }
+    }
+    if targets.is_empty() {
+        return 0;
     }
     targets.sort_unstable();
     targets.dedup();
@@ -283,19 +431,42 @@ fn compass_search(
         DVec2::new(-FRAC_1_SQRT_2, -FRAC_1_SQRT_2),
         DVec2::new(FRAC_1_SQRT_2, -FRAC_1_SQRT_2),
     ];
-    let mut fresh = Vec::new();
+    // What a failing element costs: an element on a short fixed side may fail rather
+    // than one that need not (see AVOIDABLE_COST).
+    let fail_cost: Vec<usize> = stars
+        .on_short_side
+        .iter()
+        .map(|&short| match (count_failures_first, short) {
+            (false, _) => 0,
+            (true, true) => 1,
+            (true, false) => AVOIDABLE_COST,
+        })
+        .collect();
     let mut moved = 0;
-    for _round in 0..2 {
+    // A search is a pure function of the node's star: one whose star has not changed since
+    // its last search would find nothing again, so later rounds visit only changed stars.
+    let mut dirty = vec![true; nodes.len()];
+    let mut next_dirty = vec![false; nodes.len()];
+    for round in 0..COMPASS_ROUNDS {
         for &v in &targets {
             let v = v as usize;
-            let star = inc.of(v);
-            let s0 = star_measures(nodes, elements, star, eg, &mut fresh, measure);
-            let fails0 = if count_failures_first {
-                fresh.iter().filter(|&&x| x < below).count()
-            } else {
-                0
-            };
-            let mut best = (fails0, s0);
+            if !dirty[v] {
+                continue;
+            }
+            let star = stars.inc.of(v);
+            // After the first round, only stars that still fail are worth the search.
+            if round > 0 && star.iter().all(|&e| value[e as usize] >= below) {
+                continue;
+            }
+            let mut best = (0usize, (f64::INFINITY, 0.0));
+            for &e in star {
+                let x = value[e as usize];
+                if x < below {
+                    best.0 += fail_cost[e as usize];
+                }
+                best.1 .0 = best.1 .0.min(x);
+                best.1 .1 += x;
+            }
             let mut improved = false;
             let mut step = 0.3 * eg;
             while step >= 0.02 * eg {
@@ -303,18 +474,12 @@ fn compass_search(
                 let mut best_here: Option<DVec2> = None;
                 for d in dirs {
                     nodes[v] = centre + step * d;
-                    if !star_exactly_convex(nodes, elements, star) {
+                    let Some(c) = stars.bounded(nodes, star, how, below, &fail_cost, best) else {
                         continue;
-                    }
-                    let s = star_measures(nodes, elements, star, eg, &mut fresh, measure);
-                    let fails = if count_failures_first {
-                        fresh.iter().filter(|&&x| x < below).count()
-                    } else {
-                        0
                     };
-                    // Fewer failing elements first; then the usual star improvement.
-                    if fails < best.0 || (fails == best.0 && improves(s, best.1)) {
-                        best = (fails, s);
+                    // The exact convexity test only for a candidate that would be kept.
+                    if star_exactly_convex(nodes, elements, star) {
+                        best = c;
                         best_here = Some(nodes[v]);
                     }
                 }
@@ -331,8 +496,16 @@ fn compass_search(
             }
             if improved {
                 moved += 1;
+                for &e in star {
+                    value[e as usize] = stars.measure(nodes, e as usize, how);
+                    for &k in corners(&elements[e as usize]) {
+                        next_dirty[k as usize] = true;
+                    }
+                }
             }
         }
+        std::mem::swap(&mut dirty, &mut next_dirty);
+        next_dirty.iter_mut().for_each(|d| *d = false);
     }
     moved
 }
