@@ -32,6 +32,7 @@ pub mod pipeline;
 pub mod quality;
 pub mod surface;
 pub mod template;
+pub mod zone_smooth;
 
 pub use error::{Error, LoopId, PointId, Result};
 pub use face::{Face, WasherControl};

@@ -147,6 +147,7 @@ pub fn mesh_face_on(
 
     let t = Instant::now();
     let mut mesh = assemble(face, &imp, outcome.mesh)?;
+    crate::zone_smooth::smooth_zone_borders(face, &imp, &mut mesh, &options.thresholds);
     if let Some(map) = surface {
         mesh.xyz = Some(map_nodes(&mesh.nodes, map)?);
     }
