@@ -250,6 +250,7 @@ fn mesh_face_in(
 
     let t = Instant::now();
     let mut mesh = assemble(face, &imp, outcome.mesh)?;
+    crate::zone_smooth::smooth_zone_borders(face, &imp, &mut mesh, &options.thresholds);
     if let Some(map) = surface {
         mesh.xyz = Some(map_nodes(&mesh.nodes, map)?);
     }
