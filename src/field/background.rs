@@ -65,6 +65,11 @@ pub struct Background {
     pub kept: Vec<u32>,
     /// The ground-truth cross of every element, in 4-theta form: its coarse parent's.
     pub frames: Vec<DVec2>,
+    /// The pieces of coarse element c are elements `children[c]..children[c + 1]` (the
+    /// last entry is the element count).
+    pub children: Vec<u32>,
+    /// Every edge of the mesh once (node pairs), for the smoothing.
+    pub edges: Vec<(u32, u32)>,
     /// The element spacing (about half the coarse spacing the points were placed at).
     pub spacing: f64,
     /// The largest distance from a host outer-loop point to the coarse loop (the chords'
@@ -109,7 +114,7 @@ pub fn background_mesh(outer: &[DVec2], element_size: f64) -> Result<Background>
             cdt.num_vertices()
         )));
     }
-    let tris = inside_triangles(&cdt);
+    let (tris, adjacent) = inside_triangles(&cdt);
     if tris.is_empty() {
         return Err(Error::MeshingFailed(
             "background triangulation has no triangle inside the outer loop".to_string(),
@@ -119,7 +124,7 @@ pub fn background_mesh(outer: &[DVec2], element_size: f64) -> Result<Background>
         .vertices()
         .map(|v| DVec2::new(v.position().x, v.position().y))
         .collect();
-    let elements = pair_triangles(&tris, &pos);
+    let elements = pair_triangles(&tris, &adjacent, &pos);
 
     // Keep the boundary points first and drop points that fell outside the loop (orphans).
     let mut new_id = vec![NO_NODE; pos.len()];
@@ -163,7 +168,13 @@ pub fn background_mesh(outer: &[DVec2], element_size: f64) -> Result<Background>
         ..Mesh::default()
     };
     let parent_frames = super::frame::element_crosses(&coarse);
-    let (nodes, elements, parent) = split_into_quads(&coarse.nodes, &coarse.elements, m);
+    let Split {
+        nodes,
+        elements,
+        parent,
+        children,
+        edges,
+    } = split_into_quads(&coarse.nodes, &coarse.elements, m);
     let frames = parent.iter().map(|&p| parent_frames[p as usize]).collect();
     Ok(Background {
         mesh: Mesh {
@@ -177,6 +188,8 @@ pub fn background_mesh(outer: &[DVec2], element_size: f64) -> Result<Background>
         },
         kept,
         frames,
+        children,
+        edges,
         spacing: 0.5 * h,
         reach,
     })
@@ -190,12 +203,7 @@ pub fn background_mesh(outer: &[DVec2], element_size: f64) -> Result<Background>
 /// The `m` boundary nodes (first, in loop order) become nodes `0, 2, .., 2m - 2`, the
 /// midpoint of boundary edge k node `2k + 1`; interior nodes, interior midpoints and
 /// centres follow.
-/// Also returns each piece's parent element.
-fn split_into_quads(
-    nodes: &[DVec2],
-    elements: &[[u32; 4]],
-    m: usize,
-) -> (Vec<DVec2>, Vec<[u32; 4]>, Vec<u32>) {
+fn split_into_quads(nodes: &[DVec2], elements: &[[u32; 4]], m: usize) -> Split {
     let renum = |i: u32| {
         if (i as usize) < m {
             2 * i
@@ -203,44 +211,85 @@ fn split_into_quads(
             i + m as u32
         }
     };
-    let mut edges: Vec<(u32, u32)> = Vec::with_capacity(elements.len() * 4);
+    // The coarse edges, numbered in (lower, higher) node order: each side listed under its
+    // lower node, then every node's few entries sorted and deduplicated (an interior side
+    // belongs to two elements). No global sort and no map.
+    let nn = nodes.len();
+    let mut start = vec![0u32; nn + 1];
     for e in elements {
         let c = crate::mesh::corners(e);
         for k in 0..c.len() {
             let (a, b) = (c[k], c[(k + 1) % c.len()]);
-            edges.push((a.min(b), a.max(b)));
+            start[a.min(b) as usize + 1] += 1;
         }
     }
-    edges.sort_unstable();
-    edges.dedup();
-    let mut out: Vec<DVec2> = vec![DVec2::ZERO; m + nodes.len()];
+    for i in 0..nn {
+        start[i + 1] += start[i];
+    }
+    let mut fill = start.clone();
+    let mut higher = vec![0u32; start[nn] as usize];
+    for e in elements {
+        let c = crate::mesh::corners(e);
+        for k in 0..c.len() {
+            let (a, b) = (c[k], c[(k + 1) % c.len()]);
+            let lo = a.min(b) as usize;
+            higher[fill[lo] as usize] = a.max(b);
+            fill[lo] += 1;
+        }
+    }
+    // After deduplication node i's edges are higher[start[i]..ends[i]].
+    let mut ends = vec![0u32; nn];
+    for i in 0..nn {
+        let (s, e) = (start[i] as usize, start[i + 1] as usize);
+        let list = &mut higher[s..e];
+        list.sort_unstable();
+        let mut w = s;
+        for r in s..e {
+            if r == s || higher[r] != higher[w - 1] {
+                higher[w] = higher[r];
+                w += 1;
+            }
+        }
+        ends[i] = w as u32;
+    }
+    let mut out: Vec<DVec2> = vec![DVec2::ZERO; m + nn];
     for (i, p) in nodes.iter().enumerate() {
         out[renum(i as u32) as usize] = *p;
     }
-    let mut mid = vec![0u32; edges.len()];
-    for (j, &(a, b)) in edges.iter().enumerate() {
-        let (au, bu) = (a as usize, b as usize);
-        let boundary = bu < m && (au + 1 == bu || (au == 0 && bu == m - 1));
-        let p = 0.5 * (nodes[au] + nodes[bu]);
-        mid[j] = if boundary {
-            // Edge (k, k + 1), or (m - 1, 0) for the last one.
-            let k = if au + 1 == bu { au } else { bu };
-            out[2 * k + 1] = p;
-            (2 * k + 1) as u32
-        } else {
-            out.push(p);
-            (out.len() - 1) as u32
-        };
+    // The midpoint node of every coarse edge, parallel to `higher`, and the two fine edges
+    // each coarse edge becomes.
+    let mut mid = vec![0u32; higher.len()];
+    let mut edges: Vec<(u32, u32)> = Vec::with_capacity(4 * higher.len());
+    for a in 0..nn {
+        for r in start[a] as usize..ends[a] as usize {
+            let (au, bu) = (a, higher[r] as usize);
+            let boundary = bu < m && (au + 1 == bu || (au == 0 && bu == m - 1));
+            let p = 0.5 * (nodes[au] + nodes[bu]);
+            mid[r] = if boundary {
+                // Edge (k, k + 1), or (m - 1, 0) for the last one.
+                let k = if au + 1 == bu { au } else { bu };
+                out[2 * k + 1] = p;
+                (2 * k + 1) as u32
+            } else {
+                out.push(p);
+                (out.len() - 1) as u32
+            };
+            edges.push((renum(au as u32), mid[r]));
+            edges.push((mid[r], renum(bu as u32)));
+        }
     }
     let mid_of = |a: u32, b: u32| {
-        let j = edges
-            .binary_search(&(a.min(b), a.max(b)))
+        let lo = a.min(b) as usize;
+        let r = (start[lo]..ends[lo])
+            .find(|&r| higher[r as usize] == a.max(b))
             .expect("every element edge is listed");
-        mid[j]
+        mid[r as usize]
     };
     let mut split = Vec::with_capacity(elements.len() * 4);
     let mut parent = Vec::with_capacity(elements.len() * 4);
+    let mut children = Vec::with_capacity(elements.len() + 1);
     for (pe, e) in elements.iter().enumerate() {
+        children.push(split.len() as u32);
         let c = crate::mesh::corners(e);
         let n = c.len();
         let centre = c.iter().map(|&k| nodes[k as usize]).sum::<DVec2>() / n as f64;
@@ -248,11 +297,30 @@ fn split_into_quads(
         let g = (out.len() - 1) as u32;
         for k in 0..n {
             let (prev, cur, next) = (c[(k + n - 1) % n], c[k], c[(k + 1) % n]);
-            split.push([renum(cur), mid_of(cur, next), g, mid_of(prev, cur)]);
+            let ahead = mid_of(cur, next);
+            split.push([renum(cur), ahead, g, mid_of(prev, cur)]);
             parent.push(pe as u32);
+            edges.push((ahead, g));
         }
     }
-    (out, split, parent)
+    children.push(split.len() as u32);
+    Split {
+        nodes: out,
+        elements: split,
+        parent,
+        children,
+        edges,
+    }
+}
+
+/// The split mesh, each piece's parent element, where each parent's pieces start, and
+/// every edge of the split mesh once.
+struct Split {
+    nodes: Vec<DVec2>,
+    elements: Vec<[u32; 4]>,
+    parent: Vec<u32>,
+    children: Vec<u32>,
+    edges: Vec<(u32, u32)>,
 }
 
 /// The indices of the host points the coarse loop keeps, in loop order: every corner (a
@@ -513,9 +581,15 @@ fn interior_points(outer: &[DVec2], h: f64) -> Vec<DVec2> {
     accepted
 }
 
+/// No neighbour across a side (it is the outer loop).
+const NO_TRIANGLE: u32 = u32::MAX;
+
 /// The triangles of the CDT inside the outer loop, counter-clockwise, as vertex indices:
-/// faces reachable from the outside without crossing a constraint edge are outside.
-fn inside_triangles(cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>) -> Vec<[u32; 3]> {
+/// faces reachable from the outside without crossing a constraint edge are outside. With
+/// them, for each side k (from vertex k to vertex k + 1) the inside triangle across it, or
+/// [`NO_TRIANGLE`], read from the triangulation's own adjacency.
+type Triangles = (Vec<[u32; 3]>, Vec<[u32; 3]>);
+fn inside_triangles(cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>) -> Triangles {
     let nf = cdt.num_all_faces();
     let mut outside = vec![false; nf];
     let mut stack: Vec<usize> = Vec::new();
@@ -547,38 +621,57 @@ fn inside_triangles(cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>) -> Vec<
             }
         }
     }
-    faces
-        .iter()
-        .filter(|f| !outside[f.fix().index()])
-        .map(|f| f.vertices().map(|v| v.fix().index() as u32))
-        .collect()
+    // Our index of every inside face, in the triangulation's face order.
+    let mut ours = vec![NO_TRIANGLE; nf];
+    let mut tris = Vec::with_capacity(faces.len());
+    for f in &faces {
+        if !outside[f.fix().index()] {
+            ours[f.fix().index()] = tris.len() as u32;
+            tris.push(f.vertices().map(|v| v.fix().index() as u32));
+        }
+    }
+    let mut adjacent = vec![[NO_TRIANGLE; 3]; tris.len()];
+    for f in &faces {
+        let t = ours[f.fix().index()];
+        if t == NO_TRIANGLE {
+            continue;
+        }
+        let tri = tris[t as usize];
+        for e in f.adjacent_edges() {
+            let from = e.from().fix().index() as u32;
+            if let Some(k) = tri.iter().position(|&v| v == from) {
+                adjacent[t as usize][k] = e
+                    .rev()
+                    .face()
+                    .as_inner()
+                    .map_or(NO_TRIANGLE, |g| ours[g.fix().index()]);
+            }
+        }
+    }
+    (tris, adjacent)
 }
 
 /// Greedy pairing of edge-adjacent triangles into strictly convex quads, best smallest
 /// corner sine first, ties broken by triangle indices; unpaired triangles stay triangles.
-fn pair_triangles(tris: &[[u32; 3]], pos: &[DVec2]) -> Vec<[u32; 4]> {
-    let mut edge_owner: Vec<(u32, u32, u32, u8)> = Vec::with_capacity(tris.len() * 3);
+fn pair_triangles(tris: &[[u32; 3]], adjacent: &[[u32; 3]], pos: &[DVec2]) -> Vec<[u32; 4]> {
+    let mut cands: Vec<(f64, u32, u32, [u32; 4])> = Vec::new();
     for (t, tri) in tris.iter().enumerate() {
         for k in 0..3 {
-            let (a, b) = (tri[k], tri[(k + 1) % 3]);
-            edge_owner.push((a.min(b), a.max(b), t as u32, k as u8));
-        }
-    }
-    edge_owner.sort_unstable();
-    let mut cands: Vec<(f64, u32, u32, [u32; 4])> = Vec::new();
-    for w in edge_owner.windows(2) {
-        let (x, y) = (w[0], w[1]);
-        if (x.0, x.1) != (y.0, y.1) {
-            continue;
-        }
-        let (t, k) = (x.2 as usize, x.3 as usize);
-        let (u, l) = (y.2 as usize, y.3 as usize);
-        let (a, b, c) = (tris[t][k], tris[t][(k + 1) % 3], tris[t][(k + 2) % 3]);
-        let d = tris[u][(l + 2) % 3];
-        let quad = [a, d, b, c];
-        if let Some(q) = quad_quality(&quad, pos) {
-            if q >= MIN_QUAD_SINE {
-                cands.push((q, x.2.min(y.2), x.2.max(y.2), quad));
+            let u = adjacent[t][k];
+            if u == NO_TRIANGLE || (u as usize) <= t {
+                continue;
+            }
+            // Side k of t runs a -> b; u has it as b -> a, and d opposite.
+            let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
+            let other = &tris[u as usize];
+            let Some(l) = other.iter().position(|&v| v == b) else {
+                continue;
+            };
+            let quad = [a, other[(l + 2) % 3], b, c];
+            if let Some(q) = quad_quality(&quad, pos) {
+                if q >= MIN_QUAD_SINE {
+                    cands.push((q, t as u32, u, quad));
+                }
             }
         }
     }
@@ -600,6 +693,7 @@ fn pair_triangles(tris: &[[u32; 3]], pos: &[DVec2]) -> Vec<[u32; 4]> {
     }
     out
 }
+
 /// Smallest corner sine of a quad, or `None` when it is not strictly convex (exact test).
 fn quad_quality(q: &[u32; 4], pos: &[DVec2]) -> Option<f64> {
     let p = q.map(|k| pos[k as usize]);

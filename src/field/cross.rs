@@ -1,10 +1,10 @@
 //! Steps 1-9 of Algorithm I put together: the ground-truth cross field of a face's outer
 //! loop, sampled at points and averaged over boxes.
 
-use super::background::background_mesh;
+use super::background::{background_mesh, Background};
 use super::frame::{cross_of_direction, loop_tangent_crosses, nodal_average};
 use super::locate::{shape_weights, BoxBins, ElementLocator};
-use super::smooth::screened_smooth;
+use super::smooth::{screened_smooth_on, TOLERANCE};
 use crate::error::Result;
 use crate::mesh::{corners, Mesh};
 use glam::DVec2;
@@ -39,28 +39,34 @@ pub struct BoxSample {
     pub samples: usize,
 }
 
+/// The smoothing's data: every node's ground-truth cross (its elements' frames averaged),
+/// and on the boundary nodes, marked fixed, the boundary's own cross instead, which any
+/// mesh that conforms to the loop has along it (Dirichlet data).
+pub(crate) fn dirichlet_data(outer: &[DVec2], bg: &Background) -> (Vec<DVec2>, Vec<bool>) {
+    let mesh = &bg.mesh;
+    let mut data = nodal_average(mesh, &bg.frames);
+    let tangents = loop_tangent_crosses(outer);
+    let m = bg.kept.len();
+    for (k, &host) in bg.kept.iter().enumerate() {
+        data[2 * k] = tangents[host as usize];
+        // A chord midpoint has the chord's own cross.
+        data[2 * k + 1] = cross_of_direction(mesh.nodes[2 * ((k + 1) % m)] - mesh.nodes[2 * k]);
+    }
+    let mut fixed = vec![false; mesh.nodes.len()];
+    for &node in &mesh.outer_nodes {
+        fixed[node as usize] = true;
+    }
+    (data, fixed)
+}
+
 impl CrossField {
     /// Builds the field of the outer loop `outer` (counter-clockwise, validated) at global
     /// element size `element_size`.
     pub fn build(outer: &[DVec2], element_size: f64) -> Result<CrossField> {
         let bg = background_mesh(outer, element_size)?;
+        let (data, fixed) = dirichlet_data(outer, &bg);
         let mesh = bg.mesh;
-        let ground_truth = nodal_average(&mesh, &bg.frames);
-        let mut data = ground_truth;
-        let mut fixed = vec![false; mesh.nodes.len()];
-        // Dirichlet data: the boundary's own cross, which any mesh that conforms to the
-        // loop has along it.
-        let tangents = loop_tangent_crosses(outer);
-        let m = bg.kept.len();
-        for (k, &host) in bg.kept.iter().enumerate() {
-            data[2 * k] = tangents[host as usize];
-            // A chord midpoint has the chord's own cross.
-            data[2 * k + 1] = cross_of_direction(mesh.nodes[2 * ((k + 1) % m)] - mesh.nodes[2 * k]);
-        }
-        for &node in &mesh.outer_nodes {
-            fixed[node as usize] = true;
-        }
-        let s = screened_smooth(&mesh, &data, &fixed);
+        let s = screened_smooth_on(&mesh.nodes, &bg.edges, &data, &fixed, TOLERANCE);
         let nodal = s
             .values
             .into_iter()
@@ -73,7 +79,7 @@ impl CrossField {
                 }
             })
             .collect();
-        let locator = ElementLocator::new(&mesh);
+        let locator = ElementLocator::grouped(&mesh, &bg.children);
         let m = mesh.outer_nodes.len();
         let boxes: Vec<(DVec2, DVec2)> = (0..m)
             .map(|k| {

@@ -49,8 +49,8 @@ impl BoxBins {
             .max((ext.x * ext.y / cap).sqrt())
             .max(ext.max_element() / cap)
             .max(f64::MIN_POSITIVE);
-        let nx = ((ext.x / cell).floor() as usize + 1).max(1);
-        let ny = ((ext.y / cell).floor() as usize + 1).max(1);
+        let nx = ((ext.x / cell) as usize + 1).max(1);
+        let ny = ((ext.y / cell) as usize + 1).max(1);
         let mut bins = BoxBins {
             cell,
             origin: lo,
@@ -102,7 +102,9 @@ impl BoxBins {
         {
             return None;
         }
-        let clamp = |v: f64, n: usize| (v.floor().max(0.0) as usize).min(n - 1);
+        // Truncation is the floor once negatives are clamped to 0, and much cheaper than
+        // `floor` (a library call on baseline x86-64), which every query paid.
+        let clamp = |v: f64, n: usize| (v.max(0.0) as usize).min(n - 1);
         Some([
             clamp(a.x, self.nx),
             clamp(b.x, self.nx),
@@ -142,27 +144,42 @@ impl BoxBins {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ElementLocator {
     bins: BoxBins,
+    /// Bin entry g stands for elements `groups[g]..groups[g + 1]`; empty when every
+    /// element is binned alone.
+    groups: Vec<u32>,
 }
 
 impl ElementLocator {
     /// Bins every element of `mesh`.
     pub fn new(mesh: &Mesh) -> ElementLocator {
-        let boxes: Vec<(DVec2, DVec2)> = mesh
-            .elements
-            .iter()
-            .map(|e| {
-                let c = crate::mesh::corners(e);
-                let first = mesh.nodes[c[0] as usize];
-                c[1..].iter().fold((first, first), |(lo, hi), &k| {
-                    let p = mesh.nodes[k as usize];
-                    (lo.min(p), hi.max(p))
-                })
+        let boxes: Vec<(DVec2, DVec2)> = (0..mesh.elements.len())
+            .map(|e| element_box(mesh, e))
+            .collect();
+        ElementLocator {
+            bins: BoxBins::build(&boxes, typical_size(&boxes)),
+            groups: Vec::new(),
+        }
+    }
+
+    /// Bins runs of consecutive elements together: run g is elements
+    /// `groups[g]..groups[g + 1]` (ascending, the last entry the element count), binned by
+    /// the union of their boxes. The background mesh bins each coarse element's pieces as
+    /// one, a quarter of the entries to build; [`ElementLocator::locate`] answers exactly
+    /// as with every element binned alone, since a point inside a piece is inside the
+    /// union of the boxes.
+    pub fn grouped(mesh: &Mesh, groups: &[u32]) -> ElementLocator {
+        let boxes: Vec<(DVec2, DVec2)> = groups
+            .windows(2)
+            .map(|w| {
+                (w[0] as usize..w[1] as usize)
+                    .map(|e| element_box(mesh, e))
+                    .reduce(|(a, b), (c, d)| (a.min(c), b.max(d)))
+                    .unwrap_or((DVec2::ZERO, DVec2::ZERO))
             })
             .collect();
-        let sum: f64 = boxes.iter().map(|(a, b)| (*b - *a).max_element()).sum();
-        let typical = sum / boxes.len().max(1) as f64;
         ElementLocator {
-            bins: BoxBins::build(&boxes, typical),
+            bins: BoxBins::build(&boxes, typical_size(&boxes)),
+            groups: groups.to_vec(),
         }
     }
 
@@ -172,30 +189,66 @@ impl ElementLocator {
         if !p.is_finite() {
             return None;
         }
-        self.bins
-            .at(p)
-            .iter()
-            .map(|&e| e as usize)
-            .find(|&e| element_holds(mesh, e, p))
+        let found = |e: usize| element_holds(mesh, e, p);
+        if self.groups.is_empty() {
+            return self
+                .bins
+                .at(p)
+                .iter()
+                .map(|&e| e as usize)
+                .find(|&e| found(e));
+        }
+        // Groups are runs of ascending elements and the cell lists them in ascending order,
+        // so the first hit is the lowest element holding p, as when binned alone.
+        self.bins.at(p).iter().find_map(|&g| {
+            let (a, b) = (self.groups[g as usize], self.groups[g as usize + 1]);
+            (a as usize..b as usize).find(|&e| found(e))
+        })
     }
+}
+
+/// The bounding box of element `e`.
+fn element_box(mesh: &Mesh, e: usize) -> (DVec2, DVec2) {
+    let c = crate::mesh::corners(&mesh.elements[e]);
+    let first = mesh.nodes[c[0] as usize];
+    c[1..].iter().fold((first, first), |(lo, hi), &k| {
+        let p = mesh.nodes[k as usize];
+        (lo.min(p), hi.max(p))
+    })
+}
+
+/// The mean largest side of the boxes: the locator's cell size.
+fn typical_size(boxes: &[(DVec2, DVec2)]) -> f64 {
+    let sum: f64 = boxes.iter().map(|(a, b)| (*b - *a).max_element()).sum();
+    sum / boxes.len().max(1) as f64
+}
+
+/// The corners of element `e`, and how many there are (3 or 4).
+fn element_corners(mesh: &Mesh, e: usize) -> ([DVec2; 4], usize) {
+    let el = &mesh.elements[e];
+    let n = corner_count(el);
+    let mut c = [DVec2::ZERO; 4];
+    for (k, p) in c.iter_mut().enumerate().take(n) {
+        *p = mesh.nodes[el[k] as usize];
+    }
+    (c, n)
 }
 
 /// Exact test: `p` is inside or on the boundary of the (convex, counter-clockwise) element.
 pub fn element_holds(mesh: &Mesh, e: usize, p: DVec2) -> bool {
-    let c: Vec<DVec2> = mesh.element_uv(e).collect();
-    (0..c.len()).all(|k| orient(c[k], c[(k + 1) % c.len()], p) >= 0)
+    let (c, n) = element_corners(mesh, e);
+    (0..n).all(|k| orient(c[k], c[(k + 1) % n], p) >= 0)
 }
 
 /// Interpolation weights of the element's corners at `p` (which it holds): linear shape
 /// functions on a triangle, bilinear on a quad at the natural coordinates found by
 /// [`inverse_bilinear`]. The weights sum to 1 (paper-notes item 4: no factor 1/4).
 pub fn shape_weights(mesh: &Mesh, e: usize, p: DVec2) -> [f64; 4] {
-    let c: Vec<DVec2> = mesh.element_uv(e).collect();
-    if corner_count(&mesh.elements[e]) == 3 {
-        let b = barycentric(c[0], c[1], c[2], p);
+    let (q, n) = element_corners(mesh, e);
+    if n == 3 {
+        let b = barycentric(q[0], q[1], q[2], p);
         return [b[0], b[1], b[2], 0.0];
     }
-    let q = [c[0], c[1], c[2], c[3]];
     match inverse_bilinear(q, p) {
         Some((xi, eta)) => bilinear(xi, eta),
         None => {
@@ -264,6 +317,38 @@ pub fn inverse_bilinear(q: [DVec2; 4], p: DVec2) -> Option<(f64, f64)> {
 mod tests {
     use super::*;
     use crate::mesh::NO_NODE;
+
+    #[test]
+    fn grouped_locator_answers_as_the_plain_one() {
+        // The background mesh bins each coarse element's pieces as one run; every query
+        // must find the same element as with every piece binned alone.
+        let outer = crate::field::tests::annulus_sector(100.0, 160.0, 120.0, 5.0);
+        let bg = crate::field::background::background_mesh(&outer, 5.0).unwrap();
+        let m = &bg.mesh;
+        let (plain, grouped) = (
+            ElementLocator::new(m),
+            ElementLocator::grouped(m, &bg.children),
+        );
+        let mut s = 0x2545f4914f6cdd1du64;
+        let mut rnd = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut inside = 0;
+        for _ in 0..4000 {
+            let p = DVec2::new(-90.0 + 260.0 * rnd(), -10.0 + 170.0 * rnd());
+            let e = plain.locate(m, p);
+            assert_eq!(grouped.locate(m, p), e, "{p}");
+            inside += e.is_some() as usize;
+        }
+        // Points on nodes and edge midpoints (shared by several pieces) too.
+        for p in &m.nodes {
+            assert_eq!(grouped.locate(m, *p), plain.locate(m, *p), "{p}");
+        }
+        assert!(inside > 1000, "{inside} of 4000 inside");
+    }
 
     #[test]
     fn newton_inverts_a_skewed_quad() {

@@ -12,7 +12,9 @@ use glam::DVec2;
 /// O(n log n) for the sort, O(n) after it.
 pub fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
     let mut pts: Vec<DVec2> = points.to_vec();
-    pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    // Unstable is enough: points that compare equal are bit for bit equal, and dedup
+    // keeps one of them. (The stable sort cost half the MOBB of a 150-point loop.)
+    pts.sort_unstable_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     pts.dedup();
     if pts.len() < 3 {
         return pts;

@@ -27,6 +27,17 @@ fn within_box(a: DVec2, b: DVec2, p: DVec2) -> bool {
 
 /// Whether the closed segments [a, b] and [c, d] share at least one point (exact).
 pub fn segments_intersect(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
+    // Closed segments with disjoint bounding boxes share no point: most pairs a grid
+    // proposes end here, before four exact orientations. Written as plain comparisons so
+    // that a NaN (false) goes on to the exact test as before.
+    let below = |p: f64, q: f64, r: f64, s: f64| p < r && p < s && q < r && q < s;
+    if below(a.x, b.x, c.x, d.x)
+        || below(c.x, d.x, a.x, b.x)
+        || below(a.y, b.y, c.y, d.y)
+        || below(c.y, d.y, a.y, b.y)
+    {
+        return false;
+    }
     let o1 = orient(a, b, c);
     let o2 = orient(a, b, d);
     let o3 = orient(c, d, a);
