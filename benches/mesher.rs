@@ -14,10 +14,12 @@ mod face_json;
 #[path = "../tests/common/mesh_figures.rs"]
 mod mesh_figures;
 
+use boximprint::field::face_direction;
 use boximprint::io::svg::{colour, Style, SvgCanvas};
 use boximprint::mesh::check::check_mesh;
 use boximprint::mesh::{mesh_domain, Direction, Domain, Mesh, MeshOutcome, MeshParams};
 use boximprint::quality::{element_failures, Thresholds};
+use boximprint::Options;
 use glam::DVec2;
 use mesh_figures::{figures, Figures};
 use std::path::Path;
@@ -173,7 +175,9 @@ fn main() {
     println!("# boximprint quad-dominant mesher, {REPEAT} runs per face (median times in ms)");
     println!("# columns: failed elements (crate::quality, Table I defaults): min_length, max_edge, any angle");
     println!("# criterion, any criterion at all;");
-    println!("# irr% irregular interior nodes, alM/al95 quad-edge deviation from the face axis (deg, mean / 95th pct),");
+    println!("# irr% irregular interior nodes, alM/al95 quad-edge deviation (deg, mean / 95th pct, modulo 90) from");
+    println!("# the local cross field at each quad's centroid on faces the cross field orients (auto method:");
+    println!("# c_arcstrip, nx_piattello_face11), from the face axis (crash direction, else u) on the others;");
     println!("# cond eq. 18 condition number, touch = triangle pairs sharing an edge");
     header();
     let mut total = Figures::default();
@@ -197,7 +201,12 @@ fn main() {
             println!("{:<30} INVALID MESH: {d}", face.name);
             continue;
         }
-        let f = figures(&out.mesh, &|_| axis);
+        // The alignment reference: the local cross field at each quad's centroid on faces
+        // the cross field orients (auto method), the face axis otherwise.
+        let flow = face_direction(&face, &Options::default()).ok();
+        let field_flow = flow.as_ref().filter(|d| d.field().is_some());
+        let reference = |p: DVec2| field_flow.map_or(axis, |d| d.flow_angle_at(p));
+        let f = figures(&out.mesh, &reference);
         let short: String = path
             .file_stem()
             .unwrap()
@@ -223,7 +232,7 @@ fn main() {
                 let tmp = std::env::temp_dir().join(format!("bxi-gmsh-{short}-{algo}.json"));
                 match gmsh(&path, algo, &tmp) {
                     Some((m, secs)) => {
-                        let g = figures(&m, &|_| axis);
+                        let g = figures(&m, &reference);
                         let tag = if algo == "blossom-fdq" {
                             "  gmsh fdq"
                         } else {

@@ -1,5 +1,5 @@
 /* Every bxi_options call: each setter accepts its range and refuses NaN, infinities and
- * out-of-range values; NULL, freed and mistyped handles. */
+ * out-of-range values; NULL, freed and mistyped handles; the forced direction methods. */
 #include "boximprint.h"
 
 #include "check.h"
@@ -7,6 +7,62 @@
 #include <math.h>
 
 typedef bxi_status (*setter)(bxi_options *, double);
+
+/* Meshes `face` with the direction method forced to `method` and reads which method
+ * oriented it. Returns 0 (and fails the test) when the mesh is refused. */
+static int forced_direction(const bxi_face *face, bxi_options *options, uint32_t method,
+                            bxi_direction_report *d) {
+    bxi_mesh *mesh = NULL;
+    CHECK_OK(bxi_options_set_direction_method(options, method));
+    CHECK_OK(bxi_mesh_face(face, options, &mesh));
+    if (mesh == NULL) {
+        return 0;
+    }
+    CHECK_OK(bxi_mesh_direction(mesh, d));
+    bxi_mesh_free(mesh);
+    return 1;
+}
+
+/* The option forces the method, whatever the face would get by default: a 100 x 40
+ * rectangle with a crash direction (1, 2) is oriented by the crash direction under AUTO
+ * (63.43 degrees), by its MOBB (0 degrees) under MOBB, by the parameter axes under UV, and
+ * by a cross field (no face angle, a background mesh) under CROSS_FIELD. */
+static void test_forced_direction_methods(void) {
+    static const double rect[] = {0, 0, 100, 0, 100, 40, 0, 40};
+    bxi_face *face = NULL;
+    bxi_options *options = NULL;
+    bxi_direction_report d;
+    const double user = atan2(2.0, 1.0) * 180.0 / 3.14159265358979323846;
+
+    CHECK_OK(bxi_face_new(5.0, &face));
+    CHECK_OK(bxi_face_set_outer_loop(face, rect, 4));
+    CHECK_OK(bxi_face_set_crash_direction(face, 1.0, 2.0));
+    CHECK_OK(bxi_options_new(&options));
+    if (forced_direction(face, options, BXI_DIRECTION_METHOD_AUTO, &d)) {
+        CHECK(d.method == BXI_DIRECTION_SOURCE_USER);
+        CHECK(d.has_angle && fabs(d.angle_deg - user) < 1e-9);
+        CHECK(d.background_elements == 0);
+    }
+    if (forced_direction(face, options, BXI_DIRECTION_METHOD_MOBB, &d)) {
+        CHECK(d.method == BXI_DIRECTION_SOURCE_MOBB);
+        CHECK(d.has_angle && fabs(d.angle_deg) < 1e-9);
+        CHECK(d.has_area_ratio && fabs(d.area_ratio - 1.0) < 1e-9 && d.mobb_trusted);
+    }
+    if (forced_direction(face, options, BXI_DIRECTION_METHOD_UV, &d)) {
+        CHECK(d.method == BXI_DIRECTION_SOURCE_UV);
+        CHECK(d.has_angle && d.angle_deg == 0.0);
+        CHECK(d.background_elements == 0);
+    }
+    if (forced_direction(face, options, BXI_DIRECTION_METHOD_CROSS_FIELD, &d)) {
+        CHECK(d.method == BXI_DIRECTION_SOURCE_CROSS_FIELD);
+        CHECK(!d.has_angle);
+        CHECK(d.background_elements > 0);
+        /* The MOBB is still measured and reported. */
+        CHECK(d.has_mobb_angle && d.mobb_trusted);
+    }
+    bxi_options_free(options);
+    bxi_face_free(face);
+}
 
 struct case_ {
     const char *name;
@@ -91,5 +147,6 @@ int main(void) {
     CHECK_MESSAGE("bxi_options_free");
     CHECK_MESSAGE("already freed");
     CHECK(local == 0);
+    test_forced_direction_methods();
     return check_report("test_options");
 }

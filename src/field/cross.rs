@@ -147,6 +147,16 @@ impl CrossField {
         )
     }
 
+    /// The angle of the field's cross at `p`, in radians in (-pi/4, pi/4] (a cross is the
+    /// same turned by 90 degrees): [`CrossField::sample`] read as an angle. `None` where
+    /// the field has no sample (outside the face) or vanishes (a singularity, where no
+    /// direction is preferred).
+    pub fn angle_at(&self, p: DVec2) -> Option<f64> {
+        self.sample(p)
+            .filter(|c| c.length_squared() > 0.0)
+            .map(super::frame::angle_of_cross)
+    }
+
     /// Steps 6-9: the field at the four corners and the centre of the axis-aligned box of
     /// half side `half_side` around `center`, averaged in 4-theta form. Samples outside the
     /// background mesh (a corner beyond the outer loop) are left out.

@@ -87,6 +87,18 @@ impl FaceDirection {
         self.field.as_ref()
     }
 
+    /// The mesh-flow angle at `p`, in radians (modulo 90 degrees): for a face oriented by
+    /// the cross field, the local cross ([`CrossField::angle_at`]), and the parameter axes
+    /// (0) where the field has none; otherwise the face axis of `report.angle_deg`. This is
+    /// the reference the meshes are measured against (the mesher bench's alignment
+    /// columns) and the direction the pipeline steers the residual mesher by.
+    pub fn flow_angle_at(&self, p: DVec2) -> f64 {
+        match &self.field {
+            Some(field) => field.angle_at(p).unwrap_or(0.0),
+            None => self.report.angle_deg.unwrap_or(0.0).to_radians(),
+        }
+    }
+
     /// The turn of the box of half side `half_side` centred at `center`: the face axis, or
     /// for the cross field the smallest rotation onto the four-corner-and-centre average
     /// (atan2, modulo 90: paper-notes items 6-7). A box whose samples give no usable cross

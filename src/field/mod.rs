@@ -24,8 +24,21 @@
 //!   axes** (`uv`). `Options::direction_method` can force any method.
 //!
 //! Angles follow the mesh format's `box.angle_deg`: from the u axis, counter-clockwise, in
-//! [0, 90) degrees, a box being a square. Degenerate MOBB inputs (collinear hull, ties,
-//! square boxes) have the answers documented in [`crate::geom::mobb`].
+//! [0, 90) degrees, a box being a square. Degenerate MOBB inputs have the answers
+//! documented in [`crate::geom::mobb`] and tested there
+//! (`degenerate_answers_are_the_documented_ones`: no point, one point, collinear points,
+//! a square, tied hull edges; `independent_of_loop_start_and_point_order`). A validated
+//! outer loop is never collinear (a zero-area loop is refused first), so only ties and
+//! squares reach [`face_direction`]. The forced methods are tested here
+//! (`crash_direction_overrides_and_forced_methods_win`) and from C through
+//! `bxi_options_set_direction_method` (c_tests/test_options.c).
+//!
+//! [`FaceDirection::flow_angle_at`] is the mesh-flow angle at a point (the local cross for
+//! a field-oriented face, else the face axis): what the pipeline steers the residual mesher
+//! by and what the mesher bench's alignment columns measure quads against.
+//!
+//! Cost: on the example faces the whole direction step (MOBB, background mesh, smoothing,
+//! locator) is about 3 % of `mesh_face` (benches/directions.rs, last table).
 //!
 //! [`svg::field_svg`] draws all of it.
 
@@ -209,6 +222,58 @@ pub(crate) mod tests {
                 assert!((0.0..90.0).contains(&b.angle_deg));
                 assert!(b.confidence.unwrap() > 0.9, "{b:?}");
             }
+        }
+    }
+
+    #[test]
+    fn sampled_field_follows_the_band_tangent_at_random_interior_points() {
+        // The band tangent at polar angle a is the cross at a: at random points of an
+        // annulus sector, near its sides too, the field's angle must be that within 3
+        // degrees (the tolerance), and flow_angle_at must say the same.
+        for turn in [0.0f64, 29.0] {
+            let r = DVec2::from_angle(turn.to_radians());
+            let mut f = Face::new(5.0);
+            f.outer = annulus_sector(120.0, 160.0, 120.0, 5.0)
+                .iter()
+                .map(|p| r.rotate(*p))
+                .collect();
+            let d = face_direction(&f, &Options::default()).unwrap();
+            let field = d.field().unwrap();
+            let mut s = 0x853c49e6748fea9bu64;
+            let mut rnd = || {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                (s >> 11) as f64 / (1u64 << 53) as f64
+            };
+            let mut worst = 0.0f64;
+            for _ in 0..500 {
+                // Uniform over the band, kept 0.5 Eg off its boundary.
+                let rad = 122.5 + 35.0 * rnd();
+                let a = (0.5 + 119.0 * rnd()).to_radians();
+                let p = r.rotate(rad * DVec2::from_angle(a));
+                let at = field.angle_at(p).expect("an interior point has a sample");
+                assert_eq!(d.flow_angle_at(p), at);
+                let dev = diff90(at.to_degrees(), a.to_degrees() + turn);
+                worst = worst.max(dev);
+                // Within 10 degrees of arc (about two background elements) of the straight
+                // ends, where the field turns from the corners' crosses, it reaches 3.0.
+                let near_end = a.to_degrees().min(120.0 - a.to_degrees()) < 10.0;
+                let bound = if near_end { 3.5 } else { 3.0 };
+                assert!(
+                    dev < bound,
+                    "turn {turn}, point {p}: field {at}, tangent {a}, {dev} degrees"
+                );
+            }
+            assert!(
+                worst > 0.0,
+                "the field is not exactly the tangent everywhere"
+            );
+            assert_eq!(
+                field.angle_at(DVec2::new(0.0, 0.0)),
+                None,
+                "outside the face"
+            );
         }
     }
 
