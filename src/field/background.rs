@@ -70,6 +70,9 @@ pub struct Background {
     pub children: Vec<u32>,
     /// Every edge of the mesh once (node pairs), for the smoothing.
     pub edges: Vec<(u32, u32)>,
+    /// The coarse loop's segments binned (segment k is boundary nodes 2k to 2k + 2), built
+    /// for marching the interior points and kept for the samples just outside the mesh.
+    pub(crate) boundary_bins: BoxBins,
     /// The element spacing (about half the coarse spacing the points were placed at).
     pub spacing: f64,
     /// The largest distance from a host outer-loop point to the coarse loop (the chords'
@@ -98,7 +101,9 @@ pub fn background_mesh(outer: &[DVec2], element_size: f64) -> Result<Background>
     let kept = coarse_loop(outer, h);
     let coarse: Vec<DVec2> = kept.iter().map(|&i| outer[i as usize]).collect();
     let reach = chord_reach(outer, &kept);
-    let interior = interior_points(&coarse, h);
+    let index = SegmentIndex::new(&coarse, 0.5 * h);
+    let interior = interior_points(&coarse, h, &index);
+    let boundary_bins = index.bins;
     let m = coarse.len();
     let mut vertices: Vec<Point2<f64>> = coarse.iter().map(|p| Point2::new(p.x, p.y)).collect();
     vertices.extend(interior.iter().map(|p| Point2::new(p.x, p.y)));
@@ -190,6 +195,7 @@ pub fn background_mesh(outer: &[DVec2], element_size: f64) -> Result<Background>
         frames,
         children,
         edges,
+        boundary_bins,
         spacing: 0.5 * h,
         reach,
     })
@@ -491,9 +497,8 @@ fn point_segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
 
 /// Interior points in layers marched inward from seeds spaced `h` along the loop, every
 /// seed one layer per round.
-fn interior_points(outer: &[DVec2], h: f64) -> Vec<DVec2> {
+fn interior_points(outer: &[DVec2], h: f64, index: &SegmentIndex) -> Vec<DVec2> {
     let n = outer.len();
-    let index = SegmentIndex::new(outer, 0.5 * h);
     let perimeter = crate::geom::polygon::perimeter(outer);
     let seeds = ((perimeter / h).round() as usize).max(1);
     let step = perimeter / seeds as f64;

@@ -25,7 +25,8 @@ pub struct CrossField {
     /// coarse loop and the host loop) take the field of the nearest boundary edge.
     pub reach: f64,
     locator: ElementLocator,
-    /// The background mesh's boundary edges binned, for the points within `reach` outside.
+    /// The coarse loop's segments binned (segment s is boundary edges 2s and 2s + 1), for
+    /// the points within `reach` outside.
     edges: BoxBins,
 }
 
@@ -80,14 +81,7 @@ impl CrossField {
             })
             .collect();
         let locator = ElementLocator::grouped(&mesh, &bg.children);
-        let m = mesh.outer_nodes.len();
-        let boxes: Vec<(DVec2, DVec2)> = (0..m)
-            .map(|k| {
-                let (a, b) = (mesh.nodes[k], mesh.nodes[(k + 1) % m]);
-                (a.min(b), a.max(b))
-            })
-            .collect();
-        let edges = BoxBins::build(&boxes, bg.spacing);
+        let edges = bg.boundary_bins;
         Ok(CrossField {
             mesh,
             nodal,
@@ -113,14 +107,18 @@ impl CrossField {
         let m = self.mesh.outer_nodes.len();
         let r = DVec2::splat(self.reach);
         let mut best: Option<(f64, usize, f64)> = None;
-        self.edges.any_in(p - r, p + r, |k| {
-            let (a, b) = (self.mesh.nodes[k], self.mesh.nodes[(k + 1) % m]);
-            let d = b - a;
-            let t = ((p - a).dot(d) / d.length_squared()).clamp(0.0, 1.0);
-            let dist = p.distance(a + t * d);
-            // Ties go to the lower edge index, whatever order the bins hold them in.
-            if dist <= self.reach && best.map_or(true, |(bd, bk, _)| (dist, k) < (bd, bk)) {
-                best = Some((dist, k, t));
+        self.edges.any_in(p - r, p + r, |s| {
+            // A coarse segment's box holds both of its halves', so no edge within reach is
+            // missed.
+            for k in [2 * s, 2 * s + 1] {
+                let (a, b) = (self.mesh.nodes[k], self.mesh.nodes[(k + 1) % m]);
+                let d = b - a;
+                let t = ((p - a).dot(d) / d.length_squared()).clamp(0.0, 1.0);
+                let dist = p.distance(a + t * d);
+                // Ties go to the lower edge index, whatever order the bins hold them in.
+                if dist <= self.reach && best.map_or(true, |(bd, bk, _)| (dist, k) < (bd, bk)) {
+                    best = Some((dist, k, t));
+                }
             }
             false
         });
