@@ -116,7 +116,7 @@ impl CrossField {
                 let t = ((p - a).dot(d) / d.length_squared()).clamp(0.0, 1.0);
                 let dist = p.distance(a + t * d);
                 // Ties go to the lower edge index, whatever order the bins hold them in.
-                if dist <= self.reach && best.map_or(true, |(bd, bk, _)| (dist, k) < (bd, bk)) {
+                if dist <= self.reach && best.is_none_or(|(bd, bk, _)| (dist, k) < (bd, bk)) {
                     best = Some((dist, k, t));
                 }
             }
