@@ -37,8 +37,10 @@
 //! a field-oriented face, else the face axis): what the pipeline steers the residual mesher
 //! by and what the mesher bench's alignment columns measure quads against.
 //!
-//! Cost: on the example faces the whole direction step (MOBB, background mesh, smoothing,
-//! locator) is about 3 % of `mesh_face` (benches/directions.rs, last table).
+//! Cost: on the two example faces the cross field orients, the whole direction step (MOBB,
+//! background mesh, smoothing, locator) is 2.8 % (c_arcstrip) and 3.2 %
+//! (nx_piattello_face11) of `mesh_face`'s instructions (callgrind); the wall-clock shares
+//! are in benches/directions.rs, last table, and move with the machine's load.
 //!
 //! [`svg::field_svg`] draws all of it.
 
