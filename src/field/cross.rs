@@ -1,10 +1,10 @@
 //! Steps 1-9 of Algorithm I put together: the ground-truth cross field of a face's outer
 //! loop, sampled at points and averaged over boxes.
 
-use super::background::background_mesh;
+use super::background::{background_mesh, Background};
 use super::frame::{cross_of_direction, loop_tangent_crosses, nodal_average};
 use super::locate::{shape_weights, BoxBins, ElementLocator};
-use super::smooth::screened_smooth;
+use super::smooth::{screened_smooth_on, TOLERANCE};
 use crate::error::Result;
 use crate::mesh::{corners, Mesh};
 use glam::DVec2;
@@ -25,7 +25,8 @@ pub struct CrossField {
     /// coarse loop and the host loop) take the field of the nearest boundary edge.
     pub reach: f64,
     locator: ElementLocator,
-    /// The background mesh's boundary edges binned, for the points within `reach` outside.
+    /// The coarse loop's segments binned (segment s is boundary edges 2s and 2s + 1), for
+    /// the points within `reach` outside.
     edges: BoxBins,
 }
 
@@ -39,28 +40,34 @@ pub struct BoxSample {
     pub samples: usize,
 }
 
+/// The smoothing's data: every node's ground-truth cross (its elements' frames averaged),
+/// and on the boundary nodes, marked fixed, the boundary's own cross instead, which any
+/// mesh that conforms to the loop has along it (Dirichlet data).
+pub(crate) fn dirichlet_data(outer: &[DVec2], bg: &Background) -> (Vec<DVec2>, Vec<bool>) {
+    let mesh = &bg.mesh;
+    let mut data = nodal_average(mesh, &bg.frames);
+    let tangents = loop_tangent_crosses(outer);
+    let m = bg.kept.len();
+    for (k, &host) in bg.kept.iter().enumerate() {
+        data[2 * k] = tangents[host as usize];
+        // A chord midpoint has the chord's own cross.
+        data[2 * k + 1] = cross_of_direction(mesh.nodes[2 * ((k + 1) % m)] - mesh.nodes[2 * k]);
+    }
+    let mut fixed = vec![false; mesh.nodes.len()];
+    for &node in &mesh.outer_nodes {
+        fixed[node as usize] = true;
+    }
+    (data, fixed)
+}
+
 impl CrossField {
     /// Builds the field of the outer loop `outer` (counter-clockwise, validated) at global
     /// element size `element_size`.
     pub fn build(outer: &[DVec2], element_size: f64) -> Result<CrossField> {
         let bg = background_mesh(outer, element_size)?;
+        let (data, fixed) = dirichlet_data(outer, &bg);
         let mesh = bg.mesh;
-        let ground_truth = nodal_average(&mesh, &bg.frames);
-        let mut data = ground_truth;
-        let mut fixed = vec![false; mesh.nodes.len()];
-        // Dirichlet data: the boundary's own cross, which any mesh that conforms to the
-        // loop has along it.
-        let tangents = loop_tangent_crosses(outer);
-        let m = bg.kept.len();
-        for (k, &host) in bg.kept.iter().enumerate() {
-            data[2 * k] = tangents[host as usize];
-            // A chord midpoint has the chord's own cross.
-            data[2 * k + 1] = cross_of_direction(mesh.nodes[2 * ((k + 1) % m)] - mesh.nodes[2 * k]);
-        }
-        for &node in &mesh.outer_nodes {
-            fixed[node as usize] = true;
-        }
-        let s = screened_smooth(&mesh, &data, &fixed);
+        let s = screened_smooth_on(&mesh.nodes, &bg.edges, &data, &fixed, TOLERANCE);
         let nodal = s
             .values
             .into_iter()
@@ -73,15 +80,8 @@ impl CrossField {
                 }
             })
             .collect();
-        let locator = ElementLocator::new(&mesh);
-        let m = mesh.outer_nodes.len();
-        let boxes: Vec<(DVec2, DVec2)> = (0..m)
-            .map(|k| {
-                let (a, b) = (mesh.nodes[k], mesh.nodes[(k + 1) % m]);
-                (a.min(b), a.max(b))
-            })
-            .collect();
-        let edges = BoxBins::build(&boxes, bg.spacing);
+        let locator = ElementLocator::grouped(&mesh, &bg.children);
+        let edges = bg.boundary_bins;
         Ok(CrossField {
             mesh,
             nodal,
@@ -107,14 +107,18 @@ impl CrossField {
         let m = self.mesh.outer_nodes.len();
         let r = DVec2::splat(self.reach);
         let mut best: Option<(f64, usize, f64)> = None;
-        self.edges.any_in(p - r, p + r, |k| {
-            let (a, b) = (self.mesh.nodes[k], self.mesh.nodes[(k + 1) % m]);
-            let d = b - a;
-            let t = ((p - a).dot(d) / d.length_squared()).clamp(0.0, 1.0);
-            let dist = p.distance(a + t * d);
-            // Ties go to the lower edge index, whatever order the bins hold them in.
-            if dist <= self.reach && best.map_or(true, |(bd, bk, _)| (dist, k) < (bd, bk)) {
-                best = Some((dist, k, t));
+        self.edges.any_in(p - r, p + r, |s| {
+            // A coarse segment's box holds both of its halves', so no edge within reach is
+            // missed.
+            for k in [2 * s, 2 * s + 1] {
+                let (a, b) = (self.mesh.nodes[k], self.mesh.nodes[(k + 1) % m]);
+                let d = b - a;
+                let t = ((p - a).dot(d) / d.length_squared()).clamp(0.0, 1.0);
+                let dist = p.distance(a + t * d);
+                // Ties go to the lower edge index, whatever order the bins hold them in.
+                if dist <= self.reach && best.is_none_or(|(bd, bk, _)| (dist, k) < (bd, bk)) {
+                    best = Some((dist, k, t));
+                }
             }
             false
         });
@@ -139,6 +143,16 @@ impl CrossField {
                 .map(|(&k, w)| w * self.nodal[k as usize])
                 .sum(),
         )
+    }
+
+    /// The angle of the field's cross at `p`, in radians in (-pi/4, pi/4] (a cross is the
+    /// same turned by 90 degrees): [`CrossField::sample`] read as an angle. `None` where
+    /// the field has no sample (outside the face) or vanishes (a singularity, where no
+    /// direction is preferred).
+    pub fn angle_at(&self, p: DVec2) -> Option<f64> {
+        self.sample(p)
+            .filter(|c| c.length_squared() > 0.0)
+            .map(super::frame::angle_of_cross)
     }
 
     /// Steps 6-9: the field at the four corners and the centre of the axis-aligned box of
