@@ -9,5 +9,6 @@ pub mod mobb;
 pub mod polygon;
 pub mod predicates;
 pub mod segment_grid;
+pub mod segment_sweep;
 
 pub use glam::{DVec2, DVec3};

@@ -1,8 +1,12 @@
-//! Finding intersecting segments among many loops in near-linear time. A uniform grid over
-//! segment bounding boxes replaces the all-pairs test, which would take hours on the
-//! 10-million-point loops hosts occasionally hand over.
+//! Finding intersecting segments among many loops in near-linear time. Whether any pair
+//! meets is decided by the sweep of `segment_sweep` (O(n log n) on any shape); only when one
+//! does, a uniform grid over segment bounding boxes finds the first meeting pair in input
+//! order, so the message names the same segments however the loops are laid out. The grid
+//! is bounded: on shapes where it would turn quadratic (long crowded segments) the sweep's
+//! own pair is reported instead.
 
 use super::predicates::{adjacent_segments_overlap, segments_intersect};
+use super::segment_sweep::any_intersection;
 use glam::DVec2;
 
 /// A segment of a closed loop: point `index` to point `index + 1` (cyclically) of loop `loop_index`.
@@ -12,10 +16,23 @@ pub struct SegmentRef {
     pub index: usize,
 }
 
-/// The first intersecting pair (in the order of `(loop, segment)`, so the answer never
-/// depends on the grid layout) among the segments of `loops`, ignoring the shared endpoint
-/// of consecutive segments of one loop. Loops must have at least 3 points.
+/// An intersecting pair among the segments of `loops`, ignoring the shared endpoint of
+/// consecutive segments of one loop: the first in the order of `(loop, segment)` when the
+/// grid can find it within its work bound (every face of the suite), otherwise the pair the
+/// sweep found. Either way the answer depends on the input alone. Loops must have at least
+/// 3 points, all finite.
 pub fn first_intersection(loops: &[&[DVec2]]) -> Option<(SegmentRef, SegmentRef)> {
+    let found = any_intersection(loops)?;
+    Some(first_by_grid(loops).unwrap_or(found))
+}
+
+/// Work the grid may do, per segment, before it gives up: bounding-box cells entered and
+/// pairs tested. Generous for any discretized curve (a few cells and pairs per segment).
+const GRID_WORK_PER_SEGMENT: usize = 64;
+
+/// The first intersecting pair by the grid, or None when the grid would exceed its work
+/// bound (then nothing is known from it).
+fn first_by_grid(loops: &[&[DVec2]]) -> Option<(SegmentRef, SegmentRef)> {
     let mut segs: Vec<(SegmentRef, DVec2, DVec2)> = Vec::new();
     for (li, pts) in loops.iter().enumerate() {
         let n = pts.len();
@@ -34,6 +51,7 @@ pub fn first_intersection(loops: &[&[DVec2]]) -> Option<(SegmentRef, SegmentRef)
     if n == 0 {
         return None;
     }
+    let budget = GRID_WORK_PER_SEGMENT * n + 4096;
     let mut lo = DVec2::splat(f64::INFINITY);
     let mut hi = DVec2::splat(f64::NEG_INFINITY);
     let mut total_len = 0.0;
@@ -64,6 +82,13 @@ pub fn first_intersection(loops: &[&[DVec2]]) -> Option<(SegmentRef, SegmentRef)
         .iter()
         .map(|(_, a, b)| (cell_of(a.min(*b)), cell_of(a.max(*b))))
         .collect();
+    let entries: usize = ranges
+        .iter()
+        .map(|&((x0, y0), (x1, y1))| (x1 - x0 + 1).saturating_mul(y1 - y0 + 1))
+        .fold(0, usize::saturating_add);
+    if entries > budget {
+        return None;
+    }
     for &((x0, y0), (x1, y1)) in &ranges {
         for y in y0..=y1 {
             for x in x0..=x1 {
@@ -101,6 +126,15 @@ pub fn first_intersection(loops: &[&[DVec2]]) -> Option<(SegmentRef, SegmentRef)
             None
         }
     };
+    let pairs: usize = (0..nx * ny)
+        .map(|c| {
+            let m = (counts[c + 1] - counts[c]) as usize;
+            m * m.saturating_sub(1) / 2
+        })
+        .fold(0, usize::saturating_add);
+    if pairs > budget {
+        return None;
+    }
     let mut best: Option<(usize, usize)> = None;
     for c in 0..nx * ny {
         let row = &items[counts[c] as usize..counts[c + 1] as usize];
