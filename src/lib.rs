@@ -26,6 +26,7 @@ pub mod field;
 pub mod geom;
 pub mod imprint;
 pub mod io;
+pub mod local_origin;
 pub mod mesh;
 pub mod options;
 pub mod pipeline;

@@ -100,6 +100,10 @@ pub fn mesh_face_on(
     options: &Options,
     surface: Option<&dyn SurfaceEval>,
 ) -> Result<FaceMesh> {
+    // A face far from the origin is meshed relative to a local origin (docs/limits.md).
+    if let Some(origin) = crate::local_origin::local_origin(face) {
+        return crate::local_origin::mesh_relative(face, options, surface, origin, mesh_face_on);
+    }
     let t_all = Instant::now();
     let mut timing = Timing::default();
     let eg = face.element_size;

@@ -187,9 +187,13 @@ fn cases() -> Vec<Case> {
         c("coordinates near 1e300", with(|f| scale(f, 1e300)), Fails(S::CoordinateOutOfRange, "outer loop point 1 has a coordinate beyond +-1e100")),
         c("coordinates near 1e-300", with(|f| scale(f, 1e-300)), Fails(S::ZeroAreaLoop, "too close together")),
         c("plate at 1e5 from the origin", with(|f| shift(f, 1e5)), Meshes(HoleStatus::Imprinted)),
-        // At 1e12 a double has 1.2e-4 of precision: the washer ring's nodes cannot be
-        // placed on the circle, and the checker refuses the assembled mesh.
-        c("plate at 1e12 from the origin", with(|f| shift(f, 1e12)), Fails(S::MeshingFailed, "the assembled mesh is not valid, refusing it")),
+        // Meshed relative to a local origin (src/local_origin.rs): at 1e12 a double has only
+        // 1.2e-4 of precision, too little to place washer rings in place.
+        c("plate at 1e12 from the origin", with(|f| shift(f, 1e12)), Meshes(HoleStatus::Imprinted)),
+        // At 1e15 the host's points are 0.125 apart at best; the hole still fits its circle.
+        c("plate at 1e15 from the origin", with(|f| shift(f, 1e15)), Meshes(HoleStatus::Imprinted)),
+        // At 1e16 (2 apart) the host's own points of the hole fall onto each other.
+        c("plate at 1e16 from the origin", with(|f| shift(f, 1e16)), Fails(S::RepeatedPoint, "hole 0 point 0 repeats the point before it")),
         // ---- loop shapes -----------------------------------------------------------------
         c("repeated point", with(|f| { let p = f.outer[4]; f.outer.insert(4, p) }), Fails(S::RepeatedPoint, "outer loop point 5 repeats the point before it")),
         c("closing point repeated", with(|f| { let p = f.outer[0]; f.outer.push(p) }), Fails(S::RepeatedPoint, "outer loop point 0 repeats")),
@@ -252,6 +256,64 @@ fn a_loop_of_ten_million_points_validates() {
     let t = Instant::now();
     f.validate(Options::default().circle_tolerance).unwrap();
     eprintln!("10 million point loop validated in {:?}", t.elapsed());
+}
+
+/// Far from the origin a face meshes as it does at the origin, up to the translation: the
+/// same elements on the same nodes, every node within a few units in the last place of the
+/// offset (the host's coordinates are rounded there) of the node at the origin moved there.
+#[test]
+fn far_offsets_mesh_like_the_origin_up_to_translation() {
+    let options = Options::default();
+    let at_origin = mesh_face(&plate(), &options).expect("the plate meshes");
+    for d in [1e6, 1e9, 1e12] {
+        let mut f = plate();
+        shift(&mut f, d);
+        let fm = mesh_face(&f, &options).unwrap_or_else(|e| panic!("offset {d}: {e}"));
+        check_mesh_with(&f, &fm.mesh, &fm.imprint.hole_boundaries)
+            .unwrap_or_else(|e| panic!("offset {d}: {e}"));
+        // The same elements on the same nodes; the mesher may list them in another order,
+        // and start an element at another of its corners.
+        let sorted = |m: &boximprint::Mesh| {
+            let mut all: Vec<[u32; 4]> = m
+                .elements
+                .iter()
+                .map(|e| {
+                    let n = if e[3] == u32::MAX { 3 } else { 4 };
+                    let first = (0..n).min_by_key(|&k| e[k]).unwrap();
+                    let mut c = *e;
+                    c[..n].rotate_left(first);
+                    c
+                })
+                .collect();
+            all.sort_unstable();
+            all
+        };
+        assert_eq!(sorted(&fm.mesh), sorted(&at_origin.mesh), "offset {d}");
+        assert_eq!(fm.mesh.nodes.len(), at_origin.mesh.nodes.len());
+        let dev = fm
+            .mesh
+            .nodes
+            .iter()
+            .zip(&at_origin.mesh.nodes)
+            .map(|(p, q)| (*p - DVec2::splat(d) - *q).abs().max_element())
+            .fold(0.0, f64::max);
+        // Two units in the last place of the offset (d * 2^-52 is one, within a factor 2):
+        // the host's own points already move by up to half of one.
+        let tolerance = 2.0 * d * f64::EPSILON;
+        eprintln!(
+            "offset {d:e}: nodes within {dev:.3e} of the origin's (tolerance {tolerance:.3e})"
+        );
+        assert!(dev <= tolerance, "offset {d}: {dev} > {tolerance}");
+        for (k, &n) in fm.mesh.outer_nodes.iter().enumerate() {
+            assert_eq!(
+                fm.mesh.nodes[n as usize].to_array().map(f64::to_bits),
+                f.outer[k].to_array().map(f64::to_bits)
+            );
+        }
+        assert!(fm.holes.iter().all(|h| h.status == HoleStatus::Imprinted));
+        let c = fm.holes[0].center.unwrap();
+        assert!((c[0] - d - 50.0).abs() <= tolerance && (c[1] - d - 25.0).abs() <= tolerance);
+    }
 }
 
 fn scale(f: &mut Face, s: f64) {

@@ -304,7 +304,10 @@ fn check_into(face: &Face, mesh: &Mesh, holes: &[HoleBoundary], s: &mut Sink) {
                 radius,
                 count,
             } => {
-                let tol = (1e-6 * radius).max(1e-9 * mesh.element_size);
+                // Far from the origin the nodes cannot sit closer to the circle than the
+                // coordinates' own spacing (1.2e-4 at 1e12): a few units in the last place.
+                let ulp = (center.abs().max_element() + radius) * f64::EPSILON;
+                let tol = (1e-6 * radius).max(1e-9 * mesh.element_size).max(8.0 * ulp);
                 let found = (0..loops.len()).find(|&li| {
                     !claimed[li]
                         && loops[li].len() == count
