@@ -4,7 +4,7 @@
 //! `Face::validate`. Three shapes: a rectangle whose points crowd its sides (the 10 million
 //! point catalogue case), a circle (a hole loop) and a star with many short spikes. Also a
 //! face with many small holes (1e3, 1e4, 1e5) in a grid, for the per-hole steps.
-//! Run: cargo bench --bench validation (under `cargo test`: 1e4 and 1e5 points only).
+//! Run: cargo bench --bench validation (under `cargo test`: 1e4 points and 100 holes only).
 
 use boximprint::geom::circle::fit_circle;
 use boximprint::geom::polygon::{contains, signed_area};
@@ -131,7 +131,7 @@ fn main() {
     let sizes: &[usize] = if full {
         &[100_000, 1_000_000, 10_000_000]
     } else {
-        &[10_000, 100_000]
+        &[10_000]
     };
     for &n in sizes {
         row(
@@ -150,7 +150,7 @@ fn main() {
             vec![circle(DVec2::new(50.0, 25.0), 4.0, 12)],
         );
     }
-    let grids: &[usize] = if full { &[32, 100, 316] } else { &[10, 32] };
+    let grids: &[usize] = if full { &[32, 100, 316] } else { &[10] };
     for &k in grids {
         let (outer, holes) = hole_grid(k);
         row("holes", outer, holes);

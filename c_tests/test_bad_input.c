@@ -1,6 +1,7 @@
 /* The C side of the bad-input catalogue (docs/limits.md): every validation status through
  * bxi_face_validate and bxi_mesh_face, NULL for every pointer argument, buffers of length
- * 0 and 1, and handles used after free. Each case checks its status and a piece of the
+ * 0 and 1, handles used after free, and the per-slot errors of a batch in which some faces
+ * fail. Each case checks its status and a piece of the
  * last error message; nothing may crash (this program also runs under memcheck). */
 #include "boximprint.h"
 
@@ -56,6 +57,130 @@ static const double crossing[] = {95, 20, 105, 20, 105, 30, 95, 30};
 static const double nan_point[] = {0, 0, 100, 0, NAN, 50, 0, 50};
 static const double inf_point[] = {0, 0, 100, 0, 100, INFINITY, 0, 50};
 static const double inner_hole[] = {49, 24, 51, 24, 51, 26, 49, 26};
+
+/* A plate face from `outer` (n points) with the bolt hole and its washer control. */
+static bxi_face *plate_face(const double *outer, size_t n) {
+    bxi_face *f = NULL;
+    size_t h;
+    CHECK_OK(bxi_face_new(5.0, &f));
+    CHECK_OK(bxi_face_set_outer_loop(f, outer, n));
+    CHECK_OK(bxi_face_add_hole(f, hole_uv, 12, &h));
+    CHECK_OK(bxi_face_add_washer_control(f, 2.0, 6.0, 8, 1, 2.5));
+    return f;
+}
+
+/* The message of slot k of the last batch, or "" when it cannot be read. */
+static const char *slot_message(size_t k) {
+    static char buf[1024];
+    size_t needed = 0;
+    if (bxi_last_batch_error_message(k, buf, sizeof buf, &needed) != BXI_STATUS_OK) {
+        strcpy(buf, "(unreadable)");
+    }
+    return buf;
+}
+
+/* ---- a batch of 6 faces, 3 failing: each failed slot has its own status, message and
+ * location, the one bxi_mesh_face gives for that face alone -------------------------------- */
+static void batch_slots(void) {
+    enum { N = 6 };
+    bxi_face *faces[N];
+    bxi_mesh *meshes[N];
+    bxi_status statuses[N];
+    const bxi_status expected[N] = {BXI_STATUS_OK, BXI_STATUS_CLOCKWISE_OUTER_LOOP,
+                                    BXI_STATUS_OK, BXI_STATUS_NON_FINITE_COORDINATE,
+                                    BXI_STATUS_INVALID_HANDLE, BXI_STATUS_OK};
+    char alone[N][1024];
+    bxi_location loc, alone_loc[N];
+    char small[4] = {'#', '#', '#', '#'};
+    size_t k, needed = 0;
+
+    faces[0] = plate_face(plate_uv, 40);
+    faces[1] = plate_face(clockwise, 4);
+    faces[2] = plate_face(plate_uv, 40);
+    faces[3] = plate_face(nan_point, 4);
+    CHECK_OK(bxi_face_new(5.0, &faces[4]));
+    bxi_face_free(faces[4]); /* a freed handle fails its own slot only */
+    faces[5] = plate_face(plate_uv, 40);
+
+    /* Each face alone: its status, message (after the function name) and location. */
+    for (k = 0; k < N; k++) {
+        bxi_mesh *m = NULL;
+        const char *msg;
+        CHECK_STATUS(bxi_mesh_face(faces[k], NULL, &m), expected[k]);
+        bxi_mesh_free(m);
+        msg = expected[k] == BXI_STATUS_OK ? "" : strchr(last_message(), ':');
+        strcpy(alone[k], msg ? msg : "(no message)");
+        alone_loc[k].loop_kind = BXI_LOOP_KIND_NONE;
+        if (expected[k] != BXI_STATUS_OK) {
+            CHECK_OK(bxi_last_error_location(&alone_loc[k]));
+        }
+    }
+
+    CHECK_STATUS(bxi_mesh_faces((const bxi_face *const *)faces, N, NULL, 2, NULL, NULL, meshes,
+                                statuses),
+                 BXI_STATUS_SOME_FACES_FAILED);
+    CHECK_MESSAGE("bxi_mesh_faces: 3 of 6 faces failed; the first, faces[1]: ");
+    for (k = 0; k < N; k++) {
+        const char *msg = slot_message(k);
+        CHECK(statuses[k] == expected[k]);
+        CHECK((meshes[k] != NULL) == (expected[k] == BXI_STATUS_OK));
+        if (expected[k] == BXI_STATUS_OK) {
+            CHECK(strcmp(msg, "") == 0);
+        } else if (k != 4) {
+            /* "bxi_mesh_faces: <what bxi_mesh_face said after its name>"; the freed handle's
+             * message names it faces[4] where bxi_mesh_face names it face. */
+            CHECK(strncmp(msg, "bxi_mesh_faces", 14) == 0 && strcmp(msg + 14, alone[k]) == 0);
+        }
+        if (check_failures) {
+            fprintf(stderr, "  slot %u: \"%s\", alone \"%s\"\n", (unsigned)k, msg, alone[k]);
+        }
+        CHECK_OK(bxi_last_batch_error_location(k, &loc));
+        CHECK(loc.loop_kind == alone_loc[k].loop_kind);
+        if (loc.loop_kind != BXI_LOOP_KIND_NONE) {
+            CHECK(loc.loop_index == alone_loc[k].loop_index &&
+                  loc.point_index == alone_loc[k].point_index);
+        }
+        bxi_mesh_free(meshes[k]);
+    }
+    CHECK(strstr(slot_message(1), "clockwise") != NULL);
+    CHECK(strstr(slot_message(3), "outer loop point 2 has a non-finite coordinate") != NULL);
+    CHECK(strstr(slot_message(4), "faces[4]") != NULL);
+    CHECK_OK(bxi_last_batch_error_location(3, &loc));
+    CHECK(loc.loop_kind == BXI_LOOP_KIND_OUTER && loc.point_index == 2);
+
+    /* The queries: size asked with buf_len 0, a short buffer writes nothing, a slot past
+     * the batch, NULL outputs; none of them changes the last error. */
+    CHECK_STATUS(bxi_last_batch_error_message(1, NULL, 0, &needed), BXI_STATUS_BUFFER_TOO_SMALL);
+    CHECK(needed == strlen(slot_message(1)) + 1);
+    CHECK_STATUS(bxi_last_batch_error_message(1, small, 4, &needed),
+                 BXI_STATUS_BUFFER_TOO_SMALL);
+    CHECK(small[0] == '#' && small[3] == '#');
+    CHECK_STATUS(bxi_last_batch_error_message(0, small, 1, &needed), BXI_STATUS_OK);
+    CHECK(small[0] == '\0' && needed == 1);
+    CHECK_STATUS(bxi_last_batch_error_message(N, small, 4, &needed),
+                 BXI_STATUS_INDEX_OUT_OF_RANGE);
+    CHECK_STATUS(bxi_last_batch_error_message(1, small, 4, NULL), BXI_STATUS_NULL_POINTER);
+    CHECK_STATUS(bxi_last_batch_error_location(N, &loc), BXI_STATUS_INDEX_OUT_OF_RANGE);
+    CHECK_STATUS(bxi_last_batch_error_location(1, NULL), BXI_STATUS_NULL_POINTER);
+    CHECK_MESSAGE("bxi_mesh_faces: 3 of 6 faces failed; the first, faces[1]: ");
+
+    /* A batch that fills nothing leaves no slots to read; a clean batch only empty ones. */
+    CHECK_STATUS(bxi_mesh_faces((const bxi_face *const *)faces, N, NULL, 0, NULL, NULL, NULL,
+                                statuses),
+                 BXI_STATUS_NULL_POINTER);
+    CHECK_STATUS(bxi_last_batch_error_location(0, &loc), BXI_STATUS_INDEX_OUT_OF_RANGE);
+    CHECK_OK(bxi_mesh_faces((const bxi_face *const *)&faces[5], 1, NULL, 1, NULL, NULL, meshes,
+                            statuses));
+    CHECK(strcmp(slot_message(0), "") == 0);
+    CHECK_STATUS(bxi_last_batch_error_location(1, &loc), BXI_STATUS_INDEX_OUT_OF_RANGE);
+    bxi_mesh_free(meshes[0]);
+
+    for (k = 0; k < N; k++) {
+        if (k != 4) {
+            bxi_face_free(faces[k]);
+        }
+    }
+}
 
 int main(int argc, char **argv) {
     const face_case cases[] = {
@@ -324,6 +449,8 @@ int main(int argc, char **argv) {
     CHECK_STATUS(bxi_options_set_direction_method(options, 77), BXI_STATUS_INVALID_ARGUMENT);
     CHECK_STATUS(bxi_options_set_washer_template(options, "TM_nonsense"),
                  BXI_STATUS_INVALID_TEMPLATE);
+
+    batch_slots();
 
     bxi_options_free(options);
     bxi_quality_free(quality);

@@ -660,8 +660,10 @@ extern "C" {
  * - `BXI_STATUS_SOME_FACES_FAILED`: every slot holds its face's outcome: a mesh and
  *   `BXI_STATUS_OK`, or NULL and the status `bxi_mesh_face` would return for that face.
  *   The last error names how many failed and gives the first failure's message (and
- *   `bxi_last_error_location` its location); meshing that face alone with
- *   `bxi_mesh_face` gives the same status and message.
+ *   `bxi_last_error_location` its location); every failed slot's own message and
+ *   location are read with `bxi_last_batch_error_message` and
+ *   `bxi_last_batch_error_location`. Meshing that face alone with `bxi_mesh_face` gives
+ *   the same status and message.
  * - `BXI_STATUS_CANCELLED`: `progress` returned non-zero. Every mesh slot is NULL and
  *   every status slot `BXI_STATUS_CANCELLED`: meshes made before the cancel are freed
  *   inside, so the caller has nothing to free.
@@ -669,7 +671,9 @@ extern "C" {
  *   that cannot start): nothing is written into either array.
  *
  * With `BXI_STATUS_OK` and `BXI_STATUS_SOME_FACES_FAILED` the caller frees every non-NULL
- * mesh slot with `bxi_mesh_free`.
+ * mesh slot with `bxi_mesh_free`. Every call replaces the calling thread's per-slot
+ * errors: with the `count` slots' outcomes when the arrays were filled, with none
+ * otherwise.
  */
 bxi_status bxi_mesh_faces(const struct bxi_face *const *faces,
                           size_t count,
@@ -679,6 +683,36 @@ bxi_status bxi_mesh_faces(const struct bxi_face *const *faces,
                           void *ctx,
                           struct bxi_mesh **meshes_out,
                           bxi_status *statuses_out);
+
+/**
+ * Copies the message of slot `slot` of the calling thread's last `bxi_mesh_faces`,
+ * NUL-terminated, into `buf`: the message `bxi_mesh_face` gives for that face alone, after
+ * `bxi_mesh_faces: ` instead of `bxi_mesh_face: ` (`bxi_mesh_faces: faces[3] is NULL` for
+ * a NULL handle). A slot that meshed has the empty message.
+ *
+ * - `slot`: 0 up to the last batch's `count` - 1; a larger index (or no batch on this
+ *   thread, or a batch that failed before filling its arrays) is
+ *   `BXI_STATUS_INDEX_OUT_OF_RANGE`.
+ * - `buf`, `buf_len`, `needed_out`: as in `bxi_last_error_message` (`*needed_out` is also
+ *   written on `BXI_STATUS_BUFFER_TOO_SMALL`; pass `buf_len` 0 to ask the size).
+ *
+ * The slot's status is the batch's `statuses_out[slot]`. Like the last-error queries, this
+ * call never changes the last error, nor the slots.
+ */
+bxi_status bxi_last_batch_error_message(size_t slot, char *buf, size_t buf_len, size_t *needed_out);
+
+/**
+ * Writes where in its face's input slot `slot` of the calling thread's last
+ * `bxi_mesh_faces` failed, as `bxi_last_error_location` does for the last error: the loop
+ * and point for errors about one point or segment, `BXI_LOOP_KIND_NONE` for any other
+ * error and for a slot that meshed.
+ *
+ * - `slot`: as in `bxi_last_batch_error_message`.
+ * - `location_out`: required.
+ *
+ * This call never changes the last error, nor the slots.
+ */
+bxi_status bxi_last_batch_error_location(size_t slot, struct bxi_location *location_out);
 
 /**
  * Copies the calling thread's last error message, NUL-terminated, into `buf`.

@@ -2,6 +2,7 @@
 //! would mesh it, one failing face reported in its own slot without losing the others.
 
 use super::boundary::{input, need_out, panic_fail, Fail, FfiResult};
+use super::error::{bxi_location, location_of, LastError};
 use super::face::{bxi_face, face_of};
 use super::handle;
 use super::mesh::{bxi_mesh, MeshHandle};
@@ -10,8 +11,28 @@ use super::status::bxi_status;
 use super::surface::mesh_with_surface;
 use crate::batch::run_batch;
 use crate::error::Error;
-use std::ffi::{c_int, c_void};
+use std::cell::RefCell;
+use std::ffi::{c_char, c_int, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+
+thread_local! {
+    /// Each slot's failure in the calling thread's last `bxi_mesh_faces` (None: it meshed),
+    /// for `bxi_last_batch_error_message` and `bxi_last_batch_error_location`.
+    static LAST_BATCH: RefCell<Vec<Option<LastError>>> = const { RefCell::new(Vec::new()) };
+}
+
+fn set_last_batch(slots: Vec<Option<LastError>>) {
+    LAST_BATCH.with(|b| *b.borrow_mut() = slots);
+}
+
+/// One slot's failure as the batch reports it: the message starts with the function's name,
+/// like every message of the API.
+fn slot_error(fail: &Fail) -> LastError {
+    LastError {
+        message: format!("bxi_mesh_faces: {}", fail.message),
+        location: fail.location,
+    }
+}
 
 /// Progress of a batch: called once after each face, with `done` rising by one from 1 to
 /// `total`. Calls come from the batch's worker threads but never two at once, so the
@@ -53,8 +74,10 @@ const MAX_THREADS: usize = 1024;
 /// - `BXI_STATUS_SOME_FACES_FAILED`: every slot holds its face's outcome: a mesh and
 ///   `BXI_STATUS_OK`, or NULL and the status `bxi_mesh_face` would return for that face.
 ///   The last error names how many failed and gives the first failure's message (and
-///   `bxi_last_error_location` its location); meshing that face alone with
-///   `bxi_mesh_face` gives the same status and message.
+///   `bxi_last_error_location` its location); every failed slot's own message and
+///   location are read with `bxi_last_batch_error_message` and
+///   `bxi_last_batch_error_location`. Meshing that face alone with `bxi_mesh_face` gives
+///   the same status and message.
 /// - `BXI_STATUS_CANCELLED`: `progress` returned non-zero. Every mesh slot is NULL and
 ///   every status slot `BXI_STATUS_CANCELLED`: meshes made before the cancel are freed
 ///   inside, so the caller has nothing to free.
@@ -62,7 +85,9 @@ const MAX_THREADS: usize = 1024;
 ///   that cannot start): nothing is written into either array.
 ///
 /// With `BXI_STATUS_OK` and `BXI_STATUS_SOME_FACES_FAILED` the caller frees every non-NULL
-/// mesh slot with `bxi_mesh_free`.
+/// mesh slot with `bxi_mesh_free`. Every call replaces the calling thread's per-slot
+/// errors: with the `count` slots' outcomes when the arrays were filled, with none
+/// otherwise.
 #[no_mangle]
 pub extern "C" fn bxi_mesh_faces(
     faces: *const *const bxi_face,
@@ -74,6 +99,8 @@ pub extern "C" fn bxi_mesh_faces(
     meshes_out: *mut *mut bxi_mesh,
     statuses_out: *mut bxi_status,
 ) -> bxi_status {
+    // Until this call fills the arrays, no slot of an earlier batch may be read as its own.
+    set_last_batch(Vec::new());
     ffi_guard!("bxi_mesh_faces", {
         if count > 0 {
             need_out(meshes_out, "meshes_out")?;
@@ -119,6 +146,11 @@ pub extern "C" fn bxi_mesh_faces(
         let results = match run_batch(count, threads, &report, &job) {
             Ok(r) => r,
             Err(Error::Cancelled) => {
+                let cancelled = Fail::new(
+                    bxi_status::Cancelled,
+                    "the progress callback cancelled the batch; no mesh was kept",
+                );
+                set_last_batch(vec![Some(slot_error(&cancelled)); count]);
                 for i in 0..count {
                     // SAFETY: both arrays hold `count` slots, checked non-NULL above.
                     unsafe {
@@ -126,22 +158,24 @@ pub extern "C" fn bxi_mesh_faces(
                         statuses_out.add(i).write(bxi_status::Cancelled);
                     }
                 }
-                return Err(Fail::new(
-                    bxi_status::Cancelled,
-                    "the progress callback cancelled the batch; no mesh was kept",
-                ));
+                return Err(cancelled);
             }
             Err(e) => return Err(e.into()),
         };
         let mut failed: Vec<(usize, Fail)> = Vec::new();
+        let mut slots: Vec<Option<LastError>> = Vec::with_capacity(count);
         for (i, r) in results.into_iter().enumerate() {
             let outcome = r
                 .unwrap_or_else(|e| Err(Fail::from(e)))
                 .and_then(handle::insert);
             let (mesh, status) = match outcome {
-                Ok(h) => (h, bxi_status::Ok),
+                Ok(h) => {
+                    slots.push(None);
+                    (h, bxi_status::Ok)
+                }
                 Err(fail) => {
                     let s = fail.status;
+                    slots.push(Some(slot_error(&fail)));
                     failed.push((i, fail));
                     (std::ptr::null_mut(), s)
                 }
@@ -152,6 +186,7 @@ pub extern "C" fn bxi_mesh_faces(
                 statuses_out.add(i).write(status);
             }
         }
+        set_last_batch(slots);
         match failed.first() {
             None => Ok(()),
             Some((i, first)) => Err(Fail {
@@ -165,4 +200,92 @@ pub extern "C" fn bxi_mesh_faces(
             }),
         }
     })
+}
+
+/// The slot's failure in the calling thread's last batch: Err(status) when there is no such
+/// slot.
+fn batch_slot(slot: usize) -> Result<Option<LastError>, bxi_status> {
+    LAST_BATCH.with(|b| {
+        b.borrow()
+            .get(slot)
+            .cloned()
+            .ok_or(bxi_status::IndexOutOfRange)
+    })
+}
+
+/// Copies the message of slot `slot` of the calling thread's last `bxi_mesh_faces`,
+/// NUL-terminated, into `buf`: the message `bxi_mesh_face` gives for that face alone, after
+/// `bxi_mesh_faces: ` instead of `bxi_mesh_face: ` (`bxi_mesh_faces: faces[3] is NULL` for
+/// a NULL handle). A slot that meshed has the empty message.
+///
+/// - `slot`: 0 up to the last batch's `count` - 1; a larger index (or no batch on this
+///   thread, or a batch that failed before filling its arrays) is
+///   `BXI_STATUS_INDEX_OUT_OF_RANGE`.
+/// - `buf`, `buf_len`, `needed_out`: as in `bxi_last_error_message` (`*needed_out` is also
+///   written on `BXI_STATUS_BUFFER_TOO_SMALL`; pass `buf_len` 0 to ask the size).
+///
+/// The slot's status is the batch's `statuses_out[slot]`. Like the last-error queries, this
+/// call never changes the last error, nor the slots.
+#[no_mangle]
+pub extern "C" fn bxi_last_batch_error_message(
+    slot: usize,
+    buf: *mut c_char,
+    buf_len: usize,
+    needed_out: *mut usize,
+) -> bxi_status {
+    // No ffi_guard: a failure of this query must not replace the batch's last error.
+    let r = catch_unwind(|| -> Result<(), bxi_status> {
+        if needed_out.is_null() {
+            return Err(bxi_status::NullPointer);
+        }
+        let message = batch_slot(slot)?.map(|e| e.message).unwrap_or_default();
+        let needed = message.len() + 1;
+        // SAFETY: needed_out checked non-NULL; the caller promised it is writable.
+        unsafe { needed_out.write(needed) };
+        if buf_len < needed {
+            return Err(bxi_status::BufferTooSmall);
+        }
+        if buf.is_null() {
+            return Err(bxi_status::NullPointer);
+        }
+        // SAFETY: buf is non-NULL and valid for buf_len >= needed bytes.
+        unsafe {
+            std::ptr::copy_nonoverlapping(message.as_ptr(), buf.cast::<u8>(), message.len());
+            buf.add(message.len()).write(0);
+        }
+        Ok(())
+    });
+    match r {
+        Ok(Ok(())) => bxi_status::Ok,
+        Ok(Err(s)) => s,
+        Err(_) => bxi_status::Panic,
+    }
+}
+
+/// Writes where in its face's input slot `slot` of the calling thread's last
+/// `bxi_mesh_faces` failed, as `bxi_last_error_location` does for the last error: the loop
+/// and point for errors about one point or segment, `BXI_LOOP_KIND_NONE` for any other
+/// error and for a slot that meshed.
+///
+/// - `slot`: as in `bxi_last_batch_error_message`.
+/// - `location_out`: required.
+///
+/// This call never changes the last error, nor the slots.
+#[no_mangle]
+pub extern "C" fn bxi_last_batch_error_location(
+    slot: usize,
+    location_out: *mut bxi_location,
+) -> bxi_status {
+    if location_out.is_null() {
+        return bxi_status::NullPointer;
+    }
+    match batch_slot(slot) {
+        Ok(e) => {
+            let location = location_of(e.and_then(|e| e.location));
+            // SAFETY: checked non-NULL; the caller promised it is writable.
+            unsafe { location_out.write(location) };
+            bxi_status::Ok
+        }
+        Err(s) => s,
+    }
 }

@@ -108,7 +108,15 @@ pub extern "C" fn bxi_last_error_location(location_out: *mut bxi_location) -> bx
     if location_out.is_null() {
         return bxi_status::NullPointer;
     }
-    let location = match last_error().and_then(|e| e.location) {
+    let location = location_of(last_error().and_then(|e| e.location));
+    // SAFETY: checked non-NULL; the caller promised it is writable.
+    unsafe { location_out.write(location) };
+    bxi_status::Ok
+}
+
+/// The C form of a location (`BXI_LOOP_KIND_NONE` for none).
+pub(crate) fn location_of(at: Option<PointId>) -> bxi_location {
+    match at {
         None => bxi_location {
             loop_kind: bxi_loop_kind::None as u32,
             loop_index: 0,
@@ -125,10 +133,7 @@ pub extern "C" fn bxi_last_error_location(location_out: *mut bxi_location) -> bx
                 point_index: point,
             }
         }
-    };
-    // SAFETY: checked non-NULL; the caller promised it is writable.
-    unsafe { location_out.write(location) };
-    bxi_status::Ok
+    }
 }
 
 #[cfg(test)]
