@@ -223,7 +223,7 @@ fn cases() -> Vec<Case> {
         c("file: truncated", file(&HEAD[..HEAD.len() - 9]), Fails(S::Parse, "EOF")),
         c("file: not JSON", file("outer = [[0, 0]]"), Fails(S::Parse, "expected value")),
         c("file: invalid UTF-8", Input::File(b"{\"format\": \"\xff\xfe\"}".to_vec()), Fails(S::Parse, "UTF-8")),
-        c("file: wrong format name", file(&HEAD.replace("face/1", "face/9").replace("[[0,0]", "[[0,0]") .replace("]]", "]]}")), Fails(S::Parse, "field `format`")),
+        c("file: wrong format name", file(&HEAD.replace("face/1", "face/9").replace("]]", "]]}")), Fails(S::Parse, "field `format`")),
         c("file: element size a string", file(r#"{"format": "boximprint-face/1", "element_size": "5", "outer": []}"#), Fails(S::Parse, "field `element_size`: invalid type: string")),
         c("file: outer loop a number", file(r#"{"format": "boximprint-face/1", "element_size": 5, "outer": 7}"#), Fails(S::Parse, "field `outer`: invalid type: integer")),
         c("file: point of 3 numbers", file(r#"{"format": "boximprint-face/1", "element_size": 5, "outer": [[0,0,0]]}"#), Fails(S::Parse, "field `outer[0]`")),
