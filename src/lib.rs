@@ -23,6 +23,7 @@ pub mod error;
 pub mod face;
 pub mod ffi;
 pub mod field;
+pub mod frame;
 pub mod geom;
 pub mod imprint;
 pub mod io;

@@ -28,7 +28,6 @@ use crate::face::{Face, SurfaceMap};
 use crate::surface::SurfaceEval;
 use glam::{DMat2, DVec2, DVec3};
 use serde::Serialize;
-use std::collections::BTreeMap;
 
 /// A mean metric whose square root is within this of the identity (entry by entry) needs
 /// no correction: the meshes of isometric maps stay exactly those of their (u, v) face.
@@ -322,98 +321,6 @@ fn crossings(loops: &[&[DVec2]], y: f64) -> Vec<f64> {
     out
 }
 
-/// The change of parameters s = A (u, v) of a face, and its way back.
-#[derive(Debug, Clone)]
-pub struct Correction {
-    forward: DMat2,
-    inverse: DMat2,
-    /// The caller's loop points by the bits of their corrected images: they map back to
-    /// themselves exactly.
-    loop_points: BTreeMap<(u64, u64), DVec2>,
-}
-
-fn bits(p: DVec2) -> (u64, u64) {
-    (p.x.to_bits(), p.y.to_bits())
-}
-
-impl Correction {
-    /// The correction by `a` (positive determinant) of `face`.
-    pub fn new(a: DMat2, face: &Face) -> Result<Correction> {
-        if !a.is_finite() || a.determinant() <= 0.0 {
-            return Err(Error::Internal(format!(
-                "a metric correction must keep orientation, not {a}"
-            )));
-        }
-        let mut c = Correction {
-            forward: a,
-            inverse: a.inverse(),
-            loop_points: BTreeMap::new(),
-        };
-        for p in face.outer.iter().chain(face.holes.iter().flatten()) {
-            c.loop_points.entry(bits(c.forward(*p))).or_insert(*p);
-        }
-        Ok(c)
-    }
-
-    pub fn matrix(&self) -> DMat2 {
-        self.forward
-    }
-
-    /// A point of (u, v) in the corrected frame.
-    pub fn forward(&self, p: DVec2) -> DVec2 {
-        self.forward * p
-    }
-
-    /// A point of the corrected frame back in (u, v): the caller's own point for the image
-    /// of a loop point, bit for bit.
-    pub fn back(&self, s: DVec2) -> DVec2 {
-        match self.loop_points.get(&bits(s)) {
-            Some(&p) => p,
-            None => self.inverse * s,
-        }
-    }
-
-    /// The face in the corrected frame: loops and crash direction mapped, element size and
-    /// washer controls kept (they are 3D lengths), no surface map (see [`Self::surface`]).
-    pub fn face(&self, face: &Face) -> Face {
-        Face {
-            name: face.name.clone(),
-            element_size: face.element_size,
-            outer: face.outer.iter().map(|&p| self.forward(p)).collect(),
-            holes: face
-                .holes
-                .iter()
-                .map(|h| h.iter().map(|&p| self.forward(p)).collect())
-                .collect(),
-            washer_controls: face.washer_controls.clone(),
-            crash_direction: face.crash_direction.map(|d| self.forward * d),
-            surface: None,
-        }
-    }
-
-    /// The map seen from the corrected frame.
-    pub fn surface<'a>(&'a self, map: &'a dyn SurfaceEval) -> CorrectedSurface<'a> {
-        CorrectedSurface { c: self, map }
-    }
-}
-
-/// A surface map evaluated at corrected coordinates (through [`Correction::back`], so a
-/// loop node gets exactly the caller's point's image).
-pub struct CorrectedSurface<'a> {
-    c: &'a Correction,
-    map: &'a dyn SurfaceEval,
-}
-
-impl SurfaceEval for CorrectedSurface<'_> {
-    fn eval(&self, s: DVec2) -> Option<DVec3> {
-        self.map.eval(self.c.back(s))
-    }
-
-    fn map_point(&self, s: DVec2) -> std::result::Result<DVec3, String> {
-        self.map.map_point(self.c.back(s))
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -556,20 +463,5 @@ mod tests {
         assert!(nan.to_string().contains("non-finite"), "{nan}");
         let flat = survey(&square_face(), &Formula(|p| DVec3::new(p.x, p.x, 0.0))).unwrap_err();
         assert!(flat.to_string().contains("degenerate"), "{flat}");
-    }
-
-    #[test]
-    fn loop_points_come_back_bit_for_bit() {
-        let mut face = square_face();
-        face.outer[1] = DVec2::new(2.0000000000000004, 0.1);
-        let a = DMat2::from_cols(DVec2::new(2.5, 0.3), DVec2::new(0.3, 1.1));
-        let c = Correction::new(a, &face).unwrap();
-        let moved = c.face(&face);
-        for (p, s) in face.outer.iter().zip(&moved.outer) {
-            assert_eq!(bits(c.back(*s)), bits(*p));
-        }
-        let inside = c.back(c.forward(DVec2::new(0.7, 0.9)));
-        assert!(inside.distance(DVec2::new(0.7, 0.9)) < 1e-15);
-        assert!(Correction::new(DMat2::from_cols(DVec2::Y, DVec2::X), &face).is_err());
     }
 }

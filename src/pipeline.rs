@@ -8,17 +8,18 @@
 //! the transfinite mesher inside `mesh_domain`; every other boolean face quad-dominant.
 
 use crate::error::{Error, Result};
-use crate::face::Face;
+use crate::face::{Face, ValidFace};
 use crate::field::frame::angle_of_cross;
 use crate::field::{face_direction_of_valid, DirectionReport};
+use crate::frame::Frame;
 use crate::imprint::{imprint, HoleReport, Imprint, ImprintParams};
-use crate::mesh::check::{check_mesh_with, HoleBoundary};
+use crate::mesh::check::check_mesh_with;
 use crate::mesh::{corners, mesh_domain, Direction, Domain, Mesh, MeshParams, MeshStats, NO_NODE};
-use crate::metric::{Correction, MetricReport};
+use crate::metric::MetricReport;
 use crate::options::Options;
 use crate::quality::{evaluate, QualityReport};
 use crate::surface::{map_nodes, SurfaceEval, TriangulatedSurface};
-use glam::DVec2;
+use glam::{DMat2, DVec2};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -101,109 +102,67 @@ pub fn mesh_face(face: &Face, options: &Options) -> Result<FaceMesh> {
 }
 
 /// [`mesh_face`] with the surface map given apart from the face (a host's callback), which
-/// takes the place of the face's own. Where the map stretches, the face is meshed in the
-/// corrected frame of [`crate::metric`] so that Eg is Eg in 3D.
+/// takes the place of the face's own. A face far from the origin is meshed relative to a
+/// local origin ([`crate::local_origin`]), and where the map stretches, in the corrected
+/// frame of [`crate::metric`] so that Eg is Eg in 3D: both by one [`Frame`].
 pub fn mesh_face_on(
     face: &Face,
     options: &Options,
     surface: Option<&dyn SurfaceEval>,
 ) -> Result<FaceMesh> {
-    // A face far from the origin is meshed relative to a local origin (docs/limits.md).
-    if let Some(origin) = crate::local_origin::local_origin(face) {
-        return crate::local_origin::mesh_relative(face, options, surface, origin, mesh_face_on);
-    }
-    let Some(map) = surface else {
-        return mesh_face_in(face, options, None);
-    };
     let t = Instant::now();
-    // Errors in the caller's terms first, and loops sound enough to sample the map inside.
-    face.validate(options.circle_tolerance)?;
-    let report = crate::metric::survey(face, map)?;
-    let survey_s = t.elapsed().as_secs_f64();
-    let mut fm = match report.correction_matrix() {
-        None => mesh_face_in(face, options, Some(map))?,
-        Some(a) => {
-            let c = Correction::new(a, face)?;
-            let fm = mesh_face_in(&c.face(face), options, Some(&c.surface(map)))?;
-            uncorrected(fm, face, &c)?
-        }
+    // Errors in the host's terms first, and loops sound enough to sample the map inside.
+    let valid = face.validate(options.circle_tolerance)?;
+    let origin = crate::local_origin::local_origin(face);
+    let shift = match origin {
+        Some(o) => Some(Frame::new(DMat2::IDENTITY, o, face)?),
+        None => None,
     };
-    fm.timing.validate_s += survey_s;
-    fm.timing.total_s += survey_s;
-    fm.surface_metric = Some(report);
-    Ok(fm)
-}
-
-/// A mesh made in the corrected frame, in the caller's (u, v): every node and reported
-/// position mapped back (loop nodes to the caller's points bit for bit), then checked
-/// again against the caller's face, with washer holes on their circles seen through the
-/// correction.
-fn uncorrected(mut fm: FaceMesh, face: &Face, c: &Correction) -> Result<FaceMesh> {
-    let t = Instant::now();
-    let back = |p: &mut DVec2| *p = c.back(*p);
-    let back_arr = |p: &mut [f64; 2]| {
-        let q = c.back(DVec2::from_array(*p));
-        *p = q.to_array();
+    // The metric is surveyed near the origin too, where the map's differences resolve.
+    let report = match (surface, &shift) {
+        (None, _) => None,
+        (Some(map), None) => Some(crate::metric::survey(face, map)?),
+        (Some(map), Some(f)) => Some(crate::metric::survey(&f.face(face), &f.surface(map))?),
     };
-    fm.mesh.nodes.iter_mut().for_each(back);
-    for z in &mut fm.zones {
-        z.loops.iter_mut().flatten().for_each(back_arr);
-    }
-    for h in &mut fm.holes {
-        if let Some(ctr) = &mut h.center {
-            back_arr(ctr);
-        }
-        if let Some(b) = &mut h.box_ {
-            back_arr(&mut b.center);
-            b.corners.iter_mut().for_each(back_arr);
-        }
-        if let Some(g) = &mut h.ghost {
-            back_arr(&mut g.vertex);
-            back_arr(&mut g.at);
-        }
-    }
-    let imp = &mut fm.imprint;
-    imp.holes = fm.holes.clone();
-    imp.topology
-        .vertices
-        .iter_mut()
-        .for_each(|v| back(&mut v.at));
-    for e in &mut imp.topology.edges {
-        e.points.iter_mut().for_each(back);
-    }
-    for zm in &mut imp.zone_meshes {
-        zm.mesh.nodes.iter_mut().for_each(back);
-    }
-    for hb in &mut imp.hole_boundaries {
-        if let HoleBoundary::OnCircle {
-            center,
-            radius,
-            count,
-        } = *hb
-        {
-            *hb = HoleBoundary::OnMappedCircle {
-                center: c.back(center),
-                radius,
-                count,
-                to_circle: c.matrix(),
+    let validate_s = t.elapsed().as_secs_f64();
+    let matrix = report.as_ref().and_then(|r| r.correction_matrix());
+    let mut fm = match (origin, matrix) {
+        (None, None) => mesh_face_in(face, valid, validate_s, options, surface)?,
+        _ => {
+            let frame = Frame::new(
+                matrix.unwrap_or(DMat2::IDENTITY),
+                origin.unwrap_or(DVec2::ZERO),
+                face,
+            )?;
+            let local = frame.face(face);
+            let t = Instant::now();
+            let local_valid = local.validate(options.circle_tolerance)?;
+            let validate_s = validate_s + t.elapsed().as_secs_f64();
+            let framed = surface.map(|m| frame.surface(m));
+            let framed = framed.as_ref().map(|s| s as &dyn SurfaceEval);
+            let fm = mesh_face_in(&local, local_valid, validate_s, options, framed)?;
+            let t = Instant::now();
+            let made_in = match (origin, matrix) {
+                (Some(o), None) => format!("coordinates relative to ({}, {})", o.x, o.y),
+                _ => "the surface metric's corrected frame".to_string(),
             };
+            let mut fm = frame.restore(fm, face, &made_in)?;
+            let s = t.elapsed().as_secs_f64();
+            fm.timing.check_s += s;
+            fm.timing.total_s += s;
+            fm
         }
-    }
-    check_mesh_with(face, &fm.mesh, &imp.hole_boundaries).map_err(|d| {
-        Error::MeshingFailed(format!(
-            "the mesh made in the surface metric's corrected frame is not valid in (u, v), \
-             refusing it: {d}"
-        ))
-    })?;
-    let s = t.elapsed().as_secs_f64();
-    fm.timing.check_s += s;
-    fm.timing.total_s += s;
+    };
+    fm.surface_metric = report;
     Ok(fm)
 }
 
-/// The pipeline in the face's own coordinates.
+/// The pipeline on a face that `valid` validated (in `validate_s` seconds), in the face's
+/// own coordinates.
 fn mesh_face_in(
     face: &Face,
+    valid: ValidFace,
+    validate_s: f64,
     options: &Options,
     surface: Option<&dyn SurfaceEval>,
 ) -> Result<FaceMesh> {
@@ -212,9 +171,8 @@ fn mesh_face_in(
     let eg = face.element_size;
 
     let t = Instant::now();
-    let valid = face.validate(options.circle_tolerance)?;
     crate::mesh::check_mesh_size(valid.area, eg)?;
-    timing.validate_s = t.elapsed().as_secs_f64();
+    timing.validate_s = validate_s + t.elapsed().as_secs_f64();
 
     let t = Instant::now();
     let flow = face_direction_of_valid(face, &valid, options)?;
@@ -294,7 +252,7 @@ fn mesh_face_in(
             elements: per_zone[z],
         })
         .collect();
-    timing.total_s = t_all.elapsed().as_secs_f64();
+    timing.total_s = validate_s + t_all.elapsed().as_secs_f64();
     Ok(FaceMesh {
         mesh,
         zones,
