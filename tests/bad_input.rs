@@ -242,14 +242,10 @@ fn cases() -> Vec<Case> {
 }
 
 /// A loop of 10 million points is within the point limit: validation must accept it in
-/// bounded time. Meshing it is not part of the suite (minutes in a debug build); run with
-/// BXI_SLOW=1.
+/// bounded time (near-linear since the sweep: ~19 s in a debug build, ~2.3 s in release).
+/// Meshing it is not part of the suite.
 #[test]
 fn a_loop_of_ten_million_points_validates() {
-    if std::env::var_os("BXI_SLOW").is_none() {
-        eprintln!("skipped: set BXI_SLOW=1");
-        return;
-    }
     let mut f = plate();
     f.outer = rect(0.0, 0.0, 100.0, 50.0, 2_500_000);
     assert_eq!(f.outer.len(), 10_000_000);
