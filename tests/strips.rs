@@ -128,3 +128,29 @@ fn a_ring_between_unequal_loops_is_all_quads() {
     assert_eq!(f.triangles, 0, "{:?}", out.stats);
     assert!(out.stats.recombine.fixed_reflex > 0, "{:?}", out.stats);
 }
+
+#[test]
+fn the_rotor_face121_triangles_pair_by_backtracking_walks() {
+    // caxif_pm2_rotor_face121: a disc band with small holes 1-1.2 Eg from the outer loop.
+    // Greedy walks left 8 triangles of 120 (6.67 %); the backtracking pass, whose quads
+    // stay within the angle limits, pairs two of them (6 of 119, 5.04 %).
+    let path = example_faces()
+        .into_iter()
+        .find(|p| p.ends_with("caxif_pm2_rotor_face121.json"))
+        .unwrap();
+    let face = read_face(&path).unwrap();
+    let mut params = MeshParams::new(face.element_size);
+    if let Some(d) = face.crash_direction {
+        params.direction = boximprint::mesh::Direction::Axis(d.y.atan2(d.x));
+    }
+    let out = mesh_domain(&Domain::from_face(&face), &params).unwrap();
+    check_mesh(&face, &out.mesh).unwrap();
+    let f = figures(&out.mesh, &|_| 0.0);
+    assert!(
+        f.triangles <= 6,
+        "{} triangles of {}",
+        f.triangles,
+        f.elements
+    );
+    assert_eq!(f.touching_triangles, 0);
+}

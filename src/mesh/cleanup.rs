@@ -20,6 +20,9 @@ const MAX_PATH: usize = 24;
 /// How many triangles within reach one triangle tries to meet.
 const MAX_GOALS: usize = 12;
 
+/// Steps one walk may take, counting those undone when a split dead-ends.
+const WALK_TRIES: usize = 96;
+
 const NONE: u32 = u32::MAX;
 
 fn key(a: u32, b: u32) -> (u32, u32) {
@@ -83,9 +86,16 @@ fn convex(nodes: &[DVec2], c: &[u32]) -> bool {
 
 /// Whether two triangles' union `p` (4 corners) makes an acceptable quad: one
 /// [`quad_ok`] whose angle score is above `min_score` too.
-fn mergeable(nodes: &[DVec2], p: &[u32], frozen: usize, min_score: f64) -> bool {
+fn mergeable(nodes: &[DVec2], p: &[u32], frozen: usize, min_score: f64, strict: bool) -> bool {
     let q = [p[0], p[1], p[2], p[3]];
-    quad_ok(nodes, &q, frozen) && angle_score(&q.map(|k| nodes[k as usize])) > min_score
+    quad_ok(nodes, &q, frozen)
+        && angle_score(&q.map(|k| nodes[k as usize])) > min_score
+        && passes(nodes, &q, strict)
+}
+
+/// Whether quad `q` is within the Table I angle limits, when `strict`.
+fn passes(nodes: &[DVec2], q: &[u32; 4], strict: bool) -> bool {
+    !strict || angle_score(&q.map(|k| nodes[k as usize])) > 1.0 / 3.0
 }
 
 /// A quad cleanup may create: strictly convex, and no corner fixed outside the limits.
@@ -119,11 +129,22 @@ fn union(t: &Element, q: &Element) -> Option<Vec<u32>> {
 /// Walks triangles toward each other and merges them where the merged quad's angle score
 /// ([`angle_score`]: 1 square, 1/3 at the Table I limits) is above `min_score`. Returns the
 /// number of merges; the elements vector is compacted (merged-away triangles removed).
+///
+/// With `strict` a walk whose better split dead-ends further on tries the other one
+/// (backtracking, [`walk`]), and every quad it makes, the merged one included, must be
+/// within the Table I angle limits ([`angle_score`] above 1/3), so these extra merges add
+/// no angle failure. Run after the greedy passes, it pairs triangles their first choices
+/// could not. Measured over the example faces: backtracking in the late greedy passes
+/// themselves, with their limits, takes the triangles from 0.51 to 0.45 % but makes more
+/// failing elements (rotor_face287 65 -> 77, nx_piattello_face11 31 -> 37); this pass
+/// after them, 0.51 -> 0.50 % (rotor_face121 6.67 -> 5.04 %, failing 50 -> 49). Requiring min_length as well (a
+/// full [`score`] above 1/3) merged nothing: the strips' loop segments are short.
 pub fn migrate_triangles(
     nodes: &[DVec2],
     elements: &mut Vec<Element>,
     frozen: usize,
     min_score: f64,
+    strict: bool,
 ) -> usize {
     if elements.iter().filter(|e| e[3] == NO_NODE).take(2).count() < 2 {
         return 0;
@@ -132,6 +153,11 @@ pub fn migrate_triangles(
     for (i, e) in elements.iter().enumerate() {
         map.add(i as u32, e);
     }
+    let rules = Rules {
+        frozen,
+        min_score,
+        strict,
+    };
     let mut removed = vec![false; elements.len()];
     let mut merges = 0;
     let tris: Vec<u32> = (0..elements.len() as u32)
@@ -155,14 +181,12 @@ pub fn migrate_triangles(
                 }
                 let goal = *path.last().unwrap();
                 let mut undo: Vec<(u32, Element)> = Vec::new();
-                let ok = walk(
-                    nodes, elements, &mut map, &path, &mut undo, frozen, min_score,
-                );
+                let ok = walk(nodes, elements, &mut map, &path, &mut undo, rules);
                 if let Some(t) = ok {
                     // Triangle now at slot t, adjacent to the goal triangle.
                     let (et, eg) = (elements[t as usize], elements[goal as usize]);
                     if let Some(p) = union(&et, &eg) {
-                        if p.len() == 4 && mergeable(nodes, &p, frozen, min_score) {
+                        if p.len() == 4 && mergeable(nodes, &p, frozen, min_score, strict) {
                             map.remove(t, &et);
                             map.remove(goal, &eg);
                             elements[t as usize] = [p[0], p[1], p[2], p[3]];
@@ -243,56 +267,113 @@ fn paths_to_triangles(
 }
 
 /// Moves the triangle at path[0] through the quads path[1..len-1]; returns the slot the
-/// triangle ends in (adjacent to the last path element), or None if a step is invalid.
+/// triangle ends in (adjacent to the last path element), or None if no sequence of steps
+/// is valid. Each step has two splits that leave the triangle next to the following path
+/// element; the better-scoring one is taken. In a `strict` walk, where it dead-ends
+/// further on the other is tried (this paired two of rotor_face121's triangles), up to
+/// WALK_TRIES steps per walk so a long path stays cheap.
 fn walk(
     nodes: &[DVec2],
     elements: &mut [Element],
     map: &mut EdgeMap,
     path: &[u32],
     undo: &mut Vec<(u32, Element)>,
+    rules: Rules,
+) -> Option<u32> {
+    let mut tries = WALK_TRIES;
+    let mut step = Step {
+        nodes,
+        path,
+        frozen: rules.frozen,
+        min_score: rules.min_score,
+        strict: rules.strict,
+        tries: &mut tries,
+    };
+    walk_from(&mut step, elements, map, 1, path[0], undo)
+}
+
+/// What a walk's quads must satisfy (see [`migrate_triangles`]).
+#[derive(Clone, Copy)]
+struct Rules {
     frozen: usize,
     min_score: f64,
+    strict: bool,
+}
+
+/// What every step of one walk shares.
+struct Step<'a> {
+    nodes: &'a [DVec2],
+    path: &'a [u32],
+    frozen: usize,
+    min_score: f64,
+    strict: bool,
+    /// Steps left, counting those undone.
+    tries: &'a mut usize,
+}
+
+/// One step of [`walk`]: the triangle at slot `t` through the quad path[w], then the rest.
+/// On failure every element this call changed is restored and `undo` is as it was.
+fn walk_from(
+    st: &mut Step,
+    elements: &mut [Element],
+    map: &mut EdgeMap,
+    w: usize,
+    t: u32,
+    undo: &mut Vec<(u32, Element)>,
 ) -> Option<u32> {
-    let mut t = path[0];
-    for w in 1..path.len() - 1 {
-        let q = path[w];
-        let next = path[w + 1];
-        let (et, eq) = (elements[t as usize], elements[q as usize]);
-        let p = union(&et, &eq)?;
-        if p.len() != 5 {
-            return None;
+    let (nodes, path, frozen, min_score, strict) =
+        (st.nodes, st.path, st.frozen, st.min_score, st.strict);
+    if w + 1 >= path.len() {
+        return Some(t);
+    }
+    let q = path[w];
+    let next = path[w + 1];
+    let (et, eq) = (elements[t as usize], elements[q as usize]);
+    let p = union(&et, &eq)?;
+    if p.len() != 5 {
+        return None;
+    }
+    // The pentagon edge shared with `next`.
+    let k = (0..5).find(|&k| map.other(p[k], p[(k + 1) % 5], q) == next)?;
+    let mut options: Vec<(f64, Element, Element)> = Vec::with_capacity(2);
+    for tri_start in [(k + 4) % 5, k] {
+        let tri = [p[tri_start], p[(tri_start + 1) % 5], p[(tri_start + 2) % 5]];
+        let quad = [
+            p[(tri_start + 2) % 5],
+            p[(tri_start + 3) % 5],
+            p[(tri_start + 4) % 5],
+            p[tri_start],
+        ];
+        if !convex(nodes, &tri) || !quad_ok(nodes, &quad, frozen) || !passes(nodes, &quad, strict) {
+            continue;
         }
-        // The pentagon edge shared with `next`.
-        let k = (0..5).find(|&k| map.other(p[k], p[(k + 1) % 5], q) == next)?;
-        let mut best: Option<(f64, Element, Element)> = None;
-        for tri_start in [(k + 4) % 5, k] {
-            let tri = [p[tri_start], p[(tri_start + 1) % 5], p[(tri_start + 2) % 5]];
-            let quad = [
-                p[(tri_start + 2) % 5],
-                p[(tri_start + 3) % 5],
-                p[(tri_start + 4) % 5],
-                p[tri_start],
-            ];
-            if !convex(nodes, &tri) || !quad_ok(nodes, &quad, frozen) {
+        let qp = quad.map(|n| nodes[n as usize]);
+        let s = angle_score(&qp);
+        // The last step must leave a triangle that merges with the goal.
+        if w + 2 == path.len() {
+            let tri_el = [tri[0], tri[1], tri[2], NO_NODE];
+            let goal = elements[next as usize];
+            if !union(&tri_el, &goal)
+                .is_some_and(|m| m.len() == 4 && mergeable(nodes, &m, frozen, min_score, strict))
+            {
                 continue;
             }
-            let qp = quad.map(|n| nodes[n as usize]);
-            let s = angle_score(&qp);
-            // The last step must leave a triangle that merges with the goal.
-            if w + 2 == path.len() {
-                let tri_el = [tri[0], tri[1], tri[2], NO_NODE];
-                let goal = elements[next as usize];
-                if !union(&tri_el, &goal)
-                    .is_some_and(|m| m.len() == 4 && mergeable(nodes, &m, frozen, min_score))
-                {
-                    continue;
-                }
-            }
-            if best.as_ref().map_or(true, |b| s > b.0) {
-                best = Some((s, [tri[0], tri[1], tri[2], NO_NODE], quad));
-            }
         }
-        let (_, tri, quad) = best?;
+        options.push((s, [tri[0], tri[1], tri[2], NO_NODE], quad));
+    }
+    // Better score first; equal scores keep the pentagon order (deterministic).
+    if options.len() == 2 && options[1].0 > options[0].0 {
+        options.swap(0, 1);
+    }
+    if !strict {
+        options.truncate(1);
+    }
+    for (_, tri, quad) in options {
+        if *st.tries == 0 {
+            return None;
+        }
+        *st.tries -= 1;
+        let mark = undo.len();
         undo.push((t, et));
         undo.push((q, eq));
         map.remove(t, &et);
@@ -302,9 +383,17 @@ fn walk(
         elements[t as usize] = quad;
         map.add(q, &tri);
         map.add(t, &quad);
-        t = q;
+        if let Some(end) = walk_from(st, elements, map, w + 1, q, undo) {
+            return Some(end);
+        }
+        // Dead end further on: put this step back and try the other split.
+        for (slot, old) in undo.drain(mark..).rev() {
+            map.remove(slot, &elements[slot as usize]);
+            elements[slot as usize] = old;
+            map.add(slot, &old);
+        }
     }
-    Some(t)
+    None
 }
 
 /// How much a triangle's position costs in [`relocate_triangles`]: an edge shared with
@@ -405,7 +494,7 @@ pub fn relocate_triangles(
                     if c >= here {
                         continue;
                     }
-                    let better = best.as_ref().map_or(true, |b| (c, -sq) < (b.0, b.1));
+                    let better = best.as_ref().is_none_or(|b| (c, -sq) < (b.0, b.1));
                     if better {
                         best = Some((c, -sq, q, [tri[0], tri[1], tri[2], NO_NODE], quad));
                     }
@@ -573,7 +662,7 @@ mod tests {
         el.push([b(4), b(5), t(5), NO_NODE]);
         el.push([b(4), t(5), t(4), NO_NODE]);
         // Four triangles: two pairs merge, directly or after a walk.
-        let merges = migrate_triangles(&nodes, &mut el, 0, 0.0);
+        let merges = migrate_triangles(&nodes, &mut el, 0, 0.0, false);
         assert_eq!(merges, 2);
         assert!(el.iter().all(|e| e[3] != NO_NODE), "{el:?}");
         assert_eq!(el.len(), 5);
@@ -607,7 +696,7 @@ mod tests {
         el.push([b(5), b(6), t(6), NO_NODE]);
         assert!(el.iter().all(|e| convex(&nodes, &e[..corner_count(e)])));
         let area: f64 = el.iter().map(|e| element_area(&nodes, e)).sum();
-        let merges = migrate_triangles(&nodes, &mut el, 0, 0.0);
+        let merges = migrate_triangles(&nodes, &mut el, 0, 0.0, false);
         assert_eq!(merges, 1, "{el:?}");
         assert_eq!(el.len(), 5);
         assert!(el.iter().all(|e| e[3] != NO_NODE));

@@ -216,7 +216,7 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
     let mut elements = elements;
     if params.recombine {
         stats.merged_triangle_pairs =
-            migrate_triangles(&nodes, &mut elements, frozen, EARLY_MERGE_SCORE);
+            migrate_triangles(&nodes, &mut elements, frozen, EARLY_MERGE_SCORE, false);
         stats.doublets = dissolve_doublets(&nodes, &mut elements, frozen);
     }
     let all = frozen..nodes.len();
@@ -228,10 +228,14 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
         // limits already (angle score 0.2: corners within 18..162 degrees), and the stars
         // they touch get a few more guarded sweeps.
         stats.merged_triangle_pairs +=
-            migrate_triangles(&nodes, &mut elements, frozen, LATE_MERGE_SCORE);
+            migrate_triangles(&nodes, &mut elements, frozen, LATE_MERGE_SCORE, false);
         stats.relocation_steps = relocate_triangles(&nodes, &mut elements, frozen, eg);
         stats.merged_triangle_pairs +=
-            migrate_triangles(&nodes, &mut elements, frozen, LATE_MERGE_SCORE);
+            migrate_triangles(&nodes, &mut elements, frozen, LATE_MERGE_SCORE, false);
+        // Pairs the greedy walks could not reach: backtracking walks whose quads are all
+        // within the angle limits (rotor_face121 8 -> 6 triangles, one fewer failure).
+        stats.merged_triangle_pairs +=
+            migrate_triangles(&nodes, &mut elements, frozen, LATE_MERGE_SCORE, true);
         stats.doublets += dissolve_doublets(&nodes, &mut elements, frozen);
         let free = frozen..nodes.len();
         let s2 = smooth(&mut nodes, &elements, free, eg, 3);
