@@ -69,28 +69,186 @@ pub fn max_edge(pts: &[DVec2]) -> f64 {
 pub fn score(pts: &[DVec2], eg: f64) -> f64 {
     // One pass with one inverse trigonometric call per element: smoothing evaluates this
     // for every star it tries, so it is the mesher's hottest function. Equal to the
-    // composition of is_convex, angle_score, min_length and max_edge (tested).
-    let n = pts.len();
-    let mut e = [DVec2::ZERO; 4];
-    let mut len = [0.0; 4];
-    for k in 0..n {
-        e[k] = pts[(k + 1) % n] - pts[k];
+    // composition of is_convex, angle_score, min_length and max_edge (tested). The corner
+    // count is a constant inside, so the corner indices need no integer division.
+    if let Ok(q) = <&[DVec2; 4]>::try_from(pts) {
+        score_n(q, eg)
+    } else if let Ok(t) = <&[DVec2; 3]>::try_from(pts) {
+        score_n(t, eg)
+    } else {
+        -1.0
+    }
+}
+
+fn score_n<const N: usize>(pts: &[DVec2; N], eg: f64) -> f64 {
+    let mut e = [DVec2::ZERO; N];
+    let mut len = [0.0; N];
+    for k in 0..N {
+        e[k] = pts[(k + 1) % N] - pts[k];
         len[k] = e[k].length();
     }
     let mut cmin = f64::INFINITY;
     let mut cmax = f64::NEG_INFINITY;
-    for k in 0..n {
-        let (a, b) = (e[(k + n - 1) % n], e[k]);
+    for k in 0..N {
+        let (a, b) = (e[(k + N - 1) % N], e[k]);
         let cross = a.perp_dot(b);
         if cross <= 1e-12 * a.length_squared().max(b.length_squared()) {
             return -1.0;
         }
         // Cosine of the interior angle at corner k, between -a and b.
-        let c = -a.dot(b) / (len[(k + n - 1) % n] * len[k]);
+        let c = -a.dot(b) / (len[(k + N - 1) % N] * len[k]);
         cmin = cmin.min(c);
         cmax = cmax.max(c);
     }
-    let angle_term = if n == 4 {
+    let angle_term = angle_term(N, cmin, cmax);
+    size_terms(pts, &len, eg, |size_term, edge_term| {
+        angle_term.min(size_term).min(edge_term)
+    })
+}
+
+/// The eq. 17 length and longest edge terms of [`score`] from the side lengths, handed to
+/// `f` (one definition for both score functions, so they agree bit for bit).
+#[inline(always)]
+fn size_terms<const N: usize, R>(
+    pts: &[DVec2; N],
+    len: &[f64; N],
+    eg: f64,
+    f: impl FnOnce(f64, f64) -> R,
+) -> R {
+    let longest = len.iter().cloned().fold(0.0, f64::max);
+    let a = area(pts);
+    let l = if N == 4 {
+        a / pts[0].distance(pts[2]).max(pts[1].distance(pts[3]))
+    } else {
+        2.0 * a / longest
+    } / eg;
+    let size_term = (1.0 / 3.0 + (l - 0.5) / 0.2 * (2.0 / 3.0)).min(1.0);
+    let edge_term = (1.0 / 3.0 + (1.5 - longest / eg) / 0.3 * (2.0 / 3.0)).min(1.0);
+    f(size_term, edge_term)
+}
+
+/// A level `t` that [`score_at_least`] tests scores against, with the corner cosines at which the
+/// angle term of [`score`] crosses it worked out once, so the test needs no inverse
+/// trigonometric call. Searches reject a candidate as soon as one element scores below a
+/// level (the star's current worst, the fail level), and most candidates are rejected.
+#[derive(Clone, Copy, Debug)]
+pub struct Level {
+    t: f64,
+    /// Thresholds on signed squared cosines `c |c|` (monotone in the cosine, so no square
+    /// root is needed): a quad corner with |c| above `quad`, a triangle whose sharpest
+    /// corner's cosine is above `tri_sharp` or whose widest corner's is below `tri_wide`
+    /// surely has its angle term below `t`. NaN (every comparison false) when no corner can.
+    quad: f64,
+    tri_sharp: f64,
+    tri_wide: f64,
+}
+
+/// Slack on a cosine before [`score_at_least`] trusts it: far above the rounding of the cosine, the
+/// squared comparison and the asin in [`score`] (about 1e-15), and as the angle's rate of
+/// change in its cosine is at least 1, the exact angle term is then below `t` too.
+const COS_SLACK: f64 = 1e-9;
+
+fn signed_square(c: f64) -> f64 {
+    c * c.abs()
+}
+
+impl Level {
+    pub fn new(t: f64) -> Level {
+        if !(t > 0.0 && t <= 1.0) {
+            // At or below 0 no angle term is below t (each is at least 0); above 1 every
+            // score is, which `score_at_least` tests first.
+            return Level {
+                t,
+                quad: f64::NAN,
+                tri_sharp: f64::NAN,
+                tri_wide: f64::NAN,
+            };
+        }
+        // Quad: 1 - asin(m) / 90 deg < t  <=>  m > cos(t * 90 deg).
+        let q = (t * std::f64::consts::FRAC_PI_2).cos();
+        // Triangle: sharpest corner below 60 t deg  <=>  cmax > cos(60 t deg) = k; widest
+        // above 180 - 120 t deg  <=>  cmin < cos(180 - 120 t deg) = 1 - 2 k^2.
+        let k = (t * std::f64::consts::FRAC_PI_3).cos();
+        Level {
+            t,
+            quad: signed_square(q + COS_SLACK),
+            tri_sharp: signed_square(k + COS_SLACK),
+            tri_wide: signed_square(1.0 - 2.0 * k * k - COS_SLACK),
+        }
+    }
+
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+}
+
+/// [`score`] where it might reach `level`: `None` only if the element is convex by a clear
+/// margin and its score is surely below `level.t()`, found from squared lengths and cosines
+/// before any square root or inverse trigonometric call; otherwise `Some` of exactly the
+/// value [`score`] returns, bit for bit (-1 for an element that is not convex by a clear
+/// margin). `Some` can come for a score below the level (within the slack, or where the
+/// size terms are not reached), so callers still compare the value.
+pub fn score_at_least(pts: &[DVec2], eg: f64, level: &Level) -> Option<f64> {
+    if let Ok(q) = <&[DVec2; 4]>::try_from(pts) {
+        score_at_least_n(q, eg, level)
+    } else if let Ok(t) = <&[DVec2; 3]>::try_from(pts) {
+        score_at_least_n(t, eg, level)
+    } else {
+        Some(-1.0)
+    }
+}
+
+fn score_at_least_n<const N: usize>(pts: &[DVec2; N], eg: f64, level: &Level) -> Option<f64> {
+    let mut e = [DVec2::ZERO; N];
+    let mut len2 = [0.0; N];
+    for k in 0..N {
+        e[k] = pts[(k + 1) % N] - pts[k];
+        len2[k] = e[k].length_squared();
+    }
+    let mut dot = [0.0; N];
+    // Whether a corner's signed squared cosine crosses the level's, compared as products
+    // (the squared lengths are positive) so that no division is needed either.
+    let mut angle_below = level.t > 1.0;
+    for k in 0..N {
+        let (a, b) = (e[(k + N - 1) % N], e[k]);
+        let (la, lb) = (len2[(k + N - 1) % N], len2[k]);
+        if a.perp_dot(b) <= 1e-12 * la.max(lb) {
+            return Some(-1.0);
+        }
+        dot[k] = -a.dot(b);
+        let (s, p) = (signed_square(dot[k]), la * lb);
+        angle_below |= if N == 4 {
+            s.abs() > level.quad * p
+        } else {
+            s > level.tri_sharp * p || s < level.tri_wide * p
+        };
+    }
+    if angle_below {
+        return None;
+    }
+    // From here the same operations as `score`: `length` is the square root of
+    // `length_squared`.
+    let mut len = [0.0; N];
+    for k in 0..N {
+        len[k] = len2[k].sqrt();
+    }
+    let (size_term, edge_term) = size_terms(pts, &len, eg, |s, e| (s, e));
+    if size_term < level.t || edge_term < level.t {
+        return None;
+    }
+    let mut cmin = f64::INFINITY;
+    let mut cmax = f64::NEG_INFINITY;
+    for k in 0..N {
+        let c = dot[k] / (len[(k + N - 1) % N] * len[k]);
+        cmin = cmin.min(c);
+        cmax = cmax.max(c);
+    }
+    Some(angle_term(N, cmin, cmax).min(size_term).min(edge_term))
+}
+
+/// The angle term of [`score`] from the extreme corner cosines.
+fn angle_term(n: usize, cmin: f64, cmax: f64) -> f64 {
+    if n == 4 {
         // The corner furthest from 90 degrees has the largest |cos|.
         let m = cmax.max(-cmin).min(1.0);
         1.0 - m.asin().to_degrees() / 90.0
@@ -98,17 +256,7 @@ pub fn score(pts: &[DVec2], eg: f64) -> f64 {
         let lo = cmax.clamp(-1.0, 1.0).acos().to_degrees();
         let hi = cmin.clamp(-1.0, 1.0).acos().to_degrees();
         (1.0 - (60.0 - lo).max(0.0) / 60.0).min(1.0 - (hi - 60.0).max(0.0) / 120.0)
-    };
-    let longest = len[..n].iter().cloned().fold(0.0, f64::max);
-    let a = area(pts);
-    let l = if n == 4 {
-        a / pts[0].distance(pts[2]).max(pts[1].distance(pts[3]))
-    } else {
-        2.0 * a / longest
-    } / eg;
-    let size_term = (1.0 / 3.0 + (l - 0.5) / 0.2 * (2.0 / 3.0)).min(1.0);
-    let edge_term = (1.0 / 3.0 + (1.5 - longest / eg) / 0.3 * (2.0 / 3.0)).min(1.0);
-    angle_term.min(size_term).min(edge_term)
+    }
 }
 
 /// The angle term of [`score`] alone: 1 for right-angled quads and equilateral triangles,
@@ -240,6 +388,53 @@ mod tests {
             let (a, b) = (score(&pts, eg), score_reference(&pts, eg));
             assert!((a - b).abs() < 1e-9, "{pts:?}: {a} vs {b}");
         }
+    }
+
+    #[test]
+    fn score_at_least_is_the_score_or_surely_below() {
+        let mut seed = 987654321u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut missed, mut below) = (0, 0);
+        for i in 0..20000 {
+            let n = if i % 3 == 0 { 3 } else { 4 };
+            let base: &[DVec2] = if n == 3 {
+                &[p(0., 0.), p(1., 0.), p(0.5, 0.9)]
+            } else {
+                &[p(0., 0.), p(1., 0.), p(1., 1.), p(0., 1.)]
+            };
+            let pts: Vec<DVec2> = base
+                .iter()
+                .map(|&b| b + 0.6 * DVec2::new(rnd() - 0.5, rnd() - 0.5))
+                .collect();
+            let eg = 0.5 + rnd();
+            let exact = score(&pts, eg);
+            // Levels right at the score probe the slack; the others spread over the range.
+            let t = match i % 4 {
+                0 => exact,
+                1 => exact + 1e-12,
+                _ => 1.4 * rnd() - 0.2,
+            };
+            let level = Level::new(t);
+            match score_at_least(&pts, eg, &level) {
+                Some(x) => {
+                    assert_eq!(x.to_bits(), exact.to_bits(), "{pts:?}");
+                    missed += (exact < t - 1e-6) as usize;
+                }
+                None => assert!(exact < t, "{pts:?}: {exact} screened out at {t}"),
+            }
+            below += (exact < t - 1e-6) as usize;
+        }
+        // The screen catches every score clearly below its level but for angles within
+        // the slack's reach of 0 or 180 degrees.
+        assert!(
+            below > 5000 && missed * 1000 <= below,
+            "{missed} of {below} missed"
+        );
     }
 
     #[test]

@@ -11,7 +11,7 @@
 //! element and dropped at the first element that rules them out, and the exact convexity
 //! test runs only for a move that would be kept.
 
-use super::shape::{angle_score, is_convex, score};
+use super::shape::{angle_score, is_convex, score, score_at_least, Level};
 use super::{corners, Element};
 use crate::geom::predicates::orient;
 use glam::DVec2;
@@ -109,13 +109,24 @@ impl<'a> Stars<'a> {
         }
     }
 
-    fn measure(&self, nodes: &[DVec2], ei: usize, how: Measure) -> f64 {
+    fn corner_points(&self, nodes: &[DVec2], ei: usize) -> ([DVec2; 4], usize) {
         let c = corners(&self.elements[ei]);
         let mut p = [DVec2::ZERO; 4];
         for (k, &n) in c.iter().enumerate() {
             p[k] = nodes[n as usize];
         }
-        let p = &p[..c.len()];
+        (p, c.len())
+    }
+
+    /// [`score_at_least`] of element `ei`: `None` if it is surely below `level`.
+    fn score_at_least(&self, nodes: &[DVec2], ei: usize, level: &Level) -> Option<f64> {
+        let (p, n) = self.corner_points(nodes, ei);
+        score_at_least(&p[..n], self.eg, level)
+    }
+
+    fn measure(&self, nodes: &[DVec2], ei: usize, how: Measure) -> f64 {
+        let (p, n) = self.corner_points(nodes, ei);
+        let p = &p[..n];
         match how {
             Measure::Score => score(p, self.eg),
             Measure::Angle => {
@@ -132,6 +143,11 @@ impl<'a> Stars<'a> {
     /// beats `best`: a lower cost, or the same cost and [`improves`]. `None` as soon as it
     /// cannot (the cost only grows and the worst only falls as elements are added), or
     /// when an element is not convex by a clear margin.
+    ///
+    /// For [`Measure::Score`], `levels` are `below` and the best star's worst less 1e-12,
+    /// the two levels a score is compared with: an element surely below both rules the
+    /// candidate out without its exact score once the failures it adds reach the best's.
+    #[allow(clippy::too_many_arguments)]
     fn bounded(
         &self,
         nodes: &[DVec2],
@@ -140,12 +156,28 @@ impl<'a> Stars<'a> {
         below: f64,
         fail_cost: &[usize],
         best: (usize, (f64, f64)),
+        levels: &[Level; 2],
     ) -> Option<(usize, (f64, f64))> {
         let mut cost = 0;
         let mut m = f64::INFINITY;
         let mut sum = 0.0;
         for &e in star {
-            let x = self.measure(nodes, e as usize, how);
+            let x = if how == Measure::Score {
+                match self.score_at_least(nodes, e as usize, &levels[1]) {
+                    Some(x) => x,
+                    // Surely below the best worst: the candidate is out if the failures
+                    // reach the best's (they only grow), even more so if this one fails.
+                    None if cost >= best.0 => return None,
+                    None => match self.score_at_least(nodes, e as usize, &levels[0]) {
+                        Some(x) => x,
+                        None if cost + fail_cost[e as usize] >= best.0 => return None,
+                        // Fewer failures could still win: the exact worst and sum decide.
+                        None => self.measure(nodes, e as usize, how),
+                    },
+                }
+            } else {
+                self.measure(nodes, e as usize, how)
+            };
             if x <= -1.0 {
                 return None;
             }
@@ -164,18 +196,22 @@ impl<'a> Stars<'a> {
     /// Whether the star's scores as it is now [`improves`] on `before`, every element
     /// convex by a clear margin; the scores are left in `out`, in star order, when it does.
     /// Stops at the first element that rules it out.
+    /// `level` is `before.0 - 1e-12`, the level no element may fall below.
     fn improving(
         &self,
         nodes: &[DVec2],
         star: &[u32],
         before: (f64, f64),
+        level: &Level,
         out: &mut Vec<f64>,
     ) -> bool {
         out.clear();
         let mut m = f64::INFINITY;
         let mut sum = 0.0;
         for &e in star {
-            let x = self.measure(nodes, e as usize, Measure::Score);
+            let Some(x) = self.score_at_least(nodes, e as usize, level) else {
+                return false;
+            };
             m = m.min(x);
             if x <= -1.0 || m < before.0 - 1e-12 {
                 return false;
@@ -289,11 +325,12 @@ pub fn smooth_nodes(
                 continue;
             }
             let mut accepted = false;
+            let level = Level::new(before.0 - 1e-12);
             for step in [1.0, 0.5] {
                 nodes[v] = old + step * (target - old);
                 // The floating-point scores first (an element that is not convex by a
                 // clear margin scores -1): the exact test only for a move worth keeping.
-                if stars.improving(nodes, star, before, &mut fresh)
+                if stars.improving(nodes, star, before, &level, &mut fresh)
                     && star_exactly_convex(nodes, elements, star)
                 {
                     accepted = true;
@@ -442,6 +479,7 @@ fn compass_search(
             (true, false) => AVOIDABLE_COST,
         })
         .collect();
+    let below_level = Level::new(below);
     let mut moved = 0;
     // A search is a pure function of the node's star: one whose star has not changed since
     // its last search would find nothing again, so later rounds visit only changed stars.
@@ -468,18 +506,21 @@ fn compass_search(
                 best.1 .1 += x;
             }
             let mut improved = false;
+            let mut levels = [below_level, Level::new(best.1 .0 - 1e-12)];
             let mut step = 0.3 * eg;
             while step >= 0.02 * eg {
                 let centre = nodes[v];
                 let mut best_here: Option<DVec2> = None;
                 for d in dirs {
                     nodes[v] = centre + step * d;
-                    let Some(c) = stars.bounded(nodes, star, how, below, &fail_cost, best) else {
+                    let Some(c) = stars.bounded(nodes, star, how, below, &fail_cost, best, &levels)
+                    else {
                         continue;
                     };
                     // The exact convexity test only for a candidate that would be kept.
                     if star_exactly_convex(nodes, elements, star) {
                         best = c;
+                        levels[1] = Level::new(best.1 .0 - 1e-12);
                         best_here = Some(nodes[v]);
                     }
                 }
