@@ -8,8 +8,9 @@
 //! Elements are judged by [`score`]. The compass searches ([`optimize_failing`],
 //! [`open_degenerate`]) work only on the nodes of failing elements, and a later round
 //! only where a star changed and still fails; candidate stars are scored element by
-//! element and dropped at the first element that rules them out, and the exact convexity
-//! test runs only for a move that would be kept.
+//! element and dropped at the first element that rules them out (screened against the
+//! level it must reach before its exact score: [`score_at_least`]), and the exact
+//! convexity test runs only for a move that would be kept.
 
 use super::shape::{angle_score, is_convex, score, score_at_least, Level};
 use super::{corners, Element};
