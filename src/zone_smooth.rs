@@ -46,6 +46,10 @@ const GOOD_ENOUGH: f64 = 0.9;
 /// at the origin and moved into place).
 const RING_TOLERANCE: f64 = 1e-9;
 
+/// Compass steps per node and sweep, kept or not: a search that keeps finding small gains
+/// at one step length is bounded too.
+const COMPASS_MOVES: usize = 8;
+
 const COMPASS: [DVec2; 8] = [
     DVec2::new(1.0, 0.0),
     DVec2::new(0.0, 1.0),
@@ -63,14 +67,11 @@ fn key(p: DVec2) -> (u64, u64) {
 
 /// The free nodes of `mesh` that zone-border smoothing may move, as (template, boolean)
 /// node lists in increasing order: every free node of a template mapping layer, and the
-/// boolean face's free nodes next to a box or on an element failing a criterion (`failing`,
-/// per element).
-pub fn border_nodes(
-    face: &Face,
-    imp: &Imprint,
-    mesh: &Mesh,
-    failing: &[bool],
-) -> (Vec<u32>, Vec<u32>) {
+/// boolean face's free nodes next to a box. The boolean face's other failing elements are
+/// the residual mesher's to mend: taking them here too mended 0.8 % more elements of the
+/// example faces for 14 % more pipeline time (`cargo bench --bench pipeline -- --bench`:
+/// 2 892 against 2 915 failed, 321 against 281 ms).
+pub fn border_nodes(face: &Face, imp: &Imprint, mesh: &Mesh) -> (Vec<u32>, Vec<u32>) {
     let n = mesh.nodes.len();
     let mut on_loop = vec![false; n];
     let loop_points: BTreeSet<(u64, u64)> = (0..imp.topology.faces.len())
@@ -131,12 +132,11 @@ pub fn border_nodes(
             }
         }
     }
-    // Boolean nodes next to a box (sharing an element with a box loop node), or on a
-    // failing element.
+    // Boolean nodes next to a box: sharing an element with a box loop node.
     let mut near_box = vec![false; n];
-    for (ei, e) in mesh.elements.iter().enumerate() {
+    for e in &mesh.elements {
         let c = corners(e);
-        if failing[ei] || c.iter().any(|&k| box_node[k as usize]) {
+        if c.iter().any(|&k| box_node[k as usize]) {
             for &k in c {
                 near_box[k as usize] = true;
             }
@@ -218,8 +218,7 @@ pub fn smooth_zone_borders(
         .iter()
         .map(|e| standing(&mesh.nodes, corners(e), eg, thresholds))
         .collect();
-    let failing: Vec<bool> = value.iter().map(|v| v.0 > 0).collect();
-    let (template, boolean) = border_nodes(face, imp, mesh, &failing);
+    let (template, boolean) = border_nodes(face, imp, mesh);
     let mut stats = BorderStats {
         template_nodes: template.len(),
         boolean_nodes: boolean.len(),
@@ -293,7 +292,9 @@ pub fn smooth_zone_borders(
                 mesh.nodes[v] = old;
                 let mut base = before.clone();
                 let mut step = 0.2 * eg;
-                while step >= 0.025 * eg {
+                let mut tries = 0;
+                while step >= 0.025 * eg && tries < COMPASS_MOVES {
+                    tries += 1;
                     let centre = mesh.nodes[v];
                     let mut found = false;
                     for d in COMPASS {
@@ -393,8 +394,7 @@ mod tests {
     fn mapping_layer_nodes_are_free_and_washer_rings_stay_bit_for_bit() {
         // Two-row mapping layers: 8 free nodes per box between the outer ring and the box.
         let (face, fm) = demo(Some("TM_8_1_1_1_r2"));
-        let failing = vec![false; fm.mesh.elements.len()];
-        let (template, _) = border_nodes(&face, &fm.imprint, &fm.mesh, &failing);
+        let (template, _) = border_nodes(&face, &fm.imprint, &fm.mesh);
         let boxes = fm
             .holes
             .iter()
@@ -432,8 +432,7 @@ mod tests {
         let mut mesh = fm.mesh.clone();
         let th = Thresholds::default();
         let eg = mesh.element_size;
-        let all = vec![true; mesh.elements.len()];
-        let (template, boolean) = border_nodes(&face, &fm.imprint, &mesh, &all);
+        let (template, boolean) = border_nodes(&face, &fm.imprint, &mesh);
         let inc = Incidence::new(mesh.nodes.len(), &mesh.elements);
         // Push every border node 0.15 Eg along a fixed direction where its star stays
         // convex.
