@@ -226,6 +226,10 @@ pub fn smooth_zone_borders(
     };
     let mut movable: Vec<u32> = template.iter().chain(&boolean).copied().collect();
     movable.sort_unstable();
+    let mut in_template = vec![false; mesh.nodes.len()];
+    template
+        .iter()
+        .for_each(|&v| in_template[v as usize] = true);
     if movable.is_empty() {
         return stats;
     }
@@ -287,8 +291,11 @@ pub fn smooth_zone_borders(
                 }
             }
             // Where the Laplacian step is refused and an element fails, a compass search
-            // (eight directions, steps 0.2 Eg down to 0.025 Eg) under the same guard.
-            if !kept && before.iter().any(|x| x.0 > 0) {
+            // (eight directions, steps 0.2 Eg down to 0.025 Eg) under the same guard, for
+            // template nodes only: on the boolean face's nodes next to a box, which the
+            // residual mesher has optimised already, it mended 1 of 2 916 failing elements
+            // of the example faces for 10 % more pipeline time.
+            if !kept && in_template[v] && before.iter().any(|x| x.0 > 0) {
                 mesh.nodes[v] = old;
                 let mut base = before.clone();
                 let mut step = 0.2 * eg;
