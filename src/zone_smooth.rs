@@ -204,6 +204,19 @@ fn standing(nodes: &[DVec2], c: &[u32], eg: f64, th: &Thresholds) -> (u32, f64) 
     (f, s)
 }
 
+/// The standing of every element of `star`, into `out`.
+fn star_standing(mesh: &Mesh, star: &[u32], th: &Thresholds, out: &mut Vec<(u32, f64)>) {
+    out.clear();
+    out.extend(star.iter().map(|&e| {
+        standing(
+            &mesh.nodes,
+            corners(&mesh.elements[e as usize]),
+            mesh.element_size,
+            th,
+        )
+    }));
+}
+
 /// Smooths the border nodes of an assembled mesh in place (see the module doc). The mesh
 /// must be in (u, v) (3D coordinates, if any, are mapped afterwards).
 pub fn smooth_zone_borders(
@@ -276,15 +289,7 @@ pub fn smooth_zone_borders(
             let mut kept = false;
             for step in [1.0, 0.5, 0.25] {
                 mesh.nodes[v] = old + step * (target - old);
-                fresh.clear();
-                fresh.extend(star.iter().map(|&e| {
-                    standing(
-                        &mesh.nodes,
-                        corners(&mesh.elements[e as usize]),
-                        eg,
-                        thresholds,
-                    )
-                }));
+                star_standing(mesh, star, thresholds, &mut fresh);
                 if guard_passes(&before, &fresh) && star_convex(&mesh.nodes, &mesh.elements, star) {
                     kept = true;
                     break;
@@ -306,15 +311,7 @@ pub fn smooth_zone_borders(
                     let mut found = false;
                     for d in COMPASS {
                         mesh.nodes[v] = centre + step * d;
-                        fresh.clear();
-                        fresh.extend(star.iter().map(|&e| {
-                            standing(
-                                &mesh.nodes,
-                                corners(&mesh.elements[e as usize]),
-                                eg,
-                                thresholds,
-                            )
-                        }));
+                        star_standing(mesh, star, thresholds, &mut fresh);
                         if guard_passes(&base, &fresh)
                             && star_convex(&mesh.nodes, &mesh.elements, star)
                         {
