@@ -2,7 +2,7 @@
 //! would mesh it, one failing face reported in its own slot without losing the others.
 
 use super::boundary::{input, need_out, panic_fail, Fail, FfiResult};
-use super::error::{bxi_location, location_of, LastError};
+use super::error::{bxi_location, location_of, write_message, LastError};
 use super::face::{bxi_face, face_of};
 use super::handle;
 use super::mesh::{bxi_mesh, MeshHandle};
@@ -239,21 +239,8 @@ pub extern "C" fn bxi_last_batch_error_message(
             return Err(bxi_status::NullPointer);
         }
         let message = batch_slot(slot)?.map(|e| e.message).unwrap_or_default();
-        let needed = message.len() + 1;
-        // SAFETY: needed_out checked non-NULL; the caller promised it is writable.
-        unsafe { needed_out.write(needed) };
-        if buf_len < needed {
-            return Err(bxi_status::BufferTooSmall);
-        }
-        if buf.is_null() {
-            return Err(bxi_status::NullPointer);
-        }
-        // SAFETY: buf is non-NULL and valid for buf_len >= needed bytes.
-        unsafe {
-            std::ptr::copy_nonoverlapping(message.as_ptr(), buf.cast::<u8>(), message.len());
-            buf.add(message.len()).write(0);
-        }
-        Ok(())
+        // SAFETY: needed_out checked non-NULL; buf as documented.
+        unsafe { write_message(&message, buf, buf_len, needed_out) }
     });
     match r {
         Ok(Ok(())) => bxi_status::Ok,

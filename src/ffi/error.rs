@@ -5,8 +5,7 @@
 //! query calls below never replace it, not even when they fail, so a short buffer cannot
 //! destroy the message being asked for.
 
-use super::boundary::FfiResult;
-use super::boundary::{need_out, Fail};
+use super::boundary::need_out;
 use super::status::bxi_status;
 use crate::error::{LoopId, PointId};
 use std::cell::RefCell;
@@ -69,30 +68,45 @@ pub extern "C" fn bxi_last_error_message(
 ) -> bxi_status {
     // No ffi_guard here: recording a failure of this call would replace the very message
     // the caller is trying to read.
-    let r = std::panic::catch_unwind(|| -> FfiResult<()> {
-        need_out(needed_out, "needed_out")?;
+    let r = std::panic::catch_unwind(|| -> Result<(), bxi_status> {
+        need_out(needed_out, "needed_out").map_err(|f| f.status)?;
         let message = last_error().map(|e| e.message).unwrap_or_default();
-        let needed = message.len() + 1;
-        // SAFETY: needed_out checked non-NULL; the caller promised it is writable.
-        unsafe { needed_out.write(needed) };
-        if buf_len < needed {
-            return Err(Fail::new(bxi_status::BufferTooSmall, ""));
-        }
-        if buf.is_null() {
-            return Err(Fail::null("buf"));
-        }
-        // SAFETY: buf is non-NULL and valid for buf_len >= needed bytes.
-        unsafe {
-            std::ptr::copy_nonoverlapping(message.as_ptr(), buf.cast::<u8>(), message.len());
-            buf.add(message.len()).write(0);
-        }
-        Ok(())
+        // SAFETY: needed_out checked non-NULL; buf as documented.
+        unsafe { write_message(&message, buf, buf_len, needed_out) }
     });
     match r {
         Ok(Ok(())) => bxi_status::Ok,
-        Ok(Err(f)) => f.status,
+        Ok(Err(s)) => s,
         Err(_) => bxi_status::Panic,
     }
+}
+
+/// Writes `message` and its NUL into `buf` the way every message query does without
+/// touching the last error: `*needed_out` always, nothing into a short `buf`.
+///
+/// # Safety
+/// `needed_out` non-NULL and writable; `buf` NULL or valid for `buf_len` bytes.
+pub(crate) unsafe fn write_message(
+    message: &str,
+    buf: *mut c_char,
+    buf_len: usize,
+    needed_out: *mut usize,
+) -> Result<(), bxi_status> {
+    let needed = message.len() + 1;
+    // SAFETY: needed_out non-NULL and writable, as the caller promised.
+    unsafe { needed_out.write(needed) };
+    if buf_len < needed {
+        return Err(bxi_status::BufferTooSmall);
+    }
+    if buf.is_null() {
+        return Err(bxi_status::NullPointer);
+    }
+    // SAFETY: buf is non-NULL and valid for buf_len >= needed bytes.
+    unsafe {
+        std::ptr::copy_nonoverlapping(message.as_ptr(), buf.cast::<u8>(), message.len());
+        buf.add(message.len()).write(0);
+    }
+    Ok(())
 }
 
 /// Writes where in the input the calling thread's last error was found: the loop and the
