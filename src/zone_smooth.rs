@@ -15,13 +15,12 @@ use crate::face::Face;
 use crate::imprint::topology::ZoneKind;
 use crate::imprint::Imprint;
 use crate::mesh::shape::{angle_score, is_convex};
-use crate::mesh::smooth::Incidence;
+use crate::mesh::smooth::{Incidence, COMPASS};
 use crate::mesh::{corners, Mesh};
 use crate::quality::metrics::element_metrics;
 use crate::quality::Thresholds;
 use glam::{DVec2, DVec3};
 use std::collections::BTreeSet;
-use std::f64::consts::FRAC_1_SQRT_2;
 
 /// What zone-border smoothing did.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -49,17 +48,6 @@ const RING_TOLERANCE: f64 = 1e-9;
 /// Compass steps per node and sweep, kept or not: a search that keeps finding small gains
 /// at one step length is bounded too.
 const COMPASS_MOVES: usize = 8;
-
-const COMPASS: [DVec2; 8] = [
-    DVec2::new(1.0, 0.0),
-    DVec2::new(0.0, 1.0),
-    DVec2::new(-1.0, 0.0),
-    DVec2::new(0.0, -1.0),
-    DVec2::new(FRAC_1_SQRT_2, FRAC_1_SQRT_2),
-    DVec2::new(-FRAC_1_SQRT_2, FRAC_1_SQRT_2),
-    DVec2::new(-FRAC_1_SQRT_2, -FRAC_1_SQRT_2),
-    DVec2::new(FRAC_1_SQRT_2, -FRAC_1_SQRT_2),
-];
 
 fn key(p: DVec2) -> (u64, u64) {
     (p.x.to_bits(), p.y.to_bits())

@@ -433,6 +433,18 @@ const AVOIDABLE_COST: usize = 1;
 /// Rounds of the compass search; a node is searched again only if its star changed since.
 const COMPASS_ROUNDS: usize = 6;
 
+/// The eight directions of a compass search, axes first.
+pub(crate) const COMPASS: [DVec2; 8] = [
+    DVec2::new(1.0, 0.0),
+    DVec2::new(0.0, 1.0),
+    DVec2::new(-1.0, 0.0),
+    DVec2::new(0.0, -1.0),
+    DVec2::new(FRAC_1_SQRT_2, FRAC_1_SQRT_2),
+    DVec2::new(-FRAC_1_SQRT_2, FRAC_1_SQRT_2),
+    DVec2::new(-FRAC_1_SQRT_2, -FRAC_1_SQRT_2),
+    DVec2::new(FRAC_1_SQRT_2, -FRAC_1_SQRT_2),
+];
+
 fn compass_search(
     nodes: &mut [DVec2],
     elements: &[Element],
@@ -459,16 +471,7 @@ fn compass_search(
     }
     targets.sort_unstable();
     targets.dedup();
-    let dirs: [DVec2; 8] = [
-        DVec2::new(1.0, 0.0),
-        DVec2::new(0.0, 1.0),
-        DVec2::new(-1.0, 0.0),
-        DVec2::new(0.0, -1.0),
-        DVec2::new(FRAC_1_SQRT_2, FRAC_1_SQRT_2),
-        DVec2::new(-FRAC_1_SQRT_2, FRAC_1_SQRT_2),
-        DVec2::new(-FRAC_1_SQRT_2, -FRAC_1_SQRT_2),
-        DVec2::new(FRAC_1_SQRT_2, -FRAC_1_SQRT_2),
-    ];
+    let dirs = COMPASS;
     // What a failing element costs: an element on a short fixed side may fail rather
     // than one that need not (see AVOIDABLE_COST).
     let fail_cost: Vec<usize> = stars
