@@ -185,6 +185,7 @@ fn main() {
     // (face, min_length failures, forced by short loop segments, across narrow parts),
     // from the mesher's stats.
     let mut min_length: Vec<(String, usize, usize, usize)> = Vec::new();
+    let mut terms: Vec<String> = Vec::new();
     let mut gmsh_s = 0.0;
     let limit = if full_run() { usize::MAX } else { 3 };
     for path in face_json::example_faces().into_iter().take(limit) {
@@ -216,6 +217,8 @@ fn main() {
             .take(30)
             .collect();
         row(&short, &f, t);
+        let [ang, size, dist, quad] = f.condition_terms;
+        terms.push(format!("{short} {ang:.3}/{size:.3}/{dist:.3}/{quad:.3}"));
         min_length.push((
             short.clone(),
             out.stats.min_length.failed,
@@ -288,6 +291,10 @@ fn main() {
         } else {
             avoidable.join(", ")
         }
+    );
+    println!(
+        "# condition terms M_ang/M_s/M_dist/M_qd (eq. 18) per face: {}",
+        terms.join(", ")
     );
     println!("# SVGs in {}", svg_dir.display());
 

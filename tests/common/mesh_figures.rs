@@ -22,6 +22,8 @@ pub struct Figures {
     pub align_mean_deg: f64,
     pub align_p95_deg: f64,
     pub condition_number: f64,
+    /// Eq. 18's terms M_ang, M_s, M_dist, M_qd: which one holds the condition number down.
+    pub condition_terms: [f64; 4],
     /// Triangles sharing an edge with another triangle.
     pub touching_triangles: usize,
 }
@@ -51,6 +53,9 @@ pub fn figures(mesh: &Mesh, cross: &dyn Fn(DVec2) -> f64) -> Figures {
         fail_angle: masks.iter().filter(|&&m| m & am != 0).count(),
         fail_any: report.failed_elements,
         condition_number: report.condition_number.unwrap_or(0.0),
+        condition_terms: report
+            .condition_terms
+            .map_or([0.0; 4], |t| [t.angle, t.size, t.distortion, t.quad]),
         ..Figures::default()
     };
     let mut devs: Vec<f64> = Vec::new();
