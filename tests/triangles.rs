@@ -1,0 +1,41 @@
+//! Triangles left by the quad-dominant mesher on example faces (issue 6: at most 5 %, and no
+//! more than Gmsh's Blossom on the same face plus 0.5 point), pinned as upper bounds, each
+//! mesh through the invariant checker.
+
+mod common;
+
+use boximprint::mesh::check::check_mesh;
+use boximprint::mesh::{mesh_domain, Direction, Domain, MeshParams};
+use common::face_json::{example_faces, read_face};
+use common::mesh_figures::{figures, Figures};
+
+/// Meshes the example face `name` as the mesher bench does (crash direction as the axis
+/// where the face has one), checks the mesh and returns its figures.
+fn mesh_example(name: &str) -> Figures {
+    let path = example_faces()
+        .into_iter()
+        .find(|p| p.file_stem().is_some_and(|s| s == name))
+        .unwrap_or_else(|| panic!("no example face {name}"));
+    let face = read_face(&path).unwrap();
+    let mut params = MeshParams::new(face.element_size);
+    if let Some(d) = face.crash_direction {
+        params.direction = Direction::Axis(d.y.atan2(d.x));
+    }
+    let out = mesh_domain(&Domain::from_face(&face), &params).unwrap();
+    check_mesh(&face, &out.mesh).unwrap();
+    figures(&out.mesh, &|_| 0.0)
+}
+
+#[test]
+fn lbracket_face2_is_all_quads() {
+    // An even boundary count (90 loop nodes) and Gmsh's Blossom makes no triangle here.
+    // The walks within the angle limits left 2 triangles (1.06 %); loose walks, kept since
+    // the finished mesh fails no more elements, pair them.
+    let f = mesh_example("caxif_as1_lbracket_face2");
+    assert_eq!(
+        f.triangles, 0,
+        "{} triangles of {}",
+        f.triangles, f.elements
+    );
+    assert!(f.fail_any <= 7, "{} failing elements", f.fail_any);
+}
