@@ -39,3 +39,19 @@ fn lbracket_face2_is_all_quads() {
     );
     assert!(f.fail_any <= 7, "{} failing elements", f.fail_any);
 }
+
+#[test]
+fn abc_face15_keeps_the_row_round_its_arcs() {
+    // Strips round the outer loop's arcs at both ends: row points closer than the loop's
+    // spacing were dropped, and each gap left a triangle on the outer loop (8 of 129,
+    // 6.2 %); the spacing now shrinks with the arc (2 of 134).
+    let f = mesh_example("abc_0_13_face15");
+    assert!(
+        f.triangles <= 2,
+        "{} triangles of {}",
+        f.triangles,
+        f.elements
+    );
+    assert!(f.fail_any <= 2, "{} failing elements", f.fail_any);
+    assert_eq!(f.touching_triangles, 0);
+}

@@ -130,7 +130,19 @@ pub fn offset_rows(
             let p = v + dist * n_in;
             // Where the loop is finer than the row spacing, the row follows the loop's
             // spacing: one row point per loop node, so each segment gets its quad.
-            let spacing = min_spacing.min(0.75 * local);
+            // Along a convex arc the row is shorter than the loop: consecutive row points
+            // lie about `dist` times the turn closer than their loop nodes, so the spacing
+            // they must keep shrinks with it (abc_0_13_face15, a strip round the arc at
+            // each end: 8 -> 2 triangles, its 2 failing elements to 0). Corners keep the
+            // loop's spacing: their neighbours' points would crowd them. At most half the
+            // loop's spacing is given up (a row deeper than the arc's radius).
+            let exterior = std::f64::consts::PI - interior;
+            let row_local = if exterior > 0.0 && exterior < CORNER_TOLERANCE {
+                (local - dist * exterior).max(0.5 * local)
+            } else {
+                local
+            };
+            let spacing = min_spacing.min(0.75 * row_local);
             if !p.is_finite()
                 || index.any_within(p, clear)
                 || index.any_within(0.5 * (v + p), path_clear)
