@@ -27,20 +27,6 @@ fn mesh_example(name: &str) -> Figures {
 }
 
 #[test]
-fn lbracket_face2_is_all_quads() {
-    // An even boundary count (90 loop nodes) and Gmsh's Blossom makes no triangle here.
-    // The walks within the angle limits left 2 triangles (1.06 %); loose walks, kept since
-    // the finished mesh fails no more elements, pair them.
-    let f = mesh_example("caxif_as1_lbracket_face2");
-    assert_eq!(
-        f.triangles, 0,
-        "{} triangles of {}",
-        f.triangles, f.elements
-    );
-    assert!(f.fail_any <= 7, "{} failing elements", f.fail_any);
-}
-
-#[test]
 fn abc_face15_keeps_the_row_round_its_arcs() {
     // Strips round the outer loop's arcs at both ends: row points closer than the loop's
     // spacing were dropped, and each gap left a triangle on the outer loop (8 of 129,

@@ -146,71 +146,6 @@ pub fn migrate_triangles(
     min_score: f64,
     strict: bool,
 ) -> usize {
-    let rules = WalkRules {
-        min_score,
-        within_limits: strict,
-        backtrack: strict,
-    };
-    migrate_triangles_with(nodes, elements, frozen, rules)
-}
-
-/// What the quads of a triangle walk ([`migrate_triangles_with`]) must satisfy.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WalkRules {
-    /// Angle score ([`angle_score`]) every quad a walk makes, the merged one included,
-    /// must exceed.
-    pub min_score: f64,
-    /// Every quad within the Table I angle limits (angle score above 1/3).
-    pub within_limits: bool,
-    /// Where a step's better split dead-ends further on, try the other one.
-    pub backtrack: bool,
-}
-
-/// Backtracking walks whose quads need only be convex with corners within 18..162
-/// degrees: they reach triangles the walks within the angle limits cannot, and bend
-/// quads that the finishing sweeps must repair, so the mesher keeps their result only
-/// where [`fewer_triangles_no_more_failures`] says so.
-pub const LOOSE_WALKS: WalkRules = WalkRules {
-    min_score: 0.2,
-    within_limits: false,
-    backtrack: true,
-};
-
-/// Elements failing Table I by [`score`] (angles, min_length, max_edge at size `eg`).
-fn failing(nodes: &[DVec2], elements: &[Element], eg: f64) -> usize {
-    elements
-        .iter()
-        .filter(|e| {
-            let c = &e[..corner_count(e)];
-            let pts: Vec<DVec2> = c.iter().map(|&k| nodes[k as usize]).collect();
-            score(&pts, eg) <= 1.0 / 3.0
-        })
-        .count()
-}
-
-/// Whether mesh `a` (nodes, elements) has fewer triangles than `b` and no more elements
-/// failing Table I ([`score`] at most 1/3 at size `eg`).
-pub fn fewer_triangles_no_more_failures(
-    a: (&[DVec2], &[Element]),
-    b: (&[DVec2], &[Element]),
-    eg: f64,
-) -> bool {
-    let tris = |e: &[Element]| e.iter().filter(|e| e[3] == NO_NODE).count();
-    tris(a.1) < tris(b.1) && failing(a.0, a.1, eg) <= failing(b.0, b.1, eg)
-}
-
-/// [`migrate_triangles`] under explicit [`WalkRules`].
-pub fn migrate_triangles_with(
-    nodes: &[DVec2],
-    elements: &mut Vec<Element>,
-    frozen: usize,
-    walk_rules: WalkRules,
-) -> usize {
-    let WalkRules {
-        min_score,
-        within_limits: strict,
-        backtrack,
-    } = walk_rules;
     if elements.iter().filter(|e| e[3] == NO_NODE).take(2).count() < 2 {
         return 0;
     }
@@ -222,7 +157,6 @@ pub fn migrate_triangles_with(
         frozen,
         min_score,
         strict,
-        backtrack,
     };
     let mut removed = vec![false; elements.len()];
     let mut merges = 0;
@@ -353,7 +287,6 @@ fn walk(
         frozen: rules.frozen,
         min_score: rules.min_score,
         strict: rules.strict,
-        backtrack: rules.backtrack,
         tries: &mut tries,
     };
     walk_from(&mut step, elements, map, 1, path[0], undo)
@@ -365,7 +298,6 @@ struct Rules {
     frozen: usize,
     min_score: f64,
     strict: bool,
-    backtrack: bool,
 }
 
 /// What every step of one walk shares.
@@ -375,7 +307,6 @@ struct Step<'a> {
     frozen: usize,
     min_score: f64,
     strict: bool,
-    backtrack: bool,
     /// Steps left, counting those undone.
     tries: &'a mut usize,
 }
@@ -434,7 +365,7 @@ fn walk_from(
     if options.len() == 2 && options[1].0 > options[0].0 {
         options.swap(0, 1);
     }
-    if !st.backtrack {
+    if !strict {
         options.truncate(1);
     }
     for (_, tri, quad) in options {

@@ -21,10 +21,7 @@
 //! Loop nodes come first in the mesh, outer loop then inner loops in input order, each
 //! exactly as given; interior nodes follow.
 
-use super::cleanup::{
-    dissolve_doublets, drop_unused_nodes, fewer_triangles_no_more_failures, migrate_triangles,
-    migrate_triangles_with, relocate_triangles, LOOSE_WALKS,
-};
+use super::cleanup::{dissolve_doublets, drop_unused_nodes, migrate_triangles, relocate_triangles};
 use super::domain::{Domain, MeshParams};
 use super::forced::{min_length_failures, short_loop_segments, MinLengthFailures};
 use super::gate::split_failing_quads;
@@ -239,19 +236,18 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
         // within the angle limits (rotor_face121 8 -> 6 triangles, one fewer failure).
         stats.merged_triangle_pairs +=
             migrate_triangles(&nodes, &mut elements, frozen, LATE_MERGE_SCORE, true);
-        // Then walks whose quads need only be convex (super::cleanup::LOOSE_WALKS), on a
-        // copy: the finishing steps below repair most of what they bend, and the copy is
-        // kept only where the finished mesh has fewer triangles and no more failing
-        // elements than without them.
-        let mut loose = (nodes.clone(), elements.clone(), stats);
-        let extra = migrate_triangles_with(&loose.0, &mut loose.1, frozen, LOOSE_WALKS);
-        finish(&mut nodes, &mut elements, &mut stats, frozen, eg);
-        if extra > 0 {
-            loose.2.merged_triangle_pairs += extra;
-            finish(&mut loose.0, &mut loose.1, &mut loose.2, frozen, eg);
-            if fewer_triangles_no_more_failures((&loose.0, &loose.1), (&nodes, &elements), eg) {
-                (nodes, elements, stats) = loose;
-            }
+        stats.doublets += dissolve_doublets(&nodes, &mut elements, frozen);
+        let free = frozen..nodes.len();
+        let s2 = smooth(&mut nodes, &elements, free, eg, 3);
+        stats.smooth.moves += s2.moves;
+        stats.smooth.sweeps += s2.sweeps;
+        let free = frozen..nodes.len();
+        stats.optimized_nodes = open_degenerate(&mut nodes, &elements, free, eg);
+        let free = frozen..nodes.len();
+        stats.optimized_nodes += optimize_failing(&mut nodes, &elements, free, eg, 1.0 / 3.0);
+        stats.gate_splits = split_failing_quads(&nodes, &mut elements, eg);
+        if stats.gate_splits > 0 {
+            stats.relocation_steps += relocate_triangles(&nodes, &mut elements, frozen, eg);
         }
     }
     drop_unused_nodes(&mut nodes, &mut elements, frozen);
@@ -270,30 +266,6 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
         outer_nodes: (0..domain.outer.len() as u32).collect(),
     };
     Ok(MeshOutcome { mesh, stats, times })
-}
-
-/// The last steps on a recombined, smoothed and walked mesh: doublets, a few guarded
-/// sweeps, the searches on flat corners and failing elements, the quality gate.
-fn finish(
-    nodes: &mut Vec<glam::DVec2>,
-    elements: &mut Vec<super::Element>,
-    stats: &mut MeshStats,
-    frozen: usize,
-    eg: f64,
-) {
-    stats.doublets += dissolve_doublets(nodes, elements, frozen);
-    let free = frozen..nodes.len();
-    let s2 = smooth(nodes, elements, free, eg, 3);
-    stats.smooth.moves += s2.moves;
-    stats.smooth.sweeps += s2.sweeps;
-    let free = frozen..nodes.len();
-    stats.optimized_nodes = open_degenerate(nodes, elements, free, eg);
-    let free = frozen..nodes.len();
-    stats.optimized_nodes += optimize_failing(nodes, elements, free, eg, 1.0 / 3.0);
-    stats.gate_splits = split_failing_quads(nodes, elements, eg);
-    if stats.gate_splits > 0 {
-        stats.relocation_steps += relocate_triangles(nodes, elements, frozen, eg);
-    }
 }
 
 #[cfg(test)]
