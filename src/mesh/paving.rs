@@ -329,6 +329,29 @@ mod tests {
     }
 
     #[test]
+    fn a_convex_arc_keeps_a_row_point_per_loop_node() {
+        // A disc of radius 3 with 24 segments of 0.78: the row at depth 1 is a circle of
+        // radius 2 whose points lie 0.52 apart, closer than the loop's own spacing rule
+        // (0.75 x 0.78 = 0.59) would allow: every other one was dropped.
+        let disc: Vec<DVec2> = (0..24)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / 24.0;
+                3.0 * DVec2::new(a.cos(), a.sin())
+            })
+            .collect();
+        let loops: [&[DVec2]; 1] = [&disc];
+        let idx = SegmentIndex::new(loop_segments(&loops), 1.0);
+        let rows = offset_rows(&loops, &idx, 1.0, 0.7, 1.3, (1.2, 2.5));
+        assert_eq!(rows.points.len(), 24, "{:?}", rows.points);
+        for p in &rows.points {
+            assert!(
+                (p.length() - 2.0 / (std::f64::consts::PI / 24.0).cos()).abs() < 0.1,
+                "{p}"
+            );
+        }
+    }
+
+    #[test]
     fn hole_rows_point_away_from_the_hole() {
         let outer = vec![
             DVec2::new(-20.0, -20.0),
