@@ -10,7 +10,7 @@ use super::shape::{angle_score, frozen_corners_ok, score};
 use super::{corner_count, Element, NO_NODE};
 use crate::geom::predicates::orient;
 use glam::DVec2;
-use std::collections::{HashMap, VecDeque};
+use std::collections::VecDeque;
 
 /// Longest element path a walk may take. Measured over the example faces: 10 -> 24 (with
 /// 12 goals instead of 6) takes the triangles from 0.63 % to 0.57 % (rotor_face136 2.84 ->
@@ -29,19 +29,40 @@ fn key(a: u32, b: u32) -> (u32, u32) {
     (a.min(b), a.max(b))
 }
 
-/// Edge -> the (up to two) elements using it. Looked up only, never iterated, so the hash
-/// order cannot influence the result.
-struct EdgeMap(HashMap<(u32, u32), [u32; 2]>);
+/// Edge -> the (up to two) elements using it, as a list per lower node id of (higher node
+/// id, elements): a node has a handful of edges, so a scan beats hashing (the hashed map
+/// was a fifth of the mesher's time on rotor_face287), and nothing depends on an
+/// iteration order.
+struct EdgeMap(Vec<Vec<(u32, [u32; 2])>>);
 
 impl EdgeMap {
+    /// The map of `elements` over `node_count` nodes.
+    fn new(node_count: usize, elements: &[Element]) -> EdgeMap {
+        let mut map = EdgeMap(vec![Vec::new(); node_count]);
+        for (i, e) in elements.iter().enumerate() {
+            map.add(i as u32, e);
+        }
+        map
+    }
+
+    fn get(&self, a: u32, b: u32) -> Option<[u32; 2]> {
+        let (lo, hi) = key(a, b);
+        self.0
+            .get(lo as usize)?
+            .iter()
+            .find(|s| s.0 == hi)
+            .map(|s| s.1)
+    }
+
     fn add(&mut self, id: u32, e: &Element) {
         let n = corner_count(e);
         for k in 0..n {
-            let s = self.0.entry(key(e[k], e[(k + 1) % n])).or_insert([NONE; 2]);
-            if s[0] == NONE {
-                s[0] = id;
-            } else {
-                s[1] = id;
+            let (lo, hi) = key(e[k], e[(k + 1) % n]);
+            let list = &mut self.0[lo as usize];
+            match list.iter_mut().find(|s| s.0 == hi) {
+                Some(s) if s.1[0] == NONE => s.1[0] = id,
+                Some(s) => s.1[1] = id,
+                None => list.push((hi, [id, NONE])),
             }
         }
     }
@@ -49,8 +70,10 @@ impl EdgeMap {
     fn remove(&mut self, id: u32, e: &Element) {
         let n = corner_count(e);
         for k in 0..n {
-            let kk = key(e[k], e[(k + 1) % n]);
-            if let Some(s) = self.0.get_mut(&kk) {
+            let (lo, hi) = key(e[k], e[(k + 1) % n]);
+            let list = &mut self.0[lo as usize];
+            if let Some(pos) = list.iter().position(|s| s.0 == hi) {
+                let s = &mut list[pos].1;
                 if s[0] == id {
                     s[0] = s[1];
                     s[1] = NONE;
@@ -58,17 +81,37 @@ impl EdgeMap {
                     s[1] = NONE;
                 }
                 if s[0] == NONE {
-                    self.0.remove(&kk);
+                    list.swap_remove(pos);
                 }
             }
         }
     }
 
     fn other(&self, a: u32, b: u32, id: u32) -> u32 {
-        match self.0.get(&key(a, b)) {
+        match self.get(a, b) {
             Some(s) if s[0] == id => s[1],
             Some(s) if s[1] == id => s[0],
             _ => NONE,
+        }
+    }
+}
+
+/// Breadth-first state for [`paths_to_triangles`], kept across searches: generation
+/// stamps instead of a fresh map, so a search costs what it visits.
+struct PathSearch {
+    stamp: Vec<u32>,
+    prev: Vec<u32>,
+    gen: u32,
+    queue: VecDeque<(u32, usize)>,
+}
+
+impl PathSearch {
+    fn new(element_count: usize) -> PathSearch {
+        PathSearch {
+            stamp: vec![0; element_count],
+            prev: vec![NONE; element_count],
+            gen: 0,
+            queue: VecDeque::new(),
         }
     }
 }
@@ -149,10 +192,7 @@ pub fn migrate_triangles(
     if elements.iter().filter(|e| e[3] == NO_NODE).take(2).count() < 2 {
         return 0;
     }
-    let mut map = EdgeMap(HashMap::with_capacity(elements.len() * 3));
-    for (i, e) in elements.iter().enumerate() {
-        map.add(i as u32, e);
-    }
+    let mut map = EdgeMap::new(nodes.len(), elements);
     let rules = Rules {
         frozen,
         min_score,
@@ -163,6 +203,7 @@ pub fn migrate_triangles(
     let tris: Vec<u32> = (0..elements.len() as u32)
         .filter(|&i| elements[i as usize][3] == NO_NODE)
         .collect();
+    let mut search = PathSearch::new(elements.len());
     let mut alive_tri = vec![false; elements.len()];
     for &t in &tris {
         alive_tri[t as usize] = true;
@@ -173,7 +214,7 @@ pub fn migrate_triangles(
         }
         // Every live triangle within reach, nearest first; for each, the walk from this
         // triangle to it and then the walk the other way, until one merges.
-        'goals: for path in paths_to_triangles(start, elements, &map, &alive_tri) {
+        'goals: for path in paths_to_triangles(start, elements, &map, &alive_tri, &mut search) {
             for reverse in [false, true] {
                 let mut path = path.clone();
                 if reverse {
@@ -228,13 +269,16 @@ fn paths_to_triangles(
     elements: &[Element],
     map: &EdgeMap,
     alive_tri: &[bool],
+    search: &mut PathSearch,
 ) -> Vec<Vec<u32>> {
-    let mut prev: HashMap<u32, u32> = HashMap::new();
-    let mut queue = VecDeque::new();
+    search.gen += 1;
+    let g = search.gen;
     let mut paths = Vec::new();
-    queue.push_back((start, 0usize));
-    prev.insert(start, NONE);
-    while let Some((x, d)) = queue.pop_front() {
+    search.queue.clear();
+    search.queue.push_back((start, 0usize));
+    search.stamp[start as usize] = g;
+    search.prev[start as usize] = NONE;
+    while let Some((x, d)) = search.queue.pop_front() {
         if d >= MAX_PATH {
             continue;
         }
@@ -242,16 +286,17 @@ fn paths_to_triangles(
         let n = corner_count(&e);
         for k in 0..n {
             let y = map.other(e[k], e[(k + 1) % n], x);
-            if y == NONE || prev.contains_key(&y) {
+            if y == NONE || search.stamp[y as usize] == g {
                 continue;
             }
-            prev.insert(y, x);
+            search.stamp[y as usize] = g;
+            search.prev[y as usize] = x;
             if alive_tri[y as usize] {
                 let mut path = vec![y];
                 let mut c = x;
                 while c != NONE {
                     path.push(c);
-                    c = prev[&c];
+                    c = search.prev[c as usize];
                 }
                 path.reverse();
                 paths.push(path);
@@ -259,7 +304,7 @@ fn paths_to_triangles(
                     return paths;
                 }
             } else if elements[y as usize][3] != NO_NODE {
-                queue.push_back((y, d + 1));
+                search.queue.push_back((y, d + 1));
             }
         }
     }
@@ -410,7 +455,7 @@ fn placement_cost(
     for k in 0..3 {
         let (a, b) = (tri[k], tri[(k + 1) % 3]);
         // An edge not in the map is the new diagonal inside the pentagon.
-        let Some(s) = map.0.get(&key(a, b)).copied() else {
+        let Some(s) = map.get(a, b) else {
             continue;
         };
         let mut others = s
@@ -445,10 +490,7 @@ pub fn relocate_triangles(
     if !elements.iter().any(|e| e[3] == NO_NODE) {
         return 0;
     }
-    let mut map = EdgeMap(HashMap::with_capacity(elements.len() * 3));
-    for (i, e) in elements.iter().enumerate() {
-        map.add(i as u32, e);
-    }
+    let mut map = EdgeMap::new(nodes.len(), elements);
     let mut steps = 0;
     for _round in 0..6 {
         let mut moved = false;
