@@ -12,15 +12,10 @@ use crate::geom::predicates::orient;
 use glam::DVec2;
 use std::collections::VecDeque;
 
-/// Longest element path a greedy walk may take. Measured over the example faces: 10 -> 24
-/// (with 12 goals instead of 6) takes the triangles from 0.63 % to 0.57 % (rotor_face136
-/// 2.84 -> 0.96 %, rotor_face287 8.6 -> 6.8 %); 24 -> 40, voron_mic6_bed300_face10 8 -> 4
-/// triangles (failing elements unchanged), the time paid for by the unhashed edge map; 60
-/// merges more but makes failing elements (sw_sheet_assy_face39 11 -> 19).
-const MAX_PATH: usize = 40;
-
-/// Longest path of a backtracking walk (40 merged no more pairs, at more cost).
-const MAX_BACKTRACKING_PATH: usize = 24;
+/// Longest element path a walk may take. Measured over the example faces: 10 -> 24 (with
+/// 12 goals instead of 6) takes the triangles from 0.63 % to 0.57 % (rotor_face136 2.84 ->
+/// 0.96 %, rotor_face287 8.6 -> 6.8 %); 40 merged no more pairs on a long strip.
+const MAX_PATH: usize = 24;
 
 /// How many triangles within reach one triangle tries to meet.
 const MAX_GOALS: usize = 12;
@@ -219,14 +214,7 @@ pub fn migrate_triangles(
         }
         // Every live triangle within reach, nearest first; for each, the walk from this
         // triangle to it and then the walk the other way, until one merges.
-        let max_path = if strict {
-            MAX_BACKTRACKING_PATH
-        } else {
-            MAX_PATH
-        };
-        'goals: for path in
-            paths_to_triangles(start, elements, &map, &alive_tri, &mut search, max_path)
-        {
+        'goals: for path in paths_to_triangles(start, elements, &map, &alive_tri, &mut search) {
             for reverse in [false, true] {
                 let mut path = path.clone();
                 if reverse {
@@ -274,7 +262,7 @@ pub fn migrate_triangles(
 }
 
 /// Shortest element paths (by shared edges) from triangle `start` through quads to every
-/// other live triangle at most `max_path` away, nearest first (breadth-first order, so
+/// other live triangle at most MAX_PATH away, nearest first (breadth-first order, so
 /// deterministic); each is [start, quads..., goal].
 fn paths_to_triangles(
     start: u32,
@@ -282,7 +270,6 @@ fn paths_to_triangles(
     map: &EdgeMap,
     alive_tri: &[bool],
     search: &mut PathSearch,
-    max_path: usize,
 ) -> Vec<Vec<u32>> {
     search.gen += 1;
     let g = search.gen;
@@ -292,7 +279,7 @@ fn paths_to_triangles(
     search.stamp[start as usize] = g;
     search.prev[start as usize] = NONE;
     while let Some((x, d)) = search.queue.pop_front() {
-        if d >= max_path {
+        if d >= MAX_PATH {
             continue;
         }
         let e = elements[x as usize];
