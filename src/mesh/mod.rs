@@ -5,6 +5,7 @@ pub mod cleanup;
 pub mod domain;
 pub mod forced;
 pub mod gate;
+pub mod orthogonal;
 pub mod paving;
 pub mod placement;
 pub mod quad_dominant;

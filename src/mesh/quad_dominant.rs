@@ -12,7 +12,9 @@
 //!    smoothed mesh (walks and merges it opens up, triangles moved apart and off the
 //!    loops), a few more sweeps, a search that opens flat corners, and a local max-min
 //!    search on the nodes of elements still failing;
-//! 6. quality gate: quads still outside the angle limits split where both triangles pass
+//! 6. orthogonality: free nodes moved toward right angles, guarded by every Table I
+//!    criterion ([`super::orthogonal`]);
+//! 7. quality gate: quads still outside the angle limits split where both triangles pass
 //!    ([`super::gate`]).
 //!
 //! A map-meshable face (no holes, four logical sides, equal opposite counts) goes to the
@@ -25,6 +27,7 @@ use super::cleanup::{dissolve_doublets, drop_unused_nodes, migrate_triangles, re
 use super::domain::{Domain, MeshParams};
 use super::forced::{min_length_failures, short_loop_segments, MinLengthFailures};
 use super::gate::split_failing_quads;
+use super::orthogonal::{orthogonalize, OrthoStats};
 use super::paving::{offset_rows, Rows};
 use super::placement::{lattice_points, SegmentIndex};
 use super::recombine::{recombine, RecombineStats};
@@ -73,6 +76,8 @@ pub struct MeshStats {
     pub merged_triangle_pairs: usize,
     /// Nodes of failing elements moved by the local max-min optimisation.
     pub optimized_nodes: usize,
+    /// Free nodes moved toward right angles ([`super::orthogonal`]).
+    pub orthogonal: OrthoStats,
     /// Quads outside the angle limits split by the quality gate.
     pub gate_splits: usize,
     /// Free nodes on a straight line between the two elements using them, dissolved.
@@ -245,6 +250,8 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
         stats.optimized_nodes = open_degenerate(&mut nodes, &elements, free, eg);
         let free = frozen..nodes.len();
         stats.optimized_nodes += optimize_failing(&mut nodes, &elements, free, eg, 1.0 / 3.0);
+        let free = frozen..nodes.len();
+        stats.orthogonal = orthogonalize(&mut nodes, &elements, free, eg);
         stats.gate_splits = split_failing_quads(&nodes, &mut elements, eg);
         if stats.gate_splits > 0 {
             stats.relocation_steps += relocate_triangles(&nodes, &mut elements, frozen, eg);

@@ -1,0 +1,552 @@
+//! Orthogonality pass after smoothing: free nodes moved toward right-angled quads (and
+//! equilateral triangles), which is what eq. 18's M_ang counts (every corner within 10
+//! degrees of ideal) and what the Laplacian and the score-driven searches of
+//! [`super::smooth`] leave undone: their score saturates long before the corners are
+//! square, and the compass searches only visit failing elements.
+//!
+//! Each free node whose star has an element more than [`TOUCH_DEG`] off ideal tries the
+//! position that would make every quad of its star a parallelogram on its two neighbours
+//! (the mean of `a + b - c` over the star's quads, `a`, `b` the node's neighbours in the
+//! quad and `c` the opposite corner; for a triangle, the apex of the equilateral triangle on
+//! its far side), full, half and quarter step, then a compass search (steps 0.05 and 0.025
+//! Eg); a few Gauss-Seidel sweeps, each after the first only around nodes that moved.
+//! Deviations are measured through corner cosines and sines, with no inverse trigonometric
+//! call: the pass tries some forty positions per node, so this is its cost. A move is kept only
+//! when the star's corners come nearer ideal (fewer elements off by more than 10 degrees,
+//! or as many and a smaller sum of squared corner deviations, and the worst element no
+//! further off unless all are within 10 degrees) and the star gets no worse in any Table I
+//! criterion: no element starts failing one, no failing element gets worse in it, none
+//! loses M_s (mean edge above 0.9 Eg), and every element stays strictly convex by the
+//! exact predicate. Loop nodes (and whatever the caller does not list) never move.
+//!
+//! The Table I measures are the mesher's own (u, v) copies with the default thresholds,
+//! like [`super::shape`]'s: the mesh module sits below the quality module.
+
+use super::shape::min_length;
+use super::smooth::{Incidence, COMPASS};
+use super::{corners, Element};
+use crate::geom::predicates::orient;
+use glam::DVec2;
+
+/// Stars whose every element is within this many degrees of ideal are left alone.
+const TOUCH_DEG: f64 = 5.0;
+
+/// M_ang's tolerance (eq. 18): an element counts when every corner is within it of ideal.
+const NEAR_IDEAL_DEG: f64 = 10.0;
+
+/// Gauss-Seidel sweeps; later sweeps visit only nodes next to a node that moved.
+const SWEEPS: usize = 4;
+
+/// Compass steps, in Eg: from the first down to the last, halving when no direction helps
+/// (two levels: finer steps cost more than they gained, measured over the example faces).
+const COMPASS_FIRST: f64 = 0.05;
+const COMPASS_LAST: f64 = 0.02;
+
+/// Compass rounds per node at most (each kept step improves the star, so this only bounds
+/// the time a slowly converging star may take).
+const MAX_ROUNDS: usize = 24;
+
+/// Guarded criteria per element, each as a badness that is > 0 when the element fails it
+/// (in the order of [`badness`]).
+const CRITERIA: usize = 9;
+
+/// What the pass did.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct OrthoStats {
+    pub sweeps: usize,
+    pub moves: usize,
+}
+
+/// One element's corners against ideal, from each corner's cosine c and sine s (no inverse
+/// trigonometric call): the worst corner's 1 - cos(deviation), and the sum over corners of
+/// 2 (1 - cos(deviation)), which is the squared deviation in radians to fourth order. The
+/// cosine of a corner's deviation is s for a quad (ideal 90 degrees) and c/2 + s sqrt(3)/2
+/// for a triangle (ideal 60). `None` if the element is not convex by a clear margin (the
+/// test of [`super::shape::is_convex`]).
+fn deviation(p: &[DVec2]) -> Option<(f64, f64)> {
+    let n = p.len();
+    let mut e = [DVec2::ZERO; 4];
+    let mut len = [0.0; 4];
+    for k in 0..n {
+        e[k] = p[(k + 1) % n] - p[k];
+        len[k] = e[k].length();
+    }
+    let mut sum = 0.0;
+    let mut worst_cos = f64::INFINITY;
+    for k in 0..n {
+        let prev = (k + n - 1) % n;
+        let (a, b) = (e[prev], e[k]);
+        let cross = a.perp_dot(b);
+        if cross <= 1e-12 * a.length_squared().max(b.length_squared()) {
+            return None;
+        }
+        let ll = len[prev] * len[k];
+        let s = cross / ll;
+        let cos_dev = if n == 4 {
+            s
+        } else {
+            0.5 * (-a.dot(b) / ll) + 0.5 * 3f64.sqrt() * s
+        };
+        worst_cos = worst_cos.min(cos_dev);
+        sum += 2.0 * (1.0 - cos_dev);
+    }
+    Some((1.0 - worst_cos, sum))
+}
+
+/// [`deviation`]'s worst-corner measure at a deviation of `deg` degrees.
+fn worst_at(deg: f64) -> f64 {
+    1.0 - deg.to_radians().cos()
+}
+
+/// The Table I criteria (defaults) and M_s of one convex element in (u, v), as badness
+/// values that are > 0 where the element fails: min_length, max_edge, scaled Jacobian
+/// (quads), aspect ratio, skew, taper (quads), min angle, max angle, mean edge (M_s).
+/// Angles enter through their cosines (monotone, so "fails" and "no worse" read the same),
+/// which keeps inverse trigonometric calls out of the search.
+fn badness(p: &[DVec2], eg: f64) -> [f64; CRITERIA] {
+    let n = p.len();
+    let mut e = [DVec2::ZERO; 4];
+    let mut len = [0.0; 4];
+    for k in 0..n {
+        e[k] = p[(k + 1) % n] - p[k];
+        len[k] = e[k].length();
+    }
+    let len = &len[..n];
+    let lmin = len.iter().cloned().fold(f64::INFINITY, f64::min);
+    let lmax = len.iter().cloned().fold(0.0, f64::max);
+    let mean = len.iter().sum::<f64>() / n as f64;
+    // Corner cosines and sines.
+    let (mut cmin, mut cmax, mut smin) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY);
+    let mut corner_min = f64::INFINITY;
+    let mut corner_sum = 0.0;
+    for k in 0..n {
+        let prev = (k + n - 1) % n;
+        let ll = len[prev] * len[k];
+        let c = -e[prev].dot(e[k]) / ll;
+        let cross = e[prev].perp_dot(e[k]);
+        cmin = cmin.min(c);
+        cmax = cmax.max(c);
+        smin = smin.min(cross / ll);
+        corner_min = corner_min.min(cross);
+        corner_sum += cross;
+    }
+    let line = |a: DVec2, b: DVec2| (a.dot(b).abs() / (a.length() * b.length())).clamp(0.0, 1.0);
+    let never = f64::NEG_INFINITY;
+    // Skew above 40 degrees is a line cosine above cos 50 degrees.
+    let skew_limit = 50f64.to_radians().cos();
+    let (sj, skew, taper, lo, hi) = if n == 4 {
+        let x1 = (p[1] + p[2]) - (p[0] + p[3]);
+        let x2 = (p[2] + p[3]) - (p[0] + p[1]);
+        let taper = 1.0 - corner_min / (0.25 * corner_sum);
+        (
+            0.48 - smin,
+            line(x1, x2) - skew_limit,
+            taper - 0.6,
+            cmax - 30f64.to_radians().cos(),
+            150f64.to_radians().cos() - cmin,
+        )
+    } else {
+        let m01 = 0.5 * (p[0] + p[1]);
+        let m12 = 0.5 * (p[1] + p[2]);
+        let m20 = 0.5 * (p[2] + p[0]);
+        let c = line(m12 - p[0], m20 - m01)
+            .max(line(m20 - p[1], m12 - m01))
+            .max(line(m01 - p[2], m20 - m12));
+        // Triangles: the scaled Jacobian is reported only, taper does not apply.
+        (
+            never,
+            c - skew_limit,
+            never,
+            cmax - 20f64.to_radians().cos(),
+            140f64.to_radians().cos() - cmin,
+        )
+    };
+    [
+        0.5 - min_length(p) / eg,
+        lmax / eg - 1.5,
+        sj,
+        lmax / lmin - 4.0,
+        skew,
+        taper,
+        lo,
+        hi,
+        // M_s counts a mean edge above 0.9 Eg: at or below it is a miss.
+        0.9 - mean / eg + f64::EPSILON,
+    ]
+}
+
+/// Whether `new` is no worse than `old` in any criterion: a value that fails (> 0) must
+/// not exceed what it was.
+fn no_worse(new: &[f64; CRITERIA], old: &[f64; CRITERIA]) -> bool {
+    new.iter()
+        .zip(old)
+        .all(|(&n, &o)| n <= 0.0 || n <= o + 1e-12)
+}
+
+/// What is cached per element: its deviation (None: not convex by a clear margin) and its
+/// criteria.
+#[derive(Clone, Copy)]
+struct State {
+    dev: Option<(f64, f64)>,
+    bad: [f64; CRITERIA],
+}
+
+fn element_points(nodes: &[DVec2], e: &Element) -> ([DVec2; 4], usize) {
+    let c = corners(e);
+    let mut p = [DVec2::ZERO; 4];
+    for (k, &i) in c.iter().enumerate() {
+        p[k] = nodes[i as usize];
+    }
+    (p, c.len())
+}
+
+fn state(nodes: &[DVec2], e: &Element, eg: f64) -> State {
+    let (p, n) = element_points(nodes, e);
+    let p = &p[..n];
+    let dev = deviation(p);
+    State {
+        dev,
+        bad: if dev.is_some() {
+            badness(p, eg)
+        } else {
+            [f64::INFINITY; CRITERIA]
+        },
+    }
+}
+
+/// A star's standing: elements off by more than 10 degrees, the worst deviation, the sum
+/// of squared deviations.
+#[derive(Clone, Copy, Debug)]
+struct Standing {
+    misses: usize,
+    worst: f64,
+    sq: f64,
+}
+
+fn standing(states: impl Iterator<Item = (f64, f64)>) -> Standing {
+    let near = worst_at(NEAR_IDEAL_DEG);
+    let mut s = Standing {
+        misses: 0,
+        worst: 0.0,
+        sq: 0.0,
+    };
+    for (w, q) in states {
+        s.misses += (w > near) as usize;
+        s.worst = s.worst.max(w);
+        s.sq += q;
+    }
+    s
+}
+
+/// Whether `new` is nearer ideal than `old` (module doc).
+fn better(new: &Standing, old: &Standing) -> bool {
+    if new.misses > old.misses || new.worst > old.worst.max(worst_at(NEAR_IDEAL_DEG)) + 1e-12 {
+        return false;
+    }
+    new.misses < old.misses || new.sq < old.sq - 1e-6 * (1.0 + old.sq)
+}
+
+fn star_exactly_convex(nodes: &[DVec2], elements: &[Element], star: &[u32]) -> bool {
+    star.iter().all(|&ei| {
+        let c = corners(&elements[ei as usize]);
+        let m = c.len();
+        (0..m).all(|k| {
+            orient(
+                nodes[c[k] as usize],
+                nodes[c[(k + 1) % m] as usize],
+                nodes[c[(k + 2) % m] as usize],
+            ) > 0
+        })
+    })
+}
+
+/// Where node `v` would make each element of its star a parallelogram (quads) or
+/// equilateral (triangles), averaged.
+fn square_target(nodes: &[DVec2], elements: &[Element], star: &[u32], v: usize) -> DVec2 {
+    let mut sum = DVec2::ZERO;
+    for &ei in star {
+        let c = corners(&elements[ei as usize]);
+        let m = c.len();
+        let at = c.iter().position(|&k| k as usize == v).unwrap_or(0);
+        let next = nodes[c[(at + 1) % m] as usize];
+        let prev = nodes[c[(at + m - 1) % m] as usize];
+        sum += if m == 4 {
+            next + prev - nodes[c[(at + 2) % m] as usize]
+        } else {
+            // Counter-clockwise v, next, prev: v lies to the right of next -> prev.
+            let mid = 0.5 * (next + prev);
+            mid - (prev - next).perp() * (3f64.sqrt() / 2.0)
+        };
+    }
+    sum / star.len() as f64
+}
+
+/// Moves nodes `movable` (all others stay) toward right angles (module doc). Returns how
+/// many moves were kept and how many sweeps ran.
+pub fn orthogonalize(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    movable: std::ops::Range<usize>,
+    eg: f64,
+) -> OrthoStats {
+    let inc = Incidence::new(nodes.len(), elements);
+    let near = worst_at(NEAR_IDEAL_DEG);
+    let touch = worst_at(TOUCH_DEG);
+    let mut cache: Vec<State> = elements.iter().map(|e| state(nodes, e, eg)).collect();
+    let mut stats = OrthoStats::default();
+    let mut active = vec![true; nodes.len()];
+    let mut next_active = vec![false; nodes.len()];
+    let mut fresh: Vec<State> = Vec::new();
+    let mut best_fresh: Vec<State> = Vec::new();
+    let mut devs_new: Vec<(f64, f64)> = Vec::new();
+    for _ in 0..SWEEPS {
+        let mut moved = 0;
+        for v in movable.clone() {
+            if !active[v] {
+                continue;
+            }
+            let star = inc.of(v);
+            if star.is_empty() {
+                continue;
+            }
+            // A star with an element that is not convex by a clear margin is left to the
+            // searches that judge by convexity first.
+            if star.iter().any(|&e| cache[e as usize].dev.is_none()) {
+                continue;
+            }
+            let mut best = standing(star.iter().filter_map(|&e| cache[e as usize].dev));
+            if best.worst <= touch {
+                continue;
+            }
+            let old = nodes[v];
+            // Tries `p`: keeps it in `best`/`best_fresh` when it is better and guarded.
+            // The angles first (most candidates fail there), the criteria only for a
+            // candidate that would be kept, the exact convexity test last.
+            let mut try_at = |nodes: &mut [DVec2], p: DVec2, best: &mut Standing| -> bool {
+                nodes[v] = p;
+                devs_new.clear();
+                let bound = best.worst.max(near) + 1e-12;
+                let mut misses = 0;
+                for &e in star {
+                    let (q, n) = element_points(nodes, &elements[e as usize]);
+                    let Some(d) = deviation(&q[..n]) else {
+                        return false;
+                    };
+                    misses += (d.0 > near) as usize;
+                    if misses > best.misses || d.0 > bound {
+                        return false;
+                    }
+                    devs_new.push(d);
+                }
+                let st = standing(devs_new.iter().copied());
+                if !better(&st, best) {
+                    return false;
+                }
+                fresh.clear();
+                for (&e, &d) in star.iter().zip(devs_new.iter()) {
+                    let (q, n) = element_points(nodes, &elements[e as usize]);
+                    let bad = badness(&q[..n], eg);
+                    if !no_worse(&bad, &cache[e as usize].bad) {
+                        return false;
+                    }
+                    fresh.push(State { dev: Some(d), bad });
+                }
+                if !star_exactly_convex(nodes, elements, star) {
+                    return false;
+                }
+                *best = st;
+                std::mem::swap(&mut best_fresh, &mut fresh);
+                true
+            };
+            let mut at = old;
+            let target = square_target(nodes, elements, star, v);
+            if target.is_finite() {
+                for step in [1.0, 0.5, 0.25] {
+                    let p = old + step * (target - old);
+                    if try_at(nodes, p, &mut best) {
+                        at = p;
+                        break;
+                    }
+                }
+            }
+            // Opportunistic compass: the first direction that helps is taken, and tried
+            // first again from the new position.
+            {
+                let mut step = COMPASS_FIRST * eg;
+                let mut first = 0;
+                let mut rounds = 0;
+                while step >= COMPASS_LAST * eg && rounds < MAX_ROUNDS {
+                    rounds += 1;
+                    let centre = at;
+                    for j in 0..COMPASS.len() {
+                        let k = (first + j) % COMPASS.len();
+                        let p = centre + step * COMPASS[k];
+                        if try_at(nodes, p, &mut best) {
+                            at = p;
+                            first = k;
+                            break;
+                        }
+                    }
+                    if at == centre {
+                        step *= 0.5;
+                    }
+                }
+            }
+            nodes[v] = at;
+            if at != old {
+                for (&e, s) in star.iter().zip(&best_fresh) {
+                    cache[e as usize] = *s;
+                }
+                moved += 1;
+                for &e in star {
+                    for &k in corners(&elements[e as usize]) {
+                        next_active[k as usize] = true;
+                    }
+                }
+            }
+        }
+        std::mem::swap(&mut active, &mut next_active);
+        next_active.iter_mut().for_each(|a| *a = false);
+        stats.sweeps += 1;
+        stats.moves += moved;
+        if moved == 0 {
+            break;
+        }
+    }
+    stats
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::shape::corner_angles_deg;
+
+    /// An n x n grid of unit quads; the interior nodes come last (loop nodes first, as the
+    /// mesher orders them), sheared by `shear` times their height.
+    fn sheared_grid(n: usize, shear: f64) -> (Vec<DVec2>, Vec<Element>, usize) {
+        let id = |x: usize, y: usize| y * (n + 1) + x;
+        let interior = |x: usize, y: usize| x > 0 && y > 0 && x < n && y < n;
+        let mut order: Vec<usize> = Vec::new();
+        for y in 0..=n {
+            for x in 0..=n {
+                if !interior(x, y) {
+                    order.push(id(x, y));
+                }
+            }
+        }
+        let frozen = order.len();
+        for y in 0..=n {
+            for x in 0..=n {
+                if interior(x, y) {
+                    order.push(id(x, y));
+                }
+            }
+        }
+        let mut new_id = vec![0u32; order.len()];
+        let mut nodes = vec![DVec2::ZERO; order.len()];
+        for (k, &o) in order.iter().enumerate() {
+            new_id[o] = k as u32;
+            let (x, y) = ((o % (n + 1)) as f64, (o / (n + 1)) as f64);
+            let s = if interior(o % (n + 1), o / (n + 1)) {
+                shear * y
+            } else {
+                0.0
+            };
+            nodes[k] = DVec2::new(x + s, y);
+        }
+        let mut el = Vec::new();
+        for y in 0..n {
+            for x in 0..n {
+                el.push([
+                    new_id[id(x, y)],
+                    new_id[id(x + 1, y)],
+                    new_id[id(x + 1, y + 1)],
+                    new_id[id(x, y + 1)],
+                ]);
+            }
+        }
+        (nodes, el, frozen)
+    }
+
+    fn near_ideal(nodes: &[DVec2], el: &[Element]) -> usize {
+        el.iter()
+            .filter(|e| {
+                let (p, n) = element_points(nodes, e);
+                let mut a = [0.0; 4];
+                corner_angles_deg(&p[..n], &mut a);
+                a[..n].iter().all(|x| (x - 90.0).abs() <= NEAR_IDEAL_DEG)
+            })
+            .count()
+    }
+
+    #[test]
+    fn deviation_matches_the_angles() {
+        let sq = [DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y];
+        assert_eq!(deviation(&sq).unwrap().0, 0.0);
+        // A rhombus with 80 and 100 degree corners is exactly at M_ang's tolerance.
+        let a = 80f64.to_radians();
+        let rh = [
+            DVec2::ZERO,
+            DVec2::X,
+            DVec2::X + DVec2::new(a.cos(), a.sin()),
+            DVec2::new(a.cos(), a.sin()),
+        ];
+        let (w, _) = deviation(&rh).unwrap();
+        assert!((w - worst_at(10.0)).abs() < 1e-12, "{w}");
+        let h = 3f64.sqrt() / 2.0;
+        let tri = [DVec2::ZERO, DVec2::X, DVec2::new(0.5, h)];
+        assert!(deviation(&tri).unwrap().0.abs() < 1e-12);
+        let flat = [DVec2::ZERO, DVec2::X, DVec2::new(2.0, 0.0), DVec2::Y];
+        assert!(deviation(&flat).is_none());
+    }
+
+    #[test]
+    fn a_sheared_patch_comes_back_square_and_loop_nodes_stay() {
+        // Interior nodes sheared by 0.15 of their height against frozen square sides: the
+        // corners next to the sides are 8.5 degrees off, pulled back to right angles.
+        let (mut nodes, el, frozen) = sheared_grid(6, 0.15);
+        let before = nodes.clone();
+        let worst_before = el
+            .iter()
+            .filter_map(|e| {
+                let (p, n) = element_points(&nodes, e);
+                deviation(&p[..n])
+            })
+            .fold(0.0, |m: f64, d| m.max(d.0));
+        let all = frozen..nodes.len();
+        let st = orthogonalize(&mut nodes, &el, all, 1.0);
+        assert!(st.moves > 0);
+        assert_eq!(nodes[..frozen], before[..frozen]);
+        let worst_after = el
+            .iter()
+            .filter_map(|e| {
+                let (p, n) = element_points(&nodes, e);
+                deviation(&p[..n])
+            })
+            .fold(0.0, |m: f64, d| m.max(d.0));
+        assert!(
+            worst_after < 0.5 * worst_before,
+            "{worst_before} -> {worst_after}"
+        );
+        assert_eq!(near_ideal(&nodes, &el), el.len());
+    }
+
+    #[test]
+    fn the_guard_refuses_a_new_or_a_worse_failure() {
+        // Badness in criteria order: min_length and max_edge fail already, the rest pass.
+        let old = [0.5, 0.5, 0.1, 0.0, 0.0, 0.0, -1.0, 0.0, -0.01];
+        let mut worse = old;
+        worse[1] = 0.6; // failing max_edge grows
+        assert!(!no_worse(&worse, &old));
+        let mut newly = old;
+        newly[3] = 0.01; // aspect ratio starts failing
+        assert!(!no_worse(&newly, &old));
+        let mut lost_ms = old;
+        lost_ms[8] = 0.001; // mean edge drops to 0.9 Eg
+        assert!(!no_worse(&lost_ms, &old));
+        let mut better = old;
+        better[0] = 0.4;
+        better[3] = -0.5;
+        assert!(no_worse(&better, &old));
+    }
+}
