@@ -14,6 +14,7 @@ pub mod shape;
 pub mod smooth;
 pub mod transfinite;
 pub mod triangulate;
+pub mod valence;
 
 pub use domain::{Direction, Domain, MeshParams};
 pub use quad_dominant::{mesh_domain, MeshOutcome, MeshStats, PhaseTimes};

@@ -175,6 +175,15 @@ fn badness(p: &[DVec2], eg: f64) -> [f64; CRITERIA] {
     ]
 }
 
+/// Whether the element with corners `p` fails a Table I criterion (defaults, in (u, v)) or
+/// is not convex by a clear margin.
+pub(crate) fn fails_any(p: &[DVec2], eg: f64) -> bool {
+    if deviation(p).is_none() {
+        return true;
+    }
+    badness(p, eg)[..CRITERIA - 1].iter().any(|&b| b > 0.0)
+}
+
 /// Whether `new` is no worse than `old` in any criterion: a value that fails (> 0) must
 /// not exceed what it was.
 fn no_worse(new: &[f64; CRITERIA], old: &[f64; CRITERIA]) -> bool {

@@ -34,6 +34,7 @@ use super::recombine::{recombine, RecombineStats};
 use super::smooth::{open_degenerate, optimize_failing, smooth, SmoothStats};
 use super::transfinite::transfinite_mesh;
 use super::triangulate::triangulate;
+use super::valence::{regularize, ValenceStats};
 use super::{Mesh, NO_NODE};
 use crate::error::{Error, Result};
 use std::time::Instant;
@@ -76,6 +77,9 @@ pub struct MeshStats {
     pub merged_triangle_pairs: usize,
     /// Nodes of failing elements moved by the local max-min optimisation.
     pub optimized_nodes: usize,
+    /// Diamond collapses and edge rotations that left fewer irregular nodes
+    /// ([`super::valence`]).
+    pub valence: ValenceStats,
     /// Free nodes moved toward right angles ([`super::orthogonal`]).
     pub orthogonal: OrthoStats,
     /// Quads outside the angle limits split by the quality gate.
@@ -250,6 +254,7 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
         stats.optimized_nodes = open_degenerate(&mut nodes, &elements, free, eg);
         let free = frozen..nodes.len();
         stats.optimized_nodes += optimize_failing(&mut nodes, &elements, free, eg, 1.0 / 3.0);
+        stats.valence = regularize(&mut nodes, &mut elements, frozen, eg);
         let free = frozen..nodes.len();
         stats.orthogonal = orthogonalize(&mut nodes, &elements, free, eg);
         stats.gate_splits = split_failing_quads(&nodes, &mut elements, eg);

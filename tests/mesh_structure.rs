@@ -1,0 +1,74 @@
+//! Structure of the residual mesh (issue 6): right angles and regular nodes. The faces are
+//! meshed as the mesher benchmark does (all holes frozen loops, the crash direction as the
+//! axis), every mesh through the shared checker, and the figures pinned where the
+//! orthogonality pass and the valence cleanup moved them.
+
+mod common;
+
+use boximprint::mesh::check::check_mesh;
+use boximprint::mesh::{mesh_domain, Direction, Domain, MeshOutcome, MeshParams};
+use common::face_json::{example_faces, read_face};
+use common::mesh_figures::{figures, Figures};
+
+fn mesh_example(name: &str) -> (MeshOutcome, Figures) {
+    let path = example_faces()
+        .into_iter()
+        .find(|p| p.file_stem().is_some_and(|s| s == name))
+        .unwrap_or_else(|| panic!("no example face {name}"));
+    let face = read_face(&path).unwrap();
+    let mut params = MeshParams::new(face.element_size);
+    let axis = face.crash_direction.map_or(0.0, |d| d.y.atan2(d.x));
+    if face.crash_direction.is_some() {
+        params.direction = Direction::Axis(axis);
+    }
+    let out = mesh_domain(&Domain::from_face(&face), &params).unwrap();
+    check_mesh(&face, &out.mesh).unwrap_or_else(|d| panic!("{name}: {d}"));
+    let f = figures(&out.mesh, &|_| axis);
+    (out, f)
+}
+
+#[test]
+fn a_flange_is_square_and_regular() {
+    // Measured before the orthogonality pass and the valence cleanup: M_ang 0.540,
+    // condition number 0.813, 8.4 % irregular interior nodes (Gmsh blossom-fdq: 11.5 %);
+    // after: 0.765, 0.918, 5.1 %.
+    let (out, f) = mesh_example("a_flange");
+    let [m_ang, ..] = f.condition_terms;
+    assert!(m_ang > 0.72, "M_ang {m_ang:.3}");
+    assert!(
+        f.condition_number > 0.9,
+        "condition {:.3}",
+        f.condition_number
+    );
+    assert!(
+        f.irregular_percent < 5.75,
+        "irregular {:.1} %",
+        f.irregular_percent
+    );
+    assert_eq!((f.triangles, f.fail_any), (0, 0));
+    assert!(
+        out.stats.orthogonal.moves > 0
+            && out.stats.valence.collapses + out.stats.valence.rotations > 0
+    );
+}
+
+#[test]
+fn the_panels_gain_right_angles_and_lose_irregular_nodes() {
+    // M_ang and irregular % at 40e0cd3: b_lbracket 0.477 / 22.2 %, plate_face1
+    // 0.765 / 9.6 %, e_panel 0.725 / 7.4 %; measured now 0.632 / 14.0 %, 0.813 / 6.9 %,
+    // 0.819 / 5.9 %. The bounds sit between.
+    for (name, m_ang_min, irregular_max) in [
+        ("b_lbracket", 0.58, 17.0),
+        ("caxif_as1_plate_face1", 0.79, 8.0),
+        ("e_panel", 0.80, 6.5),
+    ] {
+        let (_, f) = mesh_example(name);
+        let [m_ang, ..] = f.condition_terms;
+        assert!(m_ang > m_ang_min, "{name}: M_ang {m_ang:.3}");
+        assert!(
+            f.irregular_percent < irregular_max,
+            "{name}: irregular {:.1} %",
+            f.irregular_percent
+        );
+    }
+}
