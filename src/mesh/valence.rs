@@ -26,7 +26,6 @@ use super::smooth::COMPASS;
 use super::{corner_count, corners, Element, NO_NODE};
 use crate::geom::predicates::orient;
 use glam::DVec2;
-use std::collections::BTreeMap;
 
 /// Passes over the mesh at most; each applies non-overlapping operations.
 const PASSES: usize = 6;
@@ -55,6 +54,10 @@ struct Topology<'a> {
     /// Valence per node as of the last accepted operation: screens candidates without
     /// walking stars (operations recount exactly).
     valence_now: Vec<u32>,
+    /// Nodes an accepted operation touched or relaxed around, in the last pass and in
+    /// this one.
+    dirty: Vec<bool>,
+    dirty_next: Vec<bool>,
     frozen: usize,
     eg: f64,
 }
@@ -295,24 +298,36 @@ impl Topology<'_> {
         for &v in touched {
             self.valence_now[v as usize] = self.valence(v as usize) as u32;
         }
+        for &v in &live {
+            self.dirty_next[v as usize] = true;
+            for k in self.neighbours(v as usize) {
+                self.dirty_next[k as usize] = true;
+            }
+        }
         true
     }
 }
 
-/// The two quads on each side of every edge shared by two live quads, in edge order.
+/// The two quads on each side of every edge shared by two live quads with an end of
+/// screening valence 5 or more (only such an end can lose an edge to gain), in edge order.
 fn quad_pairs(t: &Topology) -> Vec<(u32, u32, usize, usize)> {
-    let mut map: BTreeMap<(u32, u32), Vec<usize>> = BTreeMap::new();
+    let mut sides: Vec<(u32, u32, usize)> = Vec::new();
     for (ei, e) in t.elements.iter().enumerate() {
         if !t.alive[ei] || corner_count(e) != 4 {
             continue;
         }
         for k in 0..4 {
             let (a, b) = (e[k], e[(k + 1) % 4]);
-            map.entry((a.min(b), a.max(b))).or_default().push(ei);
+            if t.valence_now[a as usize].max(t.valence_now[b as usize]) >= 5 {
+                sides.push((a.min(b), a.max(b), ei));
+            }
         }
     }
-    map.into_iter()
-        .filter_map(|((a, b), v)| (v.len() == 2).then(|| (a, b, v[0], v[1])))
+    sides.sort_unstable();
+    sides
+        .windows(2)
+        .filter(|w| (w[0].0, w[0].1) == (w[1].0, w[1].1))
+        .map(|w| (w[0].0, w[0].1, w[0].2, w[1].2))
         .collect()
 }
 
@@ -436,21 +451,33 @@ pub fn regularize(
         }
     }
     let n = elements.len();
+    let n_nodes = nodes.len();
     let mut t = Topology {
         nodes,
         elements: std::mem::take(elements),
         alive: vec![true; n],
         uses,
         valence_now: Vec::new(),
+        dirty: vec![false; n_nodes],
+        dirty_next: vec![false; n_nodes],
         frozen,
         eg,
     };
     t.valence_now = (0..t.nodes.len()).map(|v| t.valence(v) as u32).collect();
     let mut stats = ValenceStats::default();
-    for _ in 0..PASSES {
+    for pass in 0..PASSES {
         let mut changed = 0;
+        // After the first pass, only candidates next to a change: the others would be
+        // refused again.
+        let open = |t: &Topology, e: &Element| {
+            pass == 0 || corners(e).iter().any(|&k| t.dirty[k as usize])
+        };
         for ei in 0..t.elements.len() {
-            if t.alive[ei] && corner_count(&t.elements[ei]) == 4 && try_collapse(&mut t, ei) {
+            if t.alive[ei]
+                && corner_count(&t.elements[ei]) == 4
+                && open(&t, &t.elements[ei])
+                && try_collapse(&mut t, ei)
+            {
                 stats.collapses += 1;
                 changed += 1;
             }
@@ -458,8 +485,7 @@ pub fn regularize(
         // Rotations by screening gain, the largest first (edge order among equals).
         let mut candidates: Vec<(i32, u32, u32, usize, usize, usize)> = Vec::new();
         for (u, w, q1, q2) in quad_pairs(&t) {
-            // Only an end of valence 5 or more can lose an edge to gain.
-            if t.valence_now[u as usize].max(t.valence_now[w as usize]) < 5 {
+            if !open(&t, &t.elements[q1]) && !open(&t, &t.elements[q2]) {
                 continue;
             }
             let Some(options) = rotations(&t, u, w, q1, q2) else {
@@ -489,6 +515,8 @@ pub fn regularize(
         if changed == 0 {
             break;
         }
+        std::mem::swap(&mut t.dirty, &mut t.dirty_next);
+        t.dirty_next.iter_mut().for_each(|d| *d = false);
     }
     let Topology {
         elements: els,
