@@ -5,6 +5,7 @@ pub mod cleanup;
 pub mod domain;
 pub mod forced;
 pub mod gate;
+pub mod orthogonal;
 pub mod paving;
 pub mod placement;
 pub mod quad_dominant;
@@ -13,6 +14,7 @@ pub mod shape;
 pub mod smooth;
 pub mod transfinite;
 pub mod triangulate;
+pub mod valence;
 
 pub use domain::{Direction, Domain, MeshParams};
 pub use quad_dominant::{mesh_domain, MeshOutcome, MeshStats, PhaseTimes};
