@@ -100,7 +100,9 @@ fn a_ring_1_5_eg_wide_with_equal_sides_is_all_quads() {
 #[test]
 fn the_example_rotor_band_keeps_its_triangles_down() {
     // caxif_pm2_rotor_face287: a band 1.3-2.4 Eg wide between a 94-node hole and a 78-node
-    // outer loop. Measured: 16.95 % triangles before the mid-width row, 7.4 % after.
+    // outer loop. Measured: 16.95 % triangles before the mid-width row, 7.4 % after; 8.3 %
+    // since the max-min search stops at a star without failures (two more quads fail
+    // the angle limits and the gate splits them into passing triangles: 65 -> 63 failed).
     let path = example_faces()
         .into_iter()
         .find(|p| p.ends_with("caxif_pm2_rotor_face287.json"))
@@ -113,7 +115,7 @@ fn the_example_rotor_band_keeps_its_triangles_down() {
     .unwrap();
     check_mesh(&face, &out.mesh).unwrap();
     let f = figures(&out.mesh, &|_| 0.0);
-    assert!(f.tria_percent <= 8.0, "{:.2} % triangles", f.tria_percent);
+    assert!(f.tria_percent <= 8.5, "{:.2} % triangles", f.tria_percent);
     assert_eq!(f.touching_triangles, 0);
 }
 #[test]

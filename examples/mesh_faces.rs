@@ -1,0 +1,81 @@
+//! Meshes example faces with the residual mesher, as the mesher bench does but once each
+//! and without timing, and prints per face the figures smoothing steers by plus a hash of
+//! the mesh: the driver for instruction counts (`valgrind --tool=callgrind`), where the
+//! shared machine's clock is too noisy, and for checking that a change is neutral bit for
+//! bit.
+//!
+//!   cargo run --release --example mesh_faces                 every example face
+//!   cargo run --release --example mesh_faces -- NAME...      faces whose name contains NAME
+
+#[path = "../tests/common/face_json.rs"]
+mod face_json;
+#[allow(dead_code)]
+#[path = "../tests/common/mesh_figures.rs"]
+mod mesh_figures;
+
+use boximprint::mesh::check::check_mesh;
+use boximprint::mesh::{mesh_domain, Direction, Domain, Mesh, MeshParams};
+use std::hash::{Hash, Hasher};
+
+/// A hash of every node coordinate bit and every element.
+fn mesh_hash(m: &Mesh) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    for p in &m.nodes {
+        p.x.to_bits().hash(&mut h);
+        p.y.to_bits().hash(&mut h);
+    }
+    m.elements.hash(&mut h);
+    h.finish()
+}
+
+fn main() {
+    let wanted: Vec<String> = std::env::args().skip(1).collect();
+    let mut total = [0usize; 7];
+    println!(
+        "{:<30} {:>6} {:>5} {:>5} {:>5} {:>5} {:>5} {:>5} {:>16}",
+        "face", "elems", "tri", "minL", "maxE", "angle", "any", "avoid", "hash"
+    );
+    for path in face_json::example_faces() {
+        let stem = path.file_stem().unwrap().to_string_lossy().to_string();
+        if !wanted.is_empty() && !wanted.iter().any(|w| stem.contains(w.as_str())) {
+            continue;
+        }
+        let face = face_json::read_face(&path).expect("bad face file");
+        let mut params = MeshParams::new(face.element_size);
+        params.direction = match face.crash_direction {
+            Some(d) => Direction::Axis(d.y.atan2(d.x)),
+            None => Direction::Uv,
+        };
+        let out = mesh_domain(&Domain::from_face(&face), &params).expect("mesher failed");
+        if let Err(d) = check_mesh(&face, &out.mesh) {
+            println!("{stem:<30} INVALID MESH: {d}");
+            continue;
+        }
+        let f = mesh_figures::figures(&out.mesh, &|_| 0.0);
+        let row = [
+            f.elements,
+            f.triangles,
+            f.fail_min_length,
+            f.fail_max_edge,
+            f.fail_angle,
+            f.fail_any,
+            out.stats.min_length.avoidable(),
+        ];
+        print!("{:<30}", stem.chars().take(30).collect::<String>());
+        print_counts(&row);
+        println!(" {:016x}", mesh_hash(&out.mesh));
+        for (t, x) in total.iter_mut().zip(row) {
+            *t += x;
+        }
+    }
+    print!("{:<30}", "total");
+    print_counts(&total);
+    println!();
+}
+
+fn print_counts(c: &[usize; 7]) {
+    print!(" {:>6}", c[0]);
+    for x in &c[1..] {
+        print!(" {x:>5}");
+    }
+}
