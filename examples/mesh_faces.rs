@@ -6,6 +6,7 @@
 //!
 //!   cargo run --release --example mesh_faces                 every example face
 //!   cargo run --release --example mesh_faces -- NAME...      faces whose name contains NAME
+//!   cargo run --release --example mesh_faces -- --repeat 20  plus the fastest of 20 runs
 
 #[path = "../tests/common/face_json.rs"]
 mod face_json;
@@ -29,7 +30,14 @@ fn mesh_hash(m: &Mesh) -> u64 {
 }
 
 fn main() {
-    let wanted: Vec<String> = std::env::args().skip(1).collect();
+    let mut wanted: Vec<String> = std::env::args().skip(1).collect();
+    // `--repeat N`: also time N more runs per face and print the fastest.
+    let mut repeat = 0usize;
+    if let Some(i) = wanted.iter().position(|a| a == "--repeat") {
+        repeat = wanted.get(i + 1).and_then(|n| n.parse().ok()).unwrap_or(20);
+        wanted.drain(i..(i + 2).min(wanted.len()));
+    }
+    let mut total_ms = 0.0;
     let mut total = [0usize; 7];
     println!(
         "{:<30} {:>6} {:>5} {:>5} {:>5} {:>5} {:>5} {:>5} {:>16}",
@@ -46,7 +54,17 @@ fn main() {
             Some(d) => Direction::Axis(d.y.atan2(d.x)),
             None => Direction::Uv,
         };
-        let out = mesh_domain(&Domain::from_face(&face), &params).expect("mesher failed");
+        let domain = Domain::from_face(&face);
+        let out = mesh_domain(&domain, &params).expect("mesher failed");
+        // The fastest of `repeat` further runs: on a shared machine the least disturbed.
+        let fastest = (0..repeat)
+            .map(|_| {
+                mesh_domain(&domain, &params)
+                    .expect("mesher failed")
+                    .times
+                    .total_s
+            })
+            .fold(f64::INFINITY, f64::min);
         if let Err(d) = check_mesh(&face, &out.mesh) {
             println!("{stem:<30} INVALID MESH: {d}");
             continue;
@@ -63,13 +81,21 @@ fn main() {
         ];
         print!("{:<30}", stem.chars().take(30).collect::<String>());
         print_counts(&row);
-        println!(" {:016x}", mesh_hash(&out.mesh));
+        print!(" {:016x}", mesh_hash(&out.mesh));
+        if repeat > 0 {
+            print!(" {:8.3} ms", fastest * 1e3);
+            total_ms += fastest * 1e3;
+        }
+        println!();
         for (t, x) in total.iter_mut().zip(row) {
             *t += x;
         }
     }
     print!("{:<30}", "total");
     print_counts(&total);
+    if repeat > 0 {
+        print!(" {:>16} {total_ms:8.3} ms", "");
+    }
     println!();
 }
 

@@ -141,7 +141,27 @@ pub struct Level {
     quad: f64,
     tri_sharp: f64,
     tri_wide: f64,
+    /// The other side, for [`screen_score`]: every quad corner with `c |c|` below `quad_ok`
+    /// in magnitude, or every triangle corner between `tri_wide_ok` and `tri_sharp_ok`,
+    /// surely puts the angle term at or above `t`; so do an eq. 17 length of at least
+    /// `size_ok` Eg and a longest edge of at most `edge_ok` Eg for the size terms. NaN
+    /// (every comparison false) where no element can be shown to reach `t`: above 1, or at
+    /// or below -1, where [`score`]'s -1 for an element that is not convex would count as
+    /// reaching it.
+    quad_ok: f64,
+    tri_sharp_ok: f64,
+    tri_wide_ok: f64,
+    size_ok: f64,
+    edge_ok: f64,
+    /// An eq. 17 length below `size_below` Eg or a longest edge above `edge_below` Eg puts
+    /// the score surely below `t` (NaN where the angle test above decides alone).
+    size_below: f64,
+    edge_below: f64,
 }
+
+/// Slack on the eq. 17 length and the longest edge (in Eg) before [`screen_score`] trusts
+/// them: far above their rounding, and the size terms change by at most 3.4 per Eg.
+const SIZE_SLACK: f64 = 1e-9;
 
 /// Slack on a cosine before [`score_at_least`] trusts it: far above the rounding of the cosine, the
 /// squared comparison and the asin in [`score`] (about 1e-15), and as the angle's rate of
@@ -154,14 +174,36 @@ fn signed_square(c: f64) -> f64 {
 
 impl Level {
     pub fn new(t: f64) -> Level {
+        // size_term >= t  <=>  L >= 0.5 + (t - 1/3) 0.3 Eg; edge_term >= t  <=>  longest
+        // <= 1.5 - (t - 1/3) 0.45 Eg (the caps at 1 do not matter for t <= 1).
+        let reachable = t > -1.0 && t <= 1.0;
+        let (size_at, edge_at) = (0.5 + (t - 1.0 / 3.0) * 0.3, 1.5 - (t - 1.0 / 3.0) * 0.45);
+        let (size_ok, edge_ok) = if reachable {
+            (size_at + SIZE_SLACK, edge_at - SIZE_SLACK)
+        } else {
+            (f64::NAN, f64::NAN)
+        };
+        let (size_below, edge_below) = if t <= 1.0 {
+            (size_at - SIZE_SLACK, edge_at + SIZE_SLACK)
+        } else {
+            (f64::NAN, f64::NAN)
+        };
         if !(t > 0.0 && t <= 1.0) {
             // At or below 0 no angle term is below t (each is at least 0); above 1 every
             // score is, which `score_at_least` tests first.
+            let ok = if reachable { f64::INFINITY } else { f64::NAN };
             return Level {
                 t,
                 quad: f64::NAN,
                 tri_sharp: f64::NAN,
                 tri_wide: f64::NAN,
+                quad_ok: ok,
+                tri_sharp_ok: ok,
+                tri_wide_ok: -ok,
+                size_ok,
+                edge_ok,
+                size_below,
+                edge_below,
             };
         }
         // Quad: 1 - asin(m) / 90 deg < t  <=>  m > cos(t * 90 deg).
@@ -174,6 +216,13 @@ impl Level {
             quad: signed_square(q + COS_SLACK),
             tri_sharp: signed_square(k + COS_SLACK),
             tri_wide: signed_square(1.0 - 2.0 * k * k - COS_SLACK),
+            quad_ok: signed_square(q - COS_SLACK),
+            tri_sharp_ok: signed_square(k - COS_SLACK),
+            tri_wide_ok: signed_square(1.0 - 2.0 * k * k + COS_SLACK),
+            size_ok,
+            edge_ok,
+            size_below,
+            edge_below,
         }
     }
 
@@ -244,6 +293,96 @@ fn score_at_least_n<const N: usize>(pts: &[DVec2; N], eg: f64, level: &Level) ->
         cmax = cmax.max(c);
     }
     Some(angle_term(N, cmin, cmax).min(size_term).min(edge_term))
+}
+
+/// What [`screen_score`] found about an element's [`score`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Screened {
+    /// Surely below the high level (convex by a clear margin).
+    Below,
+    /// Surely at or above the high level, and surely below the low level or surely not.
+    AtLeast { below_low: bool },
+    /// Exactly the value [`score`] returns, bit for bit.
+    Exact(f64),
+}
+
+/// Places an element's [`score`] against two levels, `hi` at or above `lo`, at the cost of
+/// squared lengths and cosines where it can: `Below` if surely below `hi`, `AtLeast` if
+/// surely at or above `hi` and surely on one side of `lo`; otherwise the exact score.
+/// Searches need an exact score only where it can decide: an element that is neither
+/// below the star's worst (`hi`) nor undecided at the fail level (`lo`) changes neither
+/// which candidate fails nor how many elements fail.
+pub fn screen_score(pts: &[DVec2], eg: f64, hi: &Level, lo: &Level) -> Screened {
+    if let Ok(q) = <&[DVec2; 4]>::try_from(pts) {
+        screen_n(q, eg, hi, lo)
+    } else if let Ok(t) = <&[DVec2; 3]>::try_from(pts) {
+        screen_n(t, eg, hi, lo)
+    } else {
+        Screened::Exact(-1.0)
+    }
+}
+
+fn screen_n<const N: usize>(pts: &[DVec2; N], eg: f64, hi: &Level, lo: &Level) -> Screened {
+    let mut e = [DVec2::ZERO; N];
+    let mut len2 = [0.0; N];
+    for k in 0..N {
+        e[k] = pts[(k + 1) % N] - pts[k];
+        len2[k] = e[k].length_squared();
+    }
+    let levels = [hi, lo];
+    let mut below = levels.map(|l| l.t > 1.0);
+    let mut at_least = [true; 2];
+    for k in 0..N {
+        let (a, b) = (e[(k + N - 1) % N], e[k]);
+        let (la, lb) = (len2[(k + N - 1) % N], len2[k]);
+        if a.perp_dot(b) <= 1e-12 * la.max(lb) {
+            // Not convex by a clear margin: the exact score says how (-1).
+            return Screened::Exact(score_n(pts, eg));
+        }
+        let (s, p) = (signed_square(-a.dot(b)), la * lb);
+        for (j, level) in levels.iter().enumerate() {
+            if N == 4 {
+                below[j] |= s.abs() > level.quad * p;
+                at_least[j] &= s.abs() < level.quad_ok * p;
+            } else {
+                below[j] |= s > level.tri_sharp * p || s < level.tri_wide * p;
+                at_least[j] &= s < level.tri_sharp_ok * p && s > level.tri_wide_ok * p;
+            }
+        }
+    }
+    if !below[0] {
+        // The size terms from squared lengths: L = A / longest diagonal (quad) or
+        // 2 A / longest edge (triangle), with A > 0 for a convex element, so L >= x Eg
+        // <=> num^2 >= x^2 Eg^2 den2 where x > 0.
+        let longest2 = len2.iter().cloned().fold(0.0, f64::max);
+        let a = area(pts);
+        let (num, den2) = if N == 4 {
+            let d2 = pts[0]
+                .distance_squared(pts[2])
+                .max(pts[1].distance_squared(pts[3]));
+            (a, d2)
+        } else {
+            (2.0 * a, longest2)
+        };
+        let (num2, eg2) = (num * num, eg * eg);
+        for (j, level) in levels.iter().enumerate() {
+            let (lb, lo_ok) = (level.size_below, level.size_ok);
+            below[j] |= lb > 0.0 && num2 < lb * lb * eg2 * den2;
+            below[j] |=
+                level.edge_below <= 0.0 || longest2 > level.edge_below * level.edge_below * eg2;
+            at_least[j] &= lo_ok <= 0.0 || num2 >= lo_ok * lo_ok * eg2 * den2;
+            at_least[j] &= level.edge_ok > 0.0 && longest2 <= level.edge_ok * level.edge_ok * eg2;
+        }
+    }
+    if below[0] {
+        return Screened::Below;
+    }
+    if at_least[0] && (at_least[1] || below[1]) {
+        return Screened::AtLeast {
+            below_low: below[1],
+        };
+    }
+    Screened::Exact(score_n(pts, eg))
 }
 
 /// The angle term of [`score`] from the extreme corner cosines.
@@ -435,6 +574,58 @@ mod tests {
             below > 5000 && missed * 1000 <= below,
             "{missed} of {below} missed"
         );
+    }
+
+    #[test]
+    fn screen_score_is_the_score_or_surely_on_its_side() {
+        let mut seed = 55555u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut decided = 0;
+        for i in 0..20000 {
+            let n = if i % 3 == 0 { 3 } else { 4 };
+            let base: &[DVec2] = if n == 3 {
+                &[p(0., 0.), p(1., 0.), p(0.5, 0.9)]
+            } else {
+                &[p(0., 0.), p(1., 0.), p(1., 1.), p(0., 1.)]
+            };
+            let pts: Vec<DVec2> = base
+                .iter()
+                .map(|&b| b + 0.6 * DVec2::new(rnd() - 0.5, rnd() - 0.5))
+                .collect();
+            let eg = 0.5 + rnd();
+            let exact = score(&pts, eg);
+            // Levels at the score probe the slack; the others spread over [-1.5, 1.2].
+            let mut level = || match i % 5 {
+                0 => exact,
+                1 => exact - 1e-12,
+                _ => 2.7 * rnd() - 1.5,
+            };
+            let (hi, lo) = (Level::new(level()), Level::new(level()));
+            match screen_score(&pts, eg, &hi, &lo) {
+                Screened::Exact(x) => assert_eq!(x.to_bits(), exact.to_bits(), "{pts:?}"),
+                Screened::Below => {
+                    assert!(exact < hi.t(), "{pts:?}: {exact} not below {}", hi.t());
+                    decided += 1;
+                }
+                Screened::AtLeast { below_low } => {
+                    assert!(
+                        exact >= hi.t() && exact > -1.0,
+                        "{pts:?}: {exact} vs {}",
+                        hi.t()
+                    );
+                    assert_eq!(exact < lo.t(), below_low, "{pts:?}: {exact} vs {}", lo.t());
+                    decided += 1;
+                }
+            }
+        }
+        // Measured: 9031 placed without their exact score (the rest are not convex, or
+        // at a level within the slack of their score).
+        assert!(decided > 8000, "only {decided} of 20000 decided");
     }
 
     #[test]
