@@ -336,7 +336,8 @@ pub fn smooth_nodes(
 ) -> SmoothStats {
     let stars = Stars::new(nodes, elements, &flags(nodes.len(), movable), eg);
     let mut stats = SmoothStats::default();
-    let mut nbr: Vec<u32> = Vec::new();
+    let mut nbr_items: Vec<u32> = Vec::new();
+    let mut nbr_span = vec![(0u32, u32::MAX); nodes.len()];
     // Only nodes with a neighbour that moved in the last sweep can gain anything: later
     // sweeps cost what changed, not the mesh size.
     let mut active = vec![true; nodes.len()];
@@ -366,16 +367,31 @@ pub fn smooth_nodes(
             if before.0 >= GOOD_ENOUGH {
                 continue;
             }
-            nbr.clear();
-            for &ei in star {
-                let c = corners(&elements[ei as usize]);
-                let m = c.len();
-                let at = c.iter().position(|&k| k as usize == v).unwrap_or(0);
-                nbr.push(c[(at + 1) % m]);
-                nbr.push(c[(at + m - 1) % m]);
-            }
-            nbr.sort_unstable();
-            nbr.dedup();
+            // The edge neighbours, found once per node: the elements do not change here.
+            let (at, len) = nbr_span[v];
+            let nbr: &[u32] = if len != u32::MAX {
+                &nbr_items[at as usize..(at + len) as usize]
+            } else {
+                let first = nbr_items.len();
+                for &ei in star {
+                    let c = corners(&elements[ei as usize]);
+                    let m = c.len();
+                    let at = c.iter().position(|&k| k as usize == v).unwrap_or(0);
+                    nbr_items.push(c[(at + 1) % m]);
+                    nbr_items.push(c[(at + m - 1) % m]);
+                }
+                nbr_items[first..].sort_unstable();
+                let mut kept = first;
+                for i in first..nbr_items.len() {
+                    if i == first || nbr_items[i] != nbr_items[kept - 1] {
+                        nbr_items[kept] = nbr_items[i];
+                        kept += 1;
+                    }
+                }
+                nbr_items.truncate(kept);
+                nbr_span[v] = (first as u32, (kept - first) as u32);
+                &nbr_items[first..kept]
+            };
             let target = nbr.iter().map(|&k| nodes[k as usize]).sum::<DVec2>() / nbr.len() as f64;
             let old = nodes[v];
             // A node already at its neighbours' mean (the regular lattice interior) has
@@ -402,7 +418,7 @@ pub fn smooth_nodes(
                 }
                 moved += 1;
                 next_active[v] = true;
-                for &k in &nbr {
+                for &k in nbr {
                     next_active[k as usize] = true;
                 }
             } else {
