@@ -21,17 +21,30 @@
 //! element and edge order, the larger gain first, so the result is a function of the input.
 
 use super::orthogonal::fails_any;
-use super::shape::{frozen_corners_ok, score};
+use super::shape::{frozen_corners_ok, score, score_at_least, Level};
 use super::smooth::COMPASS;
 use super::{corner_count, corners, Element, NO_NODE};
 use crate::geom::predicates::orient;
 use glam::DVec2;
+
+/// An element's corners on the stack, read as a slice.
+struct PointBuf([DVec2; 4], usize);
+
+impl std::ops::Deref for PointBuf {
+    type Target = [DVec2];
+    fn deref(&self) -> &[DVec2] {
+        &self.0[..self.1]
+    }
+}
 
 /// Passes over the mesh at most; each applies non-overlapping operations.
 const PASSES: usize = 6;
 
 /// Gauss-Seidel sweeps relaxing the touched free nodes after an operation.
 const RELAX_SWEEPS: usize = 4;
+
+/// Rounds of the max-min compass over the relaxed nodes.
+const RAISE_ROUNDS: usize = 2;
 
 /// The element score ([`score`]) an operation may bring its worst element down to, if it
 /// was above: well clear of the fail level 1/3, so that smoothing can still finish the
@@ -112,8 +125,15 @@ impl Topology<'_> {
         out
     }
 
-    fn points(&self, e: &Element) -> Vec<DVec2> {
-        corners(e).iter().map(|&k| self.nodes[k as usize]).collect()
+    /// The element's corners, without an allocation (this is called for every candidate
+    /// position the relaxation tries).
+    fn points(&self, e: &Element) -> PointBuf {
+        let c = corners(e);
+        let mut p = [DVec2::ZERO; 4];
+        for (k, &i) in c.iter().enumerate() {
+            p[k] = self.nodes[i as usize];
+        }
+        PointBuf(p, c.len())
     }
 
     /// The lowest [`score`] among `els`.
@@ -154,7 +174,7 @@ impl Topology<'_> {
     /// each by a small compass search that raises its star's worst [`score`].
     fn relax(&mut self, vs: &[u32]) {
         self.laplacian(vs);
-        for _ in 0..2 {
+        for _ in 0..RAISE_ROUNDS {
             for &v in vs {
                 if (v as usize) >= self.frozen {
                     self.raise_worst(v as usize);
@@ -170,17 +190,33 @@ impl Topology<'_> {
             .fold(f64::INFINITY, f64::min)
     }
 
+    /// The star's worst score if it is above `level`, else None: elements surely below
+    /// it are found without the exact score ([`score_at_least`]), so the decision is the
+    /// one `star_worst(v) > level` gives, bit for bit.
+    fn star_worst_above(&self, v: usize, level: &Level) -> Option<f64> {
+        let mut worst = f64::INFINITY;
+        for &ei in &self.uses[v] {
+            let s = score_at_least(&self.points(&self.elements[ei as usize]), self.eg, level)?;
+            if s <= level.t() {
+                return None;
+            }
+            worst = worst.min(s);
+        }
+        Some(worst)
+    }
+
     fn raise_worst(&mut self, v: usize) {
         let mut best = self.star_worst(v);
+        let mut level = Level::new(best + 1e-9);
         let mut step = 0.2 * self.eg;
         while step >= 0.025 * self.eg {
             let centre = self.nodes[v];
             let mut moved = false;
             for d in COMPASS {
                 self.nodes[v] = centre + step * d;
-                let s = self.star_worst(v);
-                if s > best + 1e-9 {
+                if let Some(s) = self.star_worst_above(v, &level) {
                     best = s;
+                    level = Level::new(best + 1e-9);
                     moved = true;
                     break;
                 }
