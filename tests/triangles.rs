@@ -41,3 +41,30 @@ fn abc_face15_keeps_the_row_round_its_arcs() {
     assert!(f.fail_any <= 2, "{} failing elements", f.fail_any);
     assert_eq!(f.touching_triangles, 0);
 }
+
+#[test]
+fn small_rotor_faces_keep_the_shallower_row_variant() {
+    // Small faces above 5 % triangles are meshed again with rows at 0.9 and 0.8 of the
+    // depth, a variant kept only with fewer triangles and no more failures
+    // (mesh::variants). rotor_face121: 6 of 119 (5.04 %, 49 failing) -> 4 of 126, 42
+    // failing; rotor_face301: 5 of 25 -> 3 of 26 (its odd boundary forces one), 8 failing.
+    let f = mesh_example("caxif_pm2_rotor_face121");
+    assert!(
+        f.triangles <= 4 && 20 * f.triangles <= f.elements,
+        "{} triangles of {}",
+        f.triangles,
+        f.elements
+    );
+    assert!(f.fail_any <= 42, "{} failing elements", f.fail_any);
+    assert!(f.fail_min_length <= 32 && f.fail_max_edge <= 4 && f.fail_angle <= 3);
+    assert_eq!(f.touching_triangles, 0);
+    let f = mesh_example("caxif_pm2_rotor_face301");
+    assert!(
+        f.triangles <= 3,
+        "{} triangles of {}",
+        f.triangles,
+        f.elements
+    );
+    assert!(f.fail_any <= 8, "{} failing elements", f.fail_any);
+    assert!(f.touching_triangles <= 1);
+}

@@ -13,6 +13,7 @@ pub mod shape;
 pub mod smooth;
 pub mod transfinite;
 pub mod triangulate;
+pub mod variants;
 
 pub use domain::{Direction, Domain, MeshParams};
 pub use quad_dominant::{mesh_domain, MeshOutcome, MeshStats, PhaseTimes};

@@ -31,6 +31,7 @@ use super::recombine::{recombine, RecombineStats};
 use super::smooth::{open_degenerate, optimize_failing, smooth, SmoothStats};
 use super::transfinite::transfinite_mesh;
 use super::triangulate::triangulate;
+use super::variants;
 use super::{Mesh, NO_NODE};
 use crate::error::{Error, Result};
 use std::time::Instant;
@@ -93,8 +94,27 @@ pub struct MeshOutcome {
 }
 
 /// Meshes `domain` quad-dominant at size `params.element_size`. Every loop node is a mesh
-/// node, bit for bit, and no other node lies on a loop.
+/// node, bit for bit, and no other node lies on a loop. A small face left above 5 %
+/// triangles is meshed again with shallower rows, the variant kept only where it has
+/// fewer triangles and no more failures ([`super::variants`]).
 pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
+    let first = mesh_once(domain, params)?;
+    if first.stats.transfinite
+        || !params.recombine
+        || !params.paved_row
+        || !variants::wants_variants(&first.mesh)
+    {
+        return Ok(first);
+    }
+    variants::best_of(first, |factor| {
+        let mut p = *params;
+        p.row_depth = params.row_depth * factor;
+        mesh_once(domain, &p)
+    })
+}
+
+/// One meshing of `domain` with `params` as given.
+fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
     params.validate(domain)?;
     let area = crate::geom::polygon::signed_area(&domain.outer)
         - domain
