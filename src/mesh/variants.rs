@@ -10,6 +10,11 @@
 //! -> 3.17 %, failing elements 49 -> 42), caxif_pm2_rotor_face301 5 -> 3 of 26 (the
 //! forced one of an odd boundary plus one pair); deeper rows (1.05-1.2 Eg) only ever won
 //! with more failures on these faces.
+//!
+//! The cost is one or two more meshings of the faces that get variants, all small:
+//! rotor_face121 3.4 -> 6.2 ms, rotor_face301 0.51 -> 1.03 ms, and nx_piattello_face36
+//! 0.31 -> 1.06 ms for nothing (no variant is no worse there); faces within the limit or
+//! of 150 elements and more pay nothing.
 
 use super::quad_dominant::MeshOutcome;
 use super::{Mesh, NO_NODE};
