@@ -15,6 +15,7 @@ pub mod smooth;
 pub mod transfinite;
 pub mod triangulate;
 pub mod valence;
+pub mod variants;
 
 pub use domain::{Direction, Domain, MeshParams};
 pub use quad_dominant::{mesh_domain, MeshOutcome, MeshStats, PhaseTimes};
