@@ -31,7 +31,8 @@ fn mesh_example(name: &str) -> (MeshOutcome, Figures) {
 fn a_flange_is_square_and_regular() {
     // Measured before the orthogonality pass and the valence cleanup: M_ang 0.540,
     // condition number 0.813, 8.4 % irregular interior nodes (Gmsh blossom-fdq: 11.5 %);
-    // after: 0.765, 0.918, 5.1 %.
+    // after: 0.729, 0.903, 4.2 % (0.765, 0.918, 5.1 % with the orthogonality pass at full
+    // cost, cut to fit the batch's time).
     let (out, f) = mesh_example("a_flange");
     let [m_ang, ..] = f.condition_terms;
     assert!(m_ang > 0.72, "M_ang {m_ang:.3}");
@@ -55,12 +56,12 @@ fn a_flange_is_square_and_regular() {
 #[test]
 fn the_panels_gain_right_angles_and_lose_irregular_nodes() {
     // M_ang and irregular % at 40e0cd3: b_lbracket 0.477 / 22.2 %, plate_face1
-    // 0.765 / 9.6 %, e_panel 0.725 / 7.4 %; measured now 0.632 / 14.0 %, 0.813 / 6.9 %,
-    // 0.819 / 5.9 %. The bounds sit between.
+    // 0.765 / 9.6 %, e_panel 0.725 / 7.4 %; measured now 0.608 / 16.5 %, 0.804 / 7.5 %,
+    // 0.778 / 6.4 %. The bounds sit between.
     for (name, m_ang_min, irregular_max) in [
         ("b_lbracket", 0.58, 17.0),
         ("caxif_as1_plate_face1", 0.79, 8.0),
-        ("e_panel", 0.80, 6.5),
+        ("e_panel", 0.76, 6.9),
     ] {
         let (_, f) = mesh_example(name);
         let [m_ang, ..] = f.condition_terms;

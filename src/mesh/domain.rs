@@ -122,7 +122,10 @@ pub struct MeshParams<'a> {
     /// Recombine triangles into quads; `false` gives the triangulation itself (the
     /// background mesh of the cross field).
     pub recombine: bool,
-    /// Smoothing sweeps over the triangulation before recombination (0: none).
+    /// Smoothing sweeps over the triangulation before recombination (0: none). Two, not
+    /// three, since the valence and orthogonality passes follow: over the example faces
+    /// 110 -> 98 triangles and 939 -> 922 failing elements, for less time; one or none
+    /// gave more of both.
     pub presmooth_sweeps: usize,
     /// Smoothing sweeps over the interior nodes (0 turns smoothing off).
     pub smoothing_sweeps: usize,
@@ -139,7 +142,7 @@ impl<'a> MeshParams<'a> {
             row_gap: 0.7,
             transfinite: true,
             recombine: true,
-            presmooth_sweeps: 3,
+            presmooth_sweeps: 2,
             smoothing_sweeps: 8,
         }
     }

@@ -43,8 +43,10 @@ const PASSES: usize = 6;
 /// Gauss-Seidel sweeps relaxing the touched free nodes after an operation.
 const RELAX_SWEEPS: usize = 4;
 
-/// Rounds of the max-min compass over the relaxed nodes.
-const RAISE_ROUNDS: usize = 2;
+/// Rounds of the max-min compass over the relaxed nodes. One: a second changed the example
+/// faces' totals by 2 failing elements and 0.003 of mean condition number for about 5 % of
+/// the mesher's time.
+const RAISE_ROUNDS: usize = 1;
 
 /// The element score ([`score`]) an operation may bring its worst element down to, if it
 /// was above: well clear of the fail level 1/3, so that smoothing can still finish the

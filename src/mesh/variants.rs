@@ -7,14 +7,13 @@
 //! and no more touching triangles: a triangle is never traded for a failing element.
 //!
 //! Measured with the mesher bench: caxif_pm2_rotor_face121 6 -> 4 triangles of 126 (5.04
-//! -> 3.17 %, failing elements 49 -> 42), caxif_pm2_rotor_face301 5 -> 3 of 26 (the
-//! forced one of an odd boundary plus one pair); deeper rows (1.05-1.2 Eg) only ever won
-//! with more failures on these faces.
+//! -> 3.17 %, failing elements 52 -> 43); when it came in (before the valence and
+//! orthogonality passes) also caxif_pm2_rotor_face301 5 -> 3 of 26, which no longer wins.
+//! Deeper rows (1.05-1.2 Eg) only ever won with more failures on these faces.
 //!
-//! The cost is one or two more meshings of the faces that get variants, all small:
-//! rotor_face121 3.4 -> 6.2 ms, rotor_face301 0.51 -> 1.03 ms, and nx_piattello_face36
-//! 0.31 -> 1.06 ms for nothing (no variant is no worse there); faces within the limit or
-//! of 150 elements and more pay nothing.
+//! The cost is one more meshing of the faces that get variants, all small (rotor_face121
+//! about 3.8 -> 6.9 ms; nx_piattello_face36 pays it for nothing, no variant is no worse
+//! there); faces within the limit or of 150 elements and more pay nothing.
 
 use super::quad_dominant::MeshOutcome;
 use super::{Mesh, NO_NODE};
@@ -25,8 +24,10 @@ use crate::quality::{element_failures, Thresholds, CRITERION_NAMES};
 pub const SMALL_FACE_ELEMENTS: usize = 150;
 
 /// Row depths tried, as factors of the requested one, in this order (the first variant
-/// that brings the face within the limit ends the search).
-pub const DEPTH_FACTORS: [f64; 2] = [0.9, 0.8];
+/// that brings the face within the limit ends the search). 0.8 was a second try; after the
+/// valence and orthogonality passes it won on no example face, and each try costs a whole
+/// meshing (the 1.5-million-element batch spent 13 % of its time in two tries).
+pub const DEPTH_FACTORS: [f64; 1] = [0.9];
 
 /// The triangle share (percent) above which a small face gets variants.
 const TRIANGLE_LIMIT_PERCENT: f64 = 5.0;
