@@ -5,27 +5,7 @@
 
 mod common;
 
-use boximprint::mesh::check::check_mesh;
-use boximprint::mesh::{mesh_domain, Direction, Domain, MeshOutcome, MeshParams};
-use common::face_json::{example_faces, read_face};
-use common::mesh_figures::{figures, Figures};
-
-fn mesh_example(name: &str) -> (MeshOutcome, Figures) {
-    let path = example_faces()
-        .into_iter()
-        .find(|p| p.file_stem().is_some_and(|s| s == name))
-        .unwrap_or_else(|| panic!("no example face {name}"));
-    let face = read_face(&path).unwrap();
-    let mut params = MeshParams::new(face.element_size);
-    let axis = face.crash_direction.map_or(0.0, |d| d.y.atan2(d.x));
-    if face.crash_direction.is_some() {
-        params.direction = Direction::Axis(axis);
-    }
-    let out = mesh_domain(&Domain::from_face(&face), &params).unwrap();
-    check_mesh(&face, &out.mesh).unwrap_or_else(|d| panic!("{name}: {d}"));
-    let f = figures(&out.mesh, &|_| axis);
-    (out, f)
-}
+use common::example_mesh::mesh_example;
 
 #[test]
 fn a_flange_is_square_and_regular() {

@@ -4,34 +4,14 @@
 
 mod common;
 
-use boximprint::mesh::check::check_mesh;
-use boximprint::mesh::{mesh_domain, Direction, Domain, MeshParams};
-use common::face_json::{example_faces, read_face};
-use common::mesh_figures::{figures, Figures};
-
-/// Meshes the example face `name` as the mesher bench does (crash direction as the axis
-/// where the face has one), checks the mesh and returns its figures.
-fn mesh_example(name: &str) -> Figures {
-    let path = example_faces()
-        .into_iter()
-        .find(|p| p.file_stem().is_some_and(|s| s == name))
-        .unwrap_or_else(|| panic!("no example face {name}"));
-    let face = read_face(&path).unwrap();
-    let mut params = MeshParams::new(face.element_size);
-    if let Some(d) = face.crash_direction {
-        params.direction = Direction::Axis(d.y.atan2(d.x));
-    }
-    let out = mesh_domain(&Domain::from_face(&face), &params).unwrap();
-    check_mesh(&face, &out.mesh).unwrap();
-    figures(&out.mesh, &|_| 0.0)
-}
+use common::example_mesh::mesh_example;
 
 #[test]
 fn abc_face15_keeps_the_row_round_its_arcs() {
     // Strips round the outer loop's arcs at both ends: row points closer than the loop's
     // spacing were dropped, and each gap left a triangle on the outer loop (8 of 129,
     // 6.2 %); the spacing now shrinks with the arc (2 of 134).
-    let f = mesh_example("abc_0_13_face15");
+    let (_, f) = mesh_example("abc_0_13_face15");
     assert!(
         f.triangles <= 2,
         "{} triangles of {}",
@@ -49,7 +29,7 @@ fn small_rotor_faces_keep_the_shallower_row_variant() {
     // rotor_face121 without it: 6 of 119 (5.04 %, 52 failing); with it: 4 of 126, 43
     // failing. (rotor_face301 won 5 -> 3 triangles at 0.8 before the valence and
     // orthogonality passes; no variant wins there now.)
-    let f = mesh_example("caxif_pm2_rotor_face121");
+    let (_, f) = mesh_example("caxif_pm2_rotor_face121");
     assert!(
         f.triangles <= 4 && 20 * f.triangles <= f.elements,
         "{} triangles of {}",

@@ -6,9 +6,8 @@
 //! quad it makes is strictly convex (exact predicate) and the final pair forms a convex
 //! quad; otherwise every element it touched is restored.
 
-use super::shape::{angle_score, frozen_corners_ok, score};
+use super::shape::{angle_score, exactly_convex, frozen_corners_ok, score};
 use super::{corner_count, Element, NO_NODE};
-use crate::geom::predicates::orient;
 use glam::DVec2;
 use std::collections::VecDeque;
 
@@ -116,17 +115,6 @@ impl PathSearch {
     }
 }
 
-fn convex(nodes: &[DVec2], c: &[u32]) -> bool {
-    let m = c.len();
-    (0..m).all(|k| {
-        orient(
-            nodes[c[k] as usize],
-            nodes[c[(k + 1) % m] as usize],
-            nodes[c[(k + 2) % m] as usize],
-        ) > 0
-    })
-}
-
 /// Whether two triangles' union `p` (4 corners) makes an acceptable quad: one
 /// [`quad_ok`] whose angle score is above `min_score` too.
 fn mergeable(nodes: &[DVec2], p: &[u32], frozen: usize, min_score: f64, strict: bool) -> bool {
@@ -144,7 +132,7 @@ fn passes(nodes: &[DVec2], q: &[u32; 4], strict: bool) -> bool {
 /// A quad cleanup may create: strictly convex, and no corner fixed outside the limits.
 fn quad_ok(nodes: &[DVec2], q: &[u32; 4], frozen: usize) -> bool {
     let pts = q.map(|k| nodes[k as usize]);
-    convex(nodes, q) && angle_score(&pts) > 0.0 && frozen_corners_ok(q, &pts, frozen)
+    exactly_convex(nodes, q) && angle_score(&pts) > 0.0 && frozen_corners_ok(q, &pts, frozen)
 }
 
 /// The union of triangle `t` and element `q` across their shared edge, counter-clockwise,
@@ -389,7 +377,10 @@ fn walk_from(
             p[(tri_start + 4) % 5],
             p[tri_start],
         ];
-        if !convex(nodes, &tri) || !quad_ok(nodes, &quad, frozen) || !passes(nodes, &quad, strict) {
+        if !exactly_convex(nodes, &tri)
+            || !quad_ok(nodes, &quad, frozen)
+            || !passes(nodes, &quad, strict)
+        {
             continue;
         }
         let qp = quad.map(|n| nodes[n as usize]);
@@ -525,7 +516,7 @@ pub fn relocate_triangles(
                     let tp = tri.map(|n| nodes[n as usize]);
                     let qp = quad.map(|n| nodes[n as usize]);
                     let (st, sq) = (score(&tp, eg), score(&qp, eg));
-                    if !convex(nodes, &tri)
+                    if !exactly_convex(nodes, &tri)
                         || !quad_ok(nodes, &quad, frozen)
                         || st <= 1.0 / 3.0
                         || sq <= (1.0 / 3.0f64).min(old_q)
@@ -595,7 +586,7 @@ pub fn dissolve_doublets(nodes: &[DVec2], elements: &mut Vec<Element>, frozen: u
         let mut p = t1.clone();
         p.extend_from_slice(&t2[1..t2.len() - 1]);
         let ok = match p.len() {
-            3 => convex(nodes, &p),
+            3 => exactly_convex(nodes, &p),
             4 => quad_ok(nodes, &[p[0], p[1], p[2], p[3]], frozen),
             _ => false,
         };
@@ -736,7 +727,9 @@ mod tests {
         }
         el.push([b(4), b(5), t(6), t(4)]);
         el.push([b(5), b(6), t(6), NO_NODE]);
-        assert!(el.iter().all(|e| convex(&nodes, &e[..corner_count(e)])));
+        assert!(el
+            .iter()
+            .all(|e| exactly_convex(&nodes, &e[..corner_count(e)])));
         let area: f64 = el.iter().map(|e| element_area(&nodes, e)).sum();
         let merges = migrate_triangles(&nodes, &mut el, 0, 0.0, false);
         assert_eq!(merges, 1, "{el:?}");
@@ -744,7 +737,7 @@ mod tests {
         assert!(el.iter().all(|e| e[3] != NO_NODE));
         let after: f64 = el.iter().map(|e| element_area(&nodes, e)).sum();
         assert!((after - area).abs() < 1e-12);
-        assert!(el.iter().all(|e| convex(&nodes, &e[..])));
+        assert!(el.iter().all(|e| exactly_convex(&nodes, &e[..])));
     }
 
     fn element_area(nodes: &[DVec2], e: &Element) -> f64 {

@@ -23,9 +23,8 @@
 //! like [`super::shape`]'s: the mesh module sits below the quality module.
 
 use super::shape::min_length;
-use super::smooth::{Incidence, COMPASS};
+use super::smooth::{star_exactly_convex, Incidence, COMPASS};
 use super::{corners, Element};
-use crate::geom::predicates::orient;
 use glam::DVec2;
 
 /// Stars whose every element is within this many degrees of ideal (M_ang's own tolerance)
@@ -259,20 +258,6 @@ fn better(new: &Standing, old: &Standing) -> bool {
         return false;
     }
     new.misses < old.misses || new.sq < old.sq - 1e-6 * (1.0 + old.sq)
-}
-
-fn star_exactly_convex(nodes: &[DVec2], elements: &[Element], star: &[u32]) -> bool {
-    star.iter().all(|&ei| {
-        let c = corners(&elements[ei as usize]);
-        let m = c.len();
-        (0..m).all(|k| {
-            orient(
-                nodes[c[k] as usize],
-                nodes[c[(k + 1) % m] as usize],
-                nodes[c[(k + 2) % m] as usize],
-            ) > 0
-        })
-    })
 }
 
 /// Where node `v` would make each element of its star a parallelogram (quads) or

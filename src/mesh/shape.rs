@@ -3,7 +3,22 @@
 //! mesher's own working measures in (u, v); the quality report (crate::quality) is what
 //! judges the result.
 
+use crate::geom::predicates::orient;
 use glam::DVec2;
+
+/// Whether the polygon `c` (node indices, counter-clockwise) turns left at every corner by
+/// the exact predicate: the one convexity test the mesher's topology and search steps
+/// share.
+pub(crate) fn exactly_convex(nodes: &[DVec2], c: &[u32]) -> bool {
+    let m = c.len();
+    (0..m).all(|k| {
+        orient(
+            nodes[c[k] as usize],
+            nodes[c[(k + 1) % m] as usize],
+            nodes[c[(k + 2) % m] as usize],
+        ) > 0
+    })
+}
 
 /// Interior corner angles in degrees, corner k at `pts[k]`. Meaningful for a
 /// counter-clockwise convex polygon; a reflex or inverted corner gives a negative cross

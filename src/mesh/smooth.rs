@@ -13,9 +13,10 @@
 //! against the level it must reach before its exact score: [`score_at_least`]), and the
 //! exact convexity test runs only for a move that would be kept.
 
-use super::shape::{angle_score, is_convex, score, score_at_least, screen_score, Level, Screened};
+use super::shape::{
+    angle_score, exactly_convex, is_convex, score, score_at_least, screen_score, Level, Screened,
+};
 use super::{corners, Element};
-use crate::geom::predicates::orient;
 use glam::DVec2;
 use std::f64::consts::FRAC_1_SQRT_2;
 
@@ -288,18 +289,10 @@ fn improves(new: (f64, f64), old: (f64, f64)) -> bool {
     new.0 > old.0 + 1e-9 || (new.0 >= old.0 - 1e-12 && new.1 > old.1 + 1e-9)
 }
 
-fn star_exactly_convex(nodes: &[DVec2], elements: &[Element], star: &[u32]) -> bool {
-    star.iter().all(|&ei| {
-        let c = corners(&elements[ei as usize]);
-        let m = c.len();
-        (0..m).all(|k| {
-            orient(
-                nodes[c[k] as usize],
-                nodes[c[(k + 1) % m] as usize],
-                nodes[c[(k + 2) % m] as usize],
-            ) > 0
-        })
-    })
+/// Whether every element of `star` is exactly convex ([`exactly_convex`]).
+pub(crate) fn star_exactly_convex(nodes: &[DVec2], elements: &[Element], star: &[u32]) -> bool {
+    star.iter()
+        .all(|&ei| exactly_convex(nodes, corners(&elements[ei as usize])))
 }
 
 fn flags(n: usize, movable: &[u32]) -> Vec<bool> {
