@@ -15,7 +15,7 @@ use crate::face::Face;
 use crate::imprint::topology::ZoneKind;
 use crate::imprint::Imprint;
 use crate::mesh::shape::{angle_score, is_convex};
-use crate::mesh::smooth::{Incidence, COMPASS};
+use crate::mesh::smooth::{next_sweep, Incidence, COMPASS};
 use crate::mesh::{corners, Mesh};
 use crate::quality::metrics::element_metrics;
 use crate::quality::Thresholds;
@@ -330,8 +330,7 @@ pub fn smooth_zone_borders(
                 mesh.nodes[v] = old;
             }
         }
-        std::mem::swap(&mut active, &mut next_active);
-        next_active.iter_mut().for_each(|a| *a = false);
+        next_sweep(&mut active, &mut next_active);
         stats.moves += moved;
         if moved == 0 {
             break;

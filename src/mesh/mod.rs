@@ -63,6 +63,17 @@ pub fn corners(e: &Element) -> &[u32] {
     &e[..corner_count(e)]
 }
 
+/// An element's corner positions on the stack, with their count: the searches evaluate
+/// element after element for every candidate position, so no allocation per element.
+pub(crate) fn corner_points(nodes: &[DVec2], e: &Element) -> ([DVec2; 4], usize) {
+    let c = corners(e);
+    let mut p = [DVec2::ZERO; 4];
+    for (k, &i) in c.iter().enumerate() {
+        p[k] = nodes[i as usize];
+    }
+    (p, c.len())
+}
+
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Mesh {
     pub name: String,

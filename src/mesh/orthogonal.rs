@@ -23,8 +23,8 @@
 //! like [`super::shape`]'s: the mesh module sits below the quality module.
 
 use super::shape::min_length;
-use super::smooth::{star_exactly_convex, Incidence, COMPASS};
-use super::{corners, Element};
+use super::smooth::{next_sweep, star_exactly_convex, Incidence, COMPASS};
+use super::{corner_points, corners, Element};
 use glam::DVec2;
 
 /// Stars whose every element is within this many degrees of ideal (M_ang's own tolerance)
@@ -205,17 +205,8 @@ struct State {
     bad: [f64; CRITERIA],
 }
 
-fn element_points(nodes: &[DVec2], e: &Element) -> ([DVec2; 4], usize) {
-    let c = corners(e);
-    let mut p = [DVec2::ZERO; 4];
-    for (k, &i) in c.iter().enumerate() {
-        p[k] = nodes[i as usize];
-    }
-    (p, c.len())
-}
-
 fn state(nodes: &[DVec2], e: &Element, eg: f64) -> State {
-    let (p, n) = element_points(nodes, e);
+    let (p, n) = corner_points(nodes, e);
     let p = &p[..n];
     let dev = deviation(p);
     State {
@@ -328,7 +319,7 @@ pub fn orthogonalize(
                 let bound = best.worst.max(near) + 1e-12;
                 let mut misses = 0;
                 for &e in star {
-                    let (q, n) = element_points(nodes, &elements[e as usize]);
+                    let (q, n) = corner_points(nodes, &elements[e as usize]);
                     let Some(d) = deviation(&q[..n]) else {
                         return false;
                     };
@@ -344,7 +335,7 @@ pub fn orthogonalize(
                 }
                 fresh.clear();
                 for (&e, &d) in star.iter().zip(devs_new.iter()) {
-                    let (q, n) = element_points(nodes, &elements[e as usize]);
+                    let (q, n) = corner_points(nodes, &elements[e as usize]);
                     let bad = badness(&q[..n], eg);
                     if !no_worse(&bad, &cache[e as usize].bad) {
                         return false;
@@ -405,8 +396,7 @@ pub fn orthogonalize(
                 }
             }
         }
-        std::mem::swap(&mut active, &mut next_active);
-        next_active.iter_mut().for_each(|a| *a = false);
+        next_sweep(&mut active, &mut next_active);
         stats.sweeps += 1;
         stats.moves += moved;
         if moved == 0 {
@@ -468,10 +458,19 @@ mod tests {
         (nodes, el, frozen)
     }
 
+    fn worst_deviation(nodes: &[DVec2], el: &[Element]) -> f64 {
+        el.iter()
+            .filter_map(|e| {
+                let (p, n) = corner_points(nodes, e);
+                deviation(&p[..n])
+            })
+            .fold(0.0, |m: f64, d| m.max(d.0))
+    }
+
     fn near_ideal(nodes: &[DVec2], el: &[Element]) -> usize {
         el.iter()
             .filter(|e| {
-                let (p, n) = element_points(nodes, e);
+                let (p, n) = corner_points(nodes, e);
                 let mut a = [0.0; 4];
                 corner_angles_deg(&p[..n], &mut a);
                 a[..n].iter().all(|x| (x - 90.0).abs() <= NEAR_IDEAL_DEG)
@@ -508,24 +507,12 @@ mod tests {
         nodes[frozen + 6] += DVec2::new(0.3, 0.2);
         nodes[frozen + 18] += DVec2::new(-0.25, 0.3);
         let before = nodes.clone();
-        let worst_before = el
-            .iter()
-            .filter_map(|e| {
-                let (p, n) = element_points(&nodes, e);
-                deviation(&p[..n])
-            })
-            .fold(0.0, |m: f64, d| m.max(d.0));
+        let worst_before = worst_deviation(&nodes, &el);
         let all = frozen..nodes.len();
         let st = orthogonalize(&mut nodes, &el, all, 1.0);
         assert!(st.moves > 0);
         assert_eq!(nodes[..frozen], before[..frozen]);
-        let worst_after = el
-            .iter()
-            .filter_map(|e| {
-                let (p, n) = element_points(&nodes, e);
-                deviation(&p[..n])
-            })
-            .fold(0.0, |m: f64, d| m.max(d.0));
+        let worst_after = worst_deviation(&nodes, &el);
         assert!(
             worst_after < 0.5 * worst_before,
             "{worst_before} -> {worst_after}"

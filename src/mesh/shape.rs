@@ -544,28 +544,37 @@ mod tests {
         }
     }
 
-    #[test]
-    fn score_at_least_is_the_score_or_surely_below() {
-        let mut seed = 987654321u64;
-        let mut rnd = || {
+    /// Uniform numbers in [0, 1) from a linear congruential generator seeded with `seed`.
+    fn lcg(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
             seed = seed
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// A triangle (every third `i`) or quad with each corner moved up to 0.3 from a unit
+    /// shape, and an Eg in [0.5, 1.5): the screens' random cases.
+    fn jittered_element(i: usize, rnd: &mut impl FnMut() -> f64) -> (Vec<DVec2>, f64) {
+        let base: &[DVec2] = if i % 3 == 0 {
+            &[p(0., 0.), p(1., 0.), p(0.5, 0.9)]
+        } else {
+            &[p(0., 0.), p(1., 0.), p(1., 1.), p(0., 1.)]
         };
+        let pts = base
+            .iter()
+            .map(|&b| b + 0.6 * DVec2::new(rnd() - 0.5, rnd() - 0.5))
+            .collect();
+        (pts, 0.5 + rnd())
+    }
+
+    #[test]
+    fn score_at_least_is_the_score_or_surely_below() {
+        let mut rnd = lcg(987654321);
         let (mut missed, mut below) = (0, 0);
         for i in 0..20000 {
-            let n = if i % 3 == 0 { 3 } else { 4 };
-            let base: &[DVec2] = if n == 3 {
-                &[p(0., 0.), p(1., 0.), p(0.5, 0.9)]
-            } else {
-                &[p(0., 0.), p(1., 0.), p(1., 1.), p(0., 1.)]
-            };
-            let pts: Vec<DVec2> = base
-                .iter()
-                .map(|&b| b + 0.6 * DVec2::new(rnd() - 0.5, rnd() - 0.5))
-                .collect();
-            let eg = 0.5 + rnd();
+            let (pts, eg) = jittered_element(i, &mut rnd);
             let exact = score(&pts, eg);
             // Levels right at the score probe the slack; the others spread over the range.
             let t = match i % 4 {
@@ -593,26 +602,10 @@ mod tests {
 
     #[test]
     fn screen_score_is_the_score_or_surely_on_its_side() {
-        let mut seed = 55555u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = lcg(55555);
         let mut decided = 0;
         for i in 0..20000 {
-            let n = if i % 3 == 0 { 3 } else { 4 };
-            let base: &[DVec2] = if n == 3 {
-                &[p(0., 0.), p(1., 0.), p(0.5, 0.9)]
-            } else {
-                &[p(0., 0.), p(1., 0.), p(1., 1.), p(0., 1.)]
-            };
-            let pts: Vec<DVec2> = base
-                .iter()
-                .map(|&b| b + 0.6 * DVec2::new(rnd() - 0.5, rnd() - 0.5))
-                .collect();
-            let eg = 0.5 + rnd();
+            let (pts, eg) = jittered_element(i, &mut rnd);
             let exact = score(&pts, eg);
             // Levels at the score probe the slack; the others spread over [-1.5, 1.2].
             let mut level = || match i % 5 {

@@ -16,7 +16,7 @@
 use super::shape::{
     angle_score, exactly_convex, is_convex, score, score_at_least, screen_score, Level, Screened,
 };
-use super::{corners, Element};
+use super::{corner_points, corners, Element};
 use glam::DVec2;
 use std::f64::consts::FRAC_1_SQRT_2;
 
@@ -113,12 +113,7 @@ impl<'a> Stars<'a> {
     }
 
     fn corner_points(&self, nodes: &[DVec2], ei: usize) -> ([DVec2; 4], usize) {
-        let c = corners(&self.elements[ei]);
-        let mut p = [DVec2::ZERO; 4];
-        for (k, &n) in c.iter().enumerate() {
-            p[k] = nodes[n as usize];
-        }
-        (p, c.len())
+        corner_points(nodes, &self.elements[ei])
     }
 
     /// [`score_at_least`] of element `ei`: `None` if it is surely below `level`.
@@ -289,6 +284,14 @@ fn improves(new: (f64, f64), old: (f64, f64)) -> bool {
     new.0 > old.0 + 1e-9 || (new.0 >= old.0 - 1e-12 && new.1 > old.1 + 1e-9)
 }
 
+/// The nodes marked for the next Gauss-Seidel sweep become the active ones, and the marks
+/// are cleared: the active-set step the guarded sweeps (here, across zone borders and in
+/// the orthogonality pass) share.
+pub(crate) fn next_sweep(active: &mut Vec<bool>, next: &mut Vec<bool>) {
+    std::mem::swap(active, next);
+    next.iter_mut().for_each(|a| *a = false);
+}
+
 /// Whether every element of `star` is exactly convex ([`exactly_convex`]).
 pub(crate) fn star_exactly_convex(nodes: &[DVec2], elements: &[Element], star: &[u32]) -> bool {
     star.iter()
@@ -418,8 +421,7 @@ pub fn smooth_nodes(
                 nodes[v] = old;
             }
         }
-        std::mem::swap(&mut active, &mut next_active);
-        next_active.iter_mut().for_each(|a| *a = false);
+        next_sweep(&mut active, &mut next_active);
         stats.sweeps += 1;
         stats.moves += moved;
         if moved == 0 {

@@ -23,7 +23,7 @@
 use super::orthogonal::fails_any;
 use super::shape::{frozen_corners_ok, score, score_at_least, Level};
 use super::smooth::COMPASS;
-use super::{corner_count, corners, Element, NO_NODE};
+use super::{corner_count, corner_points, corners, Element, NO_NODE};
 use crate::geom::predicates::orient;
 use glam::DVec2;
 
@@ -130,12 +130,8 @@ impl Topology<'_> {
     /// The element's corners, without an allocation (this is called for every candidate
     /// position the relaxation tries).
     fn points(&self, e: &Element) -> PointBuf {
-        let c = corners(e);
-        let mut p = [DVec2::ZERO; 4];
-        for (k, &i) in c.iter().enumerate() {
-            p[k] = self.nodes[i as usize];
-        }
-        PointBuf(p, c.len())
+        let (p, n) = corner_points(&*self.nodes, e);
+        PointBuf(p, n)
     }
 
     /// The lowest [`score`] among `els`.
