@@ -195,6 +195,10 @@ fn mesh_face_in(
         inner: loops[1..].to_vec(),
     };
     let mut params = MeshParams::new(eg);
+    // The row-depth variant re-meshes small faces above 5 % triangles; on the boolean
+    // faces the boxes leave it won on none of the example faces (the 1.5-million-element
+    // batch spent about 5 % of its time in it), so the pipeline does without.
+    params.row_variants = false;
     // The residual mesher follows the same flow as the boxes: the face axis, or the cross
     // field sampled where the mesher asks (the axes where the field has no sample).
     let field_angle = |p: DVec2| {

@@ -129,6 +129,11 @@ pub struct MeshParams<'a> {
     pub presmooth_sweeps: usize,
     /// Smoothing sweeps over the interior nodes (0 turns smoothing off).
     pub smoothing_sweeps: usize,
+    /// Mesh a small face left above 5 % triangles again with shallower rows and keep the
+    /// better mesh ([`super::variants`]). The pipeline turns this off: on its boolean faces
+    /// (boxes imprinted) the variant won on none of the example faces and cost about 3.5 %
+    /// of the whole pipeline's work.
+    pub row_variants: bool,
 }
 
 impl<'a> MeshParams<'a> {
@@ -144,6 +149,7 @@ impl<'a> MeshParams<'a> {
             recombine: true,
             presmooth_sweeps: 2,
             smoothing_sweeps: 8,
+            row_variants: true,
         }
     }
 

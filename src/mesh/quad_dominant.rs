@@ -105,12 +105,14 @@ pub struct MeshOutcome {
 /// Meshes `domain` quad-dominant at size `params.element_size`. Every loop node is a mesh
 /// node, bit for bit, and no other node lies on a loop. A small face left above 5 %
 /// triangles is meshed again with shallower rows, the variant kept only where it has
-/// fewer triangles and no more failures ([`super::variants`]).
+/// fewer triangles and no more failures ([`super::variants`]), unless
+/// `params.row_variants` is off.
 pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
     let first = mesh_once(domain, params)?;
     if first.stats.transfinite
         || !params.recombine
         || !params.paved_row
+        || !params.row_variants
         || !variants::wants_variants(&first.mesh)
     {
         return Ok(first);

@@ -452,14 +452,19 @@ pub fn cross_deviation_deg(dir: DVec2, cross_angle: f64) -> f64 {
 /// `frozen`), lies within the Table I quad angle limits. Such a corner (two loop segments
 /// folded into one quad side, at ~180 degrees) would fail for good.
 pub fn frozen_corners_ok(q: &[u32; 4], pts: &[DVec2; 4], frozen: usize) -> bool {
+    // Most quads have no such corner: the angles (four inverse trigonometric calls) only
+    // for those that do. Recombination and cleanup ask this of every candidate quad.
+    let fixed = |k: usize| {
+        [q[(k + 3) % 4], q[k], q[(k + 1) % 4]]
+            .iter()
+            .all(|&n| (n as usize) < frozen)
+    };
+    if !(0..4).any(fixed) {
+        return true;
+    }
     let mut ang = [0.0; 4];
     corner_angles_deg(pts, &mut ang);
-    (0..4).all(|k| {
-        let fixed = [q[(k + 3) % 4], q[k], q[(k + 1) % 4]]
-            .iter()
-            .all(|&n| (n as usize) < frozen);
-        !fixed || (30.0..=150.0).contains(&ang[k])
-    })
+    (0..4).all(|k| !fixed(k) || (30.0..=150.0).contains(&ang[k]))
 }
 
 #[cfg(test)]

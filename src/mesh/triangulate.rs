@@ -9,6 +9,7 @@
 
 use crate::error::{Error, Result};
 use glam::DVec2;
+use spade::handles::FixedVertexHandle;
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation as _};
 use std::collections::VecDeque;
 
@@ -50,8 +51,10 @@ pub fn triangulate(points: Vec<DVec2>, loop_sizes: &[usize]) -> Result<TriMesh> 
             "{conflicts} loop segment(s) conflict in the triangulation"
         )));
     }
+    let inside = classify(&cdt)?;
     let mut tris: Vec<[u32; 3]> = cdt
         .inner_faces()
+        .filter(|f| inside[f.fix().index()])
         .map(|f| {
             let v = f.vertices();
             [
@@ -68,12 +71,21 @@ pub fn triangulate(points: Vec<DVec2>, loop_sizes: &[usize]) -> Result<TriMesh> 
             t.swap(1, 2);
         }
     }
-    let inside = classify(&tris, &constraints)?;
-    let mut tris: Vec<[u32; 3]> = tris
-        .into_iter()
-        .zip(inside)
-        .filter_map(|(t, keep)| keep.then_some(t))
-        .collect();
+    // Every loop segment must be an edge of the triangulation, or the mesh would cut it.
+    let missing = constraints
+        .iter()
+        .filter(|c| {
+            !cdt.exists_constraint(
+                FixedVertexHandle::from_index(c[0]),
+                FixedVertexHandle::from_index(c[1]),
+            )
+        })
+        .count();
+    if missing > 0 {
+        return Err(Error::Internal(format!(
+            "{missing} loop segment(s) missing from the triangulation"
+        )));
+    }
     let n_loop: usize = loop_sizes.iter().sum();
     let mut used = vec![false; points.len()];
     for t in &tris {
@@ -105,77 +117,43 @@ pub fn triangulate(points: Vec<DVec2>, loop_sizes: &[usize]) -> Result<TriMesh> 
     Ok(TriMesh { points, tris })
 }
 
-/// Edge key (lo, hi).
-fn key(a: u32, b: u32) -> (u32, u32) {
-    (a.min(b), a.max(b))
-}
-
-/// For each triangle of the triangulation of the convex hull, whether it is inside the
-/// domain: odd number of loop segments crossed from the hull's outside.
-fn classify(tris: &[[u32; 3]], constraints: &[[usize; 2]]) -> Result<Vec<bool>> {
-    let mut cons: Vec<(u32, u32)> = constraints
-        .iter()
-        .map(|c| key(c[0] as u32, c[1] as u32))
-        .collect();
-    cons.sort_unstable();
-    let is_con = |e: (u32, u32)| cons.binary_search(&e).is_ok();
-    let mut edges: Vec<((u32, u32), u32)> = Vec::with_capacity(tris.len() * 3);
-    for (ti, t) in tris.iter().enumerate() {
-        for k in 0..3 {
-            edges.push((key(t[k], t[(k + 1) % 3]), ti as u32));
-        }
-    }
-    edges.sort_unstable();
-    // Every loop segment must be an edge of the triangulation, or the mesh would cut it.
-    let mut found = 0usize;
-    let mut i = 0;
-    let mut nbr: Vec<Vec<(u32, bool)>> = vec![Vec::with_capacity(3); tris.len()];
-    let mut hull: Vec<(u32, bool)> = Vec::new();
-    while i < edges.len() {
-        let e = edges[i].0;
-        let c = is_con(e);
-        if c {
-            found += 1;
-        }
-        if i + 1 < edges.len() && edges[i + 1].0 == e {
-            let (a, b) = (edges[i].1, edges[i + 1].1);
-            nbr[a as usize].push((b, c));
-            nbr[b as usize].push((a, c));
-            i += 2;
-        } else {
-            hull.push((edges[i].1, c));
-            i += 1;
-        }
-    }
-    if found != cons.len() {
-        return Err(Error::Internal(format!(
-            "{} loop segment(s) missing from the triangulation",
-            cons.len() - found
-        )));
-    }
+/// For each face of the triangulation of the convex hull (by spade's face index; the outer
+/// face is index 0), whether it is inside the domain: odd number of loop segments crossed
+/// from the hull's outside. The flood fill walks spade's own adjacency, so it needs no edge
+/// list of its own (the parity does not depend on the order of the walk).
+fn classify(cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>) -> Result<Vec<bool>> {
     // 0 unknown, 1 outside, 2 inside.
-    let mut state = vec![0u8; tris.len()];
+    let mut state = vec![0u8; cdt.num_all_faces()];
     let mut queue = VecDeque::new();
-    hull.sort_unstable();
-    for &(t, c) in &hull {
-        let s = if c { 2 } else { 1 };
-        if state[t as usize] == 0 {
-            state[t as usize] = s;
-            queue.push_back(t);
-        } else if state[t as usize] != s {
-            return Err(Error::Internal(
-                "a hull triangle is both inside and outside".to_string(),
-            ));
+    for f in cdt.inner_faces() {
+        for e in f.adjacent_edges() {
+            if !e.rev().face().is_outer() {
+                continue;
+            }
+            let s = if e.is_constraint_edge() { 2 } else { 1 };
+            let t = f.fix().index();
+            if state[t] == 0 {
+                state[t] = s;
+                queue.push_back(f);
+            } else if state[t] != s {
+                return Err(Error::Internal(
+                    "a hull triangle is both inside and outside".to_string(),
+                ));
+            }
         }
     }
-    while let Some(t) = queue.pop_front() {
-        let s = state[t as usize];
-        for &(u, c) in &nbr[t as usize] {
-            let su = if c { 3 - s } else { s };
-            if state[u as usize] == 0 {
-                state[u as usize] = su;
+    while let Some(f) = queue.pop_front() {
+        let s = state[f.fix().index()];
+        for e in f.adjacent_edges() {
+            let Some(u) = e.rev().face().as_inner() else {
+                continue;
+            };
+            let su = if e.is_constraint_edge() { 3 - s } else { s };
+            let ui = u.fix().index();
+            if state[ui] == 0 {
+                state[ui] = su;
                 queue.push_back(u);
-            } else if state[u as usize] != su {
+            } else if state[ui] != su {
                 return Err(Error::Internal(
                     "inside/outside flood fill is inconsistent".to_string(),
                 ));
