@@ -214,11 +214,6 @@ pub fn smooth_zone_borders(
     thresholds: &Thresholds,
 ) -> BorderStats {
     let eg = mesh.element_size;
-    let mut value: Vec<(u32, f64)> = mesh
-        .elements
-        .iter()
-        .map(|e| standing(&mesh.nodes, corners(e), eg, thresholds))
-        .collect();
     let (template, boolean) = border_nodes(face, imp, mesh);
     let mut stats = BorderStats {
         template_nodes: template.len(),
@@ -235,6 +230,23 @@ pub fn smooth_zone_borders(
         return stats;
     }
     let inc = Incidence::new(mesh.nodes.len(), &mesh.elements);
+    // Standings only of the elements around movable nodes: no other is ever read, and the
+    // full Table I metrics of every element cost more than the smoothing itself on a large
+    // boolean face (over the example faces 120 -> 73 M instructions in this pass).
+    let mut value: Vec<(u32, f64)> = vec![(u32::MAX, -1.0); mesh.elements.len()];
+    let mut known = vec![false; mesh.elements.len()];
+    for &v in &movable {
+        for &e in inc.of(v as usize) {
+            if !std::mem::replace(&mut known[e as usize], true) {
+                value[e as usize] = standing(
+                    &mesh.nodes,
+                    corners(&mesh.elements[e as usize]),
+                    eg,
+                    thresholds,
+                );
+            }
+        }
+    }
     let mut active = vec![true; mesh.nodes.len()];
     let mut next_active = vec![false; mesh.nodes.len()];
     let mut fresh: Vec<(u32, f64)> = Vec::new();

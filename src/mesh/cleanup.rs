@@ -9,6 +9,7 @@
 use super::shape::{angle_score, exactly_convex, frozen_corners_ok, score};
 use super::{corner_count, Element, NO_NODE};
 use glam::DVec2;
+use smallvec::SmallVec;
 use std::collections::VecDeque;
 
 /// Longest element path a walk may take. Measured over the example faces: 10 -> 24 (with
@@ -31,13 +32,14 @@ fn key(a: u32, b: u32) -> (u32, u32) {
 /// Edge -> the (up to two) elements using it, as a list per lower node id of (higher node
 /// id, elements): a node has a handful of edges, so a scan beats hashing (the hashed map
 /// was a fifth of the mesher's time on rotor_face287), and nothing depends on an
-/// iteration order.
-struct EdgeMap(Vec<Vec<(u32, [u32; 2])>>);
+/// iteration order. The lists are inline: a heap list per node made building the map a
+/// quarter of the walks' cost.
+struct EdgeMap(Vec<SmallVec<[(u32, [u32; 2]); 4]>>);
 
 impl EdgeMap {
     /// The map of `elements` over `node_count` nodes.
     fn new(node_count: usize, elements: &[Element]) -> EdgeMap {
-        let mut map = EdgeMap(vec![Vec::new(); node_count]);
+        let mut map = EdgeMap(vec![SmallVec::new(); node_count]);
         for (i, e) in elements.iter().enumerate() {
             map.add(i as u32, e);
         }

@@ -26,6 +26,7 @@ use super::smooth::COMPASS;
 use super::{corner_count, corner_points, corners, Element, NO_NODE};
 use crate::geom::predicates::orient;
 use glam::DVec2;
+use smallvec::SmallVec;
 
 /// An element's corners on the stack, read as a slice.
 struct PointBuf([DVec2; 4], usize);
@@ -60,12 +61,20 @@ pub struct ValenceStats {
     pub rotations: usize,
 }
 
+/// Elements at a node, inline up to a valence the meshes rarely exceed: the cleanup asks
+/// for stars and neighbours of every node it tries, and a heap list per node and per call
+/// cost more than the questions.
+type Uses = SmallVec<[u32; 8]>;
+
+/// Edge neighbours of a node.
+type Neighbours = SmallVec<[u32; 16]>;
+
 /// The mesh as the operations see it: live elements and node-to-element incidence.
 struct Topology<'a> {
     nodes: &'a mut [DVec2],
     elements: Vec<Element>,
     alive: Vec<bool>,
-    uses: Vec<Vec<u32>>,
+    uses: Vec<Uses>,
     /// Valence per node as of the last accepted operation: screens candidates without
     /// walking stars (operations recount exactly).
     valence_now: Vec<u32>,
@@ -88,13 +97,13 @@ impl Topology<'_> {
     fn remove_uses(&mut self, ei: usize) {
         let e = self.elements[ei];
         for &k in corners(&e) {
-            self.uses[k as usize].retain(|&x| x as usize != ei);
+            self.uses[k as usize].retain(|x| *x as usize != ei);
         }
     }
 
     /// Edge neighbours of `v`, sorted.
-    fn neighbours(&self, v: usize) -> Vec<u32> {
-        let mut out = Vec::new();
+    fn neighbours(&self, v: usize) -> Neighbours {
+        let mut out = Neighbours::new();
         for &ei in &self.uses[v] {
             let c = corners(&self.elements[ei as usize]);
             let m = c.len();
@@ -478,7 +487,7 @@ pub fn regularize(
     frozen: usize,
     eg: f64,
 ) -> ValenceStats {
-    let mut uses: Vec<Vec<u32>> = vec![Vec::new(); nodes.len()];
+    let mut uses: Vec<Uses> = vec![Uses::new(); nodes.len()];
     for (ei, e) in elements.iter().enumerate() {
         for &k in corners(e) {
             uses[k as usize].push(ei as u32);
