@@ -310,6 +310,15 @@ pub fn orthogonalize(
                 continue;
             }
             let old = nodes[v];
+            // The element furthest off now is judged first: a candidate that makes it worse
+            // is out, and most do. Its deviation is the same wherever it is computed, so
+            // the outcome is that of the plain star order.
+            let worst_at_start = (0..star.len())
+                .max_by(|&a, &b| {
+                    let dev = |i: usize| cache[star[i] as usize].dev.map_or(0.0, |d| d.0);
+                    dev(a).total_cmp(&dev(b)).then(b.cmp(&a))
+                })
+                .unwrap_or(0);
             // Tries `p`: keeps it in `best`/`best_fresh` when it is better and guarded.
             // The angles first (most candidates fail there), the criteria only for a
             // candidate that would be kept, the exact convexity test last.
@@ -317,11 +326,24 @@ pub fn orthogonalize(
                 nodes[v] = p;
                 devs_new.clear();
                 let bound = best.worst.max(near) + 1e-12;
+                let first = worst_at_start;
+                let (q, n) = corner_points(nodes, &elements[star[first] as usize]);
+                let Some(d_first) = deviation(&q[..n]) else {
+                    return false;
+                };
+                if ((d_first.0 > near) as usize) > best.misses || d_first.0 > bound {
+                    return false;
+                }
                 let mut misses = 0;
-                for &e in star {
-                    let (q, n) = corner_points(nodes, &elements[e as usize]);
-                    let Some(d) = deviation(&q[..n]) else {
-                        return false;
+                for (i, &e) in star.iter().enumerate() {
+                    let d = if i == first {
+                        d_first
+                    } else {
+                        let (q, n) = corner_points(nodes, &elements[e as usize]);
+                        match deviation(&q[..n]) {
+                            Some(d) => d,
+                            None => return false,
+                        }
                     };
                     misses += (d.0 > near) as usize;
                     if misses > best.misses || d.0 > bound {

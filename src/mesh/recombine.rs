@@ -99,17 +99,20 @@ pub fn recombine(
             }
             continue;
         }
-        let good = score(&qp, eg) > 1.0 / 3.0;
+        let shape = score(&qp, eg);
+        let good = shape > 1.0 / 3.0;
         let centre = 0.25 * (qp[0] + qp[1] + qp[2] + qp[3]);
         let theta = dir.angle_at(centre);
         let dev: f64 = (0..4)
             .map(|k| cross_deviation_deg(qp[(k + 1) % 4] - qp[k], theta))
             .sum::<f64>()
             / 4.0;
-        let cost = score(&qp, eg) - ALIGN_WEIGHT * dev / 45.0;
+        let cost = shape - ALIGN_WEIGHT * dev / 45.0;
         cands.push((cost, t.min(u), t.max(u), quad, good));
     }
-    cands.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+    // A pair (t, u) is one candidate, so the order is total and an unstable sort gives
+    // the same order as a stable one, for less.
+    cands.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
 
     // Dual adjacency in cost order (best first), so the searches below prefer good quads
     // when they have a choice: once over quads within the Table I limits, once over every

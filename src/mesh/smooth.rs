@@ -252,20 +252,36 @@ impl<'a> Stars<'a> {
     /// convex by a clear margin; the scores are left in `out`, in star order, when it does.
     /// Stops at the first element that rules it out.
     /// `level` is `before.0 - 1e-12`, the level no element may fall below.
+    /// `first` (a position in `star`) is judged before the others: the element most likely
+    /// to rule the move out. Its score is the same wherever it is computed, so the answer
+    /// and `out` are those of the plain star order.
+    #[allow(clippy::too_many_arguments)]
     fn improving(
         &self,
         nodes: &[DVec2],
         star: &[u32],
+        first: usize,
         before: (f64, f64),
         level: &Level,
         out: &mut Vec<f64>,
     ) -> bool {
         out.clear();
+        let Some(x_first) = self.score_at_least(nodes, star[first] as usize, level) else {
+            return false;
+        };
+        if x_first <= -1.0 || x_first < before.0 - 1e-12 {
+            return false;
+        }
         let mut m = f64::INFINITY;
         let mut sum = 0.0;
-        for &e in star {
-            let Some(x) = self.score_at_least(nodes, e as usize, level) else {
-                return false;
+        for (i, &e) in star.iter().enumerate() {
+            let x = if i == first {
+                x_first
+            } else {
+                match self.score_at_least(nodes, e as usize, level) {
+                    Some(x) => x,
+                    None => return false,
+                }
             };
             m = m.min(x);
             if x <= -1.0 || m < before.0 - 1e-12 {
@@ -358,6 +374,10 @@ pub fn smooth_nodes(
                 .iter()
                 .map(|&e| cache[e as usize])
                 .fold((f64::INFINITY, 0.0), |(m, t), x| (m.min(x), t + x));
+            // The element that is worst now is judged first (most refused moves fail there).
+            let worst = (0..star.len())
+                .min_by(|&a, &b| cache[star[a] as usize].total_cmp(&cache[star[b] as usize]))
+                .unwrap_or(0);
             // A star that is already near-ideal stays as it is: moving it could only trade
             // its alignment and regularity for nothing (the lattice drifts otherwise).
             if before.0 >= GOOD_ENOUGH {
@@ -401,7 +421,7 @@ pub fn smooth_nodes(
                 nodes[v] = old + step * (target - old);
                 // The floating-point scores first (an element that is not convex by a
                 // clear margin scores -1): the exact test only for a move worth keeping.
-                if stars.improving(nodes, star, before, &level, &mut fresh)
+                if stars.improving(nodes, star, worst, before, &level, &mut fresh)
                     && star_exactly_convex(nodes, elements, star)
                 {
                     accepted = true;
