@@ -18,6 +18,7 @@ use super::shape::{
 };
 use super::{corner_points, corners, Element};
 use glam::DVec2;
+use smallvec::SmallVec;
 use std::f64::consts::FRAC_1_SQRT_2;
 
 /// Node-to-element incidence in one flat array.
@@ -145,7 +146,8 @@ impl<'a> Stars<'a> {
     /// For [`Measure::Score`], `levels` are `below` and the best star's worst less 1e-12,
     /// the two levels a score is compared with: an element surely below both rules the
     /// candidate out without its exact score once the failures it adds reach the best's.
-    /// [`Self::bounded_exact`], with the same answer, but most candidates are ruled out
+    /// [`Self::bounded_exact`], with the same answer (a survivor is scored exactly reusing
+    /// the exact scores the screening found), but most candidates are ruled out
     /// without the exact score of every element: one surely at or above the best's worst
     /// (and surely on one side of `below`) cannot rule a candidate out by its worst, and its
     /// exact value matters only to a candidate that survives every element, which is then
@@ -167,6 +169,10 @@ impl<'a> Stars<'a> {
         }
         let mut cost = 0;
         let mut m = f64::INFINITY;
+        // Exact scores found while screening, in star order (None: only known to be at
+        // or above the best's worst): a candidate that survives is then scored exactly
+        // without computing them again.
+        let mut known: SmallVec<[Option<f64>; 16]> = SmallVec::new();
         for &e in star {
             let (p, n) = self.corner_points(nodes, e as usize);
             let x = match screen_score(&p[..n], self.eg, &levels[1], &levels[0]) {
@@ -177,6 +183,7 @@ impl<'a> Stars<'a> {
                     if cost > best.0 || (cost == best.0 && m < best.1 .0 - 1e-12) {
                         return None;
                     }
+                    known.push(None);
                     continue;
                 }
                 // As in `bounded_exact`.
@@ -198,8 +205,33 @@ impl<'a> Stars<'a> {
             if cost > best.0 || (cost == best.0 && m < best.1 .0 - 1e-12) {
                 return None;
             }
+            known.push(Some(x));
         }
-        self.bounded_exact(nodes, star, how, below, fail_cost, best, levels)
+        // `bounded_exact` on the exact scores: every score it would find is the exact one
+        // (`score_at_least` returns it bit for bit where it returns one), and where it
+        // rules a candidate out early on a score surely below a level, the exact score
+        // below that level rules it out at the same element here.
+        let mut cost = 0;
+        let mut m = f64::INFINITY;
+        let mut sum = 0.0;
+        for (&e, k) in star.iter().zip(&known) {
+            let x = match k {
+                Some(x) => *x,
+                None => self.measure(nodes, e as usize, how),
+            };
+            if x <= -1.0 {
+                return None;
+            }
+            if x < below {
+                cost += fail_cost[e as usize];
+            }
+            m = m.min(x);
+            sum += x;
+            if cost > best.0 || (cost == best.0 && m < best.1 .0 - 1e-12) {
+                return None;
+            }
+        }
+        (cost < best.0 || improves((m, sum), best.1)).then_some((cost, (m, sum)))
     }
 
     #[allow(clippy::too_many_arguments)]
