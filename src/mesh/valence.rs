@@ -190,30 +190,49 @@ impl Topology<'_> {
         }
     }
 
-    fn star_worst(&self, v: usize) -> f64 {
-        self.uses[v]
-            .iter()
-            .map(|&ei| score(&self.points(&self.elements[ei as usize]), self.eg))
-            .fold(f64::INFINITY, f64::min)
+    /// The lowest [`score`] in the star of `v`, and where in the star it is (the first
+    /// such element).
+    fn star_worst(&self, v: usize) -> (f64, usize) {
+        let mut worst = (f64::INFINITY, 0);
+        for (i, &ei) in self.uses[v].iter().enumerate() {
+            let s = score(&self.points(&self.elements[ei as usize]), self.eg);
+            if s < worst.0 {
+                worst = (s, i);
+            }
+        }
+        worst
     }
 
-    /// The star's worst score if it is above `level`, else None: elements surely below
-    /// it are found without the exact score ([`score_at_least`]), so the decision is the
-    /// one `star_worst(v) > level` gives, bit for bit.
-    fn star_worst_above(&self, v: usize, level: &Level) -> Option<f64> {
-        let mut worst = f64::INFINITY;
-        for &ei in &self.uses[v] {
+    /// The star's worst score (and its place) if it is above `level`, else None: elements
+    /// surely below it are found without the exact score ([`score_at_least`]), so the
+    /// decision is the one `star_worst(v) > level` gives, bit for bit. The element at
+    /// place `first` is judged first: the star's worst before the move, which a move that
+    /// does not raise it fails on (the answer does not depend on the order).
+    fn star_worst_above(&self, v: usize, level: &Level, first: usize) -> Option<(f64, usize)> {
+        let star = &self.uses[v];
+        let judge = |i: usize| -> Option<f64> {
+            let ei = star[i];
             let s = score_at_least(&self.points(&self.elements[ei as usize]), self.eg, level)?;
-            if s <= level.t() {
-                return None;
+            (s > level.t()).then_some(s)
+        };
+        let mut worst = (judge(first)?, first);
+        for i in 0..star.len() {
+            if i == first {
+                continue;
             }
-            worst = worst.min(s);
+            let s = judge(i)?;
+            if s < worst.0 || (s == worst.0 && i < worst.1) {
+                worst = (s, i);
+            }
         }
         Some(worst)
     }
 
     fn raise_worst(&mut self, v: usize) {
-        let mut best = self.star_worst(v);
+        if self.uses[v].is_empty() {
+            return;
+        }
+        let (mut best, mut at) = self.star_worst(v);
         let mut level = Level::new(best + 1e-9);
         let mut step = 0.2 * self.eg;
         while step >= 0.025 * self.eg {
@@ -221,8 +240,9 @@ impl Topology<'_> {
             let mut moved = false;
             for d in COMPASS {
                 self.nodes[v] = centre + step * d;
-                if let Some(s) = self.star_worst_above(v, &level) {
+                if let Some((s, i)) = self.star_worst_above(v, &level, at) {
                     best = s;
+                    at = i;
                     level = Level::new(best + 1e-9);
                     moved = true;
                     break;
