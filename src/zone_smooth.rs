@@ -192,17 +192,36 @@ fn standing(nodes: &[DVec2], c: &[u32], eg: f64, th: &Thresholds) -> (u32, f64) 
     (f, s)
 }
 
-/// The standing of every element of `star`, into `out`.
-fn star_standing(mesh: &Mesh, star: &[u32], th: &Thresholds, out: &mut Vec<(u32, f64)>) {
+/// The standing of the elements of `star` into `out`, element by element, and whether
+/// they pass the guard against `before` ([`guard_passes`]): it stops at the first element
+/// that fails more criteria or scores worse (then `out` is incomplete and not to be used),
+/// which the whole star's standing would refuse all the same.
+fn guarded_standing(
+    mesh: &Mesh,
+    star: &[u32],
+    th: &Thresholds,
+    before: &[(u32, f64)],
+    out: &mut Vec<(u32, f64)>,
+) -> bool {
     out.clear();
-    out.extend(star.iter().map(|&e| {
-        standing(
+    for (&e, b) in star.iter().zip(before) {
+        let a = standing(
             &mesh.nodes,
             corners(&mesh.elements[e as usize]),
             mesh.element_size,
             th,
-        )
-    }));
+        );
+        if !element_no_worse(b, &a) {
+            return false;
+        }
+        out.push(a);
+    }
+    guard_passes(before, out)
+}
+
+/// An element's part of the guard: no more failures, no worse score.
+fn element_no_worse(before: &(u32, f64), after: &(u32, f64)) -> bool {
+    after.0 <= before.0 && after.1 >= before.1 - 1e-12
 }
 
 /// Smooths the border nodes of an assembled mesh in place (see the module doc). The mesh
@@ -289,8 +308,9 @@ pub fn smooth_zone_borders(
             let mut kept = false;
             for step in [1.0, 0.5, 0.25] {
                 mesh.nodes[v] = old + step * (target - old);
-                star_standing(mesh, star, thresholds, &mut fresh);
-                if guard_passes(&before, &fresh) && star_convex(&mesh.nodes, &mesh.elements, star) {
+                if guarded_standing(mesh, star, thresholds, &before, &mut fresh)
+                    && star_convex(&mesh.nodes, &mesh.elements, star)
+                {
                     kept = true;
                     break;
                 }
@@ -311,8 +331,7 @@ pub fn smooth_zone_borders(
                     let mut found = false;
                     for d in COMPASS {
                         mesh.nodes[v] = centre + step * d;
-                        star_standing(mesh, star, thresholds, &mut fresh);
-                        if guard_passes(&base, &fresh)
+                        if guarded_standing(mesh, star, thresholds, &base, &mut fresh)
                             && star_convex(&mesh.nodes, &mesh.elements, star)
                         {
                             found = true;
@@ -357,7 +376,7 @@ fn guard_passes(before: &[(u32, f64)], after: &[(u32, f64)]) -> bool {
     let each = before
         .iter()
         .zip(after)
-        .all(|(b, a)| a.0 <= b.0 && a.1 >= b.1 - 1e-12);
+        .all(|(b, a)| element_no_worse(b, a));
     let fails = |s: &[(u32, f64)]| s.iter().map(|x| x.0 as u64).sum::<u64>();
     let worst = |s: &[(u32, f64)]| s.iter().map(|x| x.1).fold(f64::INFINITY, f64::min);
     each && (fails(after) < fails(before) || worst(after) > worst(before) + 1e-9)

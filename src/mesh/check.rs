@@ -89,6 +89,17 @@ pub fn check_mesh_with(face: &Face, mesh: &Mesh, holes: &[HoleBoundary]) -> Resu
     }
 }
 
+/// Node ids by exact coordinates, sorted by (coordinates, id).
+struct NodeIndex(Vec<((u64, u64), u32)>);
+
+impl NodeIndex {
+    /// The last node at exactly `key`.
+    fn get(&self, key: &(u64, u64)) -> Option<&u32> {
+        let end = self.0.partition_point(|e| e.0 <= *key);
+        self.0[..end].last().filter(|e| e.0 == *key).map(|e| &e.1)
+    }
+}
+
 fn check_into(face: &Face, mesh: &Mesh, holes: &[HoleBoundary], s: &mut Sink) {
     let n = mesh.nodes.len();
     if holes.len() != face.holes.len() {
@@ -168,12 +179,26 @@ fn check_into(face: &Face, mesh: &Mesh, holes: &[HoleBoundary], s: &mut Sink) {
         s.push(format!("{count} orphan node(s), first node {k}"));
     }
     let key = |p: DVec2| (p.x.to_bits(), p.y.to_bits());
-    let mut by_coord: BTreeMap<(u64, u64), u32> = BTreeMap::new();
-    for (i, p) in mesh.nodes.iter().enumerate() {
-        if let Some(prev) = by_coord.insert(key(*p), i as u32) {
-            s.push(format!("nodes {prev} and {i} are at the same point {p}"));
-        }
+    // Nodes by their exact coordinates: a sorted list (a tree map cost a fifth of the
+    // check), each point answering for its last node, as a map filled in node order would.
+    let mut sorted: Vec<((u64, u64), u32)> = mesh
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (key(*p), i as u32))
+        .collect();
+    sorted.sort_unstable();
+    let mut repeated: Vec<(u32, u32)> = sorted
+        .windows(2)
+        .filter(|w| w[0].0 == w[1].0)
+        .map(|w| (w[1].1, w[0].1))
+        .collect();
+    repeated.sort_unstable();
+    for (i, prev) in repeated {
+        let p = mesh.nodes[i as usize];
+        s.push(format!("nodes {prev} and {i} are at the same point {p}"));
     }
+    let by_coord = NodeIndex(sorted);
 
     // --- conformity ---
     let mut edges: Vec<(u32, u32, bool, u32)> = Vec::with_capacity(mesh.elements.len() * 4);
@@ -359,10 +384,12 @@ fn check_into(face: &Face, mesh: &Mesh, holes: &[HoleBoundary], s: &mut Sink) {
 
     // --- area ---
     let expected = signed_area(&face.outer) - hole_area;
-    let total: f64 = (0..mesh.elements.len())
+    let total: f64 = mesh
+        .elements
+        .iter()
         .map(|e| {
-            let pts: Vec<DVec2> = mesh.element_uv(e).collect();
-            signed_area(&pts)
+            let (pts, n) = crate::mesh::corner_points(&mesh.nodes, e);
+            signed_area(&pts[..n])
         })
         .sum();
     if (total - expected).abs() > 1e-9 * expected.abs().max(f64::MIN_POSITIVE) {
