@@ -71,7 +71,7 @@ pub fn recombine(
             half.push(((a.min(b), a.max(b)), ti as u32, k));
         }
     }
-    half.sort_unstable();
+    sort_by_edge(&mut half, pts.len());
     // (cost, t, u, quad, within the Table I limits)
     let mut cands: Vec<(f64, u32, u32, [u32; 4], bool)> = Vec::new();
     // (t, u, quad, its one reflex corner), a free node: see [`fixable_corner`].
@@ -217,6 +217,31 @@ pub fn recombine(
     stats.quads = elements.iter().filter(|e| e[3] != NO_NODE).count();
     stats.triangles = elements.len() - stats.quads;
     (elements, stats)
+}
+
+/// Sorts half-edges ((lo, hi), triangle, side) as `sort_unstable` would (the tuples are
+/// distinct), by counting them into one bucket per lower node first: each bucket holds a
+/// node's few edges, so the sort is linear in the mesh where a comparison sort of the whole
+/// list was a sixth of recombination.
+fn sort_by_edge(half: &mut Vec<((u32, u32), u32, u8)>, node_count: usize) {
+    let mut start = vec![0u32; node_count + 1];
+    for h in half.iter() {
+        start[h.0 .0 as usize + 1] += 1;
+    }
+    for i in 0..node_count {
+        start[i + 1] += start[i];
+    }
+    let mut fill = start.clone();
+    let mut out = vec![((0, 0), 0, 0); half.len()];
+    for h in half.iter() {
+        let at = &mut fill[h.0 .0 as usize];
+        out[*at as usize] = *h;
+        *at += 1;
+    }
+    for w in start.windows(2) {
+        out[w[0] as usize..w[1] as usize].sort_unstable();
+    }
+    *half = out;
 }
 
 /// Largest interior angle (degrees) a reflex corner of a fixable pair may have: a free
