@@ -14,6 +14,10 @@
 //! The cost is one more meshing of the faces that get variants, all small (rotor_face121
 //! about 3.8 -> 6.9 ms; nx_piattello_face36 pays it for nothing, no variant is no worse
 //! there); faces within the limit or of 150 elements and more pay nothing.
+//!
+//! The pipeline does without ([`super::MeshParams::row_variants`] off): on its boolean
+//! faces, with the boxes imprinted, the variant re-meshed 5 of the 32 example faces and won
+//! on none, for 3.5 % of the pipeline's work.
 
 use super::quad_dominant::MeshOutcome;
 use super::{Mesh, NO_NODE};
