@@ -34,12 +34,15 @@ fn key(a: u32, b: u32) -> (u32, u32) {
 /// was a fifth of the mesher's time on rotor_face287), and nothing depends on an
 /// iteration order. The lists are inline: a heap list per node made building the map a
 /// quarter of the walks' cost.
-struct EdgeMap(Vec<SmallVec<[(u32, [u32; 2]); 4]>>);
+struct EdgeMap(Vec<EdgeList>);
+
+/// One lower node's edges: (higher node id, the up to two elements using the edge).
+type EdgeList = SmallVec<[(u32, [u32; 2]); 4]>;
 
 impl EdgeMap {
     /// The map of `elements` over `node_count` nodes.
     fn new(node_count: usize, elements: &[Element]) -> EdgeMap {
-        let mut map = EdgeMap(vec![SmallVec::new(); node_count]);
+        let mut map = EdgeMap(vec![EdgeList::new(); node_count]);
         for (i, e) in elements.iter().enumerate() {
             map.add(i as u32, e);
         }
@@ -121,20 +124,28 @@ impl PathSearch {
 /// [`quad_ok`] whose angle score is above `min_score` too.
 fn mergeable(nodes: &[DVec2], p: &[u32], frozen: usize, min_score: f64, strict: bool) -> bool {
     let q = [p[0], p[1], p[2], p[3]];
-    quad_ok(nodes, &q, frozen)
-        && angle_score(&q.map(|k| nodes[k as usize])) > min_score
-        && passes(nodes, &q, strict)
+    quad_ok_score(nodes, &q, frozen).is_some_and(|s| s > min_score && passes(s, strict))
 }
 
-/// Whether quad `q` is within the Table I angle limits, when `strict`.
-fn passes(nodes: &[DVec2], q: &[u32; 4], strict: bool) -> bool {
-    !strict || angle_score(&q.map(|k| nodes[k as usize])) > 1.0 / 3.0
+/// Whether a quad of angle score `s` is within the Table I angle limits, when `strict`.
+fn passes(s: f64, strict: bool) -> bool {
+    !strict || s > 1.0 / 3.0
 }
 
 /// A quad cleanup may create: strictly convex, and no corner fixed outside the limits.
 fn quad_ok(nodes: &[DVec2], q: &[u32; 4], frozen: usize) -> bool {
+    quad_ok_score(nodes, q, frozen).is_some()
+}
+
+/// [`quad_ok`], with the quad's [`angle_score`] when it is: the walks judge each quad by
+/// that score two or three times, four inverse trigonometric calls each.
+fn quad_ok_score(nodes: &[DVec2], q: &[u32; 4], frozen: usize) -> Option<f64> {
+    if !exactly_convex(nodes, q) {
+        return None;
+    }
     let pts = q.map(|k| nodes[k as usize]);
-    exactly_convex(nodes, q) && angle_score(&pts) > 0.0 && frozen_corners_ok(q, &pts, frozen)
+    let s = angle_score(&pts);
+    (s > 0.0 && frozen_corners_ok(q, &pts, frozen)).then_some(s)
 }
 
 /// The union of triangle `t` and element `q` across their shared edge, counter-clockwise,
@@ -379,14 +390,12 @@ fn walk_from(
             p[(tri_start + 4) % 5],
             p[tri_start],
         ];
-        if !exactly_convex(nodes, &tri)
-            || !quad_ok(nodes, &quad, frozen)
-            || !passes(nodes, &quad, strict)
-        {
+        if !exactly_convex(nodes, &tri) {
             continue;
         }
-        let qp = quad.map(|n| nodes[n as usize]);
-        let s = angle_score(&qp);
+        let Some(s) = quad_ok_score(nodes, &quad, frozen).filter(|&s| passes(s, strict)) else {
+            continue;
+        };
         // The last step must leave a triangle that merges with the goal.
         if w + 2 == path.len() {
             let tri_el = [tri[0], tri[1], tri[2], NO_NODE];
