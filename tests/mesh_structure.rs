@@ -53,3 +53,39 @@ fn the_panels_gain_right_angles_and_lose_irregular_nodes() {
         );
     }
 }
+
+#[test]
+fn the_cartesian_core_reaches_the_condition_target_on_open_faces() {
+    // The opt-in Cartesian core (mesh::cartesian), meshed as the mesher benchmark meshes
+    // (holes frozen, u axis): measured 0.952 / 3.8 % on e_panel (0.921 / 6.4 % without)
+    // and 0.970 / 2.1 % on sw_sheet_assy_face1589 (0.881 / 4.6 %); Gmsh blossom-fdq has
+    // 18.5 % irregular nodes on e_panel.
+    use boximprint::mesh::check::check_mesh;
+    use boximprint::mesh::{mesh_domain, Domain, MeshParams};
+    for (name, condition_min, irregular_max) in [
+        ("e_panel", 0.95, 4.5),
+        ("sw_sheet_assy_face1589", 0.96, 3.0),
+    ] {
+        let path = common::face_json::example_faces()
+            .into_iter()
+            .find(|p| p.file_stem().is_some_and(|s| s == name))
+            .unwrap();
+        let face = common::face_json::read_face(&path).unwrap();
+        let mut params = MeshParams::new(face.element_size);
+        params.cartesian_core = true;
+        let out = mesh_domain(&Domain::from_face(&face), &params).unwrap();
+        check_mesh(&face, &out.mesh).unwrap_or_else(|d| panic!("{name}: {d}"));
+        assert!(out.stats.core_quads > 0, "{name}: no core");
+        let f = common::mesh_figures::figures(&out.mesh, &|_| 0.0);
+        assert!(
+            f.condition_number > condition_min,
+            "{name}: condition {:.3}",
+            f.condition_number
+        );
+        assert!(
+            f.irregular_percent < irregular_max,
+            "{name}: irregular {:.1} %",
+            f.irregular_percent
+        );
+    }
+}

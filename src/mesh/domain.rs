@@ -129,6 +129,11 @@ pub struct MeshParams<'a> {
     pub presmooth_sweeps: usize,
     /// Smoothing sweeps over the interior nodes (0 turns smoothing off).
     pub smoothing_sweeps: usize,
+    /// On a single-axis direction, mesh the interior away from the loops as a Cartesian
+    /// block of quads and only the rest with the mesher ([`super::cartesian`]). Off by
+    /// default: it gains condition number and regular nodes on large open faces but costs
+    /// triangles round small holes (the module doc has the figures).
+    pub cartesian_core: bool,
 }
 
 impl<'a> MeshParams<'a> {
@@ -144,6 +149,7 @@ impl<'a> MeshParams<'a> {
             recombine: true,
             presmooth_sweeps: 2,
             smoothing_sweeps: 8,
+            cartesian_core: false,
         }
     }
 

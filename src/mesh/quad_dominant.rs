@@ -92,6 +92,8 @@ pub struct MeshStats {
     /// Elements failing min_length, and those of them forced by loop segments shorter
     /// than Eg / sqrt(2) ([`super::forced`]).
     pub min_length: MinLengthFailures,
+    /// Quads of the Cartesian core ([`super::cartesian`]).
+    pub core_quads: usize,
 }
 
 /// The mesh and how it was made.
@@ -163,6 +165,11 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         return Err(Error::MeshingFailed(
             "the direction field gave a non-finite angle".to_string(),
         ));
+    }
+    if params.cartesian_core && !matches!(params.direction, super::Direction::Field(_)) {
+        if let Some(out) = super::cartesian::mesh_with_core(domain, params, theta, mesh_domain)? {
+            return Ok(out);
+        }
     }
 
     let t = Instant::now();
