@@ -55,28 +55,17 @@ fn the_panels_gain_right_angles_and_lose_irregular_nodes() {
 }
 
 #[test]
-fn the_cartesian_core_reaches_the_condition_target_on_open_faces() {
-    // The opt-in Cartesian core (mesh::cartesian), meshed as the mesher benchmark meshes
-    // (holes frozen, u axis): measured 0.952 / 3.8 % on e_panel (0.921 / 6.4 % without)
-    // and 0.970 / 2.1 % on sw_sheet_assy_face1589 (0.881 / 4.6 %); Gmsh blossom-fdq has
-    // 18.5 % irregular nodes on e_panel.
-    use boximprint::mesh::check::check_mesh;
-    use boximprint::mesh::{mesh_domain, Domain, MeshParams};
-    for (name, condition_min, irregular_max) in [
-        ("e_panel", 0.95, 4.5),
-        ("sw_sheet_assy_face1589", 0.96, 3.0),
+fn the_cartesian_core_squares_the_open_plates() {
+    // The voron faces, where the Cartesian core (mesh::cartesian) covers 85 % of the face:
+    // at 7d274e4, before the core, condition number 0.982 / 0.981, irregular 1.0 / 0.8 %,
+    // triangles 8 / 4, failing elements 32 / 15; measured with it 0.991 / 0.986,
+    // 0.2 / 0.8 %, 0 / 4, 20 / 14.
+    for (name, condition_min, irregular_max, triangles_max, failing_max) in [
+        ("voron_mic6_bed300_face10", 0.988, 0.5, 0, 20),
+        ("voron_mic6_bed300_face20", 0.984, 0.9, 4, 14),
     ] {
-        let path = common::face_json::example_faces()
-            .into_iter()
-            .find(|p| p.file_stem().is_some_and(|s| s == name))
-            .unwrap();
-        let face = common::face_json::read_face(&path).unwrap();
-        let mut params = MeshParams::new(face.element_size);
-        params.cartesian_core = true;
-        let out = mesh_domain(&Domain::from_face(&face), &params).unwrap();
-        check_mesh(&face, &out.mesh).unwrap_or_else(|d| panic!("{name}: {d}"));
-        assert!(out.stats.core_quads > 0, "{name}: no core");
-        let f = common::mesh_figures::figures(&out.mesh, &|_| 0.0);
+        let (out, f) = mesh_example(name);
+        assert!(out.stats.core_quads > 3000, "{name}: {:?}", out.stats);
         assert!(
             f.condition_number > condition_min,
             "{name}: condition {:.3}",
@@ -86,6 +75,12 @@ fn the_cartesian_core_reaches_the_condition_target_on_open_faces() {
             f.irregular_percent < irregular_max,
             "{name}: irregular {:.1} %",
             f.irregular_percent
+        );
+        assert!(
+            f.triangles <= triangles_max && f.fail_any <= failing_max,
+            "{name}: {} triangles, {} failing",
+            f.triangles,
+            f.fail_any
         );
     }
 }

@@ -27,14 +27,16 @@
 //! orthogonality passes only see the transition zone (less work: e_panel meshes in about
 //! half the time).
 //!
-//! Off by default ([`MeshParams::cartesian_core`]): measured with the mesher bench's setup
-//! (holes frozen) it takes the condition number and the irregular nodes a good step toward
-//! the targets on the large open faces (e_panel 0.921 -> 0.952 and 6.4 -> 3.7 %, the
-//! voron faces 0.982 -> 0.985, sw_sheet_assy_face1589 0.881 -> 0.970), but the zones round
-//! small holes, closed in by frozen core nodes, cannot pair their triangles with any
-//! others (two per hole window on e_panel: 2 -> 38 triangles, 31 -> 69 failing elements),
-//! and on narrow faces the core's corners cost more irregular nodes than the core saves
-//! (a_flange 4.2 -> 13.5 %).
+//! Only where the core covers most of the face ([`MIN_CORE_SHARE`]); measured with the
+//! mesher bench's setup (holes frozen), the core takes the condition number and the
+//! irregular nodes toward the targets on every large open face (e_panel 0.921 -> 0.952 and
+//! 6.4 -> 3.8 %, sw_sheet_assy_face1589 0.881 -> 0.970 and 4.6 -> 2.1 %), but below that
+//! share some other figure lost: the strips between a boundary whose node spacing is not Eg
+//! and the core's Eg spacing take the count difference in triangles or short elements,
+//! zones closed in round small holes cannot pair their triangles with any others (e_panel
+//! 2 -> 18 triangles even with the zone variants), and on narrow faces the core's corners
+//! cost irregular nodes (a_flange 4.2 -> 13.5 %). Switched off with
+//! [`MeshParams::cartesian_core`].
 
 use super::domain::{Domain, MeshParams};
 use super::forced::{min_length_failures, short_loop_segments};
@@ -55,6 +57,15 @@ pub const OUTER_CLEARANCE: f64 = 1.5;
 /// count to the lattice's) needs more room than a straight side (measured on e_panel: 1.5
 /// Eg gave 78 triangles, 2.0 Eg 64, 2.5 and 3.0 Eg lower condition numbers).
 pub const HOLE_CLEARANCE: f64 = 2.0;
+
+/// The core must cover at least this share of the face's area, else the face is meshed
+/// without one. Measured with the mesher bench's setup: the two voron faces (85 % core)
+/// gain on every figure; on every face with less core (e_panel 70 %, caxif_as1_plate_face1
+/// and the sw_sheet_assy faces about 60 %, down to a_flange 16 %) some figure lost
+/// (triangles, min_length or max_edge failures where the strips meet boundaries whose
+/// spacing is not Eg, irregular nodes at the core's corners), whatever it gained in
+/// condition number.
+pub const MIN_CORE_SHARE: f64 = 0.8;
 
 /// Fewer core cells than this and the face is meshed without a core: the transition zone
 /// around a tiny core costs more irregular nodes than the core saves.
@@ -109,12 +120,13 @@ impl CoreCells {
 /// The core cells of the domain bounded by `loops` (outer first), lattice spacing `h` at
 /// angle `theta`, corners at least `clearance.0` from every loop segment and `clearance.1`
 /// from every inner loop's; `None` when there is no core of at least [`MIN_CORE_CELLS`]
-/// cells.
+/// cells covering at least `min_share` of the face's area.
 pub fn core_cells(
     loops: &[&[DVec2]],
     h: f64,
     theta: f64,
     clearance: (f64, f64),
+    min_share: f64,
 ) -> Option<CoreCells> {
     let anchor = *loops.first()?.first()?;
     let mut far = lattice_points(loops, h, theta, clearance.0, (&[], 0.0));
@@ -129,7 +141,9 @@ pub fn core_cells(
         let idx = super::placement::SegmentIndex::new(segs, hole_clear);
         far.retain(|&p| !idx.any_within(p, hole_clear));
     }
-    if far.len() < MIN_CORE_CELLS {
+    // A core has no more cells than far nodes: too few and the share cannot be met.
+    let area = signed_area(loops[0]) - loops[1..].iter().map(|l| signed_area(l).abs()).sum::<f64>();
+    if far.len() < MIN_CORE_CELLS || (far.len() as f64) * h * h < min_share * area {
         return None;
     }
     let e1 = DVec2::new(theta.cos(), theta.sin());
@@ -181,7 +195,8 @@ pub fn core_cells(
     }
     keep_full_blocks(&mut cells);
     remove_pinches(&mut cells);
-    (cells.count() >= MIN_CORE_CELLS).then_some(cells)
+    let share = cells.count() as f64 * h * h / area;
+    (cells.count() >= MIN_CORE_CELLS && share >= min_share).then_some(cells)
 }
 
 /// Drops every cell that is not part of a full 2 x 2 block of cells.
@@ -300,7 +315,7 @@ pub fn mesh_with_core(
     let eg = params.element_size;
     let loops: Vec<&[DVec2]> = domain.loops().collect();
     let clearance = (OUTER_CLEARANCE * eg, HOLE_CLEARANCE * eg);
-    let Some(cells) = core_cells(&loops, eg, theta, clearance) else {
+    let Some(cells) = core_cells(&loops, eg, theta, clearance, MIN_CORE_SHARE) else {
         return Ok(None);
     };
     let Some(boundary) = boundary_loops(&cells) else {
@@ -430,7 +445,7 @@ pub fn mesh_with_core(
         ..PhaseTimes::default()
     };
     for z in &zones {
-        let Ok(out) = mesh_zone(&z.domain, &zone_params) else {
+        let Some(out) = mesh_zone_best(&z.domain, &zone_params, mesh_zone) else {
             return Ok(None);
         };
         let m = &out.mesh;
@@ -481,6 +496,58 @@ pub fn mesh_with_core(
         outer_nodes: (0..domain.outer.len() as u32).collect(),
     };
     Ok(Some(MeshOutcome { mesh, stats, times }))
+}
+
+/// Row variants tried on a zone that comes out with triangles: (paved row, row depth in
+/// Eg). Without the row, the strip along a loop takes the lattice's own points, which
+/// along a side parallel to the axis are rows of the lattice.
+const ZONE_VARIANTS: [(bool, f64); 3] = [(false, 1.0), (true, 1.2), (true, 0.8)];
+
+/// A zone's mesh. Between frozen loops on both sides, a zone's triangles can pair only
+/// with its own, and whether a strip's layers pair up depends on the row points' count, so
+/// a zone with triangles is meshed again with other rows ([`ZONE_VARIANTS`]) and the mesh
+/// kept that has no more triangles and no more failing elements than the best before it,
+/// and fewer of one (the first on a tie). Zones are the thin strips the core leaves, a
+/// fraction of the face, so a try costs a fraction of a meshing. `None` if the zone cannot
+/// be meshed.
+fn mesh_zone_best(
+    domain: &Domain,
+    params: &MeshParams,
+    mesh_zone: fn(&Domain, &MeshParams) -> Result<MeshOutcome>,
+) -> Option<MeshOutcome> {
+    let first = mesh_zone(domain, params).ok()?;
+    if first.mesh.triangle_count() == 0 {
+        return Some(first);
+    }
+    let th = crate::quality::Thresholds::default();
+    let score = |m: &Mesh| {
+        let failing = crate::quality::element_failures(m, &th)
+            .iter()
+            .filter(|&&f| f != 0)
+            .count();
+        (m.triangle_count(), failing)
+    };
+    let mut best_score = score(&first.mesh);
+    let mut best = first;
+    for (paved, depth) in ZONE_VARIANTS {
+        let mut p = *params;
+        p.paved_row = paved;
+        p.row_depth = depth;
+        let Ok(out) = mesh_zone(domain, &p) else {
+            continue;
+        };
+        let s = score(&out.mesh);
+        // Fewer triangles and no more failing elements, or fewer failing elements and no
+        // more triangles: a triangle is never traded for a failing element, nor back.
+        if s.0 <= best_score.0 && s.1 <= best_score.1 && s != best_score {
+            best_score = s;
+            best = out;
+            if s.0 == 0 {
+                break;
+            }
+        }
+    }
+    Some(best)
 }
 
 /// Adds a zone's counters to the face's.
@@ -561,17 +628,19 @@ mod tests {
 
     #[test]
     fn a_square_face_gets_the_cells_past_the_clearance() {
+        // (No share asked here: the 16 x 16 cells are 64 % of the face.)
         // 20 x 20, nodes every 1: lattice nodes at least 1.5 from the sides are 2..=18,
         // so the core is the 16 x 16 cells between them.
         let sq = rect(20.0, 20.0, 1.0);
-        let cells = core_cells(&[&sq], 1.0, 0.0, (1.5, 2.0)).unwrap();
+        let cells = core_cells(&[&sq], 1.0, 0.0, (1.5, 2.0), 0.0).unwrap();
         assert_eq!(cells.count(), 256);
         let loops = boundary_loops(&cells).unwrap();
         assert_eq!(loops.len(), 1);
         assert_eq!(loops[0].len(), 64);
-        // Too small a face has no core.
+        // Too small a face has no core, nor one asked to cover more than it can.
         let small = rect(5.0, 5.0, 1.0);
-        assert!(core_cells(&[&small], 1.0, 0.0, (1.5, 2.0)).is_none());
+        assert!(core_cells(&[&small], 1.0, 0.0, (1.5, 2.0), 0.0).is_none());
+        assert!(core_cells(&[&sq], 1.0, 0.0, (1.5, 2.0), 0.65).is_none());
     }
 
     #[test]
@@ -606,12 +675,12 @@ mod tests {
 
     fn plate() -> Domain {
         // Two holes: one well inside (a zone of its own inside the core) and one near the
-        // edge (in the main zone).
+        // edge (in the main zone); the core covers about 90 % of it.
         Domain {
             name: "plate".into(),
-            outer: rect(120.0, 80.0, 5.0),
+            outer: rect(400.0, 300.0, 5.0),
             inner: vec![
-                circle(DVec2::new(60.0, 40.0), 6.0, 12),
+                circle(DVec2::new(200.0, 150.0), 6.0, 12),
                 circle(DVec2::new(12.0, 12.0), 4.0, 8),
             ],
         }
@@ -625,7 +694,7 @@ mod tests {
         p.direction = Direction::Axis(0.0);
         let out = mesh_domain(&domain, &p).unwrap();
         check_mesh(&domain.to_face(5.0), &out.mesh).unwrap();
-        assert!(out.stats.core_quads > 100, "{:?}", out.stats);
+        assert!(out.stats.core_quads > 4000, "{:?}", out.stats);
         let n = domain.loop_point_count();
         assert_eq!(out.mesh.nodes[..domain.outer.len()], domain.outer[..]);
         assert_eq!(
@@ -653,6 +722,7 @@ mod tests {
         let domain = plate();
         let mut p = MeshParams::new(5.0);
         p.direction = Direction::Axis(0.0);
+        p.cartesian_core = false;
         let m_ang = |mesh: &Mesh| {
             crate::quality::evaluate(mesh, &crate::quality::Thresholds::default())
                 .condition_terms

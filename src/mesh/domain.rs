@@ -130,9 +130,8 @@ pub struct MeshParams<'a> {
     /// Smoothing sweeps over the interior nodes (0 turns smoothing off).
     pub smoothing_sweeps: usize,
     /// On a single-axis direction, mesh the interior away from the loops as a Cartesian
-    /// block of quads and only the rest with the mesher ([`super::cartesian`]). Off by
-    /// default: it gains condition number and regular nodes on large open faces but costs
-    /// triangles round small holes (the module doc has the figures).
+    /// block of quads and only the rest with the mesher, on faces the core covers for the
+    /// most part ([`super::cartesian`]).
     pub cartesian_core: bool,
 }
 
@@ -149,7 +148,7 @@ impl<'a> MeshParams<'a> {
             recombine: true,
             presmooth_sweeps: 2,
             smoothing_sweeps: 8,
-            cartesian_core: false,
+            cartesian_core: true,
         }
     }
 
