@@ -129,6 +129,16 @@ pub fn core_cells(
     min_share: f64,
 ) -> Option<CoreCells> {
     let anchor = *loops.first()?.first()?;
+    let area = signed_area(loops[0]) - loops[1..].iter().map(|l| signed_area(l).abs()).sum::<f64>();
+    // The strip within the clearance along the outer loop holds no core cell, and unless
+    // the loop zigzags finer than the clearance that strip is at least half its perimeter
+    // times the clearance (corners overlap it by c^2 each): a face that strip leaves less
+    // than the share of is refused before the lattice is placed (a face refused wrongly
+    // is only meshed without a core). Small and narrow faces stop here.
+    let perimeter = crate::geom::polygon::perimeter(loops[0]);
+    if area - 0.5 * perimeter * clearance.0 < min_share * area {
+        return None;
+    }
     let mut far = lattice_points(loops, h, theta, clearance.0, (&[], 0.0));
     let hole_clear = clearance.1;
     if hole_clear > clearance.0 && loops.len() > 1 {
@@ -641,6 +651,10 @@ mod tests {
         let small = rect(5.0, 5.0, 1.0);
         assert!(core_cells(&[&small], 1.0, 0.0, (1.5, 2.0), 0.0).is_none());
         assert!(core_cells(&[&sq], 1.0, 0.0, (1.5, 2.0), 0.65).is_none());
+        // A 40 x 5 strip could hold a core of 36 x 1 cells, far from 80 % of it: refused
+        // before any lattice work (half its perimeter times 1.5 is 67 of its 200).
+        let strip = rect(40.0, 5.0, 1.0);
+        assert!(core_cells(&[&strip], 1.0, 0.0, (1.5, 2.0), 0.8).is_none());
     }
 
     #[test]
