@@ -538,6 +538,8 @@ fn mesh_zone_best(
         (m.triangle_count(), failing)
     };
     let mut best_score = score(&first.mesh);
+    // Every try's time is the zone's time: the phases then add up to the total.
+    let mut spent = first.times;
     let mut best = first;
     for (paved, depth) in ZONE_VARIANTS {
         let mut p = *params;
@@ -546,6 +548,11 @@ fn mesh_zone_best(
         let Ok(out) = mesh_zone(domain, &p) else {
             continue;
         };
+        spent.placement_s += out.times.placement_s;
+        spent.triangulation_s += out.times.triangulation_s;
+        spent.recombination_s += out.times.recombination_s;
+        spent.smoothing_s += out.times.smoothing_s;
+        spent.total_s += out.times.total_s;
         let s = score(&out.mesh);
         // Fewer triangles and no more failing elements, or fewer failing elements and no
         // more triangles: a triangle is never traded for a failing element, nor back.
@@ -557,6 +564,7 @@ fn mesh_zone_best(
             }
         }
     }
+    best.times = spent;
     Some(best)
 }
 
