@@ -24,8 +24,8 @@
 //! row meets the lattice) across the whole interior, so even the lattice's straight lines
 //! wave and corners leave the 80-100 degree band that M_ang of eq. 18 counts; a core that is
 //! never smoothed keeps its right angles and valence 4, and the smoothing, valence and
-//! orthogonality passes only see the transition zone (less work: e_panel meshes in about
-//! half the time).
+//! orthogonality passes only see the transition zone (less work: the voron faces take
+//! 29 % fewer instructions).
 //!
 //! Only where the core covers most of the face ([`MIN_CORE_SHARE`]); measured with the
 //! mesher bench's setup (holes frozen), the core takes the condition number and the
