@@ -9,10 +9,10 @@
 //! same anchor, same axes, spacing Eg) whose four corners all lie at least
 //! [`OUTER_CLEARANCE`] Eg from every loop segment and [`HOLE_CLEARANCE`] Eg from every
 //! inner loop. A corner that far from the loops means no loop crosses or lies inside the
-//! cell (its diagonal is 1.41 Eg). Cells not part of a full
-//! 2 x 2 block are dropped (a core arm one cell wide leaves two transition strips touching
-//! each other), and where two cells meet only at a corner one is dropped, so every boundary
-//! of the core is a simple loop.
+//! cell (its diagonal is 1.41 Eg). Cells not part of a full 2 x 2 block are dropped (a
+//! core arm one cell wide leaves two transition strips touching each other), and where two
+//! cells meet only at a corner one is dropped, so every boundary of the core is a simple
+//! loop.
 //!
 //! A core component with holes (a ring of cells round a washer hole) splits the rest of the
 //! face into several zones: the face between its outer loop and the cores, and one zone
@@ -34,7 +34,7 @@
 //! share some other figure lost: the strips between a boundary whose node spacing is not Eg
 //! and the core's Eg spacing take the count difference in triangles or short elements,
 //! zones closed in round small holes cannot pair their triangles with any others (e_panel
-//! 2 -> 18 triangles even with the zone variants), and on narrow faces the core's corners
+//! 2 -> 24 triangles even with the zone variants), and on narrow faces the core's corners
 //! cost irregular nodes (a_flange 4.2 -> 13.5 %). Switched off with
 //! [`MeshParams::cartesian_core`].
 
