@@ -53,3 +53,34 @@ fn the_panels_gain_right_angles_and_lose_irregular_nodes() {
         );
     }
 }
+
+#[test]
+fn the_cartesian_core_squares_the_open_plates() {
+    // The voron faces, where the Cartesian core (mesh::cartesian) covers 85 % of the face:
+    // at 7d274e4, before the core, condition number 0.982 / 0.981, irregular 1.0 / 0.8 %,
+    // triangles 8 / 4, failing elements 32 / 15; measured with it 0.991 / 0.986,
+    // 0.2 / 0.8 %, 0 / 4, 20 / 14.
+    for (name, condition_min, irregular_max, triangles_max, failing_max) in [
+        ("voron_mic6_bed300_face10", 0.988, 0.5, 0, 20),
+        ("voron_mic6_bed300_face20", 0.984, 0.9, 4, 14),
+    ] {
+        let (out, f) = mesh_example(name);
+        assert!(out.stats.core_quads > 3000, "{name}: {:?}", out.stats);
+        assert!(
+            f.condition_number > condition_min,
+            "{name}: condition {:.3}",
+            f.condition_number
+        );
+        assert!(
+            f.irregular_percent < irregular_max,
+            "{name}: irregular {:.1} %",
+            f.irregular_percent
+        );
+        assert!(
+            f.triangles <= triangles_max && f.fail_any <= failing_max,
+            "{name}: {} triangles, {} failing",
+            f.triangles,
+            f.fail_any
+        );
+    }
+}

@@ -134,6 +134,10 @@ pub struct MeshParams<'a> {
     /// (boxes imprinted) the variant won on none of the example faces and cost about 3.5 %
     /// of the whole pipeline's work.
     pub row_variants: bool,
+    /// On a single-axis direction, mesh the interior away from the loops as a Cartesian
+    /// block of quads and only the rest with the mesher, on faces the core covers for the
+    /// most part ([`super::cartesian`]).
+    pub cartesian_core: bool,
 }
 
 impl<'a> MeshParams<'a> {
@@ -150,6 +154,7 @@ impl<'a> MeshParams<'a> {
             presmooth_sweeps: 2,
             smoothing_sweeps: 8,
             row_variants: true,
+            cartesian_core: true,
         }
     }
 
