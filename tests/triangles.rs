@@ -40,3 +40,43 @@ fn small_rotor_faces_keep_the_shallower_row_variant() {
     assert!(f.fail_min_length <= 33 && f.fail_max_edge <= 4 && f.fail_angle <= 3);
     assert_eq!(f.touching_triangles, 0);
 }
+
+#[test]
+fn triangle_pairs_a_few_quads_apart_are_re_split_into_quads() {
+    // mesh::requad: two triangles and the quads between them (at most four) form a polygon
+    // with an even number of sides; its best split into quads by diagonals, as it stands or
+    // with the free nodes round it moved, is kept where the elements it touches fail no
+    // more, the face's condition number is no lower and no node more is irregular. Before
+    // it (triangles, failing any / min_length / max_edge / angle):
+    //   rotor_face287       16 of 216, 64 / 49 / 0 / 0
+    //   voron_bed300_face10  8 of 3752, 32 / 23 / 2 / 5
+    //   e_panel              2 of 9274, 31 / 18 / 4 / 2
+    // (their gate splits among them: 2, 2 and 1 quads).
+    let cases = [
+        ("caxif_pm2_rotor_face287", 12, [64, 49, 0, 0]),
+        ("voron_mic6_bed300_face10", 4, [30, 23, 2, 5]),
+        ("e_panel", 0, [31, 18, 4, 2]),
+    ];
+    for (name, triangles, [any, min_length, max_edge, angle]) in cases {
+        let (out, f) = mesh_example(name);
+        assert!(
+            f.triangles <= triangles,
+            "{name}: {} triangles of {}",
+            f.triangles,
+            f.elements
+        );
+        assert!(
+            f.fail_any <= any
+                && f.fail_min_length <= min_length
+                && f.fail_max_edge <= max_edge
+                && f.fail_angle <= angle,
+            "{name}: failing {} / {} / {} / {}",
+            f.fail_any,
+            f.fail_min_length,
+            f.fail_max_edge,
+            f.fail_angle
+        );
+        assert_eq!(f.touching_triangles, 0, "{name}");
+        assert!(out.stats.requadded_pairs > 0, "{name}: {:?}", out.stats);
+    }
+}

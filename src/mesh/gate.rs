@@ -1,8 +1,15 @@
 //! The quality gate after smoothing: a quad still outside the Table I angle limits is split
 //! into two triangles along a diagonal, but only when both triangles pass their own limits
 //! (angles 20..140 degrees, min_length, max_edge); otherwise the quad is kept as the lesser
-//! failure.
+//! failure. Then triangle pairs a few quads apart, the gate's own among them, are re-split
+//! into quads where that fails no more ([`super::requad::remove_triangle_pairs`]).
+//!
+//! Repairing the failing quad with a neighbouring quad instead (their hexagon re-split,
+//! the free nodes round it moved) was measured too: it never failed less than the split on
+//! the example faces, and where no split passes it gained 2 failing elements over all of
+//! them for 0.45 % of the mesher's instructions.
 
+use super::requad::remove_triangle_pairs;
 use super::shape::{corner_angles_deg, max_edge, min_length, score};
 use super::{Element, NO_NODE};
 use glam::DVec2;
@@ -12,6 +19,15 @@ const QUAD_MIN: f64 = 30.0;
 const QUAD_MAX: f64 = 150.0;
 const TRI_MIN: f64 = 20.0;
 const TRI_MAX: f64 = 140.0;
+
+/// What the gate did.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct GateStats {
+    /// Failing quads split into two passing triangles.
+    pub split: usize,
+    /// Triangle pairs re-split into quads afterwards.
+    pub pairs: usize,
+}
 
 fn angles_within(p: &[DVec2], lo: f64, hi: f64) -> bool {
     let mut a = [0.0; 4];
@@ -26,10 +42,16 @@ fn triangle_passes(p: &[DVec2; 3], eg: f64) -> bool {
         && max_edge(p) <= 1.5 * eg
 }
 
-/// Splits failing quads of `elements` in place (new triangles replace the quad and are
-/// appended). Returns how many quads were split.
-pub fn split_failing_quads(nodes: &[DVec2], elements: &mut Vec<Element>, eg: f64) -> usize {
-    let mut split = 0;
+/// Splits the failing quads of `elements` (angles outside the limits; the new triangles
+/// replace the quad and are appended), then removes triangle pairs. Nodes below `frozen`
+/// never move.
+pub fn split_failing_quads(
+    nodes: &mut [DVec2],
+    elements: &mut Vec<Element>,
+    frozen: usize,
+    eg: f64,
+) -> GateStats {
+    let mut stats = GateStats::default();
     let n = elements.len();
     for ei in 0..n {
         let e = elements[ei];
@@ -47,7 +69,7 @@ pub fn split_failing_quads(nodes: &[DVec2], elements: &mut Vec<Element>, eg: f64
             let t2 = [p[a], p[c], p[dd]];
             if triangle_passes(&t1, eg) && triangle_passes(&t2, eg) {
                 let s = score(&t1, eg).min(score(&t2, eg));
-                if best.as_ref().map_or(true, |b| s > b.0) {
+                if best.as_ref().is_none_or(|b| s > b.0) {
                     best = Some((
                         s,
                         [[e[a], e[b], e[c], NO_NODE], [e[a], e[c], e[dd], NO_NODE]],
@@ -58,10 +80,11 @@ pub fn split_failing_quads(nodes: &[DVec2], elements: &mut Vec<Element>, eg: f64
         if let Some((_, [t1, t2])) = best {
             elements[ei] = t1;
             elements.push(t2);
-            split += 1;
+            stats.split += 1;
         }
     }
-    split
+    stats.pairs = remove_triangle_pairs(nodes, elements, frozen, eg);
+    stats
 }
 
 #[cfg(test)]
@@ -70,7 +93,7 @@ mod tests {
 
     #[test]
     fn a_kite_with_a_flat_corner_is_split_and_a_square_is_kept() {
-        let nodes = vec![
+        let mut nodes = vec![
             DVec2::new(0.0, 0.0),
             DVec2::new(1.0, -0.05),
             DVec2::new(2.0, 0.0),
@@ -80,10 +103,14 @@ mod tests {
         ];
         // Quad 0-1-2-3 has a 174 degree corner at node 1.
         let mut el = vec![[0, 1, 2, 3]];
-        assert_eq!(split_failing_quads(&nodes, &mut el, 1.2), 1);
+        let s = split_failing_quads(&mut nodes, &mut el, 6, 1.2);
+        assert_eq!((s.split, s.pairs), (1, 0));
         assert_eq!(el.len(), 2);
         assert!(el.iter().all(|e| e[3] == NO_NODE));
         let mut sq = vec![[0, 2, 5, 4]];
-        assert_eq!(split_failing_quads(&nodes, &mut sq, 1.5), 0);
+        assert_eq!(
+            split_failing_quads(&mut nodes, &mut sq, 6, 1.5),
+            GateStats::default()
+        );
     }
 }

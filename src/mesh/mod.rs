@@ -10,6 +10,7 @@ pub mod paving;
 pub mod placement;
 pub mod quad_dominant;
 pub mod recombine;
+pub mod requad;
 pub mod shape;
 pub mod smooth;
 pub mod transfinite;

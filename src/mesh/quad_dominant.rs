@@ -14,8 +14,9 @@
 //!    search on the nodes of elements still failing;
 //! 6. orthogonality: free nodes moved toward right angles, guarded by every Table I
 //!    criterion ([`super::orthogonal`]);
-//! 7. quality gate: quads still outside the angle limits split where both triangles pass
-//!    ([`super::gate`]).
+//! 7. quality gate: quads still outside the angle limits split where both triangles pass;
+//!    then triangle pairs a few quads apart re-split into quads ([`super::gate`],
+//!    [`super::requad`]).
 //!
 //! A map-meshable face (no holes, four logical sides, equal opposite counts) goes to the
 //! transfinite mesher instead ([`super::transfinite`]).
@@ -85,6 +86,8 @@ pub struct MeshStats {
     pub orthogonal: OrthoStats,
     /// Quads outside the angle limits split by the quality gate.
     pub gate_splits: usize,
+    /// Triangle pairs a few quads apart re-split into quads ([`super::requad`]).
+    pub requadded_pairs: usize,
     /// Free nodes on a straight line between the two elements using them, dissolved.
     pub doublets: usize,
     /// Single steps that moved a triangle away from another triangle or off a loop.
@@ -277,7 +280,8 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         stats.valence = regularize(&mut nodes, &mut elements, frozen, eg);
         let free = frozen..nodes.len();
         stats.orthogonal = orthogonalize(&mut nodes, &elements, free, eg);
-        stats.gate_splits = split_failing_quads(&nodes, &mut elements, eg);
+        let gate = split_failing_quads(&mut nodes, &mut elements, frozen, eg);
+        (stats.gate_splits, stats.requadded_pairs) = (gate.split, gate.pairs);
         if stats.gate_splits > 0 {
             stats.relocation_steps += relocate_triangles(&nodes, &mut elements, frozen, eg);
         }

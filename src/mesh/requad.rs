@@ -1,0 +1,879 @@
+//! Small polygons of the mesh re-split into quads. Two triangles a few elements apart and
+//! the quads between them form a polygon with an even number of sides (4 + 2k for k
+//! quads), which k + 1 quads fill by diagonals between its corners: one element fewer, no
+//! triangle. The best such split is found by dynamic programming over the polygon's
+//! diagonals ([`quadrangulate`]); it is tried as it stands, then with the polygon's free
+//! corners moved by the smoothing stage's local max-min search
+//! ([`super::smooth::optimize_failing_nodes`]) and the orthogonality pass
+//! ([`super::orthogonal::orthogonalize`]) on a copy of the elements round it. The walks of
+//! [`super::cleanup`] try one split sequence along the path, judged by angles before any
+//! node moves; this tries every split, with the nodes moved, judged by what it leaves.
+//! The quality gate ([`super::gate`]) runs it last, on the triangles smoothing left and
+//! those the gate made.
+//!
+//! A change is kept only where the elements it touches fail min_length, max_edge, an angle
+//! criterion and any criterion no more often than before, as the quality report counts them
+//! (crate::quality): a triangle is never traded for a failing element; where no free node
+//! becomes irregular (valence other than 4) that was not; and where the face's eq. 18
+//! condition number does not fall ([`Guard`]). Every new quad is convex by the exact
+//! predicate, and no loop node moves, so the mesh stays valid. Measured over the example
+//! faces (the mesher benchmark): 98 -> 88 triangles, rotor_face287 16 -> 12 of 212, for
+//! 0.4 % more of the mesher's instructions.
+
+use super::shape::{exactly_convex, score};
+use super::{corners, Element, Mesh, NO_NODE};
+use crate::quality::report::{condition_number, ConditionTerms};
+use crate::quality::{
+    element_failures, element_metrics, ConditionWeights, Thresholds, CRITERION_NAMES,
+};
+use glam::DVec2;
+use std::collections::BTreeMap;
+
+/// Most quads on the path between two triangles. Measured over the example faces: every
+/// pair removed has at most 4 (6 added none), and the polygon then has at most 12 corners.
+const MAX_PATH_QUADS: usize = 4;
+
+/// How many more failing elements a split's quads may have than the elements they replace
+/// before the node search ([`resplit`]) is tried on it.
+const MAX_BEHIND: isize = 3;
+
+/// Free slots per node in [`Incidence`]: room for the elements a re-split adds round a node
+/// before the overflow map is needed.
+const SLACK: u32 = 2;
+
+const NONE: u32 = u32::MAX;
+
+/// Which elements use each node: a flat list per node with some slack, stale entries (an
+/// element that no longer uses the node) skipped on reading and reused on writing, and an
+/// ordered overflow map for nodes that outgrow their list. Built only where there are
+/// triangles to pair, in two passes over the elements.
+struct Incidence {
+    offsets: Vec<u32>,
+    slots: Vec<u32>,
+    overflow: BTreeMap<u32, Vec<u32>>,
+}
+
+impl Incidence {
+    fn new(node_count: usize, elements: &[Element]) -> Incidence {
+        let mut offsets = vec![0u32; node_count + 1];
+        for e in elements {
+            for &k in corners(e) {
+                offsets[k as usize + 1] += 1;
+            }
+        }
+        for i in 0..node_count {
+            offsets[i + 1] += offsets[i] + SLACK;
+        }
+        let mut fill: Vec<u32> = offsets[..node_count].to_vec();
+        let mut slots = vec![NONE; offsets[node_count] as usize];
+        for (i, e) in elements.iter().enumerate() {
+            for &k in corners(e) {
+                let f = &mut fill[k as usize];
+                slots[*f as usize] = i as u32;
+                *f += 1;
+            }
+        }
+        Incidence {
+            offsets,
+            slots,
+            overflow: BTreeMap::new(),
+        }
+    }
+
+    fn list(&self, v: u32) -> &[u32] {
+        let v = v as usize;
+        if v + 1 < self.offsets.len() {
+            &self.slots[self.offsets[v] as usize..self.offsets[v + 1] as usize]
+        } else {
+            &[]
+        }
+    }
+
+    /// Element slots that use node `v` now (`elements` is the current mesh).
+    fn of<'a>(&'a self, v: u32, elements: &'a [Element]) -> impl Iterator<Item = u32> + 'a {
+        let extra: &[u32] = self.overflow.get(&v).map_or(&[], |l| l.as_slice());
+        self.list(v)
+            .iter()
+            .chain(extra)
+            .copied()
+            .filter(move |&s| s != NONE && corners(&elements[s as usize]).contains(&v))
+    }
+
+    /// The element other than `x` that has the edge (a, b).
+    fn across(&self, elements: &[Element], x: u32, a: u32, b: u32) -> Option<u32> {
+        self.of(a, elements)
+            .find(|&y| y != x && corners(&elements[y as usize]).contains(&b))
+    }
+
+    /// Records every corner of the element in slot `s`.
+    fn insert_element(&mut self, s: u32, elements: &[Element]) {
+        for &k in corners(&elements[s as usize]) {
+            self.insert(k, s, elements);
+        }
+    }
+
+    /// Records that slot `s` uses node `v` (`elements[s]` already holds it).
+    fn insert(&mut self, v: u32, s: u32, elements: &[Element]) {
+        let vi = v as usize;
+        if vi + 1 < self.offsets.len() {
+            let range = self.offsets[vi] as usize..self.offsets[vi + 1] as usize;
+            let list = &mut self.slots[range];
+            if list.contains(&s) {
+                return;
+            }
+            if let Some(free) = list
+                .iter_mut()
+                .find(|x| **x == NONE || !corners(&elements[**x as usize]).contains(&v))
+            {
+                *free = s;
+                return;
+            }
+        }
+        let extra = self.overflow.entry(v).or_default();
+        if !extra.contains(&s) {
+            extra.push(s);
+        }
+    }
+}
+
+/// The boundary of the union of `set` (element slots), counter-clockwise, as node ids;
+/// `None` unless it is one simple cycle (each node once).
+fn union_boundary(elements: &[Element], set: &[u32]) -> Option<Vec<u32>> {
+    let mut directed: Vec<(u32, u32)> = Vec::with_capacity(4 * set.len());
+    for &s in set {
+        let c = corners(&elements[s as usize]);
+        for k in 0..c.len() {
+            directed.push((c[k], c[(k + 1) % c.len()]));
+        }
+    }
+    let boundary: Vec<(u32, u32)> = directed
+        .iter()
+        .copied()
+        .filter(|&(a, b)| !directed.contains(&(b, a)))
+        .collect();
+    let mut cycle = Vec::with_capacity(boundary.len());
+    let mut at = boundary.first()?.0;
+    for _ in 0..boundary.len() {
+        let mut next = boundary.iter().filter(|e| e.0 == at);
+        let (_, b) = *next.next()?;
+        if next.next().is_some() {
+            return None;
+        }
+        cycle.push(at);
+        at = b;
+    }
+    let mut sorted = cycle.clone();
+    sorted.sort_unstable();
+    sorted.dedup();
+    (at == cycle[0] && sorted.len() == cycle.len()).then_some(cycle)
+}
+
+/// How many of the elements of `mesh` fail min_length, max_edge, any angle criterion, and
+/// any criterion at all, as the quality report has them (Table I defaults, in (u, v)): the
+/// figures the mesher benchmark reports per face.
+/// A mesh of just these elements and their corners: the quality report's own formulas and
+/// tolerances apply to it.
+fn local_mesh(nodes: &[DVec2], elements: &[Element], eg: f64) -> Mesh {
+    let mut ids: Vec<u32> = elements.iter().flat_map(|e| corners(e).to_vec()).collect();
+    ids.sort_unstable();
+    ids.dedup();
+    let local = |k: u32| ids.binary_search(&k).map_or(0, |i| i as u32);
+    Mesh {
+        element_size: eg,
+        nodes: ids.iter().map(|&k| nodes[k as usize]).collect(),
+        elements: elements
+            .iter()
+            .map(|e| {
+                let c = corners(e);
+                let mut m = [NO_NODE; 4];
+                for (slot, &k) in m.iter_mut().zip(c) {
+                    *slot = local(k);
+                }
+                m
+            })
+            .collect(),
+        ..Mesh::default()
+    }
+}
+
+fn failures_of(mesh: &Mesh) -> Fails {
+    let bit = |name: &str| {
+        CRITERION_NAMES
+            .iter()
+            .position(|n| *n == name)
+            .map_or(0u16, |i| 1 << i)
+    };
+    let angle = CRITERION_NAMES
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| n.contains("angle"))
+        .fold(0u16, |m, (i, _)| m | (1 << i));
+    let groups = [bit("min_length"), bit("max_edge"), angle, u16::MAX];
+    let mut count = [0usize; 4];
+    for mask in element_failures(mesh, &Thresholds::default()) {
+        for (c, g) in count.iter_mut().zip(groups) {
+            *c += usize::from(mask & g != 0);
+        }
+    }
+    count
+}
+
+/// [`failures_of`] of one element, from the report's metrics with the Table I defaults (no
+/// rounding allowance: a search's estimate; [`failures_of`] decides), and whether every
+/// corner is within 10 degrees of ideal.
+fn element_fails(pts: &[DVec2], eg: f64) -> (Fails, bool) {
+    let mut p = [glam::DVec3::ZERO; 4];
+    for (q, x) in p.iter_mut().zip(pts) {
+        *q = x.extend(0.0);
+    }
+    let m = element_metrics(&p[..pts.len()]);
+    let quad = pts.len() == 4;
+    let ml = m.min_length < 0.5 * eg;
+    let me = m.max_edge > 1.5 * eg;
+    let (lo, hi) = if quad { (30.0, 150.0) } else { (20.0, 140.0) };
+    let angle = m.min_angle_deg < lo || m.max_angle_deg > hi;
+    let other = m.inverted
+        || (quad && m.scaled_jacobian < 0.48)
+        || m.aspect_ratio > 4.0
+        || m.skew_deg > 40.0
+        || m.taper.is_some_and(|t| t > 0.6);
+    let f = [ml, me, angle || m.inverted, ml || me || angle || other];
+    let ideal = if quad { 90.0 } else { 60.0 };
+    let near = !m.inverted && m.min_angle_deg >= ideal - 10.0 && m.max_angle_deg <= ideal + 10.0;
+    (f.map(usize::from), near)
+}
+
+/// What eq. 18's condition number is made of, summed over some elements: their count,
+/// those with every angle near ideal, those of mean edge above 0.9 Eg, the sum of inverse
+/// scaled Jacobians (infinite if one is not positive) and the quads. Sums of regions add
+/// up to the mesh's, so a change is judged by what it does to the whole face's number.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Totals {
+    n: f64,
+    near: f64,
+    sized: f64,
+    inverse_sj: f64,
+    quads: f64,
+}
+
+impl Totals {
+    /// The totals of `elements`, from corner cosines and sines in (u, v) (the report's
+    /// definitions, without its inverse trigonometric calls: the guard sums whole faces).
+    fn of(nodes: &[DVec2], elements: &[Element], eg: f64) -> Totals {
+        let mut t = Totals {
+            n: 0.0,
+            near: 0.0,
+            sized: 0.0,
+            inverse_sj: 0.0,
+            quads: 0.0,
+        };
+        for e in elements {
+            let (p, n) = super::corner_points(nodes, e);
+            let p = &p[..n];
+            t.n += 1.0;
+            let quad = n == 4;
+            t.quads += f64::from(u8::from(quad));
+            // Corners within 10 degrees of ideal: cosines between cos(ideal + 10) and
+            // cos(ideal - 10).
+            let (lo, hi) = if quad {
+                (100f64.to_radians().cos(), 80f64.to_radians().cos())
+            } else {
+                (70f64.to_radians().cos(), 50f64.to_radians().cos())
+            };
+            let (mut near, mut sine, mut perimeter) = (true, f64::INFINITY, 0.0);
+            for k in 0..n {
+                let a = p[k] - p[(k + n - 1) % n];
+                let b = p[(k + 1) % n] - p[k];
+                let ll = a.length() * b.length();
+                let cos = -a.dot(b) / ll;
+                near &= cos >= lo && cos <= hi;
+                sine = sine.min(a.perp_dot(b) / ll);
+                perimeter += b.length();
+            }
+            // Verdict's scaled Jacobian in the plane: the least corner sine of a quad,
+            // (2 / sqrt 3) times the sine of a triangle's least angle (its least sine).
+            let sj = if quad { sine } else { 2.0 / 3f64.sqrt() * sine };
+            t.near += f64::from(u8::from(near && sine > 0.0));
+            t.sized += f64::from(u8::from(perimeter / n as f64 > 0.9 * eg));
+            t.inverse_sj += if sj > 0.0 { 1.0 / sj } else { f64::INFINITY };
+        }
+        t
+    }
+
+    /// `self` with the elements of `old` replaced by those of `new`.
+    fn replace(&self, old: &Totals, new: &Totals) -> Totals {
+        Totals {
+            n: self.n - old.n + new.n,
+            near: self.near - old.near + new.near,
+            sized: self.sized - old.sized + new.sized,
+            inverse_sj: self.inverse_sj - old.inverse_sj + new.inverse_sj,
+            quads: self.quads - old.quads + new.quads,
+        }
+    }
+
+    /// Eq. 18 with the default weights.
+    fn condition_number(&self) -> f64 {
+        if !(self.n > 0.0 && self.inverse_sj.is_finite()) {
+            return 0.0;
+        }
+        let terms = ConditionTerms {
+            angle: self.near / self.n,
+            size: self.sized / self.n,
+            distortion: self.n / self.inverse_sj,
+            quad: self.quads / self.n,
+        };
+        condition_number(&terms, &ConditionWeights::default()).unwrap_or(0.0)
+    }
+}
+
+/// The face's [`Totals`], worked out the first time a change needs them and kept current
+/// as changes are made.
+struct Guard {
+    totals: Option<Totals>,
+}
+
+impl Guard {
+    fn new() -> Guard {
+        Guard { totals: None }
+    }
+
+    /// Whether replacing the elements summed in `old` by those in `new` leaves the face's
+    /// condition number no lower; if so the totals take the change.
+    fn admit(
+        &mut self,
+        nodes: &[DVec2],
+        elements: &[Element],
+        dead: &[bool],
+        eg: f64,
+        old: &Totals,
+        new: &Totals,
+    ) -> bool {
+        let now = *self.totals.get_or_insert_with(|| {
+            let live: Vec<Element> = elements
+                .iter()
+                .zip(dead)
+                .filter(|(_, &d)| !d)
+                .map(|(e, _)| *e)
+                .collect();
+            Totals::of(nodes, &live, eg)
+        });
+        let next = now.replace(old, new);
+        if next.condition_number() < now.condition_number() {
+            return false;
+        }
+        self.totals = Some(next);
+        true
+    }
+}
+
+/// Failing elements per group of [`failures_of`]; the last is "any criterion".
+type Fails = [usize; 4];
+const ANY: usize = 3;
+
+/// Whether `new` fails no group more often than `old`.
+fn no_worse(new: &Fails, old: &Fails) -> bool {
+    new.iter().zip(old).all(|(n, o)| n <= o)
+}
+
+/// Drops the slots marked dead, keeping the order of the others.
+fn compact(elements: &mut Vec<Element>, dead: &[bool]) {
+    let mut k = 0;
+    elements.retain(|_| {
+        k += 1;
+        !dead[k - 1]
+    });
+}
+
+fn is_triangle(e: &Element) -> bool {
+    e[3] == NO_NODE
+}
+
+/// Shortest element paths from triangle `t` through at most [`MAX_PATH_QUADS`] quads to
+/// another live triangle, nearest first (breadth-first in element edge order, so
+/// deterministic); each is [t, quads..., goal] with at least one quad (adjacent triangles
+/// merge into a quad or not at all, which is cleanup's business).
+fn paths_from(t: u32, elements: &[Element], dead: &[bool], inc: &Incidence) -> Vec<Vec<u32>> {
+    let mut paths = Vec::new();
+    // (element, entry it was reached from, quads on the path up to it)
+    let mut seen: Vec<(u32, usize, usize)> = vec![(t, usize::MAX, 0)];
+    let mut head = 0;
+    while head < seen.len() {
+        let (x, _, depth) = seen[head];
+        let c = corners(&elements[x as usize]);
+        for k in 0..c.len() {
+            let Some(y) = inc.across(elements, x, c[k], c[(k + 1) % c.len()]) else {
+                continue;
+            };
+            if dead[y as usize] || seen.iter().any(|s| s.0 == y) {
+                continue;
+            }
+            if is_triangle(&elements[y as usize]) {
+                if depth >= 1 {
+                    let mut path = vec![y];
+                    let mut i = head;
+                    while i != usize::MAX {
+                        path.push(seen[i].0);
+                        i = seen[i].1;
+                    }
+                    path.reverse();
+                    paths.push(path);
+                }
+            } else if depth < MAX_PATH_QUADS {
+                seen.push((y, head, depth + 1));
+            }
+        }
+        head += 1;
+    }
+    paths
+}
+
+/// A re-split of a polygon of the mesh: its quads (one per slot, from the first) and the
+/// free nodes that move, with their new places.
+struct Resplit {
+    quads: Vec<Element>,
+    moved: Vec<(u32, DVec2)>,
+    /// [`Totals`] of the touched elements before and after.
+    totals: (Totals, Totals),
+}
+
+/// The best split of `poly`, the polygon of the elements in `slots`, into quads
+/// ([`quadrangulate`]); with `search`, the polygon's free nodes then moved by the local
+/// max-min search over their stars. `None` unless the elements it touches fail no group of
+/// [`failures_of`] more often than before, or if the split is the elements as they are.
+#[allow(clippy::too_many_arguments)]
+fn resplit(
+    nodes: &[DVec2],
+    elements: &[Element],
+    dead: &[bool],
+    inc: &Incidence,
+    slots: &[u32],
+    poly: &[u32],
+    frozen: usize,
+    eg: f64,
+    search: bool,
+) -> Option<Resplit> {
+    let quads = quadrangulate(nodes, poly, eg)?;
+    // The same quads again: only the node moves, which smoothing has tried already.
+    if quads.len() == slots.len()
+        && quads.iter().all(|q| {
+            slots
+                .iter()
+                .any(|&s| same_corners(q, &elements[s as usize]))
+        })
+    {
+        return None;
+    }
+    // No more irregular nodes (valence other than 4): a free node's valence is the size
+    // of its star, which the split changes only at the polygon's corners.
+    let irregular = |count: &dyn Fn(u32) -> usize| {
+        poly.iter()
+            .filter(|&&v| v as usize >= frozen && count(v) != 4)
+            .count()
+    };
+    let star = |v: u32| inc.of(v, elements).filter(|&x| !dead[x as usize]).count();
+    let in_slots = |v: u32| {
+        slots
+            .iter()
+            .filter(|&&x| corners(&elements[x as usize]).contains(&v))
+            .count()
+    };
+    let in_quads = |v: u32| quads.iter().filter(|q| q.contains(&v)).count();
+    if irregular(&|v| star(v) - in_slots(v) + in_quads(v)) > irregular(&star) {
+        return None;
+    }
+    // The region: the polygon's elements and the stars of its free nodes, which may move.
+    // (A second ring of free nodes moved too paired fewer triangles over the example
+    // faces, at twice the cost.)
+    let mut free: Vec<u32> = if search {
+        poly.iter()
+            .copied()
+            .filter(|&v| v as usize >= frozen)
+            .collect()
+    } else {
+        Vec::new()
+    };
+    free.sort_unstable();
+    let mut region: Vec<u32> = slots.to_vec();
+    for &v in &free {
+        region.extend(inc.of(v, elements).filter(|&x| !dead[x as usize]));
+    }
+    region.sort_unstable();
+    region.dedup();
+    let around: Vec<Element> = region
+        .iter()
+        .filter(|x| !slots.contains(x))
+        .map(|&x| elements[x as usize])
+        .collect();
+    let mut before = around.clone();
+    before.extend(slots.iter().map(|&x| elements[x as usize]));
+    let before_mesh = local_mesh(nodes, &before, eg);
+    let old = failures_of(&before_mesh);
+    // A local copy of the region's corners, so the searches cost what the region has; the
+    // free nodes last, so they are a range.
+    let mut fixed: Vec<u32> = before
+        .iter()
+        .flat_map(|e| corners(e).to_vec())
+        .filter(|k| free.binary_search(k).is_err())
+        .collect();
+    fixed.sort_unstable();
+    fixed.dedup();
+    let ids: Vec<u32> = fixed.iter().chain(&free).copied().collect();
+    let local = |k: u32| match free.binary_search(&k) {
+        Ok(i) => (fixed.len() + i) as u32,
+        Err(_) => fixed.binary_search(&k).map_or(0, |i| i as u32),
+    };
+    let remap = |e: &Element| {
+        let mut m = [NO_NODE; 4];
+        for (slot, &k) in m.iter_mut().zip(corners(e)) {
+            *slot = local(k);
+        }
+        m
+    };
+    let mut pts: Vec<DVec2> = ids.iter().map(|&k| nodes[k as usize]).collect();
+    let mut after: Vec<Element> = around.iter().map(remap).collect();
+    after.extend(quads.iter().map(remap));
+    if search {
+        // A split whose quads fail far more often than the elements they replace is out of
+        // the search's reach (measured over the example faces: no pair it removed started
+        // more than 3 failing elements behind); skip the search's cost there.
+        let behind = quads
+            .iter()
+            .map(|q| element_fails(&q.map(|k| nodes[k as usize]), eg).0[ANY])
+            .sum::<usize>() as isize
+            - slots
+                .iter()
+                .map(|&x| element_fails(&corner_pts(nodes, &elements[x as usize]), eg).0[ANY])
+                .sum::<usize>() as isize;
+        if behind > MAX_BEHIND {
+            return None;
+        }
+        // The max-min search makes the new quads pass where it can; the orthogonality
+        // pass then squares their corners, which eq. 18's M_ang counts and the triangles
+        // it replaces often had (it makes no element fail).
+        let movable: Vec<u32> = free.iter().map(|&v| local(v)).collect();
+        super::smooth::optimize_failing_nodes(&mut pts, &after, &movable, eg, 1.0 / 3.0);
+        super::orthogonal::orthogonalize(&mut pts, &after, fixed.len()..ids.len(), eg);
+    }
+    if !after.iter().all(|e| exactly_convex(&pts, corners(e))) {
+        return None;
+    }
+    let after_mesh = local_mesh(&pts, &after, eg);
+    let fails = failures_of(&after_mesh);
+    if !no_worse(&fails, &old) {
+        return None;
+    }
+    let totals = (Totals::of(nodes, &before, eg), Totals::of(&pts, &after, eg));
+    let moved = free
+        .iter()
+        .map(|&v| (v, pts[local(v) as usize]))
+        .filter(|&(v, p)| p != nodes[v as usize])
+        .collect();
+    Some(Resplit {
+        quads,
+        moved,
+        totals,
+    })
+}
+
+/// An element's corner positions.
+fn corner_pts(nodes: &[DVec2], e: &Element) -> Vec<DVec2> {
+    corners(e).iter().map(|&k| nodes[k as usize]).collect()
+}
+
+/// Whether two quads have the same corners in the same cyclic order.
+fn same_corners(a: &Element, b: &Element) -> bool {
+    (0..4).any(|r| (0..4).all(|k| a[k] == b[(k + r) % 4]))
+}
+
+/// Puts `r` in place of the elements in `slots` (as many quads or one fewer: the last slot
+/// is then marked dead) and moves its nodes.
+fn apply(
+    nodes: &mut [DVec2],
+    elements: &mut [Element],
+    dead: &mut [bool],
+    inc: &mut Incidence,
+    slots: &[u32],
+    r: Resplit,
+) {
+    for (v, p) in r.moved {
+        nodes[v as usize] = p;
+    }
+    for (i, &s) in slots.iter().enumerate() {
+        match r.quads.get(i) {
+            Some(&q) => {
+                elements[s as usize] = q;
+                inc.insert_element(s, elements);
+            }
+            None => dead[s as usize] = true,
+        }
+    }
+}
+
+/// Most polygon corners [`quadrangulate`] takes on (its cost grows with the fourth power).
+const MAX_DP_CORNERS: usize = 12;
+
+/// The split of the polygon `poly` (counter-clockwise, an even number of corners) into
+/// quads by its diagonals that fails fewest quads by [`score`] (below 1/3), then has the
+/// best worst score; each quad strictly convex by the exact predicate, so they tile the
+/// polygon. Dynamic programming over the sub-polygons cut off by a diagonal: the quad on
+/// diagonal (i, j) is (i, a, b, j) with an odd number of sides between consecutive
+/// corners.
+fn quadrangulate(nodes: &[DVec2], poly: &[u32], eg: f64) -> Option<Vec<Element>> {
+    let n = poly.len();
+    if n % 2 != 0 || !(4..=MAX_DP_CORNERS).contains(&n) {
+        return None;
+    }
+    // best[i][j] for j - i odd: (failing quads, failures in the other groups, minus the
+    // quads with every corner near ideal (eq. 18's M_ang), minus the worst score; split)
+    // of the sub-polygon i..=j closed by diagonal (i, j); j = i + 1 is a polygon side,
+    // nothing to fill.
+    type Cost = (usize, usize, isize, f64);
+    type Cell = Option<(Cost, (usize, usize))>;
+    let mut best: Vec<Vec<Cell>> = vec![vec![None; n]; n];
+    let mut span = 3;
+    while span < n {
+        for i in 0..n - span {
+            let j = i + span;
+            let mut cell: Cell = None;
+            let mut a = i + 1;
+            while a < j {
+                let mut b = a + 1;
+                while b < j {
+                    let sub = |x: usize, y: usize| -> Option<Cost> {
+                        if y == x + 1 {
+                            Some((0, 0, 0, f64::NEG_INFINITY))
+                        } else {
+                            best[x][y].map(|c| c.0)
+                        }
+                    };
+                    let q = [poly[i], poly[a], poly[b], poly[j]];
+                    if let (Some(s1), Some(s2), Some(s3)) = (sub(i, a), sub(a, b), sub(b, j)) {
+                        if exactly_convex(nodes, &q) {
+                            let p = q.map(|k| nodes[k as usize]);
+                            let (f, near) = element_fails(&p, eg);
+                            let cost = (
+                                s1.0 + s2.0 + s3.0 + f[ANY],
+                                s1.1 + s2.1 + s3.1 + f[0] + f[1] + f[2],
+                                s1.2 + s2.2 + s3.2 - isize::from(near),
+                                s1.3.max(s2.3).max(s3.3).max(-score(&p, eg)),
+                            );
+                            if cell.is_none_or(|c| cost < c.0) {
+                                cell = Some((cost, (a, b)));
+                            }
+                        }
+                    }
+                    b += 2;
+                }
+                a += 2;
+            }
+            best[i][j] = cell;
+        }
+        span += 2;
+    }
+    best[0][n - 1]?;
+    let mut out = Vec::with_capacity(n / 2 - 1);
+    let mut stack = vec![(0, n - 1)];
+    while let Some((i, j)) = stack.pop() {
+        if j == i + 1 {
+            continue;
+        }
+        let (_, (a, b)) = best[i][j]?;
+        out.push([poly[i], poly[a], poly[b], poly[j]]);
+        stack.extend([(i, a), (a, b), (b, j)]);
+    }
+    Some(out)
+}
+
+/// Removes triangle pairs: for each triangle in element order, the paths to triangles at
+/// most [`MAX_PATH_QUADS`] quads away, nearest first; the first whose polygon takes a
+/// no-worse re-split ([`resplit`]) is re-split. Nodes below `frozen` never move. Returns
+/// the pairs removed (each one element fewer).
+pub fn remove_triangle_pairs(
+    nodes: &mut [DVec2],
+    elements: &mut Vec<Element>,
+    frozen: usize,
+    eg: f64,
+) -> usize {
+    if elements.iter().filter(|e| is_triangle(e)).take(2).count() < 2 {
+        return 0;
+    }
+    let (mut inc, mut dead) = incidence(nodes, elements);
+    let mut guard = Guard::new();
+    let removed = remove_pairs_with(nodes, elements, &mut dead, &mut inc, &mut guard, frozen, eg);
+    compact(elements, &dead);
+    removed
+}
+
+/// [`remove_triangle_pairs`] with the caller's incidence of `elements`, dead marks
+/// (removed elements are marked, not dropped) and guard.
+fn remove_pairs_with(
+    nodes: &mut [DVec2],
+    elements: &mut [Element],
+    dead: &mut [bool],
+    inc: &mut Incidence,
+    guard: &mut Guard,
+    frozen: usize,
+    eg: f64,
+) -> usize {
+    let tris: Vec<u32> = (0..elements.len() as u32)
+        .filter(|&i| !dead[i as usize] && is_triangle(&elements[i as usize]))
+        .collect();
+    let mut removed = 0;
+    for &t in &tris {
+        if dead[t as usize] || !is_triangle(&elements[t as usize]) {
+            continue;
+        }
+        for path in paths_from(t, elements, dead, inc) {
+            let Some(poly) = union_boundary(elements, &path) else {
+                continue;
+            };
+            // The split as it stands first: no node moves, so nothing round it changes.
+            let done = [false, true].into_iter().any(|search| {
+                let Some(r) = resplit(nodes, elements, dead, inc, &path, &poly, frozen, eg, search)
+                else {
+                    return false;
+                };
+                if !guard.admit(nodes, elements, dead, eg, &r.totals.0, &r.totals.1) {
+                    return false;
+                }
+                apply(nodes, elements, dead, inc, &path, r);
+                true
+            });
+            if done {
+                removed += 1;
+                break;
+            }
+        }
+    }
+    removed
+}
+
+/// An incidence of `elements` and its dead marks (none yet), with a [`Guard`].
+fn incidence(nodes: &[DVec2], elements: &[Element]) -> (Incidence, Vec<bool>) {
+    (
+        Incidence::new(nodes.len(), elements),
+        vec![false; elements.len()],
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec2;
+
+    fn p(x: f64, y: f64) -> DVec2 {
+        DVec2::new(x, y)
+    }
+
+    #[test]
+    fn incidence_follows_changes() {
+        // Five nodes, three triangles.
+        let mut el = vec![[0, 1, 2, NO_NODE], [0, 2, 3, NO_NODE], [1, 4, 2, NO_NODE]];
+        let mut inc = Incidence::new(5, &el);
+        assert_eq!(inc.across(&el, 0, 0, 2), Some(1));
+        assert_eq!(inc.across(&el, 0, 1, 2), Some(2));
+        assert_eq!(inc.across(&el, 0, 0, 1), None);
+        // Merge 0 and 1 into a quad in slot 0, slot 1 now a triangle elsewhere.
+        el[0] = [0, 1, 2, 3];
+        el[1] = [9, 10, 11, NO_NODE];
+        for k in [0, 1, 2, 3] {
+            inc.insert(k, 0, &el);
+        }
+        assert_eq!(inc.across(&el, 0, 2, 3), None);
+        assert_eq!(inc.across(&el, 2, 1, 2), Some(0));
+        // A node beyond the built range goes to the overflow map.
+        inc.insert(7, 2, &[[0; 4], [0; 4], [7, 1, 2, NO_NODE]]);
+        assert_eq!(
+            inc.of(7, &[[0; 4], [0; 4], [7, 1, 2, NO_NODE]])
+                .collect::<Vec<_>>(),
+            vec![2]
+        );
+    }
+
+    #[test]
+    fn union_boundary_of_a_strip_and_a_pinched_set() {
+        // Triangle, quad, triangle in a row: a hexagon.
+        let el = vec![
+            [0, 1, 5, NO_NODE],
+            [1, 2, 4, 5],
+            [2, 3, 4, NO_NODE],
+            [6, 7, 1, NO_NODE],
+        ];
+        assert_eq!(
+            union_boundary(&el, &[0, 1, 2]),
+            Some(vec![0, 1, 2, 3, 4, 5])
+        );
+        // Elements 0 and 3 meet at node 1 only.
+        assert_eq!(union_boundary(&el, &[0, 3]), None);
+    }
+
+    #[test]
+    fn a_triangle_pair_across_a_sheared_quad_becomes_two_squares() {
+        // A 2 x 1 rectangle meshed as a triangle, a parallelogram and a triangle: the
+        // hexagon's best split is the two unit squares, every node fixed.
+        let mut nodes = vec![
+            p(0.0, 0.0),
+            p(1.0, 0.0),
+            p(2.0, 0.0),
+            p(2.0, 1.0),
+            p(1.0, 1.0),
+            p(0.0, 1.0),
+        ];
+        let before = nodes.clone();
+        let mut el = vec![[0, 1, 5, NO_NODE], [1, 2, 4, 5], [2, 3, 4, NO_NODE]];
+        assert_eq!(remove_triangle_pairs(&mut nodes, &mut el, 6, 1.0), 1);
+        assert_eq!(nodes, before);
+        let mut sorted: Vec<Vec<u32>> = el
+            .iter()
+            .map(|e| {
+                let mut c = e.to_vec();
+                c.sort_unstable();
+                c
+            })
+            .collect();
+        sorted.sort();
+        assert_eq!(sorted, vec![vec![0, 1, 4, 5], vec![1, 2, 3, 4]]);
+        for e in &el {
+            assert!(exactly_convex(&nodes, e));
+            assert_eq!(
+                element_fails(&e.map(|k| nodes[k as usize]), 1.0),
+                ([0; 4], true)
+            );
+        }
+    }
+
+    #[test]
+    fn quadrangulate_finds_the_square_split_of_a_hexagon() {
+        // A 2 x 1 rectangle with a node in the middle of each long side: the split across
+        // the middle (two unit squares) beats the two kites across the diagonal.
+        let nodes = vec![
+            p(0.0, 0.0),
+            p(1.0, -0.05),
+            p(2.0, 0.0),
+            p(2.0, 1.0),
+            p(1.0, 1.05),
+            p(0.0, 1.0),
+        ];
+        let q = quadrangulate(&nodes, &[0, 1, 2, 3, 4, 5], 1.0).unwrap();
+        let mut q: Vec<Vec<u32>> = q
+            .iter()
+            .map(|e| {
+                let mut c = e.to_vec();
+                c.sort_unstable();
+                c
+            })
+            .collect();
+        q.sort();
+        assert_eq!(q, vec![vec![0, 1, 4, 5], vec![1, 2, 3, 4]]);
+        // An odd polygon has no split into quads.
+        assert!(quadrangulate(&nodes, &[0, 1, 2, 3, 4], 1.0).is_none());
+    }
+
+    #[test]
+    fn a_lone_triangle_is_left_alone() {
+        let mut nodes = vec![p(0.0, 0.0), p(1.0, 0.0), p(0.0, 1.0)];
+        let mut el = vec![[0, 1, 2, NO_NODE]];
+        assert_eq!(remove_triangle_pairs(&mut nodes, &mut el, 0, 1.0), 0);
+        assert_eq!(el.len(), 1);
+    }
+}
