@@ -51,9 +51,11 @@ fn triangle_pairs_a_few_quads_apart_are_re_split_into_quads() {
     //   rotor_face287       16 of 216, 64 / 49 / 0 / 0
     //   voron_bed300_face10  8 of 3752, 32 / 23 / 2 / 5
     //   e_panel              2 of 9274, 31 / 18 / 4 / 2
-    // (their gate splits among them: 2, 2 and 1 quads).
+    //   abc_0_13_face7       4 of 172, 53 / 50 / 5 / 7 (a path of 5 quads)
+    // (their gate splits among them: 2, 2, 1 and 1 quads).
     let cases = [
         ("caxif_pm2_rotor_face287", 12, [64, 49, 0, 0]),
+        ("abc_0_13_face7", 2, [52, 49, 5, 7]),
         ("voron_mic6_bed300_face10", 4, [30, 23, 2, 5]),
         ("e_panel", 0, [31, 18, 4, 2]),
     ];

@@ -29,9 +29,17 @@ use crate::quality::{
 use glam::DVec2;
 use std::collections::BTreeMap;
 
-/// Most quads on the path between two triangles. Measured over the example faces: every
-/// pair removed has at most 4 (6 added none), and the polygon then has at most 12 corners.
-const MAX_PATH_QUADS: usize = 4;
+/// Most quads on the path between two triangles (the polygon then has at most 16
+/// corners). Measured over the example faces: 4 -> 6 paired abc_0_13_face7's two last
+/// triangles (4 -> 2 of 169) for 0.3 % more of the mesher's instructions; 8 paired no more
+/// at three times that.
+const MAX_PATH_QUADS: usize = 6;
+
+/// Longest path (elements, the two triangles included) on which [`resplit`] moves nodes.
+const MAX_SEARCH_SLOTS: usize = 6;
+
+/// Paths tried per triangle, nearest first.
+const MAX_PATHS: usize = 6;
 
 /// How many more failing elements a split's quads may have than the elements they replace
 /// before the node search ([`resplit`]) is tried on it.
@@ -392,7 +400,14 @@ fn is_triangle(e: &Element) -> bool {
 /// another live triangle, nearest first (breadth-first in element edge order, so
 /// deterministic); each is [t, quads..., goal] with at least one quad (adjacent triangles
 /// merge into a quad or not at all, which is cleanup's business).
-fn paths_from(t: u32, elements: &[Element], dead: &[bool], inc: &Incidence) -> Vec<Vec<u32>> {
+fn paths_from(
+    t: u32,
+    elements: &[Element],
+    dead: &[bool],
+    inc: &Incidence,
+    stamps: &mut Stamps,
+) -> Vec<Vec<u32>> {
+    stamps.next();
     let mut paths = Vec::new();
     // (element, entry it was reached from, quads on the path up to it)
     let mut seen: Vec<(u32, usize, usize)> = vec![(t, usize::MAX, 0)];
@@ -404,9 +419,11 @@ fn paths_from(t: u32, elements: &[Element], dead: &[bool], inc: &Incidence) -> V
             let Some(y) = inc.across(elements, x, c[k], c[(k + 1) % c.len()]) else {
                 continue;
             };
-            if dead[y as usize] || seen.iter().any(|s| s.0 == y) {
+            if dead[y as usize] || y == t {
                 continue;
             }
+            // A goal triangle may be reached again by another way round; a quad is
+            // entered once.
             if is_triangle(&elements[y as usize]) {
                 if depth >= 1 {
                     let mut path = vec![y];
@@ -417,14 +434,45 @@ fn paths_from(t: u32, elements: &[Element], dead: &[bool], inc: &Incidence) -> V
                     }
                     path.reverse();
                     paths.push(path);
+                    if paths.len() == MAX_PATHS {
+                        return paths;
+                    }
                 }
-            } else if depth < MAX_PATH_QUADS {
+            } else if depth < MAX_PATH_QUADS && stamps.mark(y) {
                 seen.push((y, head, depth + 1));
             }
         }
         head += 1;
     }
     paths
+}
+
+/// Visit marks for [`paths_from`]: a generation stamp per element slot, so a search costs
+/// what it visits.
+struct Stamps {
+    stamp: Vec<u32>,
+    generation: u32,
+}
+
+impl Stamps {
+    fn new(slots: usize) -> Stamps {
+        Stamps {
+            stamp: vec![0; slots],
+            generation: 0,
+        }
+    }
+
+    fn next(&mut self) {
+        self.generation += 1;
+    }
+
+    /// Marks slot `x` visited; false if it was already.
+    fn mark(&mut self, x: u32) -> bool {
+        let s = &mut self.stamp[x as usize];
+        let fresh = *s != self.generation;
+        *s = self.generation;
+        fresh
+    }
 }
 
 /// A re-split of a polygon of the mesh: its quads (one per slot, from the first) and the
@@ -452,6 +500,11 @@ fn resplit(
     eg: f64,
     search: bool,
 ) -> Option<Resplit> {
+    // The node search only on short paths: on paths of 5 and 6 quads it cost 0.5 % of the
+    // mesher's instructions over the example faces and won no pair there.
+    if search && slots.len() > MAX_SEARCH_SLOTS {
+        return None;
+    }
     let quads = quadrangulate(nodes, poly, eg)?;
     // The same quads again: only the node moves, which smoothing has tried already.
     if quads.len() == slots.len()
@@ -609,8 +662,9 @@ fn apply(
     }
 }
 
-/// Most polygon corners [`quadrangulate`] takes on (its cost grows with the fourth power).
-const MAX_DP_CORNERS: usize = 12;
+/// Most polygon corners [`quadrangulate`] takes on (its cost grows with the fourth power):
+/// the polygon of [`MAX_PATH_QUADS`] quads and two triangles.
+const MAX_DP_CORNERS: usize = 4 + 2 * MAX_PATH_QUADS;
 
 /// The split of the polygon `poly` (counter-clockwise, an even number of corners) into
 /// quads by its diagonals that fails fewest quads by [`score`] (below 1/3), then has the
@@ -719,11 +773,12 @@ fn remove_pairs_with(
         .filter(|&i| !dead[i as usize] && is_triangle(&elements[i as usize]))
         .collect();
     let mut removed = 0;
+    let mut stamps = Stamps::new(elements.len());
     for &t in &tris {
         if dead[t as usize] || !is_triangle(&elements[t as usize]) {
             continue;
         }
-        for path in paths_from(t, elements, dead, inc) {
+        for path in paths_from(t, elements, dead, inc, &mut stamps) {
             let Some(poly) = union_boundary(elements, &path) else {
                 continue;
             };
