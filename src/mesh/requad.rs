@@ -47,7 +47,7 @@ const MAX_BEHIND: isize = 3;
 
 /// Free slots per node in [`Incidence`]: room for the elements a re-split adds round a node
 /// before the overflow map is needed.
-const SLACK: u32 = 2;
+const SLACK: usize = 2;
 
 const NONE: u32 = u32::MAX;
 
@@ -56,14 +56,16 @@ const NONE: u32 = u32::MAX;
 /// ordered overflow map for nodes that outgrow their list. Built only where there are
 /// triangles to pair, in two passes over the elements.
 struct Incidence {
-    offsets: Vec<u32>,
+    /// Where each node's list starts in `slots` (usize: a mesh near the u32 node limit has
+    /// more corner entries than u32 counts).
+    offsets: Vec<usize>,
     slots: Vec<u32>,
     overflow: BTreeMap<u32, Vec<u32>>,
 }
 
 impl Incidence {
     fn new(node_count: usize, elements: &[Element]) -> Incidence {
-        let mut offsets = vec![0u32; node_count + 1];
+        let mut offsets = vec![0usize; node_count + 1];
         for e in elements {
             for &k in corners(e) {
                 offsets[k as usize + 1] += 1;
@@ -72,12 +74,12 @@ impl Incidence {
         for i in 0..node_count {
             offsets[i + 1] += offsets[i] + SLACK;
         }
-        let mut fill: Vec<u32> = offsets[..node_count].to_vec();
-        let mut slots = vec![NONE; offsets[node_count] as usize];
+        let mut fill: Vec<usize> = offsets[..node_count].to_vec();
+        let mut slots = vec![NONE; offsets[node_count]];
         for (i, e) in elements.iter().enumerate() {
             for &k in corners(e) {
                 let f = &mut fill[k as usize];
-                slots[*f as usize] = i as u32;
+                slots[*f] = i as u32;
                 *f += 1;
             }
         }
@@ -91,7 +93,7 @@ impl Incidence {
     fn list(&self, v: u32) -> &[u32] {
         let v = v as usize;
         if v + 1 < self.offsets.len() {
-            &self.slots[self.offsets[v] as usize..self.offsets[v + 1] as usize]
+            &self.slots[self.offsets[v]..self.offsets[v + 1]]
         } else {
             &[]
         }
@@ -124,7 +126,7 @@ impl Incidence {
     fn insert(&mut self, v: u32, s: u32, elements: &[Element]) {
         let vi = v as usize;
         if vi + 1 < self.offsets.len() {
-            let range = self.offsets[vi] as usize..self.offsets[vi + 1] as usize;
+            let range = self.offsets[vi]..self.offsets[vi + 1];
             let list = &mut self.slots[range];
             if list.contains(&s) {
                 return;
