@@ -49,14 +49,14 @@ fn triangle_pairs_a_few_quads_apart_are_re_split_into_quads() {
     // more, the face's condition number is no lower and no node more is irregular. Before
     // it (triangles, failing any / min_length / max_edge / angle):
     //   rotor_face287       16 of 216, 64 / 49 / 0 / 0
-    //   voron_bed300_face10  8 of 3752, 32 / 23 / 2 / 5
     //   e_panel              2 of 9274, 31 / 18 / 4 / 2
     //   abc_0_13_face7       4 of 172, 53 / 50 / 5 / 7 (a path of 5 quads)
-    // (their gate splits among them: 2, 2, 1 and 1 quads).
+    // (their gate splits among them: 2, 1 and 1 quads). voron_bed300_face10, where it
+    // paired 8 -> 4, now has the Cartesian core and no triangle to pair (pinned in
+    // tests/mesh_structure.rs).
     let cases = [
         ("caxif_pm2_rotor_face287", 12, [64, 49, 0, 0]),
         ("abc_0_13_face7", 2, [52, 49, 5, 7]),
-        ("voron_mic6_bed300_face10", 4, [30, 23, 2, 5]),
         ("e_panel", 0, [31, 18, 4, 2]),
     ];
     for (name, triangles, [any, min_length, max_edge, angle]) in cases {
