@@ -12,7 +12,7 @@
 //! the elements cover the face exactly once (the covering count at any point is the winding
 //! number of the boundary), so no separate overlap search is needed.
 
-use super::{corners, Mesh};
+use super::{corners, Element, Mesh};
 use crate::face::Face;
 use crate::geom::polygon::signed_area;
 use crate::geom::predicates::orient;
@@ -87,6 +87,41 @@ pub fn check_mesh_with(face: &Face, mesh: &Mesh, holes: &[HoleBoundary]) -> Resu
     } else {
         Err(Defects(s.0))
     }
+}
+
+/// Every element side as (lower node, higher node, whether it runs upward, element), in
+/// the order of a full sort of those tuples: counted into one bucket per lower node (every
+/// corner is below `n`, checked before), then each bucket sorted, which costs a few sides
+/// per bucket instead of a sort of all of them.
+fn sorted_edges(mesh: &Mesh, n: usize) -> Vec<(u32, u32, bool, u32)> {
+    let side = |e: &Element, k: usize| {
+        let c = corners(e);
+        let (a, b) = (c[k], c[(k + 1) % c.len()]);
+        (a.min(b), a.max(b), a < b)
+    };
+    let mut start = vec![0u32; n + 1];
+    for e in &mesh.elements {
+        for k in 0..corners(e).len() {
+            start[side(e, k).0 as usize + 1] += 1;
+        }
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut fill = start.clone();
+    let mut edges = vec![(0, 0, false, 0); start[n] as usize];
+    for (ei, e) in mesh.elements.iter().enumerate() {
+        for k in 0..corners(e).len() {
+            let (lo, hi, up) = side(e, k);
+            let at = &mut fill[lo as usize];
+            edges[*at as usize] = (lo, hi, up, ei as u32);
+            *at += 1;
+        }
+    }
+    for w in start.windows(2) {
+        edges[w[0] as usize..w[1] as usize].sort_unstable();
+    }
+    edges
 }
 
 /// Node ids by exact coordinates, sorted by (coordinates, id).
@@ -201,15 +236,7 @@ fn check_into(face: &Face, mesh: &Mesh, holes: &[HoleBoundary], s: &mut Sink) {
     let by_coord = NodeIndex(sorted);
 
     // --- conformity ---
-    let mut edges: Vec<(u32, u32, bool, u32)> = Vec::with_capacity(mesh.elements.len() * 4);
-    for (ei, e) in mesh.elements.iter().enumerate() {
-        let c = corners(e);
-        for k in 0..c.len() {
-            let (a, b) = (c[k], c[(k + 1) % c.len()]);
-            edges.push((a.min(b), a.max(b), a < b, ei as u32));
-        }
-    }
-    edges.sort_unstable();
+    let edges = sorted_edges(mesh, n);
     let mut next: BTreeMap<u32, u32> = BTreeMap::new();
     let mut incoming: BTreeMap<u32, u32> = BTreeMap::new();
     let mut i = 0;
