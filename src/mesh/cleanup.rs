@@ -7,6 +7,7 @@
 //! quad; otherwise every element it touched is restored.
 
 use super::shape::{angle_score, exactly_convex, frozen_corners_ok, score};
+use super::smooth::Incidence;
 use super::{corner_count, Element, NO_NODE};
 use glam::DVec2;
 use smallvec::SmallVec;
@@ -569,18 +570,13 @@ pub fn relocate_triangles(
 /// where that is a strictly convex quad or triangle. Returns how many were dissolved; the
 /// node is left unused ([`drop_unused_nodes`]) and the elements vector compacted.
 pub fn dissolve_doublets(nodes: &[DVec2], elements: &mut Vec<Element>, frozen: usize) -> usize {
-    let mut uses: Vec<Vec<u32>> = vec![Vec::new(); nodes.len()];
-    for (i, e) in elements.iter().enumerate() {
-        for &k in &e[..corner_count(e)] {
-            if k as usize >= frozen {
-                uses[k as usize].push(i as u32);
-            }
-        }
-    }
+    // Each node's elements in element order, in one flat array (a list per node cost an
+    // allocation per node).
+    let uses = Incidence::new(nodes.len(), elements);
     let mut removed = vec![false; elements.len()];
     let mut count = 0;
-    for (n, used_by) in uses.iter().enumerate().skip(frozen) {
-        let [e1, e2] = used_by[..] else { continue };
+    for n in frozen..nodes.len() {
+        let [e1, e2] = uses.of(n)[..] else { continue };
         if removed[e1 as usize] || removed[e2 as usize] {
             continue;
         }
