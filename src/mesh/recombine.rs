@@ -23,6 +23,7 @@
 
 use super::domain::Direction;
 use super::shape::{cross_deviation_deg, frozen_corners_ok, is_convex, score};
+use super::smooth::Incidence;
 use super::triangulate::TriMesh;
 use super::{corners, Element, NO_NODE};
 use crate::geom::predicates::orient;
@@ -285,12 +286,11 @@ fn repair_reflex(
     tris: &[[u32; 3]],
     eg: f64,
 ) -> usize {
-    let mut uses: Vec<Vec<u32>> = vec![Vec::new(); points.len()];
-    for (i, e) in elements.iter().enumerate() {
-        for &k in corners(e) {
-            uses[k as usize].push(i as u32);
-        }
-    }
+    // Each node's elements in element order: the incidence of the elements as they come
+    // in (one flat array; a list per node cost an allocation per node), then the triangles
+    // appended where a quad is split back, (node, element) in the order they are added.
+    let uses = Incidence::new(points.len(), elements);
+    let mut added: Vec<(u32, u32)> = Vec::new();
     let star_ok = |points: &[DVec2], elements: &[Element], star: &[u32], node: u32| {
         let mut worst = f64::INFINITY;
         for &ei in star {
@@ -325,7 +325,12 @@ fn repair_reflex(
         // A reflex corner lies on the far corner's side of the line through its two
         // neighbours: it opens on the other side.
         let away = m - points[s as usize];
-        let star = uses[r as usize].clone();
+        let star: Vec<u32> = uses
+            .of(r as usize)
+            .iter()
+            .copied()
+            .chain(added.iter().filter(|a| a.0 == r).map(|a| a.1))
+            .collect();
         let mut best: Option<(f64, DVec2)> = None;
         for alpha in [0.1, 0.2, 0.3, 0.4] {
             let cand = m + alpha * away;
@@ -348,7 +353,7 @@ fn repair_reflex(
                 let ub = elements.len() as u32;
                 elements.push([b[0], b[1], b[2], NO_NODE]);
                 for &n in &b {
-                    uses[n as usize].push(ub);
+                    added.push((n, ub));
                 }
             }
         }
