@@ -20,7 +20,6 @@ use crate::mesh::{corners, Mesh};
 use crate::quality::metrics::element_metrics;
 use crate::quality::Thresholds;
 use glam::{DVec2, DVec3};
-use std::collections::BTreeSet;
 
 /// What zone-border smoothing did.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -62,7 +61,8 @@ fn key(p: DVec2) -> (u64, u64) {
 pub fn border_nodes(face: &Face, imp: &Imprint, mesh: &Mesh) -> (Vec<u32>, Vec<u32>) {
     let n = mesh.nodes.len();
     let mut on_loop = vec![false; n];
-    let loop_points: BTreeSet<(u64, u64)> = (0..imp.topology.faces.len())
+    // A sorted list, searched per node (a tree set cost twice as much).
+    let mut loop_points: Vec<(u64, u64)> = (0..imp.topology.faces.len())
         .flat_map(|z| {
             (0..imp.topology.faces[z].loops.len()).flat_map(move |l| {
                 imp.topology
@@ -73,8 +73,10 @@ pub fn border_nodes(face: &Face, imp: &Imprint, mesh: &Mesh) -> (Vec<u32>, Vec<u
             })
         })
         .collect();
+    loop_points.sort_unstable();
+    loop_points.dedup();
     for (i, p) in mesh.nodes.iter().enumerate() {
-        on_loop[i] = loop_points.contains(&key(*p));
+        on_loop[i] = loop_points.binary_search(&key(*p)).is_ok();
     }
     // Per node: 0 unused, 1 boolean only, 2 template, 3 frozen (ring zone, washer ring).
     let mut class = vec![0u8; n];
@@ -96,7 +98,9 @@ pub fn border_nodes(face: &Face, imp: &Imprint, mesh: &Mesh) -> (Vec<u32>, Vec<u
             }
         }
     }
-    // Template nodes on or inside the outer washer ring stay.
+    // Template nodes on or inside the outer washer ring stay. Each zone's elements are
+    // listed once (scanning every element per box cost a face with many boxes dearly).
+    let by_zone = ZoneElements::new(mesh, imp.topology.faces.len());
     for zm in &imp.zone_meshes {
         if imp.topology.faces[zm.zone].kind != ZoneKind::BoxWithHole {
             continue;
@@ -104,16 +108,17 @@ pub fn border_nodes(face: &Face, imp: &Imprint, mesh: &Mesh) -> (Vec<u32>, Vec<u
         let rep = &imp.holes[zm.hole];
         let (Some(c), Some(r), Some(ctl)) = (rep.center, rep.radius, rep.control) else {
             // Without the washer's circle nothing says which nodes are rings: keep all.
-            mark_zone_frozen(mesh, zm.zone, &mut class);
+            for &ei in by_zone.of(zm.zone) {
+                for &k in corners(&mesh.elements[ei as usize]) {
+                    class[k as usize] = 3;
+                }
+            }
             continue;
         };
         let outer = r + face.washer_controls[ctl].thickness;
         let c = DVec2::new(c[0], c[1]);
-        for (ei, e) in mesh.elements.iter().enumerate() {
-            if mesh.element_zone[ei] as usize != zm.zone {
-                continue;
-            }
-            for &k in corners(e) {
+        for &ei in by_zone.of(zm.zone) {
+            for &k in corners(&mesh.elements[ei as usize]) {
                 if mesh.nodes[k as usize].distance(c) <= outer * (1.0 + RING_TOLERANCE) {
                     class[k as usize] = 3;
                 }
@@ -145,12 +150,43 @@ pub fn border_nodes(face: &Face, imp: &Imprint, mesh: &Mesh) -> (Vec<u32>, Vec<u
     (template, boolean)
 }
 
-fn mark_zone_frozen(mesh: &Mesh, zone: usize, class: &mut [u8]) {
-    for (ei, e) in mesh.elements.iter().enumerate() {
-        if mesh.element_zone[ei] as usize == zone {
-            for &k in corners(e) {
-                class[k as usize] = 3;
+/// Each zone's elements, in element order, in one flat array.
+struct ZoneElements {
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl ZoneElements {
+    /// Zones `0..zones`; an element of no such zone is in no list.
+    fn new(mesh: &Mesh, zones: usize) -> ZoneElements {
+        let zone_of = |ei: usize| {
+            let z = mesh.element_zone.get(ei).copied().unwrap_or(u32::MAX) as usize;
+            (z < zones).then_some(z)
+        };
+        let mut start = vec![0u32; zones + 1];
+        for ei in 0..mesh.elements.len() {
+            if let Some(z) = zone_of(ei) {
+                start[z + 1] += 1;
             }
+        }
+        for z in 0..zones {
+            start[z + 1] += start[z];
+        }
+        let mut fill = start.clone();
+        let mut items = vec![0u32; start[zones] as usize];
+        for ei in 0..mesh.elements.len() {
+            if let Some(z) = zone_of(ei) {
+                items[fill[z] as usize] = ei as u32;
+                fill[z] += 1;
+            }
+        }
+        ZoneElements { start, items }
+    }
+
+    fn of(&self, zone: usize) -> &[u32] {
+        match (self.start.get(zone), self.start.get(zone + 1)) {
+            (Some(&a), Some(&b)) => &self.items[a as usize..b as usize],
+            _ => &[],
         }
     }
 }
@@ -401,6 +437,7 @@ mod tests {
     use super::*;
     use crate::mesh::check::check_mesh_with;
     use crate::{mesh_face, Options};
+    use std::collections::BTreeSet;
 
     fn demo(template: Option<&str>) -> (Face, crate::FaceMesh) {
         let face = crate::demo::demo_face();
