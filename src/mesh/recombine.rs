@@ -113,7 +113,9 @@ pub fn recombine(
     }
     // A pair (t, u) is one candidate, so the order is total and an unstable sort gives
     // the same order as a stable one, for less.
-    cands.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+    // Sorted by an integer key in the order of (cost by `total_cmp`, descending; t; u):
+    // comparing integers costs less than the chained comparison.
+    cands.sort_unstable_by_key(|c| (descending_key(c.0), c.1, c.2));
 
     // Dual adjacency in cost order (best first), so the searches below prefer good quads
     // when they have a choice: once over quads within the Table I limits, once over every
@@ -218,6 +220,14 @@ pub fn recombine(
     stats.quads = elements.iter().filter(|e| e[3] != NO_NODE).count();
     stats.triangles = elements.len() - stats.quads;
     (elements, stats)
+}
+
+/// An integer whose ascending order is the descending order of `f64::total_cmp` (the
+/// standard library's own mapping of the bits to a signed integer, then reversed).
+fn descending_key(x: f64) -> i64 {
+    let mut bits = x.to_bits() as i64;
+    bits ^= (((bits >> 63) as u64) >> 1) as i64;
+    !bits
 }
 
 /// Sorts half-edges ((lo, hi), triangle, side) as `sort_unstable` would (the tuples are
@@ -683,6 +693,33 @@ mod tests {
             }
         }
         (ring, k)
+    }
+
+    #[test]
+    fn descending_key_orders_as_total_cmp_reversed() {
+        let xs = [
+            f64::NEG_INFINITY,
+            -2.5,
+            -1.0,
+            -f64::MIN_POSITIVE,
+            -0.0,
+            0.0,
+            f64::MIN_POSITIVE,
+            1.0 / 3.0,
+            1.0,
+            f64::INFINITY,
+            f64::NAN,
+            -f64::NAN,
+        ];
+        for &a in &xs {
+            for &b in &xs {
+                assert_eq!(
+                    descending_key(a).cmp(&descending_key(b)),
+                    b.total_cmp(&a),
+                    "{a} {b}"
+                );
+            }
+        }
     }
 
     #[test]
