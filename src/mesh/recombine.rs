@@ -23,6 +23,7 @@
 
 use super::domain::Direction;
 use super::shape::{cross_deviation_deg, frozen_corners_ok, is_convex, score};
+use super::smooth::Incidence;
 use super::triangulate::TriMesh;
 use super::{corners, Element, NO_NODE};
 use crate::geom::predicates::orient;
@@ -112,7 +113,9 @@ pub fn recombine(
     }
     // A pair (t, u) is one candidate, so the order is total and an unstable sort gives
     // the same order as a stable one, for less.
-    cands.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+    // Sorted by an integer key in the order of (cost by `total_cmp`, descending; t; u):
+    // comparing integers costs less than the chained comparison.
+    cands.sort_unstable_by_key(|c| (descending_key(c.0), c.1, c.2));
 
     // Dual adjacency in cost order (best first), so the searches below prefer good quads
     // when they have a choice: once over quads within the Table I limits, once over every
@@ -219,6 +222,14 @@ pub fn recombine(
     (elements, stats)
 }
 
+/// An integer whose ascending order is the descending order of `f64::total_cmp` (the
+/// standard library's own mapping of the bits to a signed integer, then reversed).
+fn descending_key(x: f64) -> i64 {
+    let mut bits = x.to_bits() as i64;
+    bits ^= (((bits >> 63) as u64) >> 1) as i64;
+    !bits
+}
+
 /// Sorts half-edges ((lo, hi), triangle, side) as `sort_unstable` would (the tuples are
 /// distinct), by counting them into one bucket per lower node first: each bucket holds a
 /// node's few edges, so the sort is linear in the mesh where a comparison sort of the whole
@@ -285,12 +296,11 @@ fn repair_reflex(
     tris: &[[u32; 3]],
     eg: f64,
 ) -> usize {
-    let mut uses: Vec<Vec<u32>> = vec![Vec::new(); points.len()];
-    for (i, e) in elements.iter().enumerate() {
-        for &k in corners(e) {
-            uses[k as usize].push(i as u32);
-        }
-    }
+    // Each node's elements in element order: the incidence of the elements as they come
+    // in (one flat array; a list per node cost an allocation per node), then the triangles
+    // appended where a quad is split back, (node, element) in the order they are added.
+    let uses = Incidence::new(points.len(), elements);
+    let mut added: Vec<(u32, u32)> = Vec::new();
     let star_ok = |points: &[DVec2], elements: &[Element], star: &[u32], node: u32| {
         let mut worst = f64::INFINITY;
         for &ei in star {
@@ -325,7 +335,12 @@ fn repair_reflex(
         // A reflex corner lies on the far corner's side of the line through its two
         // neighbours: it opens on the other side.
         let away = m - points[s as usize];
-        let star = uses[r as usize].clone();
+        let star: Vec<u32> = uses
+            .of(r as usize)
+            .iter()
+            .copied()
+            .chain(added.iter().filter(|a| a.0 == r).map(|a| a.1))
+            .collect();
         let mut best: Option<(f64, DVec2)> = None;
         for alpha in [0.1, 0.2, 0.3, 0.4] {
             let cand = m + alpha * away;
@@ -348,7 +363,7 @@ fn repair_reflex(
                 let ub = elements.len() as u32;
                 elements.push([b[0], b[1], b[2], NO_NODE]);
                 for &n in &b {
-                    uses[n as usize].push(ub);
+                    added.push((n, ub));
                 }
             }
         }
@@ -678,6 +693,33 @@ mod tests {
             }
         }
         (ring, k)
+    }
+
+    #[test]
+    fn descending_key_orders_as_total_cmp_reversed() {
+        let xs = [
+            f64::NEG_INFINITY,
+            -2.5,
+            -1.0,
+            -f64::MIN_POSITIVE,
+            -0.0,
+            0.0,
+            f64::MIN_POSITIVE,
+            1.0 / 3.0,
+            1.0,
+            f64::INFINITY,
+            f64::NAN,
+            -f64::NAN,
+        ];
+        for &a in &xs {
+            for &b in &xs {
+                assert_eq!(
+                    descending_key(a).cmp(&descending_key(b)),
+                    b.total_cmp(&a),
+                    "{a} {b}"
+                );
+            }
+        }
     }
 
     #[test]
