@@ -55,15 +55,10 @@ fn main() {
             None => Direction::Uv,
         };
         let domain = Domain::from_face(&face);
-        let out = mesh_domain(&domain, &params).expect("mesher failed");
+        let out = mesh_one(&domain, &params);
         // The fastest of `repeat` further runs: on a shared machine the least disturbed.
         let fastest = (0..repeat)
-            .map(|_| {
-                mesh_domain(&domain, &params)
-                    .expect("mesher failed")
-                    .times
-                    .total_s
-            })
+            .map(|_| mesh_one(&domain, &params).times.total_s)
             .fold(f64::INFINITY, f64::min);
         if let Err(d) = check_mesh(&face, &out.mesh) {
             println!("{stem:<30} INVALID MESH: {d}");
@@ -97,6 +92,15 @@ fn main() {
         print!(" {:>16} {total_ms:8.3} ms", "");
     }
     println!();
+}
+
+/// One meshing, never inlined: the function to count instructions in
+/// (`valgrind --tool=callgrind --toggle-collect=mesh_faces::mesh_one`). Toggling on
+/// `mesh_domain` itself misses the zones of a Cartesian-core face, which the core meshes
+/// through a nested `mesh_domain` call (callgrind toggles off again on the nested entry).
+#[inline(never)]
+fn mesh_one(domain: &Domain, params: &MeshParams) -> boximprint::mesh::MeshOutcome {
+    mesh_domain(domain, params).expect("mesher failed")
 }
 
 fn print_counts(c: &[usize; 7]) {

@@ -152,13 +152,14 @@ fn quad_ok_score(nodes: &[DVec2], q: &[u32; 4], frozen: usize) -> Option<f64> {
 /// The union of triangle `t` and element `q` across their shared edge, counter-clockwise,
 /// starting after the shared edge on the triangle's side: for a triangle [u, v, w] sharing
 /// (u, v), [v, w, u, then q's other corners].
-fn union(t: &Element, q: &Element) -> Option<Vec<u32>> {
+/// Inline (at most 6 corners): the walks build one per step they try.
+fn union(t: &Element, q: &Element) -> Option<SmallVec<[u32; 6]>> {
     let tn = corner_count(t);
     let qn = corner_count(q);
     for i in 0..tn {
         let (u, v) = (t[i], t[(i + 1) % tn]);
         if let Some(j) = (0..qn).find(|&j| q[j] == v && q[(j + 1) % qn] == u) {
-            let mut p = Vec::with_capacity(tn + qn - 2);
+            let mut p = SmallVec::new();
             for k in 0..tn {
                 p.push(t[(i + 1 + k) % tn]);
             }
@@ -382,7 +383,7 @@ fn walk_from(
     }
     // The pentagon edge shared with `next`.
     let k = (0..5).find(|&k| map.other(p[k], p[(k + 1) % 5], q) == next)?;
-    let mut options: Vec<(f64, Element, Element)> = Vec::with_capacity(2);
+    let mut options: SmallVec<[(f64, Element, Element); 2]> = SmallVec::new();
     for tri_start in [(k + 4) % 5, k] {
         let tri = [p[tri_start], p[(tri_start + 1) % 5], p[(tri_start + 2) % 5]];
         let quad = [
@@ -712,7 +713,7 @@ mod tests {
     fn pentagon_of_a_triangle_and_a_quad() {
         let t: Element = [0, 1, 2, NO_NODE];
         let q: Element = [1, 3, 4, 2];
-        assert_eq!(union(&t, &q).unwrap(), vec![2, 0, 1, 3, 4]);
+        assert_eq!(union(&t, &q).unwrap().as_slice(), &[2, 0, 1, 3, 4]);
     }
 
     #[test]

@@ -94,22 +94,19 @@ pub fn on_short_fixed_side(
         .collect()
 }
 
-/// The elements, their incidence and which lie on short fixed sides: what every star
-/// evaluation needs.
+/// The elements and their incidence: what every star evaluation needs.
 struct Stars<'a> {
     elements: &'a [Element],
     inc: Incidence,
     eg: f64,
-    on_short_side: Vec<bool>,
 }
 
 impl<'a> Stars<'a> {
-    fn new(nodes: &[DVec2], elements: &'a [Element], movable: &[bool], eg: f64) -> Stars<'a> {
+    fn new(nodes: &[DVec2], elements: &'a [Element], eg: f64) -> Stars<'a> {
         Stars {
             elements,
             inc: Incidence::new(nodes.len(), elements),
             eg,
-            on_short_side: on_short_fixed_side(nodes, elements, movable, eg),
         }
     }
 
@@ -124,18 +121,7 @@ impl<'a> Stars<'a> {
     }
 
     fn measure(&self, nodes: &[DVec2], ei: usize, how: Measure) -> f64 {
-        let (p, n) = self.corner_points(nodes, ei);
-        let p = &p[..n];
-        match how {
-            Measure::Score => score(p, self.eg),
-            Measure::Angle => {
-                if is_convex(p) {
-                    angle_score(p)
-                } else {
-                    -1.0
-                }
-            }
-        }
+        measure(nodes, &self.elements[ei], self.eg, how)
     }
 
     /// The failure cost, worst value and sum of values of the star as it is now, if that
@@ -326,6 +312,22 @@ impl<'a> Stars<'a> {
     }
 }
 
+/// What `how` gives element `e`.
+fn measure(nodes: &[DVec2], e: &Element, eg: f64, how: Measure) -> f64 {
+    let (p, n) = corner_points(nodes, e);
+    let p = &p[..n];
+    match how {
+        Measure::Score => score(p, eg),
+        Measure::Angle => {
+            if is_convex(p) {
+                angle_score(p)
+            } else {
+                -1.0
+            }
+        }
+    }
+}
+
 /// Better worst element, or the same worst element and a better star overall. Never "the
 /// same worst and a worse rest", which lets a regular lattice drift.
 fn improves(new: (f64, f64), old: (f64, f64)) -> bool {
@@ -378,7 +380,7 @@ pub fn smooth_nodes(
     eg: f64,
     sweeps: usize,
 ) -> SmoothStats {
-    let stars = Stars::new(nodes, elements, &flags(nodes.len(), movable), eg);
+    let stars = Stars::new(nodes, elements, eg);
     let mut stats = SmoothStats::default();
     let mut nbr_items: Vec<u32> = Vec::new();
     let mut nbr_span = vec![(0u32, u32::MAX); nodes.len()];
@@ -585,10 +587,10 @@ fn compass_search(
     how: Measure,
 ) -> usize {
     let is_movable = flags(nodes.len(), movable);
-    let stars = Stars::new(nodes, elements, &is_movable, eg);
     // Element values, kept current as nodes move.
-    let mut value: Vec<f64> = (0..elements.len())
-        .map(|e| stars.measure(nodes, e, how))
+    let mut value: Vec<f64> = elements
+        .iter()
+        .map(|e| measure(nodes, e, eg, how))
         .collect();
     let mut targets: Vec<u32> = Vec::new();
     for (e, &x) in elements.iter().zip(&value) {
@@ -596,16 +598,18 @@ fn compass_search(
             targets.extend(corners(e).iter().filter(|&&k| is_movable[k as usize]));
         }
     }
+    // Most calls on a small face find no target: the incidence and the short sides are
+    // built only for a search that runs.
     if targets.is_empty() {
         return 0;
     }
+    let stars = Stars::new(nodes, elements, eg);
     targets.sort_unstable();
     targets.dedup();
     let dirs = COMPASS;
     // What a failing element costs: an element on a short fixed side may fail rather
     // than one that need not (see AVOIDABLE_COST).
-    let fail_cost: Vec<usize> = stars
-        .on_short_side
+    let fail_cost: Vec<usize> = on_short_fixed_side(nodes, elements, &is_movable, eg)
         .iter()
         .map(|&short| match (count_failures_first, short) {
             (false, _) => 0,
