@@ -23,7 +23,7 @@
 //! like [`super::shape`]'s: the mesh module sits below the quality module.
 
 use super::shape::min_length;
-use super::smooth::{next_sweep, star_exactly_convex, Incidence, COMPASS};
+use super::smooth::{next_sweep, opposite, star_exactly_convex, Incidence, COMPASS};
 use super::{corner_points, corners, Element};
 use glam::DVec2;
 
@@ -383,25 +383,33 @@ pub fn orthogonalize(
                 }
             }
             // Opportunistic compass: the first direction that helps is taken, and tried
-            // first again from the new position.
+            // first again from the new position. The direction back to where the last move
+            // came from is not polled: that position's standing is the one the move just
+            // beat, and `better` is strict (fewer misses, or a smaller sum by a margin).
             {
                 let mut step = COMPASS_FIRST * eg;
                 let mut first = 0;
+                let mut back: Option<usize> = None;
                 let mut rounds = 0;
                 while step >= COMPASS_LAST * eg && rounds < MAX_ROUNDS {
                     rounds += 1;
                     let centre = at;
                     for j in 0..COMPASS.len() {
                         let k = (first + j) % COMPASS.len();
+                        if back == Some(k) {
+                            continue;
+                        }
                         let p = centre + step * COMPASS[k];
                         if try_at(nodes, p, &mut best) {
                             at = p;
                             first = k;
+                            back = Some(opposite(k));
                             break;
                         }
                     }
                     if at == centre {
                         step *= 0.5;
+                        back = None;
                     }
                 }
             }

@@ -569,7 +569,7 @@ pub(crate) const COMPASS: [DVec2; 8] = [
 ];
 
 /// The index in [`COMPASS`] of the direction opposite direction `k`.
-fn opposite(k: usize) -> usize {
+pub(crate) fn opposite(k: usize) -> usize {
     if k < 4 {
         (k + 2) % 4
     } else {
