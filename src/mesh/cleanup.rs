@@ -11,7 +11,7 @@ use super::smooth::Incidence;
 use super::{corner_count, Element, NO_NODE};
 use glam::DVec2;
 use smallvec::SmallVec;
-use std::collections::VecDeque;
+use std::collections::{HashSet, VecDeque};
 
 /// Longest element path a walk may take. Measured over the example faces: 10 -> 24 (with
 /// 12 goals instead of 6) takes the triangles from 0.63 % to 0.57 % (rotor_face136 2.84 ->
@@ -211,6 +211,13 @@ pub fn migrate_triangles(
     for &t in &tris {
         alive_tri[t as usize] = true;
     }
+    // Walks that failed since the last merge, each as its path in walking order. A walk
+    // and its merge test depend only on the path and the elements, which a failed walk
+    // restores exactly, so until the next merge the same walk would fail again: the walk
+    // from one triangle to another is tried again, reversed, when the other triangle's
+    // turn comes (its shortest path back is usually the same one). Only membership is
+    // asked of the set, never an order.
+    let mut failed: HashSet<Vec<u32>> = HashSet::new();
     for &start in &tris {
         if !alive_tri[start as usize] {
             continue;
@@ -222,6 +229,9 @@ pub fn migrate_triangles(
                 let mut path = path.clone();
                 if reverse {
                     path.reverse();
+                }
+                if failed.contains(&path) {
+                    continue;
                 }
                 let goal = *path.last().unwrap();
                 let mut undo: Vec<(u32, Element)> = Vec::new();
@@ -240,6 +250,7 @@ pub fn migrate_triangles(
                             alive_tri[t as usize] = false;
                             alive_tri[goal as usize] = false;
                             merges += 1;
+                            failed.clear();
                             break 'goals;
                         }
                     }
@@ -250,6 +261,7 @@ pub fn migrate_triangles(
                     elements[slot as usize] = old;
                     map.add(slot, &old);
                 }
+                failed.insert(path);
             }
         }
     }
