@@ -159,6 +159,16 @@ impl<'a> MeshParams<'a> {
     }
 
     pub(crate) fn validate(&self, domain: &Domain) -> Result<()> {
+        self.validate_values()?;
+        domain
+            .to_face(self.element_size)
+            .validate(DEFAULT_CIRCLE_TOLERANCE)?;
+        Ok(())
+    }
+
+    /// [`Self::validate`] without the domain: for a domain already validated at the same
+    /// element size (a row-depth variant of the same face).
+    pub(crate) fn validate_values(&self) -> Result<()> {
         let eg = self.element_size;
         if !(eg.is_finite() && eg > 0.0) {
             return Err(Error::InvalidElementSize(eg));
@@ -183,7 +193,6 @@ impl<'a> MeshParams<'a> {
                 )));
             }
         }
-        domain.to_face(eg).validate(DEFAULT_CIRCLE_TOLERANCE)?;
         Ok(())
     }
 }

@@ -113,6 +113,7 @@ pub struct MeshOutcome {
 /// fewer triangles and no more failures ([`super::variants`]), unless
 /// `params.row_variants` is off.
 pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
+    params.validate(domain)?;
     let first = mesh_once(domain, params)?;
     if first.stats.transfinite
         || !params.recombine
@@ -125,13 +126,15 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
     variants::best_of(first, |factor| {
         let mut p = *params;
         p.row_depth = params.row_depth * factor;
+        // The domain was validated above, with the same element size.
+        p.validate_values()?;
         mesh_once(domain, &p)
     })
 }
 
-/// One meshing of `domain` with `params` as given.
+/// One meshing of `domain` with `params` as given, both validated
+/// ([`MeshParams::validate`]).
 fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
-    params.validate(domain)?;
     let area = crate::geom::polygon::signed_area(&domain.outer)
         - domain
             .inner
