@@ -7,6 +7,7 @@ pub mod domain;
 pub mod forced;
 pub mod gate;
 pub mod orthogonal;
+pub mod patch;
 pub mod paving;
 pub mod placement;
 pub mod quad_dominant;

@@ -111,22 +111,29 @@ pub struct MeshOutcome {
 /// node, bit for bit, and no other node lies on a loop. A small face left above 5 %
 /// triangles is meshed again with shallower rows, the variant kept only where it has
 /// fewer triangles and no more failures ([`super::variants`]), unless
-/// `params.row_variants` is off.
+/// `params.row_variants` is off; under the same switch, triangle pairs are then re-meshed
+/// in patches ([`super::patch`]).
 pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
     let first = mesh_once(domain, params)?;
-    if first.stats.transfinite
-        || !params.recombine
-        || !params.paved_row
-        || !params.row_variants
-        || !variants::wants_variants(&first.mesh)
-    {
+    if first.stats.transfinite || !params.recombine || !params.paved_row || !params.row_variants {
         return Ok(first);
     }
-    variants::best_of(first, |factor| {
-        let mut p = *params;
-        p.row_depth = params.row_depth * factor;
-        mesh_once(domain, &p)
-    })
+    let mut out = if variants::wants_variants(&first.mesh) {
+        variants::best_of(first, |factor| {
+            let mut p = *params;
+            p.row_depth = params.row_depth * factor;
+            mesh_once(domain, &p)
+        })?
+    } else {
+        first
+    };
+    // Not on a Cartesian core's zones (meshed with the core off): the face's own pass
+    // sees their triangles.
+    if params.cartesian_core {
+        out.stats.requadded_pairs +=
+            super::patch::remesh_triangle_pairs(domain, params, &mut out, mesh_domain);
+    }
+    Ok(out)
 }
 
 /// One meshing of `domain` with `params` as given.

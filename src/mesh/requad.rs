@@ -148,7 +148,7 @@ impl Incidence {
 
 /// The boundary of the union of `set` (element slots), counter-clockwise, as node ids;
 /// `None` unless it is one simple cycle (each node once).
-fn union_boundary(elements: &[Element], set: &[u32]) -> Option<Vec<u32>> {
+pub(crate) fn union_boundary(elements: &[Element], set: &[u32]) -> Option<Vec<u32>> {
     let mut directed: Vec<(u32, u32)> = Vec::with_capacity(4 * set.len());
     for &s in set {
         let c = corners(&elements[s as usize]);
@@ -183,7 +183,7 @@ fn union_boundary(elements: &[Element], set: &[u32]) -> Option<Vec<u32>> {
 /// figures the mesher benchmark reports per face.
 /// A mesh of just these elements and their corners: the quality report's own formulas and
 /// tolerances apply to it.
-fn local_mesh(nodes: &[DVec2], elements: &[Element], eg: f64) -> Mesh {
+pub(crate) fn local_mesh(nodes: &[DVec2], elements: &[Element], eg: f64) -> Mesh {
     let mut ids: Vec<u32> = elements.iter().flat_map(|e| corners(e).to_vec()).collect();
     ids.sort_unstable();
     ids.dedup();
@@ -206,7 +206,7 @@ fn local_mesh(nodes: &[DVec2], elements: &[Element], eg: f64) -> Mesh {
     }
 }
 
-fn failures_of(mesh: &Mesh) -> Fails {
+pub(crate) fn failures_of(mesh: &Mesh) -> Fails {
     let bit = |name: &str| {
         CRITERION_NAMES
             .iter()
@@ -377,11 +377,11 @@ impl Guard {
 }
 
 /// Failing elements per group of [`failures_of`]; the last is "any criterion".
-type Fails = [usize; 4];
+pub(crate) type Fails = [usize; 4];
 const ANY: usize = 3;
 
 /// Whether `new` fails no group more often than `old`.
-fn no_worse(new: &Fails, old: &Fails) -> bool {
+pub(crate) fn no_worse(new: &Fails, old: &Fails) -> bool {
     new.iter().zip(old).all(|(n, o)| n <= o)
 }
 

@@ -1,0 +1,60 @@
+//! Triangles on example faces above Gmsh's share plus half a point or above 5 % (issue 6),
+//! removed by re-meshing triangle pairs in patches (mesh::patch): the elements round a
+//! short path between two triangles meshed anew, boundary nodes frozen, kept only with
+//! fewer triangles, no failure group worse and the face's condition number no lower.
+//! Every mesh goes through the invariant checker (common::example_mesh).
+
+mod common;
+
+use common::example_mesh::mesh_example;
+
+/// (face, triangles at most, failing any / min_length / max_edge / angle at most, the
+/// condition number at least, touching triangle pairs at most): the figures with the
+/// patches; before them, in the comments.
+const PATCHED: [(&str, usize, [usize; 4], f64, usize); 3] = [
+    // 2 of 635 (0.31 %), 9 / 5 / 0 / 0, cond 0.733: a pair next to the hole.
+    ("exhaust_face5", 0, [9, 5, 0, 0], 0.733, 0),
+    // 4 of 3743 (0.11 %), 14 / 9 / 0 / 2, cond 0.986: two pairs by the small holes.
+    ("voron_mic6_bed300_face20", 0, [14, 9, 0, 2], 0.986, 0),
+    // 5 of 25 (20 %), 7 / 6 / 0 / 0, cond 0.123, one pair touching: the gap between the
+    // hole and the outer loop's right side re-meshed with two rings round the pair.
+    ("caxif_pm2_rotor_face301", 3, [7, 6, 0, 0], 0.123, 1),
+];
+
+fn check(cases: &[(&str, usize, [usize; 4], f64, usize)]) {
+    for &(name, triangles, [any, min_length, max_edge, angle], cond, touching) in cases {
+        let (_, f) = mesh_example(name);
+        assert!(
+            f.triangles <= triangles,
+            "{name}: {} triangles of {}",
+            f.triangles,
+            f.elements
+        );
+        assert!(
+            f.fail_any <= any
+                && f.fail_min_length <= min_length
+                && f.fail_max_edge <= max_edge
+                && f.fail_angle <= angle,
+            "{name}: failing {} / {} / {} / {}",
+            f.fail_any,
+            f.fail_min_length,
+            f.fail_max_edge,
+            f.fail_angle
+        );
+        assert!(
+            f.condition_number >= cond,
+            "{name}: condition number {}",
+            f.condition_number
+        );
+        assert!(
+            f.touching_triangles <= touching,
+            "{name}: {} touching",
+            f.touching_triangles
+        );
+    }
+}
+
+#[test]
+fn triangle_pairs_are_re_meshed_in_patches() {
+    check(&PATCHED);
+}
