@@ -301,3 +301,73 @@ pub fn remesh_triangle_pairs(
     out.times.total_s += spent;
     removed
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::check::check_mesh;
+    use crate::mesh::mesh_domain;
+
+    fn rect(w: f64, h: f64, step: f64) -> Vec<glam::DVec2> {
+        let (nx, ny) = ((w / step).round() as usize, (h / step).round() as usize);
+        let mut v = Vec::new();
+        for i in 0..nx {
+            v.push(glam::DVec2::new(i as f64 * w / nx as f64, 0.0));
+        }
+        for i in 0..ny {
+            v.push(glam::DVec2::new(w, i as f64 * h / ny as f64));
+        }
+        for i in 0..nx {
+            v.push(glam::DVec2::new(w - i as f64 * w / nx as f64, h));
+        }
+        for i in 0..ny {
+            v.push(glam::DVec2::new(0.0, h - i as f64 * h / ny as f64));
+        }
+        v
+    }
+
+    #[test]
+    fn a_split_quad_is_meshed_again_without_triangles() {
+        let domain = Domain {
+            name: "plate".into(),
+            outer: rect(12.0, 8.0, 1.0),
+            inner: Vec::new(),
+        };
+        let mut p = MeshParams::new(1.0);
+        p.transfinite = false;
+        p.row_variants = false;
+        let mut out = mesh_domain(&domain, &p).unwrap();
+        assert_eq!(out.mesh.triangle_count(), 0);
+        // Split the quads of two free nodes' stars into triangle pairs: two pairs to
+        // re-mesh, each a patch whose boundary has an even number of edges.
+        let frozen = domain.loop_point_count();
+        let mut split = 0;
+        for i in 0..out.mesh.elements.len() {
+            let e = out.mesh.elements[i];
+            if split < 2 && e.iter().all(|&k| k as usize >= frozen) && e[3] != NO_NODE {
+                out.mesh.elements[i] = [e[0], e[1], e[2], NO_NODE];
+                out.mesh.elements.push([e[0], e[2], e[3], NO_NODE]);
+                split += 1;
+            }
+        }
+        assert_eq!(out.mesh.triangle_count(), 2 * split);
+        let removed = remesh_triangle_pairs(&domain, &p, &mut out, mesh_domain);
+        assert!(removed >= 1, "no pair re-meshed");
+        assert!(out.mesh.triangle_count() < 2 * split);
+        check_mesh(&domain.to_face(1.0), &out.mesh).unwrap();
+        assert_eq!(out.mesh.nodes[..domain.outer.len()], domain.outer[..]);
+        // Same input, same mesh.
+        let mut again = mesh_domain(&domain, &p).unwrap();
+        let mut split = 0;
+        for i in 0..again.mesh.elements.len() {
+            let e = again.mesh.elements[i];
+            if split < 2 && e.iter().all(|&k| k as usize >= frozen) && e[3] != NO_NODE {
+                again.mesh.elements[i] = [e[0], e[1], e[2], NO_NODE];
+                again.mesh.elements.push([e[0], e[2], e[3], NO_NODE]);
+                split += 1;
+            }
+        }
+        remesh_triangle_pairs(&domain, &p, &mut again, mesh_domain);
+        assert_eq!(again.mesh, out.mesh);
+    }
+}
