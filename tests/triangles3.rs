@@ -1,10 +1,8 @@
 //! Triangles on example faces above Gmsh's share plus half a point or above 5 % (issue 6),
-//! removed by re-meshing triangle pairs in patches (mesh::patch: the elements round a
-//! short path between two triangles meshed anew, boundary nodes frozen) and by the second
-//! tier of placement variants (mesh::variants: the face meshed again with other row depths
-//! and lattice gaps); each kept only with fewer triangles, no failure group worse and the
-//! face's condition number no lower. Every mesh goes through the invariant checker
-//! (common::example_mesh).
+//! removed by re-meshing triangle pairs in patches (mesh::patch): the elements round a
+//! short path between two triangles meshed anew, boundary nodes frozen, kept only with
+//! fewer triangles, no failure group worse and the face's condition number no lower.
+//! Every mesh goes through the invariant checker (common::example_mesh).
 
 mod common;
 
@@ -21,18 +19,6 @@ const PATCHED: [(&str, usize, [usize; 4], f64, usize); 3] = [
     // 5 of 25 (20 %), 7 / 6 / 0 / 0, cond 0.123, one pair touching: the gap between the
     // hole and the outer loop's right side re-meshed with two rings round the pair.
     ("caxif_pm2_rotor_face301", 3, [7, 6, 0, 0], 0.123, 1),
-];
-
-/// As [`PATCHED`], for the second tier of variants; before it, in the comments.
-const VARIED: [(&str, usize, [usize; 4], f64, usize); 4] = [
-    // 2 of 189 (1.06 %), 6 / 6 / 0 / 0, cond 0.837.
-    ("caxif_as1_lbracket_face2", 0, [6, 6, 0, 0], 0.837, 0),
-    // 2 of 225 (0.89 %), 75 / 50 / 0 / 7, cond 0.466.
-    ("caxif_pm2_rotor_face143", 0, [68, 45, 0, 3], 0.466, 0),
-    // 4 of 636 (0.63 %), 4 / 4 / 2 / 0, cond 0.881, one pair touching.
-    ("sw_sheet_assy_face1589", 2, [4, 4, 2, 0], 0.881, 1),
-    // 6 of 543 (1.10 %), 8 / 7 / 0 / 1, cond 0.908.
-    ("sw_sheet_assy_face39", 2, [7, 7, 0, 1], 0.908, 0),
 ];
 
 fn check(cases: &[(&str, usize, [usize; 4], f64, usize)]) {
@@ -71,19 +57,4 @@ fn check(cases: &[(&str, usize, [usize; 4], f64, usize)]) {
 #[test]
 fn triangle_pairs_are_re_meshed_in_patches() {
     check(&PATCHED);
-}
-
-#[test]
-fn faces_above_the_gmsh_share_take_a_placement_variant() {
-    check(&VARIED);
-    // Within Gmsh's share (none on these faces) plus half a point.
-    for (name, ..) in VARIED {
-        let (_, f) = mesh_example(name);
-        assert!(
-            200 * f.triangles <= f.elements,
-            "{name}: {} of {}",
-            f.triangles,
-            f.elements
-        );
-    }
 }

@@ -118,11 +118,10 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
     if first.stats.transfinite || !params.recombine || !params.paved_row || !params.row_variants {
         return Ok(first);
     }
-    // A Cartesian core's zones (meshed with the core off) vary their rows themselves.
-    let mut out = if variants::wants_variants(&first.mesh, params.cartesian_core) {
-        variants::best_of(first, params.cartesian_core, |v| {
+    let mut out = if variants::wants_variants(&first.mesh) {
+        variants::best_of(first, |factor| {
             let mut p = *params;
-            v.apply(&mut p);
+            p.row_depth = params.row_depth * factor;
             mesh_once(domain, &p)
         })?
     } else {
