@@ -2,7 +2,9 @@
 //! row gap 0.5-0.8 x boundary gap 0.5-0.8 Eg, 96 placements, variants and patches off) and prints the
 //! mesher's own mesh and the best placements that would be kept against it: fewer
 //! triangles, no failure group worse, no more touching triangles, a condition number no
-//! lower (the rules of mesh::variants). How the second tier's placements were chosen.
+//! lower (the rules of mesh::variants). A second tier of four such placements, one win
+//! each, was measured and dropped: +79 % mesher instructions for 10 triangles over the 32
+//! faces, and a choice fitted to those faces.
 //!
 //!   cargo run --release --example placement_sweep -- NAME...
 
