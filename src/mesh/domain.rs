@@ -138,6 +138,11 @@ pub struct MeshParams<'a> {
     /// block of quads and only the rest with the mesher, on faces the core covers for the
     /// most part ([`super::cartesian`]).
     pub cartesian_core: bool,
+    /// After meshing, re-mesh the elements round a short path between two triangles as a
+    /// patch with its boundary frozen, kept only where it has fewer triangles and nothing
+    /// worse ([`super::patch`]). Off for the patches themselves and a Cartesian core's
+    /// zones (the face's own pass sees their triangles).
+    pub pair_patches: bool,
 }
 
 impl<'a> MeshParams<'a> {
@@ -155,6 +160,7 @@ impl<'a> MeshParams<'a> {
             smoothing_sweeps: 8,
             row_variants: true,
             cartesian_core: true,
+            pair_patches: true,
         }
     }
 

@@ -111,25 +111,30 @@ pub struct MeshOutcome {
 /// node, bit for bit, and no other node lies on a loop. A small face left above 5 %
 /// triangles is meshed again with shallower rows, the variant kept only where it has
 /// fewer triangles and no more failures ([`super::variants`]), unless
-/// `params.row_variants` is off.
+/// `params.row_variants` is off; then triangle pairs are re-meshed in patches
+/// ([`super::patch`]) unless `params.pair_patches` is off.
 pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
     params.validate(domain)?;
     let first = mesh_once(domain, params)?;
-    if first.stats.transfinite
-        || !params.recombine
-        || !params.paved_row
-        || !params.row_variants
-        || !variants::wants_variants(&first.mesh)
-    {
+    if first.stats.transfinite || !params.recombine || !params.paved_row {
         return Ok(first);
     }
-    variants::best_of(first, |factor| {
-        let mut p = *params;
-        p.row_depth = params.row_depth * factor;
-        // The domain was validated above, with the same element size.
-        p.validate_values()?;
-        mesh_once(domain, &p)
-    })
+    let mut out = if params.row_variants && variants::wants_variants(&first.mesh) {
+        variants::best_of(first, |factor| {
+            let mut p = *params;
+            p.row_depth = params.row_depth * factor;
+            // The domain was validated above, with the same element size.
+            p.validate_values()?;
+            mesh_once(domain, &p)
+        })?
+    } else {
+        first
+    };
+    if params.pair_patches {
+        out.stats.requadded_pairs +=
+            super::patch::remesh_triangle_pairs(domain, params, &mut out, mesh_domain);
+    }
+    Ok(out)
 }
 
 /// One meshing of `domain` with `params` as given, both validated
