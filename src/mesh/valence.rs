@@ -12,6 +12,15 @@
 //!   turning it to one of the hexagon's other two diagonals takes an edge from its two
 //!   ends and gives one to the new diagonal's ends, which moves or removes 3-5 pairs.
 //!
+//! What single moves leave are mostly isolated 3-5 pairs: moving one by an edge rotation
+//! keeps the count, and only a second move where it meets another defect or a loop lowers
+//! it. A **look-ahead** after the single-move passes searches, from every free valence-3
+//! node, sequences of up to [`LOOKAHEAD_DEPTH`] moves that each bring one of the nodes
+//! the sequence follows nearer valence 4, all but the last keeping the irregular count,
+//! the last lowering it; a sequence is judged as one operation, as below, and
+//! additionally may make no Table I criterion fail more (min_length, max_edge, the
+//! angles counted apart) and leave no element outside the angle limits.
+//!
 //! An operation is applied only when it lowers the count of irregular free nodes among
 //! the nodes it touches (loop nodes are frozen and not counted: their valence is the
 //! boundary's business), leaves no free node below valence 3, and, after the free nodes it
@@ -21,12 +30,16 @@
 //! element and edge order, the larger gain first, so the result is a function of the input.
 
 use super::orthogonal::fails_any;
-use super::shape::{frozen_corners_ok, score, score_at_least, Level};
+use super::shape::{
+    corner_angles_deg, frozen_corners_ok, max_edge, min_length, score, score_at_least, Level,
+};
 use super::smooth::COMPASS;
 use super::{corner_count, corner_points, corners, Element, NO_NODE};
 use crate::geom::predicates::orient;
 use glam::DVec2;
 use smallvec::SmallVec;
+use std::collections::HashSet;
+use std::hash::{Hash, Hasher};
 
 /// An element's corners on the stack, read as a slice.
 struct PointBuf([DVec2; 4], usize);
@@ -59,6 +72,8 @@ const KEEP_SCORE: f64 = 0.5;
 pub struct ValenceStats {
     pub collapses: usize,
     pub rotations: usize,
+    /// Look-ahead sequences kept (moves that pay only together).
+    pub lookaheads: usize,
 }
 
 /// Elements at a node, inline up to a valence the meshes rarely exceed: the cleanup asks
@@ -156,6 +171,25 @@ impl Topology<'_> {
             .count()
     }
 
+    /// Elements of `els` failing min_length, max_edge and the angle limits, each counted
+    /// apart: the look-ahead trades no failure of one criterion for another's, and leaves
+    /// no element outside the angle limits (the quality gate would split such a quad into
+    /// two triangles: on d_irregular a sequence that cleared two failing quads left one
+    /// the gate split, two triangles more).
+    fn failures_by_criterion(&self, els: &[u32]) -> [usize; 3] {
+        let mut out = [0; 3];
+        for &ei in els {
+            let p = self.points(&self.elements[ei as usize]);
+            let mut a = [0.0; 4];
+            let n = corner_angles_deg(&p, &mut a);
+            let (lo, hi) = if n == 4 { (30.0, 150.0) } else { (20.0, 140.0) };
+            out[0] += (min_length(&p) < 0.5 * self.eg) as usize;
+            out[1] += (max_edge(&p) > 1.5 * self.eg) as usize;
+            out[2] += a[..n].iter().any(|&x| x < lo || x > hi) as usize;
+        }
+        out
+    }
+
     fn valid(&self, els: &[u32]) -> bool {
         els.iter().all(|&ei| {
             let e = self.elements[ei as usize];
@@ -181,6 +215,11 @@ impl Topology<'_> {
     /// each by a small compass search that raises its star's worst [`score`].
     fn relax(&mut self, vs: &[u32]) {
         self.laplacian(vs);
+        self.raise(vs);
+    }
+
+    /// The max-min compass search of [`Topology::relax`] alone.
+    fn raise(&mut self, vs: &[u32]) {
         for _ in 0..RAISE_ROUNDS {
             for &v in vs {
                 if (v as usize) >= self.frozen {
@@ -256,19 +295,24 @@ impl Topology<'_> {
     }
 
     fn laplacian(&mut self, vs: &[u32]) {
+        // The neighbour lists do not change between sweeps: gathered once (in the order
+        // the sweeps visit them, so the means are the same bit for bit).
+        let mut lists: SmallVec<[(usize, Neighbours); 16]> = SmallVec::new();
+        for &v in vs {
+            let v = v as usize;
+            if v < self.frozen {
+                continue;
+            }
+            let nb = self.neighbours(v);
+            if !nb.is_empty() {
+                lists.push((v, nb));
+            }
+        }
         for _ in 0..RELAX_SWEEPS {
-            for &v in vs {
-                let v = v as usize;
-                if v < self.frozen {
-                    continue;
-                }
-                let nb = self.neighbours(v);
-                if nb.is_empty() {
-                    continue;
-                }
+            for (v, nb) in &lists {
                 let mean =
                     nb.iter().map(|&k| self.nodes[k as usize]).sum::<DVec2>() / nb.len() as f64;
-                self.nodes[v] = mean;
+                self.nodes[*v] = mean;
             }
         }
     }
@@ -320,6 +364,7 @@ impl Topology<'_> {
         changes: &[(usize, Element, bool)],
         moves: &[(u32, DVec2)],
         touched: &[u32],
+        strict: bool,
     ) -> bool {
         let before_irr = touched
             .iter()
@@ -328,6 +373,11 @@ impl Topology<'_> {
         let region_before = self.around(touched);
         let fails_before = self.failures(&region_before);
         let worst_before = self.worst_score(&region_before);
+        let by_criterion_before = if strict {
+            self.failures_by_criterion(&region_before)
+        } else {
+            [0; 3]
+        };
         let els: Vec<usize> = changes.iter().map(|c| c.0).collect();
         let undo = self.snapshot(touched, &els);
         for &(ei, e, alive) in changes {
@@ -354,6 +404,10 @@ impl Topology<'_> {
         if !self.valid(&region)
             || self.failures(&region) > fails_before
             || self.worst_score(&region) < worst_before.min(KEEP_SCORE)
+            || (strict && {
+                let after = self.failures_by_criterion(&region);
+                after[2] > 0 || after.iter().zip(by_criterion_before).any(|(&a, b)| a > b)
+            })
         {
             self.restore(undo);
             return false;
@@ -431,7 +485,7 @@ fn try_collapse(t: &mut Topology, ei: usize) -> bool {
             changes.push((x as usize, el, true));
         }
         let mid = 0.5 * (t.nodes[a as usize] + t.nodes[c as usize]);
-        if t.attempt(&changes, &[(a, mid)], &[a, b, dd, c]) {
+        if t.attempt(&changes, &[(a, mid)], &[a, b, dd, c], false) {
             return true;
         }
     }
@@ -495,7 +549,385 @@ fn try_rotation(t: &mut Topology, u: u32, w: u32, q1: usize, q2: usize, option: 
     touched.dedup();
     // `rotations` orders q1 before q2 by which holds u -> w; either way the pair is
     // replaced.
-    t.attempt(&[(q1, n1, true), (q2, n2, true)], &[], &touched)
+    t.attempt(&[(q1, n1, true), (q2, n2, true)], &[], &touched, false)
+}
+
+/// A move the look-ahead strings together: an edge rotation (the quads `q`, their new
+/// corners `new`, the edge's ends `ends` that lose an edge, the new diagonal's `diag` that
+/// gain one, the hexagon `hex`), or a diamond collapse of quad `q[0]` merging `gone` into
+/// `keep`, whose other corners `sides` lose an edge.
+#[derive(Clone, Copy)]
+enum Move {
+    Rotate {
+        q: [usize; 2],
+        new: [Element; 2],
+        ends: [u32; 2],
+        diag: [u32; 2],
+        hex: [u32; 6],
+    },
+    Collapse {
+        q: usize,
+        keep: u32,
+        gone: u32,
+        sides: [u32; 2],
+    },
+}
+
+/// A sequence of moves found by the look-ahead, in the form [`Topology::attempt`] takes.
+struct Plan {
+    gain: i32,
+    changes: Vec<(usize, Element, bool)>,
+    moves: Vec<(u32, DVec2)>,
+    touched: Vec<u32>,
+}
+
+/// Moves in a look-ahead sequence at most: the last lowers the irregular count, the ones
+/// before leave it as it is (a 3-5 pair carried one edge on). Three (measured with eight
+/// tries from every irregular node) regularized more nodes on some faces and fewer on
+/// others, the greedy order deciding which sequences block which: b_lbracket irregular
+/// 12.1 -> 12.7 %, e_panel 5.2 -> 5.0 %, d_irregular two failing elements more.
+const LOOKAHEAD_DEPTH: usize = 2;
+
+/// Sequences tried with the geometric checks per start node at most, the larger gain
+/// first: the rest of the search is on valences alone. Eight kept 91 sequences on the
+/// example faces, three 78, for about a third less of the look-ahead's work.
+const LOOKAHEAD_TRIES: usize = 3;
+
+/// Failing elements more than before that a sequence may leave after the
+/// mean-of-neighbours sweeps alone and still be given the max-min search
+/// ([`Topology::plausible`]): of the sequences the full checks kept, 7 in 104 were above
+/// 2 there, of those they refused, 1 037 in 1 649.
+const SCREEN_FAILURES: usize = 2;
+
+impl Topology<'_> {
+    fn irr_at(&self, v: u32, val: u32) -> i32 {
+        (v as usize >= self.frozen && val != 4) as i32
+    }
+
+    /// Irregular free nodes the move removes, by the screening valences (exact while the
+    /// look-ahead runs: it keeps them up to date).
+    fn move_gain(&self, m: &Move) -> i32 {
+        let val = |v: u32| self.valence_now[v as usize];
+        match *m {
+            Move::Rotate { ends, diag, .. } => {
+                let mut g = 0;
+                for v in ends {
+                    g += self.irr_at(v, val(v)) - self.irr_at(v, val(v) - 1);
+                }
+                for v in diag {
+                    g += self.irr_at(v, val(v)) - self.irr_at(v, val(v) + 1);
+                }
+                g
+            }
+            Move::Collapse {
+                keep, gone, sides, ..
+            } => {
+                let mut g = self.irr_at(keep, val(keep)) + self.irr_at(gone, val(gone))
+                    - self.irr_at(keep, val(keep) + val(gone) - 2);
+                for v in sides {
+                    g += self.irr_at(v, val(v)) - self.irr_at(v, val(v) - 1);
+                }
+                g
+            }
+        }
+    }
+
+    /// Whether every free node the move changes stays at valence 3..5.
+    fn move_in_range(&self, m: &Move) -> bool {
+        let ok = |v: u32, val: u32| (v as usize) < self.frozen || (3..=5).contains(&val);
+        let val = |v: u32| self.valence_now[v as usize];
+        match *m {
+            Move::Rotate { ends, diag, .. } => {
+                ends.iter().all(|&v| ok(v, val(v) - 1)) && diag.iter().all(|&v| ok(v, val(v) + 1))
+            }
+            Move::Collapse { sides, .. } => sides.iter().all(|&v| ok(v, val(v) - 1)),
+        }
+    }
+
+    /// The other element on the edge (a, b) of element `ei`, if there is one.
+    fn across(&self, ei: usize, a: u32, b: u32) -> Option<usize> {
+        self.uses[a as usize]
+            .iter()
+            .map(|&x| x as usize)
+            .find(|&x| x != ei && self.elements[x].contains(&b))
+    }
+
+    /// The moves that bring the irregular free node `v` one edge nearer valence 4,
+    /// appended to `out` in element order: above 4, the rotations of its edges; at 3, the
+    /// rotations that end a new diagonal at it and the collapses of its quads with the
+    /// opposite corner also at 3. `skip` is a quad pair not to rotate again. (A move that
+    /// regularizes none of the nodes the search follows is one the single-move passes
+    /// see.)
+    fn moves_fixing(&self, v: u32, skip: [usize; 2], out: &mut Vec<Move>) {
+        let val = self.valence_now[v as usize];
+        if (v as usize) < self.frozen || val == 4 || val == 0 {
+            return;
+        }
+        for &ei in &self.uses[v as usize] {
+            let ei = ei as usize;
+            let e = self.elements[ei];
+            if corner_count(&e) != 4 {
+                continue;
+            }
+            let Some(s) = starting_at(&e, v) else {
+                continue;
+            };
+            let opposite = [(s[1], s[2]), (s[2], s[3])];
+            let edges: &[(u32, u32)] = if val > 4 { &[(s[0], s[1])] } else { &opposite };
+            for &(a, b) in edges {
+                let Some(x) = self.across(ei, a, b) else {
+                    continue;
+                };
+                if corner_count(&self.elements[x]) != 4 || [ei.min(x), ei.max(x)] == skip {
+                    continue;
+                }
+                let Some(options) = rotations(self, a, b, ei, x) else {
+                    continue;
+                };
+                for [n1, n2] in options {
+                    let diag = [n1[0], n1[3]];
+                    if val < 4 && !diag.contains(&v) {
+                        continue;
+                    }
+                    out.push(Move::Rotate {
+                        q: [ei, x],
+                        new: [n1, n2],
+                        ends: [a, b],
+                        diag,
+                        hex: [n1[0], n1[1], n1[2], n1[3], n2[1], n2[2]],
+                    });
+                }
+            }
+            let c = s[2];
+            if val == 3 && c as usize >= self.frozen && self.valence_now[c as usize] == 3 {
+                out.push(Move::Collapse {
+                    q: ei,
+                    keep: v,
+                    gone: c,
+                    sides: [s[1], s[3]],
+                });
+            }
+        }
+    }
+
+    /// The element changes, node moves and touched nodes of `m` on the current topology,
+    /// or None where it cannot be made (the new diagonal is an edge already, or the
+    /// collapse would fold an element holding both merged nodes).
+    fn move_changes(&self, m: &Move, plan: &mut Plan) -> bool {
+        match *m {
+            Move::Rotate {
+                q, new, diag, hex, ..
+            } => {
+                if self.neighbours(diag[0] as usize).contains(&diag[1]) {
+                    return false;
+                }
+                plan.changes.push((q[0], new[0], true));
+                plan.changes.push((q[1], new[1], true));
+                plan.touched.extend_from_slice(&hex);
+            }
+            Move::Collapse {
+                q,
+                keep,
+                gone,
+                sides,
+            } => {
+                if self.uses[keep as usize]
+                    .iter()
+                    .any(|&x| x as usize != q && self.uses[gone as usize].contains(&x))
+                {
+                    return false;
+                }
+                plan.changes.push((q, [NO_NODE; 4], false));
+                for &x in &self.uses[gone as usize] {
+                    if x as usize == q {
+                        continue;
+                    }
+                    let mut el = self.elements[x as usize];
+                    for k in el.iter_mut() {
+                        if *k == gone {
+                            *k = keep;
+                        }
+                    }
+                    plan.changes.push((x as usize, el, true));
+                }
+                let mid = 0.5 * (self.nodes[keep as usize] + self.nodes[gone as usize]);
+                plan.moves.push((keep, mid));
+                plan.touched
+                    .extend_from_slice(&[keep, sides[0], sides[1], gone]);
+            }
+        }
+        true
+    }
+
+    /// Applies rotation `m` to the topology and the screening valences, for the search
+    /// only; returns what [`Topology::untry`] needs to take it back.
+    fn try_rotate(&mut self, m: &Move) -> [(usize, Element); 2] {
+        let Move::Rotate {
+            q, new, ends, diag, ..
+        } = *m
+        else {
+            unreachable!("only rotations are tried ahead");
+        };
+        let old = [(q[0], self.elements[q[0]]), (q[1], self.elements[q[1]])];
+        self.set_element(q[0], new[0], true);
+        self.set_element(q[1], new[1], true);
+        for v in ends {
+            self.valence_now[v as usize] -= 1;
+        }
+        for v in diag {
+            self.valence_now[v as usize] += 1;
+        }
+        old
+    }
+
+    fn untry(&mut self, m: &Move, old: [(usize, Element); 2]) {
+        let Move::Rotate { ends, diag, .. } = *m else {
+            unreachable!("only rotations are tried ahead");
+        };
+        for &(ei, e) in old.iter().rev() {
+            self.set_element(ei, e, true);
+        }
+        for v in ends {
+            self.valence_now[v as usize] += 1;
+        }
+        for v in diag {
+            self.valence_now[v as usize] -= 1;
+        }
+    }
+
+    /// Whether `plan`, its free nodes moved to their neighbours' mean, leaves every
+    /// element around it convex, none below score 0 and at most [`SCREEN_FAILURES`]
+    /// failing elements more: sequences touch more nodes than single moves and most fail
+    /// the checks, which this finds without [`Topology::attempt`]'s max-min search (the
+    /// costly part). Of the sequences the full checks kept on the example faces, 2 in 104
+    /// had an element below score 0 here. Leaves the mesh as it was.
+    fn plausible(&mut self, plan: &Plan) -> bool {
+        let els: Vec<usize> = plan.changes.iter().map(|c| c.0).collect();
+        let undo = self.snapshot(&plan.touched, &els);
+        for &(ei, e, alive) in &plan.changes {
+            self.set_element(ei, e, alive);
+        }
+        for &(v, p) in &plan.moves {
+            self.nodes[v as usize] = p;
+        }
+        let live: Vec<u32> = plan
+            .touched
+            .iter()
+            .copied()
+            .filter(|&v| !self.uses[v as usize].is_empty())
+            .collect();
+        self.laplacian(&live);
+        let region = self.around(&live);
+        let ok = self.valid(&region) && self.worst_score(&region) >= 0.0;
+        let after = if ok { self.failures(&region) } else { 0 };
+        self.restore(undo);
+        ok && after <= self.failures(&self.around(&plan.touched)) + SCREEN_FAILURES
+    }
+
+    /// Depth-first search for move sequences from the nodes `at`: every move but the
+    /// last must leave the irregular count at `gain` (0), the last must lower it. The
+    /// prefix of moves applied so far is in `prefix` (applied to the topology); complete
+    /// sequences go to `found`.
+    fn search(
+        &mut self,
+        at: &[u32],
+        skip: [usize; 2],
+        depth: usize,
+        gain: i32,
+        prefix: &mut Plan,
+        found: &mut Vec<Plan>,
+    ) {
+        let mut cands: Vec<Move> = Vec::new();
+        for &v in at {
+            self.moves_fixing(v, skip, &mut cands);
+        }
+        for m in cands {
+            if found.len() >= 4 * LOOKAHEAD_TRIES {
+                return;
+            }
+            let g = self.move_gain(&m);
+            if gain + g > 0 {
+                if !self.move_in_range(&m) {
+                    continue;
+                }
+                let mut plan = Plan {
+                    gain: gain + g,
+                    changes: prefix.changes.clone(),
+                    moves: prefix.moves.clone(),
+                    touched: prefix.touched.clone(),
+                };
+                if self.move_changes(&m, &mut plan) {
+                    plan.touched.sort_unstable();
+                    plan.touched.dedup();
+                    found.push(plan);
+                }
+            } else if gain + g == 0 && depth > 1 {
+                let Move::Rotate { q, ends, diag, .. } = m else {
+                    continue;
+                };
+                if !self.move_in_range(&m) {
+                    continue;
+                }
+                let (nc, nm, nt) = (
+                    prefix.changes.len(),
+                    prefix.moves.len(),
+                    prefix.touched.len(),
+                );
+                if !self.move_changes(&m, prefix) {
+                    continue;
+                }
+                let old = self.try_rotate(&m);
+                let next = [ends[0], ends[1], diag[0], diag[1]];
+                let pair = [q[0].min(q[1]), q[0].max(q[1])];
+                self.search(&next, pair, depth - 1, gain + g, prefix, found);
+                self.untry(&m, old);
+                prefix.changes.truncate(nc);
+                prefix.moves.truncate(nm);
+                prefix.touched.truncate(nt);
+            }
+        }
+    }
+}
+
+/// A hash of a sequence's element changes (a collision only skips a sequence).
+fn plan_key(plan: &Plan) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    plan.changes.hash(&mut h);
+    h.finish()
+}
+
+/// Look-ahead from the irregular free node `v`: sequences of moves that lower the
+/// irregular count only at their last move, tried the larger gain first (then in the
+/// order found) through [`Topology::plausible`] and [`Topology::attempt`]'s checks, the
+/// strict ones (no criterion fails more, nothing outside the angle limits). Returns
+/// whether one was kept.
+fn try_lookahead(t: &mut Topology, v: u32, tried: &mut HashSet<u64>) -> bool {
+    let mut found: Vec<Plan> = Vec::new();
+    let mut prefix = Plan {
+        gain: 0,
+        changes: Vec::new(),
+        moves: Vec::new(),
+        touched: Vec::new(),
+    };
+    t.search(
+        &[v],
+        [usize::MAX; 2],
+        LOOKAHEAD_DEPTH,
+        0,
+        &mut prefix,
+        &mut found,
+    );
+    found.sort_by_key(|p| std::cmp::Reverse(p.gain));
+    for plan in found.into_iter().take(LOOKAHEAD_TRIES) {
+        // The same sequence is found again from the pair's other node.
+        if !tried.insert(plan_key(&plan)) {
+            continue;
+        }
+        if t.plausible(&plan) && t.attempt(&plan.changes, &plan.moves, &plan.touched, true) {
+            return true;
+        }
+    }
+    false
 }
 
 /// Lowers the count of irregular free nodes (ids from `frozen` on) of the mesh in place
@@ -580,6 +1012,17 @@ pub fn regularize(
         }
         std::mem::swap(&mut t.dirty, &mut t.dirty_next);
         t.dirty_next.iter_mut().for_each(|d| *d = false);
+    }
+    // Look-ahead for what single moves leave (module doc). The search reads the
+    // screening valences as exact. It starts at the valence-3 nodes only: the 3-5 pairs
+    // are found from either end, and starting at both kept 96 -> 104 sequences on the
+    // example faces (eight tries, no screen) for twice the search.
+    t.valence_now = (0..t.nodes.len()).map(|v| t.valence(v) as u32).collect();
+    let mut tried = HashSet::new();
+    for v in frozen..t.nodes.len() {
+        if t.valence_now[v] == 3 && try_lookahead(&mut t, v as u32, &mut tried) {
+            stats.lookaheads += 1;
+        }
     }
     let Topology {
         elements: els,
