@@ -599,6 +599,12 @@ const LOOKAHEAD_TRIES: usize = 3;
 /// 2 there, of those they refused, 1 037 in 1 649.
 const SCREEN_FAILURES: usize = 2;
 
+/// How far below the worst score the full checks ask for a sequence's worst element may
+/// be after the mean-of-neighbours sweeps alone and still be given the max-min search:
+/// of the sequences the full checks kept, 4 in 95 were further below there, of those
+/// they refused, 110 in 342.
+const SCREEN_SCORE: f64 = 0.3;
+
 impl Topology<'_> {
     fn irr_at(&self, v: u32, val: u32) -> i32 {
         (v as usize >= self.frozen && val != 4) as i32
@@ -818,10 +824,23 @@ impl Topology<'_> {
             .collect();
         self.laplacian(&live);
         let region = self.around(&live);
-        let ok = self.valid(&region) && self.worst_score(&region) >= 0.0;
-        let after = if ok { self.failures(&region) } else { 0 };
+        let worst = if self.valid(&region) {
+            self.worst_score(&region)
+        } else {
+            -1.0
+        };
+        let after = if worst >= 0.0 {
+            self.failures(&region)
+        } else {
+            0
+        };
         self.restore(undo);
-        ok && after <= self.failures(&self.around(&plan.touched)) + SCREEN_FAILURES
+        if worst < 0.0 {
+            return false;
+        }
+        let before = self.around(&plan.touched);
+        after <= self.failures(&before) + SCREEN_FAILURES
+            && worst >= self.worst_score(&before).min(KEEP_SCORE) - SCREEN_SCORE
     }
 
     /// Depth-first search for move sequences from the nodes `at`: every move but the
