@@ -53,11 +53,11 @@ fn triangle_pairs_a_few_quads_apart_are_re_split_into_quads() {
     //   abc_0_13_face7       4 of 172, 53 / 50 / 5 / 7 (a path of 5 quads)
     // (their gate splits among them: 2, 1 and 1 quads). voron_bed300_face10, where it
     // paired 8 -> 4, now has the Cartesian core and no triangle to pair (pinned in
-    // tests/mesh_structure.rs).
+    // tests/mesh_structure.rs); e_panel, since the valence look-ahead, no gate split and
+    // no triangle to pair (0 triangles, 25 / 17 / 2 / 1, pinned in tests/irregular.rs).
     let cases = [
         ("caxif_pm2_rotor_face287", 12, [64, 49, 0, 0]),
         ("abc_0_13_face7", 2, [52, 49, 5, 7]),
-        ("e_panel", 0, [31, 18, 4, 2]),
     ];
     for (name, triangles, [any, min_length, max_edge, angle]) in cases {
         let (out, f) = mesh_example(name);
