@@ -1191,6 +1191,72 @@ mod tests {
         assert_eq!(nodes[..frozen], fresh[..frozen]);
     }
 
+    /// Turns the edge (u, w) of `el` to one of its hexagon's other diagonals, as
+    /// [`rotations`] numbers them; false where (u, w) is not between two quads.
+    fn rotate(el: &mut [Element], u: u32, w: u32, option: usize) -> bool {
+        let side = |a: u32, b: u32| {
+            el.iter()
+                .position(|e| starting_at(e, a).is_some_and(|s| s[1] == b))
+        };
+        let (Some(q1), Some(q2)) = (side(u, w), side(w, u)) else {
+            return false;
+        };
+        let [_, _, x1, x2] = starting_at(&el[q1], u).unwrap();
+        let [_, _, y1, y2] = starting_at(&el[q2], w).unwrap();
+        let new = [
+            [[y1, y2, w, x1], [x1, x2, u, y1]],
+            [[y2, w, x1, x2], [x2, u, y1, y2]],
+        ][option];
+        el[q1] = new[0];
+        el[q2] = new[1];
+        true
+    }
+
+    /// Free nodes moved to their neighbours' mean until they settle.
+    fn settle(nodes: &mut [DVec2], el: &[Element], frozen: usize) {
+        let mut nb: Vec<Vec<u32>> = vec![Vec::new(); nodes.len()];
+        for e in el {
+            for k in 0..4 {
+                nb[e[k] as usize].push(e[(k + 1) % 4]);
+                nb[e[(k + 1) % 4] as usize].push(e[k]);
+            }
+        }
+        for l in nb.iter_mut() {
+            l.sort_unstable();
+            l.dedup();
+        }
+        for _ in 0..200 {
+            for v in frozen..nodes.len() {
+                let m = nb[v].iter().map(|&k| nodes[k as usize]).sum::<DVec2>();
+                nodes[v] = m / nb[v].len() as f64;
+            }
+        }
+    }
+
+    #[test]
+    fn a_pair_carried_one_edge_on_meets_the_other_and_both_go() {
+        // Two edges of an 8 x 8 grid turned one after the other, the second carrying one
+        // of the first's 3-5 pairs a row on: four irregular nodes the single-move passes
+        // leave as they are, and a two-move sequence removes.
+        let (mut nodes, mut el, frozen, id) = grid(8);
+        assert!(rotate(&mut el, id[3][3], id[4][3], 0));
+        assert!(rotate(&mut el, id[3][4], id[4][4], 0));
+        settle(&mut nodes, &el, frozen);
+        check(&nodes, &el, frozen);
+        assert_eq!(irregular_count(&nodes, &el, frozen), 4);
+        let loops = nodes[..frozen].to_vec();
+        let st = regularize(&mut nodes, &mut el, frozen, 1.0);
+        assert_eq!(
+            (st.collapses, st.rotations, st.lookaheads),
+            (0, 0, 1),
+            "{st:?}"
+        );
+        drop_unused_nodes(&mut nodes, &mut el, frozen);
+        check(&nodes, &el, frozen);
+        assert_eq!(irregular_count(&nodes, &el, frozen), 0);
+        assert_eq!(nodes[..frozen], loops[..]);
+    }
+
     #[test]
     fn a_regular_grid_is_left_alone() {
         let (mut nodes, mut el, frozen, _) = grid(5);
