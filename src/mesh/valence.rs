@@ -391,10 +391,16 @@ impl Topology<'_> {
             .copied()
             .filter(|&v| !self.uses[v as usize].is_empty())
             .collect();
-        let after_irr = live.iter().filter(|&&v| self.irregular(v as usize)).count();
-        let out_of_range = live
-            .iter()
-            .any(|&v| v as usize >= self.frozen && !(3..=5).contains(&self.valence(v as usize)));
+        // Each live node's valence walked once for both questions.
+        let (mut after_irr, mut out_of_range) = (0, false);
+        for &v in &live {
+            if (v as usize) < self.frozen {
+                continue;
+            }
+            let val = self.valence(v as usize);
+            after_irr += (val != 4) as usize;
+            out_of_range |= !(3..=5).contains(&val);
+        }
         if after_irr >= before_irr || out_of_range {
             self.restore(undo);
             return false;
