@@ -199,8 +199,6 @@ fn mesh_face_in(
     // faces the boxes leave it won on none of the example faces (the 1.5-million-element
     // batch spent about 5 % of its time in it), so the pipeline does without.
     params.row_variants = false;
-    // Not measured on the boolean faces yet.
-    params.pair_patches = false;
     // The residual mesher follows the same flow as the boxes: the face axis, or the cross
     // field sampled where the mesher asks (the axes where the field has no sample).
     let field_angle = |p: DVec2| {

@@ -2,11 +2,12 @@
 //! removed by re-meshing triangle pairs in patches (mesh::patch): the elements round a
 //! short path between two triangles meshed anew, boundary nodes frozen, kept only with
 //! fewer triangles, no failure group worse and the face's condition number no lower.
+//! The patches are off by default (MeshParams::pair_patches): these tests turn them on.
 //! Every mesh goes through the invariant checker (common::example_mesh).
 
 mod common;
 
-use common::example_mesh::mesh_example;
+use common::example_mesh::mesh_example_with;
 
 /// (face, triangles at most, failing any / min_length / max_edge / angle at most, the
 /// condition number at least, touching triangle pairs at most): the figures with the
@@ -23,7 +24,7 @@ const PATCHED: [(&str, usize, [usize; 4], f64, usize); 3] = [
 
 fn check(cases: &[(&str, usize, [usize; 4], f64, usize)]) {
     for &(name, triangles, [any, min_length, max_edge, angle], cond, touching) in cases {
-        let (_, f) = mesh_example(name);
+        let (_, f) = mesh_example_with(name, |p| p.pair_patches = true);
         assert!(
             f.triangles <= triangles,
             "{name}: {} triangles of {}",

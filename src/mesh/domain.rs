@@ -140,8 +140,12 @@ pub struct MeshParams<'a> {
     pub cartesian_core: bool,
     /// After meshing, re-mesh the elements round a short path between two triangles as a
     /// patch with its boundary frozen, kept only where it has fewer triangles and nothing
-    /// worse ([`super::patch`]). Off for the patches themselves and a Cartesian core's
-    /// zones (the face's own pass sees their triangles).
+    /// worse ([`super::patch`]). Off by default: over the example faces it took 82 -> 74
+    /// triangles but brought no face under a target it missed (caxif_pm2_rotor_face301
+    /// 20 -> 12 %, still above 5 %), and it made the small faces 2-5 times slower
+    /// (rotor_face287 6.4 -> 23.8 ms, nx_piattello_face36 0.9 -> 4.0 ms) where it won
+    /// nothing. Never on the patches themselves or a Cartesian core's zones (the face's
+    /// own pass sees their triangles).
     pub pair_patches: bool,
 }
 
@@ -160,7 +164,7 @@ impl<'a> MeshParams<'a> {
             smoothing_sweeps: 8,
             row_variants: true,
             cartesian_core: true,
-            pair_patches: true,
+            pair_patches: false,
         }
     }
 

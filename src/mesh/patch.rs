@@ -16,8 +16,9 @@
 //! of 25, its condition number 0.123 -> 0.236), for 102 patch meshings and 20 % more of
 //! the mesher's instructions (callgrind on examples/mesh_faces: 1 970.6 M -> 2 362.5 M).
 //! The mesher runs it after the variants ([`super::variants`]), on the face itself and not
-//! on a Cartesian core's zones; the pipeline turns it off
-//! ([`super::MeshParams::pair_patches`]) until it is measured on boolean faces.
+//! on a Cartesian core's zones, only when asked ([`super::MeshParams::pair_patches`], off
+//! by default for its cost on the small faces it does not help; not measured on the
+//! pipeline's boolean faces).
 
 use super::forced::{min_length_failures, short_loop_segments};
 use super::quad_dominant::MeshOutcome;

@@ -10,6 +10,11 @@ use boximprint::mesh::{mesh_domain, Direction, Domain, MeshOutcome, MeshParams};
 /// The mesher's outcome on the example face `name` and its figures, alignment measured
 /// against the face's axis.
 pub fn mesh_example(name: &str) -> (MeshOutcome, Figures) {
+    mesh_example_with(name, |_| {})
+}
+
+/// [`mesh_example`] with the bench's parameters changed by `adjust` first.
+pub fn mesh_example_with(name: &str, adjust: impl Fn(&mut MeshParams)) -> (MeshOutcome, Figures) {
     let path = example_faces()
         .into_iter()
         .find(|p| p.file_stem().is_some_and(|s| s == name))
@@ -20,6 +25,7 @@ pub fn mesh_example(name: &str) -> (MeshOutcome, Figures) {
     if face.crash_direction.is_some() {
         params.direction = Direction::Axis(axis);
     }
+    adjust(&mut params);
     let out = mesh_domain(&Domain::from_face(&face), &params).unwrap();
     check_mesh(&face, &out.mesh).unwrap_or_else(|d| panic!("{name}: {d}"));
     let f = figures(&out.mesh, &|_| axis);
