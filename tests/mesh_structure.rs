@@ -36,8 +36,10 @@ fn a_flange_is_square_and_regular() {
 #[test]
 fn the_panels_gain_right_angles_and_lose_irregular_nodes() {
     // M_ang and irregular % at 40e0cd3: b_lbracket 0.477 / 22.2 %, plate_face1
-    // 0.765 / 9.6 %, e_panel 0.725 / 7.4 %; measured now 0.608 / 16.5 %, 0.804 / 7.5 %,
-    // 0.778 / 6.4 %. The bounds sit between.
+    // 0.765 / 9.6 %, e_panel 0.725 / 7.4 %; measured after the single-move valence cleanup
+    // 0.608 / 16.5 %, 0.804 / 7.5 %, 0.778 / 6.4 %. The bounds sit between; the
+    // look-ahead's lower irregular shares (12.4, 6.1, 5.4 %) are pinned in
+    // tests/irregular.rs.
     for (name, m_ang_min, irregular_max) in [
         ("b_lbracket", 0.58, 17.0),
         ("caxif_as1_plate_face1", 0.79, 8.0),
