@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::example_mesh::mesh_example;
+use common::example_mesh::{assert_at_most, mesh_example};
 
 #[test]
 fn abc_face15_keeps_the_row_round_its_arcs() {
@@ -59,25 +59,9 @@ fn triangle_pairs_a_few_quads_apart_are_re_split_into_quads() {
         ("caxif_pm2_rotor_face287", 12, [64, 49, 0, 0]),
         ("abc_0_13_face7", 2, [52, 49, 5, 7]),
     ];
-    for (name, triangles, [any, min_length, max_edge, angle]) in cases {
+    for (name, triangles, failing) in cases {
         let (out, f) = mesh_example(name);
-        assert!(
-            f.triangles <= triangles,
-            "{name}: {} triangles of {}",
-            f.triangles,
-            f.elements
-        );
-        assert!(
-            f.fail_any <= any
-                && f.fail_min_length <= min_length
-                && f.fail_max_edge <= max_edge
-                && f.fail_angle <= angle,
-            "{name}: failing {} / {} / {} / {}",
-            f.fail_any,
-            f.fail_min_length,
-            f.fail_max_edge,
-            f.fail_angle
-        );
+        assert_at_most(name, &f, triangles, failing);
         assert_eq!(f.touching_triangles, 0, "{name}");
         assert!(out.stats.requadded_pairs > 0, "{name}: {:?}", out.stats);
     }

@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::example_mesh::mesh_example_with;
+use common::example_mesh::{assert_at_most, mesh_example_with};
 
 /// (face, triangles at most, failing any / min_length / max_edge / angle at most, the
 /// condition number at least, touching triangle pairs at most): the figures with the
@@ -23,25 +23,9 @@ const PATCHED: [(&str, usize, [usize; 4], f64, usize); 3] = [
 ];
 
 fn check(cases: &[(&str, usize, [usize; 4], f64, usize)]) {
-    for &(name, triangles, [any, min_length, max_edge, angle], cond, touching) in cases {
+    for &(name, triangles, failing, cond, touching) in cases {
         let (_, f) = mesh_example_with(name, |p| p.pair_patches = true);
-        assert!(
-            f.triangles <= triangles,
-            "{name}: {} triangles of {}",
-            f.triangles,
-            f.elements
-        );
-        assert!(
-            f.fail_any <= any
-                && f.fail_min_length <= min_length
-                && f.fail_max_edge <= max_edge
-                && f.fail_angle <= angle,
-            "{name}: failing {} / {} / {} / {}",
-            f.fail_any,
-            f.fail_min_length,
-            f.fail_max_edge,
-            f.fail_angle
-        );
+        assert_at_most(name, &f, triangles, failing);
         assert!(
             f.condition_number >= cond,
             "{name}: condition number {}",

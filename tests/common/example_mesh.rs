@@ -31,3 +31,27 @@ pub fn mesh_example_with(name: &str, adjust: impl Fn(&mut MeshParams)) -> (MeshO
     let f = figures(&out.mesh, &|_| axis);
     (out, f)
 }
+
+/// Asserts that the figures `f` of the example face `name` have at most `triangles`
+/// triangles and at most the failing elements given as (any criterion, min_length,
+/// max_edge, angle).
+pub fn assert_at_most(name: &str, f: &Figures, triangles: usize, failing: [usize; 4]) {
+    let [any, min_length, max_edge, angle] = failing;
+    assert!(
+        f.triangles <= triangles,
+        "{name}: {} triangles of {}",
+        f.triangles,
+        f.elements
+    );
+    assert!(
+        f.fail_any <= any
+            && f.fail_min_length <= min_length
+            && f.fail_max_edge <= max_edge
+            && f.fail_angle <= angle,
+        "{name}: failing {} / {} / {} / {}",
+        f.fail_any,
+        f.fail_min_length,
+        f.fail_max_edge,
+        f.fail_angle
+    );
+}
