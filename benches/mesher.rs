@@ -17,7 +17,7 @@ mod mesh_figures;
 use boximprint::field::face_direction;
 use boximprint::io::svg::{colour, Style, SvgCanvas};
 use boximprint::mesh::check::check_mesh;
-use boximprint::mesh::{mesh_domain, Direction, Domain, Mesh, MeshOutcome, MeshParams};
+use boximprint::mesh::{mesh_domain, Domain, Mesh, MeshOutcome, MeshParams};
 use boximprint::quality::{element_failures, Thresholds};
 use boximprint::Options;
 use glam::DVec2;
@@ -192,12 +192,7 @@ fn main() {
         let face = face_json::read_face(&path).expect("bad face file");
         let domain = Domain::from_face(&face);
         let axis = direction_of(&face);
-        let mut params = MeshParams::new(face.element_size);
-        params.direction = if face.crash_direction.is_some() {
-            Direction::Axis(axis)
-        } else {
-            Direction::Uv
-        };
+        let params = face_json::bench_params(&face);
         let (out, t) = timed(&domain, &params);
         if let Err(d) = check_mesh(&face, &out.mesh) {
             println!("{:<30} INVALID MESH: {d}", face.name);

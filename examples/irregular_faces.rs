@@ -14,7 +14,7 @@ mod mesh_figures;
 
 use boximprint::io::svg::{colour, Style, SvgCanvas};
 use boximprint::mesh::check::check_mesh;
-use boximprint::mesh::{corners, mesh_domain, Direction, Domain, Mesh, MeshParams};
+use boximprint::mesh::{corners, mesh_domain, Domain, Mesh};
 use boximprint::quality::{element_failures, Thresholds};
 use glam::DVec2;
 use std::path::Path;
@@ -77,11 +77,7 @@ fn main() {
             continue;
         }
         let face = face_json::read_face(&path).expect("bad face file");
-        let mut params = MeshParams::new(face.element_size);
-        params.direction = match face.crash_direction {
-            Some(d) => Direction::Axis(d.y.atan2(d.x)),
-            None => Direction::Uv,
-        };
+        let params = face_json::bench_params(&face);
         let domain = Domain::from_face(&face);
         let out = mesh_domain(&domain, &params).expect("mesher failed");
         let mesh = &out.mesh;

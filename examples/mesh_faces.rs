@@ -15,7 +15,7 @@ mod face_json;
 mod mesh_figures;
 
 use boximprint::mesh::check::check_mesh;
-use boximprint::mesh::{mesh_domain, Direction, Domain, Mesh, MeshParams};
+use boximprint::mesh::{mesh_domain, Domain, Mesh, MeshParams};
 use std::hash::{Hash, Hasher};
 
 /// A hash of every node coordinate bit and every element.
@@ -49,11 +49,7 @@ fn main() {
             continue;
         }
         let face = face_json::read_face(&path).expect("bad face file");
-        let mut params = MeshParams::new(face.element_size);
-        params.direction = match face.crash_direction {
-            Some(d) => Direction::Axis(d.y.atan2(d.x)),
-            None => Direction::Uv,
-        };
+        let params = face_json::bench_params(&face);
         let domain = Domain::from_face(&face);
         let out = mesh_one(&domain, &params);
         // The fastest of `repeat` further runs: on a shared machine the least disturbed.

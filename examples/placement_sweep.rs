@@ -15,7 +15,7 @@ mod face_json;
 mod mesh_figures;
 
 use boximprint::mesh::check::check_mesh;
-use boximprint::mesh::{mesh_domain, Direction, Domain, MeshParams};
+use boximprint::mesh::{mesh_domain, Domain};
 
 fn main() {
     let wanted: Vec<String> = std::env::args().skip(1).collect();
@@ -26,11 +26,7 @@ fn main() {
         }
         let face = face_json::read_face(&path).expect("bad face file");
         let domain = Domain::from_face(&face);
-        let mut base = MeshParams::new(face.element_size);
-        base.direction = match face.crash_direction {
-            Some(d) => Direction::Axis(d.y.atan2(d.x)),
-            None => Direction::Uv,
-        };
+        let base = face_json::bench_params(&face);
         let first = mesh_domain(&domain, &base).expect("mesher failed");
         let f0 = mesh_figures::figures(&first.mesh, &|_| 0.0);
         println!(

@@ -2,10 +2,10 @@
 //! crash direction (where the face has one) as the axis, the mesh through the shared
 //! checker.
 
-use super::face_json::{example_faces, read_face};
+use super::face_json::{bench_params, example_faces, read_face};
 use super::mesh_figures::{figures, Figures};
 use boximprint::mesh::check::check_mesh;
-use boximprint::mesh::{mesh_domain, Direction, Domain, MeshOutcome, MeshParams};
+use boximprint::mesh::{mesh_domain, Domain, MeshOutcome, MeshParams};
 
 /// The mesher's outcome on the example face `name` and its figures, alignment measured
 /// against the face's axis.
@@ -20,11 +20,8 @@ pub fn mesh_example_with(name: &str, adjust: impl Fn(&mut MeshParams)) -> (MeshO
         .find(|p| p.file_stem().is_some_and(|s| s == name))
         .unwrap_or_else(|| panic!("no example face {name}"));
     let face = read_face(&path).unwrap();
-    let mut params = MeshParams::new(face.element_size);
+    let mut params = bench_params(&face);
     let axis = face.crash_direction.map_or(0.0, |d| d.y.atan2(d.x));
-    if face.crash_direction.is_some() {
-        params.direction = Direction::Axis(axis);
-    }
     adjust(&mut params);
     let out = mesh_domain(&Domain::from_face(&face), &params).unwrap();
     check_mesh(&face, &out.mesh).unwrap_or_else(|d| panic!("{name}: {d}"));

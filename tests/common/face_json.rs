@@ -2,6 +2,7 @@
 //! face reader.
 
 use boximprint::face::Face;
+use boximprint::mesh::{Direction, MeshParams};
 use std::path::{Path, PathBuf};
 
 /// Reads a face file, the error as a message.
@@ -14,4 +15,14 @@ pub fn example_faces() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/faces");
     boximprint::io::face_json::face_files(&[dir.join("synthetic"), dir.join("cad")])
         .expect("tests/data/faces")
+}
+
+/// The mesher's parameters for an example face as the benchmark meshes it: the face's
+/// element size, and its crash direction as the axis where it has one (else u).
+pub fn bench_params(face: &Face) -> MeshParams<'static> {
+    let mut params = MeshParams::new(face.element_size);
+    if let Some(d) = face.crash_direction {
+        params.direction = Direction::Axis(d.y.atan2(d.x));
+    }
+    params
 }
