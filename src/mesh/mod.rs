@@ -15,6 +15,8 @@ pub mod recombine;
 pub mod requad;
 pub mod shape;
 pub mod smooth;
+#[cfg(test)]
+pub(crate) mod test_loops;
 pub mod transfinite;
 pub mod triangulate;
 pub mod valence;

@@ -309,24 +309,7 @@ mod tests {
     use super::*;
     use crate::mesh::check::check_mesh;
     use crate::mesh::mesh_domain;
-
-    fn rect(w: f64, h: f64, step: f64) -> Vec<glam::DVec2> {
-        let (nx, ny) = ((w / step).round() as usize, (h / step).round() as usize);
-        let mut v = Vec::new();
-        for i in 0..nx {
-            v.push(glam::DVec2::new(i as f64 * w / nx as f64, 0.0));
-        }
-        for i in 0..ny {
-            v.push(glam::DVec2::new(w, i as f64 * h / ny as f64));
-        }
-        for i in 0..nx {
-            v.push(glam::DVec2::new(w - i as f64 * w / nx as f64, h));
-        }
-        for i in 0..ny {
-            v.push(glam::DVec2::new(0.0, h - i as f64 * h / ny as f64));
-        }
-        v
-    }
+    use crate::mesh::test_loops::rect;
 
     #[test]
     fn a_split_quad_is_meshed_again_without_triangles() {

@@ -325,34 +325,8 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
 mod tests {
     use super::*;
     use crate::mesh::check::check_mesh;
+    use crate::mesh::test_loops::{circle, rect};
     use glam::DVec2;
-
-    fn rect(w: f64, h: f64, step: f64) -> Vec<DVec2> {
-        let (nx, ny) = ((w / step).round() as usize, (h / step).round() as usize);
-        let mut v = Vec::new();
-        for i in 0..nx {
-            v.push(DVec2::new(i as f64 * w / nx as f64, 0.0));
-        }
-        for i in 0..ny {
-            v.push(DVec2::new(w, i as f64 * h / ny as f64));
-        }
-        for i in 0..nx {
-            v.push(DVec2::new(w - i as f64 * w / nx as f64, h));
-        }
-        for i in 0..ny {
-            v.push(DVec2::new(0.0, h - i as f64 * h / ny as f64));
-        }
-        v
-    }
-
-    fn circle(c: DVec2, r: f64, n: usize) -> Vec<DVec2> {
-        (0..n)
-            .map(|i| {
-                let a = std::f64::consts::TAU * i as f64 / n as f64;
-                c + r * DVec2::new(a.cos(), a.sin())
-            })
-            .collect()
-    }
 
     #[test]
     fn plate_with_holes_is_valid_and_quad_dominant() {
