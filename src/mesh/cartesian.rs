@@ -497,15 +497,7 @@ pub fn mesh_with_core(
     stats.loop_nodes = frozen;
     stats.interior_points = nodes.len() - frozen;
     times.total_s = t_start.elapsed().as_secs_f64();
-    let mesh = Mesh {
-        name: domain.name.clone(),
-        element_size: eg,
-        nodes,
-        xyz: None,
-        elements,
-        element_zone: Vec::new(),
-        outer_nodes: (0..domain.outer.len() as u32).collect(),
-    };
+    let mesh = domain.mesh(eg, nodes, elements);
     Ok(Some(MeshOutcome { mesh, stats, times }))
 }
 

@@ -1,6 +1,7 @@
 //! What the quad-dominant mesher is handed: the boolean face as plain loops, all frozen,
 //! and the parameters that steer it.
 
+use super::{Element, Mesh};
 use crate::error::{Error, Result};
 use crate::face::Face;
 use crate::geom::circle::DEFAULT_CIRCLE_TOLERANCE;
@@ -20,6 +21,20 @@ pub struct Domain {
 }
 
 impl Domain {
+    /// The mesh of this domain from its nodes (the loop points first, in order) and
+    /// elements: no surface map, no zones, the outer loop's nodes the first ones.
+    pub fn mesh(&self, element_size: f64, nodes: Vec<DVec2>, elements: Vec<Element>) -> Mesh {
+        Mesh {
+            name: self.name.clone(),
+            element_size,
+            nodes,
+            xyz: None,
+            elements,
+            element_zone: Vec::new(),
+            outer_nodes: (0..self.outer.len() as u32).collect(),
+        }
+    }
+
     /// The face's outer loop and all its holes as frozen loops (no washer handling).
     pub fn from_face(face: &Face) -> Domain {
         Domain {

@@ -22,7 +22,7 @@
 
 use super::forced::{min_length_failures, short_loop_segments};
 use super::quad_dominant::MeshOutcome;
-use super::requad::{failures_of, local_mesh, no_worse, union_boundary};
+use super::requad::{failures_of, local_mesh, no_worse, path_back, union_boundary};
 use super::{corners, Domain, Element, Mesh, MeshParams, NO_NODE};
 use crate::quality::report::evaluate;
 use crate::quality::Thresholds;
@@ -94,14 +94,7 @@ fn path_to_triangle(t: u32, elements: &[Element], edges: &Edges) -> Option<Vec<u
                 continue;
             }
             if is_triangle(&elements[y as usize]) {
-                let mut path = vec![y];
-                let mut i = head;
-                while i != usize::MAX {
-                    path.push(seen[i].0);
-                    i = seen[i].1;
-                }
-                path.reverse();
-                return Some(path);
+                return Some(path_back(y, head, |i| seen[i]));
             }
             if depth[head] + 2 <= MAX_PATH {
                 seen.push((y, head));

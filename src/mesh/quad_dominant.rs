@@ -309,15 +309,7 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
     times.smoothing_s = t.elapsed().as_secs_f64() + presmooth_s;
 
     times.total_s = t_start.elapsed().as_secs_f64();
-    let mesh = Mesh {
-        name: domain.name.clone(),
-        element_size: eg,
-        nodes,
-        xyz: None,
-        elements,
-        element_zone: Vec::new(),
-        outer_nodes: (0..domain.outer.len() as u32).collect(),
-    };
+    let mesh = domain.mesh(eg, nodes, elements);
     Ok(MeshOutcome { mesh, stats, times })
 }
 

@@ -402,6 +402,21 @@ fn is_triangle(e: &Element) -> bool {
 /// another live triangle, nearest first (breadth-first in element edge order, so
 /// deterministic); each is [t, quads..., goal] with at least one quad (adjacent triangles
 /// merge into a quad or not at all, which is cleanup's business).
+/// The path of a breadth-first search from its start to `goal`, reached from entry
+/// `head`: the entries' elements back along `entry`'s links (element, entry it was
+/// reached from; `usize::MAX` at the start), start first.
+pub(crate) fn path_back(goal: u32, head: usize, entry: impl Fn(usize) -> (u32, usize)) -> Vec<u32> {
+    let mut path = vec![goal];
+    let mut i = head;
+    while i != usize::MAX {
+        let (x, from) = entry(i);
+        path.push(x);
+        i = from;
+    }
+    path.reverse();
+    path
+}
+
 fn paths_from(
     t: u32,
     elements: &[Element],
@@ -428,14 +443,7 @@ fn paths_from(
             // entered once.
             if is_triangle(&elements[y as usize]) {
                 if depth >= 1 {
-                    let mut path = vec![y];
-                    let mut i = head;
-                    while i != usize::MAX {
-                        path.push(seen[i].0);
-                        i = seen[i].1;
-                    }
-                    path.reverse();
-                    paths.push(path);
+                    paths.push(path_back(y, head, |i| (seen[i].0, seen[i].1)));
                     if paths.len() == MAX_PATHS {
                         return paths;
                     }
