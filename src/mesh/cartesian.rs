@@ -325,7 +325,7 @@ pub fn mesh_with_core(
     let eg = params.element_size;
     let loops: Vec<&[DVec2]> = domain.loops().collect();
     let clearance = (OUTER_CLEARANCE * eg, HOLE_CLEARANCE * eg);
-    let Some(cells) = core_cells(&loops, eg, theta, clearance, MIN_CORE_SHARE) else {
+    let Some(cells) = core_cells(&loops, eg, theta, clearance, params.core_min_share) else {
         return Ok(None);
     };
     let Some(boundary) = boundary_loops(&cells) else {

@@ -153,6 +153,9 @@ pub struct MeshParams<'a> {
     /// block of quads and only the rest with the mesher, on faces the core covers for the
     /// most part ([`super::cartesian`]).
     pub cartesian_core: bool,
+    /// The least share of the face's area the core must cover to be used
+    /// ([`super::cartesian::MIN_CORE_SHARE`] by default).
+    pub core_min_share: f64,
     /// After meshing, re-mesh the elements round a short path between two triangles as a
     /// patch with its boundary frozen, kept only where it has fewer triangles and nothing
     /// worse ([`super::patch`]). Off by default: over the example faces it took 82 -> 74
@@ -179,6 +182,7 @@ impl<'a> MeshParams<'a> {
             smoothing_sweeps: 8,
             row_variants: true,
             cartesian_core: true,
+            core_min_share: super::cartesian::MIN_CORE_SHARE,
             pair_patches: false,
         }
     }

@@ -1,0 +1,46 @@
+//! The Cartesian core (mesh::cartesian) below its default share, asked for through
+//! `MeshParams::core_min_share`: on the four open faces the core covers 59-71 % of, it
+//! takes the condition number (eq. 18) past issue 6's 0.95, and each loses elsewhere,
+//! which is why the default share stays at 0.8. The bounds are the figures measured at
+//! the commit that added this file (examples/core_faces -- --share 0.5), the losses
+//! pinned so a mend shows as a tightened bound.
+
+mod common;
+
+use common::example_mesh::{assert_at_most, mesh_example, mesh_example_with};
+
+#[test]
+fn below_the_share_the_core_gains_condition_and_loses_elsewhere() {
+    // (face, condition without, with at least, triangles with, failing any / min_length /
+    // max_edge / angle with). Without the core: e_panel 0.926 with 0 triangles and 25 / 17 /
+    // 2 / 1 failing; caxif_as1_plate_face1 0.940, 2, 0 failing; sw_sheet_assy_face1589
+    // 0.895, 4, 4 / 4 / 2 / 0; sw_sheet_assy_face1628 0.929, 0, 3 / 3 / 0 / 0. With it the
+    // strips and the holes of the core (small holes closed in by frozen core nodes) cost
+    // triangles and failures: e_panel taper 8 -> 38, max_edge 2 -> 11; plate_face1
+    // max_edge 0 -> 9; face1628 triangles 0 -> 4.
+    for (name, without_max, with_min, triangles, failing) in [
+        ("e_panel", 0.93, 0.95, 18, [54, 26, 11, 19]),
+        ("caxif_as1_plate_face1", 0.945, 0.95, 0, [10, 0, 9, 0]),
+        ("sw_sheet_assy_face1589", 0.9, 0.965, 4, [5, 4, 2, 0]),
+        ("sw_sheet_assy_face1628", 0.935, 0.96, 4, [2, 1, 2, 0]),
+    ] {
+        let (plain, f0) = mesh_example(name);
+        assert_eq!(
+            plain.stats.core_quads, 0,
+            "{name}: a core at the default share"
+        );
+        assert!(
+            f0.condition_number < without_max,
+            "{name}: condition without the core {:.3}",
+            f0.condition_number
+        );
+        let (out, f) = mesh_example_with(name, |p| p.core_min_share = 0.55);
+        assert!(out.stats.core_quads > 300, "{name}: {:?}", out.stats);
+        assert!(
+            f.condition_number > with_min,
+            "{name}: condition with the core {:.3}",
+            f.condition_number
+        );
+        assert_at_most(name, &f, triangles, failing);
+    }
+}
