@@ -44,7 +44,6 @@ use super::placement::lattice_points;
 use super::quad_dominant::{MeshOutcome, MeshStats, PhaseTimes};
 use super::{Element, Mesh};
 use crate::error::Result;
-const CRITERION_COUNT: usize = crate::quality::CRITERION_NAMES.len();
 use crate::geom::polygon::{contains, signed_area, Containment};
 use glam::DVec2;
 use std::time::Instant;
@@ -119,14 +118,14 @@ impl CoreCells {
 }
 
 /// The core cells of the domain bounded by `loops` (outer first), lattice spacing `h` at
-/// angle `theta`, corners at least `clearance.0` from every loop segment and `clearance.1[k]`
-/// from inner loop k's; `None` when there is no core of at least [`MIN_CORE_CELLS`]
+/// angle `theta`, corners at least `clearance.0` from every loop segment and `clearance.1`
+/// from every inner loop's; `None` when there is no core of at least [`MIN_CORE_CELLS`]
 /// cells covering at least `min_share` of the face's area.
 pub fn core_cells(
     loops: &[&[DVec2]],
     h: f64,
     theta: f64,
-    clearance: (f64, &[f64]),
+    clearance: (f64, f64),
     min_share: f64,
 ) -> Option<CoreCells> {
     let anchor = *loops.first()?.first()?;
@@ -141,27 +140,16 @@ pub fn core_cells(
         return None;
     }
     let mut far = lattice_points(loops, h, theta, clearance.0, (&[], 0.0));
-    // One index per distinct hole clearance, in order of first use.
-    let mut classes: Vec<(f64, Vec<(DVec2, DVec2)>)> = Vec::new();
-    for (k, l) in loops.iter().enumerate().skip(1) {
-        let c = clearance.1[k - 1];
-        if c <= clearance.0 {
-            continue;
-        }
-        let slot = match classes.iter().position(|(v, _)| *v == c) {
-            Some(s) => s,
-            None => {
-                classes.push((c, Vec::new()));
-                classes.len() - 1
+    let hole_clear = clearance.1;
+    if hole_clear > clearance.0 && loops.len() > 1 {
+        let mut segs = Vec::new();
+        for l in &loops[1..] {
+            for i in 0..l.len() {
+                segs.push((l[i], l[(i + 1) % l.len()]));
             }
-        };
-        for i in 0..l.len() {
-            classes[slot].1.push((l[i], l[(i + 1) % l.len()]));
         }
-    }
-    for (c, segs) in classes {
-        let idx = super::placement::SegmentIndex::new(segs, c);
-        far.retain(|&p| !idx.any_within(p, c));
+        let idx = super::placement::SegmentIndex::new(segs, hole_clear);
+        far.retain(|&p| !idx.any_within(p, hole_clear));
     }
     // A core has no more cells than far nodes: too few and the share cannot be met.
     let area = signed_area(loops[0]) - loops[1..].iter().map(|l| signed_area(l).abs()).sum::<f64>();
@@ -316,30 +304,36 @@ fn boundary_loops(c: &CoreCells) -> Option<Vec<Vec<usize>>> {
 }
 
 /// One zone of the face outside the core, and the global node of each of its loop nodes
-/// (outer loop, then inner loops, in order), and which of the face's holes it holds.
+/// (outer loop, then inner loops, in order).
 struct Zone {
     domain: Domain,
     ids: Vec<u32>,
-    holes: Vec<usize>,
 }
 
-/// A core and the zones round it, not yet meshed: the global nodes so far (the domain's
-/// loop nodes, then the core's) and the core's quads.
-struct Layout {
-    nodes: Vec<DVec2>,
-    elements: Vec<Element>,
-    zones: Vec<Zone>,
-}
-
-/// The core of `domain` whose corners keep `hole_clear[k]` from hole k (and the outer
-/// clearance from every loop), and its zones; `None` without a core worth having.
-fn layout(domain: &Domain, params: &MeshParams, theta: f64, hole_clear: &[f64]) -> Option<Layout> {
+/// Meshes `domain` with a Cartesian core at angle `theta` (the module doc): the core's
+/// quads, and every zone around it meshed by `mesh_zone` (the mesher itself, called with
+/// the core turned off), stitched. `Ok(None)` when the face has no core worth having or a
+/// zone could not be meshed (the caller then meshes the face without a core); the outcome
+/// otherwise, its mesh with the domain's loop nodes first, exactly as given.
+pub fn mesh_with_core(
+    domain: &Domain,
+    params: &MeshParams,
+    theta: f64,
+    mesh_zone: fn(&Domain, &MeshParams) -> Result<MeshOutcome>,
+) -> Result<Option<MeshOutcome>> {
+    let t_start = Instant::now();
     let eg = params.element_size;
     let loops: Vec<&[DVec2]> = domain.loops().collect();
-    let clearance = (OUTER_CLEARANCE * eg, hole_clear);
-    let cells = core_cells(&loops, eg, theta, clearance, params.core_min_share)?;
-    let boundary = boundary_loops(&cells)?;
+    let clearance = (OUTER_CLEARANCE * eg, HOLE_CLEARANCE * eg);
+    let Some(cells) = core_cells(&loops, eg, theta, clearance, params.core_min_share) else {
+        return Ok(None);
+    };
+    let Some(boundary) = boundary_loops(&cells) else {
+        return Ok(None);
+    };
 
+    // Global nodes: the domain's loop nodes, then the core's, then each zone's interior.
+    let frozen = domain.loop_point_count();
     let mut nodes: Vec<DVec2> = loops.iter().flat_map(|l| l.iter().copied()).collect();
     let mut core_id = vec![u32::MAX; (cells.nx + 1) * (cells.ny + 1)];
     let mut elements: Vec<Element> = Vec::with_capacity(cells.count());
@@ -368,6 +362,7 @@ fn layout(domain: &Domain, params: &MeshParams, theta: f64, hole_clear: &[f64]) 
             }
         }
     }
+    let core_quads = elements.len();
 
     // Core loops as positions and global ids; holes of the core become zones of their own.
     struct Pocket {
@@ -376,14 +371,14 @@ fn layout(domain: &Domain, params: &MeshParams, theta: f64, hole_clear: &[f64]) 
         area: f64,
     }
     let mut pockets: Vec<Pocket> = Vec::new();
-    // Loops to place in a zone: (positions, global ids, face hole index).
-    let mut placed: Vec<(Vec<DVec2>, Vec<u32>, Option<usize>)> = Vec::new();
+    // Loops to place in a zone: (positions, global ids).
+    let mut placed: Vec<(Vec<DVec2>, Vec<u32>)> = Vec::new();
     for l in &boundary {
         let pts: Vec<DVec2> = l.iter().map(|&v| nodes[core_id[v] as usize]).collect();
         let ids: Vec<u32> = l.iter().map(|&v| core_id[v]).collect();
         let area = signed_area(&pts);
         if area > 0.0 {
-            placed.push((pts, ids, None));
+            placed.push((pts, ids));
         } else {
             pockets.push(Pocket {
                 outer: pts.into_iter().rev().collect(),
@@ -393,16 +388,16 @@ fn layout(domain: &Domain, params: &MeshParams, theta: f64, hole_clear: &[f64]) 
         }
     }
     let mut offset = domain.outer.len() as u32;
-    let mut holes: Vec<(Vec<DVec2>, Vec<u32>, Option<usize>)> = Vec::new();
-    for (k, h) in domain.inner.iter().enumerate() {
+    let mut holes: Vec<(Vec<DVec2>, Vec<u32>)> = Vec::new();
+    for h in &domain.inner {
         let ids = (offset..offset + h.len() as u32).collect();
         offset += h.len() as u32;
-        holes.push((h.clone(), ids, Some(k)));
+        holes.push((h.clone(), ids));
     }
     holes.extend(placed);
     // Each loop goes to the smallest core hole that contains it, else to the main zone.
     let mut zone_of = Vec::with_capacity(holes.len());
-    for (pts, ..) in &holes {
+    for (pts, _) in &holes {
         let p = pts[0];
         let mut best: Option<usize> = None;
         for (k, pk) in pockets.iter().enumerate() {
@@ -422,245 +417,48 @@ fn layout(domain: &Domain, params: &MeshParams, theta: f64, hole_clear: &[f64]) 
             inner: Vec::new(),
         },
         ids: (0..domain.outer.len() as u32).collect(),
-        holes: Vec::new(),
     };
-    let mut pocket_zones: Vec<Zone> = pockets
-        .iter()
-        .enumerate()
-        .map(|(k, pk)| Zone {
+    for ((pts, ids), z) in holes.iter().zip(&zone_of) {
+        if z.is_none() {
+            main.domain.inner.push(pts.clone());
+            main.ids.extend_from_slice(ids);
+        }
+    }
+    zones.push(main);
+    for (k, pk) in pockets.iter().enumerate() {
+        let mut z = Zone {
             domain: Domain {
                 name: format!("{} core hole {k}", domain.name),
                 outer: pk.outer.clone(),
                 inner: Vec::new(),
             },
             ids: pk.ids.clone(),
-            holes: Vec::new(),
-        })
-        .collect();
-    for ((pts, ids, hole), z) in holes.iter().zip(&zone_of) {
-        let zone = match z {
-            None => &mut main,
-            Some(k) => &mut pocket_zones[*k],
         };
-        zone.domain.inner.push(pts.clone());
-        zone.ids.extend_from_slice(ids);
-        zone.holes.extend(*hole);
-    }
-    zones.push(main);
-    zones.extend(pocket_zones);
-    Some(Layout {
-        nodes,
-        elements,
-        zones,
-    })
-}
-
-/// How far, in Eg, the core is pulled back from a hole whose zone still has triangles or
-/// failing elements, one step a round; and the most rounds.
-const HOLE_CLEARANCE_STEP: f64 = 0.5;
-const CLEARANCE_ROUNDS: usize = 2;
-
-/// Triangles, then the elements failing each criterion, then those failing any.
-type Score = [usize; CRITERION_COUNT + 2];
-
-/// `a` is no worse than `b` in any count and better in one.
-fn better(a: &Score, b: &Score) -> bool {
-    a.iter().zip(b).all(|(x, y)| x <= y) && a != b
-}
-
-/// A meshed zone: its loops (the key a later layout's same zone is found by), its mesh,
-/// and its [`Score`].
-struct Meshed {
-    domain: Domain,
-    out: MeshOutcome,
-    score: Score,
-    /// Centroids of the triangles and failing elements.
-    bad: Vec<DVec2>,
-}
-
-/// The lower-left and upper-right corners of the box round `pts`.
-fn bounds(pts: &[DVec2]) -> (DVec2, DVec2) {
-    pts.iter().fold(
-        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-        |(lo, hi), &p| (lo.min(p), hi.max(p)),
-    )
-}
-
-/// Meshes every zone of `l`, taking the mesh of a zone with the same loops from `done`
-/// (the mesher is deterministic, so it is the same mesh); the index in `done` of each
-/// zone's mesh, `None` if a zone could not be meshed.
-fn mesh_zones(
-    l: &Layout,
-    params: &MeshParams,
-    mesh_zone: fn(&Domain, &MeshParams) -> Result<MeshOutcome>,
-    done: &mut Vec<Meshed>,
-) -> Option<Vec<usize>> {
-    let th = crate::quality::Thresholds::default();
-    let mut found = Vec::with_capacity(l.zones.len());
-    for z in &l.zones {
-        if let Some(k) = done.iter().position(|m| m.domain == z.domain) {
-            found.push(k);
-            continue;
-        }
-        let out = mesh_zone_best(&z.domain, params, mesh_zone)?;
-        let masks = crate::quality::element_failures(&out.mesh, &th);
-        let mut score: Score = [0; CRITERION_COUNT + 2];
-        score[0] = out.mesh.triangle_count();
-        for &f in &masks {
-            for (c, n) in score[1..=CRITERION_COUNT].iter_mut().enumerate() {
-                *n += usize::from(f & (1 << c) != 0);
+        for ((pts, ids), zk) in holes.iter().zip(&zone_of) {
+            if *zk == Some(k) {
+                z.domain.inner.push(pts.clone());
+                z.ids.extend_from_slice(ids);
             }
-            score[CRITERION_COUNT + 1] += usize::from(f != 0);
         }
-        let bad = out
-            .mesh
-            .elements
-            .iter()
-            .zip(&masks)
-            .filter(|(e, &f)| f != 0 || super::corner_count(e) == 3)
-            .map(|(e, _)| {
-                let n = super::corner_count(e);
-                e[..n]
-                    .iter()
-                    .map(|&k| out.mesh.nodes[k as usize])
-                    .sum::<DVec2>()
-                    / n as f64
-            })
-            .collect();
-        done.push(Meshed {
-            domain: z.domain.clone(),
-            out,
-            score,
-            bad,
-        });
-        found.push(done.len() - 1);
+        zones.push(z);
     }
-    Some(found)
-}
+    let core_s = t_start.elapsed().as_secs_f64();
 
-/// Meshes `domain` with a Cartesian core at angle `theta` (the module doc): the core's
-/// quads, and every zone around it meshed by `mesh_zone` (the mesher itself, called with
-/// the core turned off), stitched. A hole of the core whose zone keeps triangles or
-/// failing elements has too little room for its transition: the core is pulled back from
-/// the holes in it by [`HOLE_CLEARANCE_STEP`] and their zones meshed again, kept only if
-/// the face's (triangles, failing elements) falls, for at most [`CLEARANCE_ROUNDS`]
-/// rounds; zones the pull-back leaves as they were keep their mesh. `Ok(None)` when the
-/// face has no core worth having or a zone could not be meshed (the caller then meshes the
-/// face without a core); the outcome otherwise, its mesh with the domain's loop nodes
-/// first, exactly as given.
-pub fn mesh_with_core(
-    domain: &Domain,
-    params: &MeshParams,
-    theta: f64,
-    mesh_zone: fn(&Domain, &MeshParams) -> Result<MeshOutcome>,
-) -> Result<Option<MeshOutcome>> {
-    let t_start = Instant::now();
-    let eg = params.element_size;
     let mut zone_params = *params;
     zone_params.cartesian_core = false;
     zone_params.pair_patches = false;
-    let mut clear = vec![HOLE_CLEARANCE * eg; domain.inner.len()];
-    let Some(mut lay) = layout(domain, params, theta, &clear) else {
-        return Ok(None);
-    };
-    let mut done = Vec::new();
-    let Some(mut found) = mesh_zones(&lay, &zone_params, mesh_zone, &mut done) else {
-        return Ok(None);
-    };
-    let total = |f: &[usize], done: &[Meshed]| {
-        let mut t: Score = [0; CRITERION_COUNT + 2];
-        for &k in f {
-            for (a, b) in t.iter_mut().zip(&done[k].score) {
-                *a += b;
-            }
-        }
-        t
-    };
-    let mut best = total(&found, &done);
-    for _ in 0..CLEARANCE_ROUNDS {
-        let mut next = clear.clone();
-        // A hole is pulled back from where its zone has a triangle or a failing element
-        // within the hole's clearance and one Eg more of the hole's bounding box.
-        for (z, &k) in lay.zones.iter().zip(&found) {
-            for &h in &z.holes {
-                let (lo, hi) = bounds(&domain.inner[h]);
-                let reach = clear[h] + eg;
-                let near = done[k].bad.iter().any(|&c| {
-                    let d = (lo - c).max(c - hi).max(DVec2::ZERO);
-                    d.length() < reach
-                });
-                if near {
-                    next[h] += HOLE_CLEARANCE_STEP * eg;
-                }
-            }
-        }
-        if next == clear {
-            break;
-        }
-        let Some(l2) = layout(domain, params, theta, &next) else {
-            break;
-        };
-        let Some(f2) = mesh_zones(&l2, &zone_params, mesh_zone, &mut done) else {
-            break;
-        };
-        let s2 = total(&f2, &done);
-        let face_better = better(&s2, &best);
-        // A hole whose zone is a hole of the core holding the same face holes before and
-        // after keeps its pull-back by its own zone's figures (such zones do not touch);
-        // any other by the whole face's.
-        let zone_of = |l: &Layout, h: usize| l.zones.iter().position(|z| z.holes.contains(&h));
-        let mut kept = clear.clone();
-        for h in 0..clear.len() {
-            if next[h] == clear[h] {
-                continue;
-            }
-            let (Some(zo), Some(zn)) = (zone_of(&lay, h), zone_of(&l2, h)) else {
-                continue;
-            };
-            let own = zo > 0 && zn > 0 && lay.zones[zo].holes == l2.zones[zn].holes;
-            let keep = if own {
-                better(&done[f2[zn]].score, &done[found[zo]].score)
-            } else {
-                face_better
-            };
-            if keep {
-                kept[h] = next[h];
-            }
-        }
-        if kept == clear {
-            break;
-        }
-        if kept == next {
-            (clear, lay, found, best) = (next, l2, f2, s2);
-            continue;
-        }
-        let Some(l3) = layout(domain, params, theta, &kept) else {
-            break;
-        };
-        let Some(f3) = mesh_zones(&l3, &zone_params, mesh_zone, &mut done) else {
-            break;
-        };
-        let s3 = total(&f3, &done);
-        if !better(&s3, &best) {
-            break;
-        }
-        (clear, lay, found, best) = (kept, l3, f3, s3);
-    }
-
-    let frozen = domain.loop_point_count();
-    let Layout {
-        mut nodes,
-        mut elements,
-        zones,
-    } = lay;
-    let core_quads = elements.len();
     let mut stats = MeshStats {
         core_quads,
         ..MeshStats::default()
     };
-    let mut times = PhaseTimes::default();
-    for (z, &k) in zones.iter().zip(&found) {
-        let out = &done[k].out;
+    let mut times = PhaseTimes {
+        placement_s: core_s,
+        ..PhaseTimes::default()
+    };
+    for z in &zones {
+        let Some(out) = mesh_zone_best(&z.domain, &zone_params, mesh_zone) else {
+            return Ok(None);
+        };
         let m = &out.mesh;
         // Every zone keeps its loop nodes first and bit for bit; anything else and the
         // stitching would not be conformal.
@@ -685,27 +483,20 @@ pub fn mesh_with_core(
             elements.push(g);
         }
         add_stats(&mut stats, &out.stats);
-    }
-    // Every zone meshed, kept or not, is the face's time.
-    for m in &done {
-        times.placement_s += m.out.times.placement_s;
-        times.triangulation_s += m.out.times.triangulation_s;
-        times.recombination_s += m.out.times.recombination_s;
-        times.smoothing_s += m.out.times.smoothing_s;
+        times.placement_s += out.times.placement_s;
+        times.triangulation_s += out.times.triangulation_s;
+        times.recombination_s += out.times.recombination_s;
+        times.smoothing_s += out.times.smoothing_s;
     }
     if nodes.len() >= super::NO_NODE as usize {
         return Ok(None);
     }
-    let loops: Vec<&[DVec2]> = domain.loops().collect();
     let loop_sizes: Vec<usize> = loops.iter().map(|l| l.len()).collect();
     let short = short_loop_segments(&nodes, &loop_sizes, eg);
     stats.min_length = min_length_failures(&nodes, &elements, &short, frozen, eg);
     stats.loop_nodes = frozen;
     stats.interior_points = nodes.len() - frozen;
     times.total_s = t_start.elapsed().as_secs_f64();
-    // The core's own work counts as placement: the phases then add up to the total.
-    let phases = times.triangulation_s + times.recombination_s + times.smoothing_s;
-    times.placement_s = (times.total_s - phases).max(0.0);
     let mesh = domain.mesh(eg, nodes, elements);
     Ok(Some(MeshOutcome { mesh, stats, times }))
 }
@@ -717,8 +508,7 @@ const ZONE_VARIANTS: [(bool, f64); 3] = [(false, 1.0), (true, 1.2), (true, 0.8)]
 
 /// A zone's mesh. Between frozen loops on both sides, a zone's triangles can pair only
 /// with its own, and whether a strip's layers pair up depends on the row points' count, so
-/// a zone with triangles or failing elements is meshed again with other rows
-/// ([`ZONE_VARIANTS`]) and the mesh
+/// a zone with triangles is meshed again with other rows ([`ZONE_VARIANTS`]) and the mesh
 /// kept that has no more triangles and no more failing elements than the best before it,
 /// and fewer of one (the first on a tie). Zones are the thin strips the core leaves, a
 /// fraction of the face, so a try costs a fraction of a meshing. `None` if the zone cannot
@@ -729,14 +519,10 @@ fn mesh_zone_best(
     mesh_zone: fn(&Domain, &MeshParams) -> Result<MeshOutcome>,
 ) -> Option<MeshOutcome> {
     let first = mesh_zone(domain, params).ok()?;
-    let th = crate::quality::Thresholds::default();
-    if first.mesh.triangle_count() == 0
-        && crate::quality::element_failures(&first.mesh, &th)
-            .iter()
-            .all(|&f| f == 0)
-    {
+    if first.mesh.triangle_count() == 0 {
         return Some(first);
     }
+    let th = crate::quality::Thresholds::default();
     let score = |m: &Mesh| {
         let failing = crate::quality::element_failures(m, &th)
             .iter()
@@ -830,19 +616,19 @@ mod tests {
         // 20 x 20, nodes every 1: lattice nodes at least 1.5 from the sides are 2..=18,
         // so the core is the 16 x 16 cells between them.
         let sq = rect(20.0, 20.0, 1.0);
-        let cells = core_cells(&[&sq], 1.0, 0.0, (1.5, &[]), 0.0).unwrap();
+        let cells = core_cells(&[&sq], 1.0, 0.0, (1.5, 2.0), 0.0).unwrap();
         assert_eq!(cells.count(), 256);
         let loops = boundary_loops(&cells).unwrap();
         assert_eq!(loops.len(), 1);
         assert_eq!(loops[0].len(), 64);
         // Too small a face has no core, nor one asked to cover more than it can.
         let small = rect(5.0, 5.0, 1.0);
-        assert!(core_cells(&[&small], 1.0, 0.0, (1.5, &[]), 0.0).is_none());
-        assert!(core_cells(&[&sq], 1.0, 0.0, (1.5, &[]), 0.65).is_none());
+        assert!(core_cells(&[&small], 1.0, 0.0, (1.5, 2.0), 0.0).is_none());
+        assert!(core_cells(&[&sq], 1.0, 0.0, (1.5, 2.0), 0.65).is_none());
         // A 40 x 5 strip could hold a core of 36 x 1 cells, far from 80 % of it: refused
         // before any lattice work (half its perimeter times 1.5 is 67 of its 200).
         let strip = rect(40.0, 5.0, 1.0);
-        assert!(core_cells(&[&strip], 1.0, 0.0, (1.5, &[]), 0.8).is_none());
+        assert!(core_cells(&[&strip], 1.0, 0.0, (1.5, 2.0), 0.8).is_none());
     }
 
     #[test]
