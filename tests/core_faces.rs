@@ -11,35 +11,31 @@ use common::example_mesh::{assert_at_most, mesh_example, mesh_example_with};
 
 #[test]
 fn below_the_share_the_core_gains_condition_and_loses_elsewhere() {
-    // (face, condition without, with at least, triangles with, failing any / min_length /
-    // max_edge / angle with). Without the core: e_panel 0.926 with 0 triangles and 25 / 17 /
+    // (face, least condition gain over the plain mesh, condition with at least, triangles
+    // with, failing any / min_length / max_edge / angle with). Without the core: e_panel 0.926 with 0 triangles and 25 / 17 /
     // 2 / 1 failing; caxif_as1_plate_face1 0.940, 2, 0 failing; sw_sheet_assy_face1589
     // 0.895, 4, 4 / 4 / 2 / 0; sw_sheet_assy_face1628 0.929, 0, 3 / 3 / 0 / 0. With it the
     // strips and the holes of the core (small holes closed in by frozen core nodes) cost
     // triangles and failures: e_panel taper 8 -> 38, max_edge 2 -> 11; plate_face1
     // max_edge 0 -> 9; face1628 triangles 0 -> 4.
-    for (name, without_max, with_min, triangles, failing) in [
-        ("e_panel", 0.93, 0.95, 18, [54, 26, 11, 19]),
-        ("caxif_as1_plate_face1", 0.945, 0.95, 0, [10, 0, 9, 0]),
-        ("sw_sheet_assy_face1589", 0.9, 0.965, 4, [5, 4, 2, 0]),
-        ("sw_sheet_assy_face1628", 0.935, 0.96, 4, [2, 1, 2, 0]),
+    for (name, gain, with_min, triangles, failing) in [
+        ("e_panel", 0.02, 0.95, 18, [54, 26, 11, 19]),
+        ("caxif_as1_plate_face1", 0.01, 0.95, 0, [10, 0, 9, 0]),
+        ("sw_sheet_assy_face1589", 0.07, 0.965, 4, [5, 4, 2, 0]),
+        ("sw_sheet_assy_face1628", 0.03, 0.96, 4, [2, 1, 2, 0]),
     ] {
         let (plain, f0) = mesh_example(name);
         assert_eq!(
             plain.stats.core_quads, 0,
             "{name}: a core at the default share"
         );
-        assert!(
-            f0.condition_number < without_max,
-            "{name}: condition without the core {:.3}",
-            f0.condition_number
-        );
         let (out, f) = mesh_example_with(name, |p| p.core_min_share = 0.55);
         assert!(out.stats.core_quads > 300, "{name}: {:?}", out.stats);
         assert!(
-            f.condition_number > with_min,
-            "{name}: condition with the core {:.3}",
-            f.condition_number
+            f.condition_number > with_min && f.condition_number > f0.condition_number + gain,
+            "{name}: condition with the core {:.3}, without {:.3}",
+            f.condition_number,
+            f0.condition_number
         );
         assert_at_most(name, &f, triangles, failing);
     }

@@ -215,6 +215,15 @@ impl<'a> MeshParams<'a> {
                 )));
             }
         }
+        if !(self.core_min_share.is_finite()
+            && self.core_min_share > 0.0
+            && self.core_min_share <= 1.0)
+        {
+            return Err(Error::MeshingFailed(format!(
+                "core_min_share must lie in (0, 1], got {}",
+                self.core_min_share
+            )));
+        }
         if let Direction::Axis(a) = self.direction {
             if !a.is_finite() {
                 return Err(Error::MeshingFailed(format!(
@@ -241,5 +250,16 @@ mod tests {
         let split = |p: DVec2| if p.x < 100.0 { 0.0 } else { FRAC_PI_2 };
         let m = Direction::Field(&split).mean_angle(&pts);
         assert!(m.min(FRAC_PI_2 - m) < 1e-9, "{m}");
+    }
+
+    #[test]
+    fn a_core_share_outside_0_1_is_named_in_the_error() {
+        for share in [0.0, -0.5, 1.5, f64::NAN] {
+            let mut p = MeshParams::new(1.0);
+            p.core_min_share = share;
+            let e = p.validate_values().unwrap_err().to_string();
+            assert!(e.contains("core_min_share"), "{share}: {e}");
+        }
+        assert!(MeshParams::new(1.0).validate_values().is_ok());
     }
 }
