@@ -10,7 +10,7 @@
 //! them for 0.45 % of the mesher's instructions.
 
 use super::requad::remove_triangle_pairs;
-use super::shape::{corner_angles_deg, max_edge, min_length, score};
+use super::shape::{max_edge, min_length, score, AngleLimits};
 use super::{Element, NO_NODE};
 use glam::DVec2;
 
@@ -29,15 +29,9 @@ pub struct GateStats {
     pub pairs: usize,
 }
 
-fn angles_within(p: &[DVec2], lo: f64, hi: f64) -> bool {
-    let mut a = [0.0; 4];
-    let n = corner_angles_deg(p, &mut a);
-    a[..n].iter().all(|&x| x >= lo && x <= hi)
-}
-
-fn triangle_passes(p: &[DVec2; 3], eg: f64) -> bool {
+fn triangle_passes(p: &[DVec2; 3], eg: f64, limits: &AngleLimits) -> bool {
     (p[1] - p[0]).perp_dot(p[2] - p[0]) > 0.0
-        && angles_within(p, TRI_MIN, TRI_MAX)
+        && limits.corners_within(p)
         && min_length(p) >= 0.5 * eg
         && max_edge(p) <= 1.5 * eg
 }
@@ -52,6 +46,10 @@ pub fn split_failing_quads(
     eg: f64,
 ) -> GateStats {
     let mut stats = GateStats::default();
+    // The gate asks this of every quad, nearly all well within the limits: decided from
+    // the corners' cosines where that is sure.
+    let quad_limits = AngleLimits::new(QUAD_MIN, QUAD_MAX);
+    let tri_limits = AngleLimits::new(TRI_MIN, TRI_MAX);
     let n = elements.len();
     for ei in 0..n {
         let e = elements[ei];
@@ -59,7 +57,7 @@ pub fn split_failing_quads(
             continue;
         }
         let p = e.map(|k| nodes[k as usize]);
-        if angles_within(&p, QUAD_MIN, QUAD_MAX) {
+        if quad_limits.corners_within(&p) {
             continue;
         }
         let mut best: Option<(f64, [Element; 2])> = None;
@@ -67,7 +65,7 @@ pub fn split_failing_quads(
             let (a, b, c, dd) = (d, d + 1, d + 2, (d + 3) % 4);
             let t1 = [p[a], p[b], p[c]];
             let t2 = [p[a], p[c], p[dd]];
-            if triangle_passes(&t1, eg) && triangle_passes(&t2, eg) {
+            if triangle_passes(&t1, eg, &tri_limits) && triangle_passes(&t2, eg, &tri_limits) {
                 let s = score(&t1, eg).min(score(&t2, eg));
                 if best.as_ref().is_none_or(|b| s > b.0) {
                     best = Some((

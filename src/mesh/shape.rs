@@ -33,6 +33,76 @@ pub fn corner_angles_deg(pts: &[DVec2], out: &mut [f64; 4]) -> usize {
     n
 }
 
+/// Slack on a corner's cosine before [`corner_within`] trusts it: as [`COS_SLACK`], far
+/// above the rounding of the cosine and of the angle [`corner_angles_deg`] computes.
+const CORNER_COS_SLACK: f64 = 1e-9;
+
+/// Whether the corner at `at` between `prev` and `next` lies within `lo..=hi` degrees, the
+/// answer [`corner_angles_deg`]'s angle gives bit for bit: decided from the corner's cosine
+/// (`cos_lo`, `cos_hi` the cosines of `lo` and `hi`) where it is clearly inside or outside,
+/// the inverse trigonometric call only within the slack of a limit (or for a degenerate
+/// corner). Most corners the mesher asks about are far from a limit.
+#[inline]
+pub(crate) fn corner_within(
+    prev: DVec2,
+    at: DVec2,
+    next: DVec2,
+    (lo, hi): (f64, f64),
+    (cos_lo, cos_hi): (f64, f64),
+) -> bool {
+    let a = prev - at;
+    let b = next - at;
+    let ll = a.length_squared() * b.length_squared();
+    // Only where the product of squared lengths neither overflowed nor lost precision
+    // below the normal range does the cosine carry its usual rounding.
+    if ll.is_normal() {
+        let c = a.dot(b) / ll.sqrt();
+        if c < cos_lo - CORNER_COS_SLACK && c > cos_hi + CORNER_COS_SLACK {
+            return true;
+        }
+        if c > cos_lo + CORNER_COS_SLACK || c < cos_hi - CORNER_COS_SLACK {
+            return false;
+        }
+    }
+    let x = a.perp_dot(b).abs().atan2(a.dot(b)).to_degrees();
+    x >= lo && x <= hi
+}
+
+/// Corner angle limits in degrees with their cosines, worked out once for [`corner_within`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct AngleLimits {
+    deg: (f64, f64),
+    cos: (f64, f64),
+}
+
+impl AngleLimits {
+    pub(crate) fn new(lo: f64, hi: f64) -> AngleLimits {
+        AngleLimits {
+            deg: (lo, hi),
+            cos: (lo.to_radians().cos(), hi.to_radians().cos()),
+        }
+    }
+
+    /// Whether every corner of `pts` lies within the limits: the answer of testing every
+    /// angle [`corner_angles_deg`] gives.
+    pub(crate) fn corners_within(&self, pts: &[DVec2]) -> bool {
+        let n = pts.len();
+        (0..n).all(|k| {
+            corner_within(
+                pts[(k + n - 1) % n],
+                pts[k],
+                pts[(k + 1) % n],
+                self.deg,
+                self.cos,
+            )
+        })
+    }
+}
+
+/// The Table I quad angle limits' cosines, cos 30 and cos 150 degrees (to well within
+/// [`CORNER_COS_SLACK`]).
+const QUAD_LIMIT_COS: (f64, f64) = (0.866_025_403_784_438_6, -0.866_025_403_784_438_6);
+
 /// Whether every corner turns left by a clear floating-point margin. The invariant checker
 /// decides exactly; this is the fast test the mesher uses while it searches.
 pub fn is_convex(pts: &[DVec2]) -> bool {
@@ -462,9 +532,16 @@ pub fn frozen_corners_ok(q: &[u32; 4], pts: &[DVec2; 4], frozen: usize) -> bool 
     if !(0..4).any(fixed) {
         return true;
     }
-    let mut ang = [0.0; 4];
-    corner_angles_deg(pts, &mut ang);
-    (0..4).all(|k| !fixed(k) || (30.0..=150.0).contains(&ang[k]))
+    (0..4).all(|k| {
+        !fixed(k)
+            || corner_within(
+                pts[(k + 3) % 4],
+                pts[k],
+                pts[(k + 1) % 4],
+                (30.0, 150.0),
+                QUAD_LIMIT_COS,
+            )
+    })
 }
 
 #[cfg(test)]

@@ -14,7 +14,8 @@
 //! exact convexity test runs only for a move that would be kept.
 
 use super::shape::{
-    angle_score, exactly_convex, is_convex, score, score_at_least, screen_score, Level, Screened,
+    angle_score, exactly_convex, is_convex, score, score_at_least, screen_score, AngleLimits,
+    Level, Screened,
 };
 use super::{corner_points, corners, Element};
 use glam::DVec2;
@@ -587,22 +588,38 @@ fn compass_search(
     how: Measure,
 ) -> usize {
     let is_movable = flags(nodes.len(), movable);
+    // By the angle term, nearly every element is clearly above `below`, which its corners'
+    // cosines show without the inverse trigonometric calls of its exact value: the corner
+    // ranges where the term is at least `below`, half a degree narrower on each side.
+    let screen = (how == Measure::Angle && below > 0.0 && below < 0.9).then(|| {
+        (
+            AngleLimits::new(90.0 * below + 0.5, 180.0 - 90.0 * below - 0.5),
+            AngleLimits::new(60.0 * below + 0.5, 180.0 - 120.0 * below - 0.5),
+        )
+    });
+    let surely_above = |e: &Element| {
+        screen.as_ref().is_some_and(|(quad, tri)| {
+            let (p, n) = corner_points(nodes, e);
+            let p = &p[..n];
+            is_convex(p) && if n == 4 { quad } else { tri }.corners_within(p)
+        })
+    };
+    let mut targets: Vec<u32> = Vec::new();
+    for e in elements {
+        if !surely_above(e) && measure(nodes, e, eg, how) < below {
+            targets.extend(corners(e).iter().filter(|&&k| is_movable[k as usize]));
+        }
+    }
+    // Most calls on a small face find no target: the element values, the incidence and
+    // the short sides are worked out only for a search that runs.
+    if targets.is_empty() {
+        return 0;
+    }
     // Element values, kept current as nodes move.
     let mut value: Vec<f64> = elements
         .iter()
         .map(|e| measure(nodes, e, eg, how))
         .collect();
-    let mut targets: Vec<u32> = Vec::new();
-    for (e, &x) in elements.iter().zip(&value) {
-        if x < below {
-            targets.extend(corners(e).iter().filter(|&&k| is_movable[k as usize]));
-        }
-    }
-    // Most calls on a small face find no target: the incidence and the short sides are
-    // built only for a search that runs.
-    if targets.is_empty() {
-        return 0;
-    }
     let stars = Stars::new(nodes, elements, eg);
     targets.sort_unstable();
     targets.dedup();
