@@ -175,6 +175,16 @@ impl<'a> Stars<'a> {
                 }
                 // As in `bounded_exact`.
                 Screened::Below if cost >= best.0 => return None,
+                // Here the best star fails (its cost is above 0), so its worst, which this
+                // element is surely below, is below `below`: the element fails too, and
+                // the test against `below` that `bounded_exact` makes would only find
+                // that out again. (A score it returned would be exact, as `measure`'s.)
+                Screened::Below if levels[1].t() <= levels[0].t() => {
+                    if cost + fail_cost[e as usize] >= best.0 {
+                        return None;
+                    }
+                    self.measure(nodes, e as usize, how)
+                }
                 Screened::Below => match self.score_at_least(nodes, e as usize, &levels[0]) {
                     Some(x) => x,
                     None if cost + fail_cost[e as usize] >= best.0 => return None,
