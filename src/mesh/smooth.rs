@@ -157,8 +157,8 @@ impl<'a> Stars<'a> {
         let mut cost = 0;
         let mut m = f64::INFINITY;
         // Exact scores found while screening, in star order (None: only known to be at
-        // or above the best's worst): a candidate that survives is then scored exactly
-        // without computing them again.
+        // or above the best's worst, or surely failing below it): a candidate that
+        // survives is then scored exactly without computing them again.
         let mut known: SmallVec<[Option<f64>; 16]> = SmallVec::new();
         for &e in star {
             let (p, n) = self.corner_points(nodes, e as usize);
@@ -178,12 +178,17 @@ impl<'a> Stars<'a> {
                 // Here the best star fails (its cost is above 0), so its worst, which this
                 // element is surely below, is below `below`: the element fails too, and
                 // the test against `below` that `bounded_exact` makes would only find
-                // that out again. (A score it returned would be exact, as `measure`'s.)
+                // that out again. Its exact score matters only to a candidate that
+                // survives every element, which is then scored exactly: until then it is
+                // surely below the best's worst, all the rejections above ask of it.
                 Screened::Below if levels[1].t() <= levels[0].t() => {
-                    if cost + fail_cost[e as usize] >= best.0 {
+                    cost += fail_cost[e as usize];
+                    if cost >= best.0 {
                         return None;
                     }
-                    self.measure(nodes, e as usize, how)
+                    m = f64::NEG_INFINITY;
+                    known.push(None);
+                    continue;
                 }
                 Screened::Below => match self.score_at_least(nodes, e as usize, &levels[0]) {
                     Some(x) => x,
