@@ -719,6 +719,53 @@ mod tests {
     }
 
     #[test]
+    fn corner_limits_decide_as_the_angles_do() {
+        // Corners at every angle and near each limit (within a few 1e-9 degrees, where the
+        // cosine alone cannot decide), with sides of unequal length and scale, and
+        // degenerate corners (a zero side): the answer of the angles themselves, always.
+        let mut rnd = lcg(2468);
+        let limits = [(30.0, 150.0), (20.0, 140.0), (5.0, 175.0)];
+        let mut near = 0;
+        for i in 0..40000 {
+            let (lo, hi) = limits[i % 3];
+            let deg = match i % 4 {
+                0 => rnd() * 180.0,
+                1 => lo + (rnd() - 0.5) * 1e-8,
+                2 => hi + (rnd() - 0.5) * 1e-8,
+                _ => [lo, hi][i % 2] + (rnd() - 0.5) * 1e-3,
+            };
+            let scale = 10f64.powf(rnd() * 8.0 - 4.0);
+            let at = p(rnd() - 0.5, rnd() - 0.5) * scale;
+            let turn = rnd() * std::f64::consts::TAU;
+            let (la, lb) = (scale * (0.1 + rnd()), scale * (0.1 + rnd()));
+            let a = DVec2::from_angle(turn) * la;
+            let b = DVec2::from_angle(turn + deg.to_radians()) * if i % 97 == 0 { 0.0 } else { lb };
+            let (prev, next) = (at + a, at + b);
+            let x = (prev - at)
+                .perp_dot(next - at)
+                .abs()
+                .atan2((prev - at).dot(next - at));
+            let x = x.to_degrees();
+            let limits_cos = (lo.to_radians().cos(), hi.to_radians().cos());
+            let within = corner_within(prev, at, next, (lo, hi), limits_cos);
+            assert_eq!(
+                within,
+                x >= lo && x <= hi,
+                "{prev} {at} {next}: {x} in {lo}..{hi}"
+            );
+            near += usize::from((x - lo).abs() < 1e-6 || (x - hi).abs() < 1e-6);
+        }
+        assert!(near > 10000, "only {near} corners near a limit");
+        // Whole elements as the quality gate sees them.
+        let sq = [p(0., 0.), p(1., 0.), p(1., 1.), p(0., 1.)];
+        assert!(AngleLimits::new(30.0, 150.0).corners_within(&sq));
+        let flat = [p(0., 0.), p(1., -0.05), p(2., 0.), p(1., 1.2)];
+        assert!(!AngleLimits::new(30.0, 150.0).corners_within(&flat));
+        let tri = [p(0., 0.), p(1., 0.), p(0.5, 0.8)];
+        assert!(AngleLimits::new(20.0, 140.0).corners_within(&tri));
+    }
+
+    #[test]
     fn cross_deviation_is_modulo_90() {
         assert!(cross_deviation_deg(p(1., 0.), 0.0) < 1e-12);
         assert!(cross_deviation_deg(p(0., -1.), 0.0) < 1e-12);
