@@ -33,6 +33,76 @@ pub fn corner_angles_deg(pts: &[DVec2], out: &mut [f64; 4]) -> usize {
     n
 }
 
+/// Slack on a corner's cosine before [`corner_within`] trusts it: as [`COS_SLACK`], far
+/// above the rounding of the cosine and of the angle [`corner_angles_deg`] computes.
+const CORNER_COS_SLACK: f64 = 1e-9;
+
+/// Whether the corner at `at` between `prev` and `next` lies within `lo..=hi` degrees, the
+/// answer [`corner_angles_deg`]'s angle gives bit for bit: decided from the corner's cosine
+/// (`cos_lo`, `cos_hi` the cosines of `lo` and `hi`) where it is clearly inside or outside,
+/// the inverse trigonometric call only within the slack of a limit (or for a degenerate
+/// corner). Most corners the mesher asks about are far from a limit.
+#[inline]
+pub(crate) fn corner_within(
+    prev: DVec2,
+    at: DVec2,
+    next: DVec2,
+    (lo, hi): (f64, f64),
+    (cos_lo, cos_hi): (f64, f64),
+) -> bool {
+    let a = prev - at;
+    let b = next - at;
+    let ll = a.length_squared() * b.length_squared();
+    // Only where the product of squared lengths neither overflowed nor lost precision
+    // below the normal range does the cosine carry its usual rounding.
+    if ll.is_normal() {
+        let c = a.dot(b) / ll.sqrt();
+        if c < cos_lo - CORNER_COS_SLACK && c > cos_hi + CORNER_COS_SLACK {
+            return true;
+        }
+        if c > cos_lo + CORNER_COS_SLACK || c < cos_hi - CORNER_COS_SLACK {
+            return false;
+        }
+    }
+    let x = a.perp_dot(b).abs().atan2(a.dot(b)).to_degrees();
+    x >= lo && x <= hi
+}
+
+/// Corner angle limits in degrees with their cosines, worked out once for [`corner_within`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct AngleLimits {
+    deg: (f64, f64),
+    cos: (f64, f64),
+}
+
+impl AngleLimits {
+    pub(crate) fn new(lo: f64, hi: f64) -> AngleLimits {
+        AngleLimits {
+            deg: (lo, hi),
+            cos: (lo.to_radians().cos(), hi.to_radians().cos()),
+        }
+    }
+
+    /// Whether every corner of `pts` lies within the limits: the answer of testing every
+    /// angle [`corner_angles_deg`] gives.
+    pub(crate) fn corners_within(&self, pts: &[DVec2]) -> bool {
+        let n = pts.len();
+        (0..n).all(|k| {
+            corner_within(
+                pts[(k + n - 1) % n],
+                pts[k],
+                pts[(k + 1) % n],
+                self.deg,
+                self.cos,
+            )
+        })
+    }
+}
+
+/// The Table I quad angle limits' cosines, cos 30 and cos 150 degrees (to well within
+/// [`CORNER_COS_SLACK`]).
+const QUAD_LIMIT_COS: (f64, f64) = (0.866_025_403_784_438_6, -0.866_025_403_784_438_6);
+
 /// Whether every corner turns left by a clear floating-point margin. The invariant checker
 /// decides exactly; this is the fast test the mesher uses while it searches.
 pub fn is_convex(pts: &[DVec2]) -> bool {
@@ -462,9 +532,16 @@ pub fn frozen_corners_ok(q: &[u32; 4], pts: &[DVec2; 4], frozen: usize) -> bool 
     if !(0..4).any(fixed) {
         return true;
     }
-    let mut ang = [0.0; 4];
-    corner_angles_deg(pts, &mut ang);
-    (0..4).all(|k| !fixed(k) || (30.0..=150.0).contains(&ang[k]))
+    (0..4).all(|k| {
+        !fixed(k)
+            || corner_within(
+                pts[(k + 3) % 4],
+                pts[k],
+                pts[(k + 1) % 4],
+                (30.0, 150.0),
+                QUAD_LIMIT_COS,
+            )
+    })
 }
 
 #[cfg(test)]
@@ -639,6 +716,53 @@ mod tests {
         // Measured: 9031 placed without their exact score (the rest are not convex, or
         // at a level within the slack of their score).
         assert!(decided > 8000, "only {decided} of 20000 decided");
+    }
+
+    #[test]
+    fn corner_limits_decide_as_the_angles_do() {
+        // Corners at every angle and near each limit (within a few 1e-9 degrees, where the
+        // cosine alone cannot decide), with sides of unequal length and scale, and
+        // degenerate corners (a zero side): the answer of the angles themselves, always.
+        let mut rnd = lcg(2468);
+        let limits = [(30.0, 150.0), (20.0, 140.0), (5.0, 175.0)];
+        let mut near = 0;
+        for i in 0..40000 {
+            let (lo, hi) = limits[i % 3];
+            let deg = match i % 4 {
+                0 => rnd() * 180.0,
+                1 => lo + (rnd() - 0.5) * 1e-8,
+                2 => hi + (rnd() - 0.5) * 1e-8,
+                _ => [lo, hi][i % 2] + (rnd() - 0.5) * 1e-3,
+            };
+            let scale = 10f64.powf(rnd() * 8.0 - 4.0);
+            let at = p(rnd() - 0.5, rnd() - 0.5) * scale;
+            let turn = rnd() * std::f64::consts::TAU;
+            let (la, lb) = (scale * (0.1 + rnd()), scale * (0.1 + rnd()));
+            let a = DVec2::from_angle(turn) * la;
+            let b = DVec2::from_angle(turn + deg.to_radians()) * if i % 97 == 0 { 0.0 } else { lb };
+            let (prev, next) = (at + a, at + b);
+            let x = (prev - at)
+                .perp_dot(next - at)
+                .abs()
+                .atan2((prev - at).dot(next - at));
+            let x = x.to_degrees();
+            let limits_cos = (lo.to_radians().cos(), hi.to_radians().cos());
+            let within = corner_within(prev, at, next, (lo, hi), limits_cos);
+            assert_eq!(
+                within,
+                x >= lo && x <= hi,
+                "{prev} {at} {next}: {x} in {lo}..{hi}"
+            );
+            near += usize::from((x - lo).abs() < 1e-6 || (x - hi).abs() < 1e-6);
+        }
+        assert!(near > 10000, "only {near} corners near a limit");
+        // Whole elements as the quality gate sees them.
+        let sq = [p(0., 0.), p(1., 0.), p(1., 1.), p(0., 1.)];
+        assert!(AngleLimits::new(30.0, 150.0).corners_within(&sq));
+        let flat = [p(0., 0.), p(1., -0.05), p(2., 0.), p(1., 1.2)];
+        assert!(!AngleLimits::new(30.0, 150.0).corners_within(&flat));
+        let tri = [p(0., 0.), p(1., 0.), p(0.5, 0.8)];
+        assert!(AngleLimits::new(20.0, 140.0).corners_within(&tri));
     }
 
     #[test]

@@ -14,7 +14,8 @@
 //! exact convexity test runs only for a move that would be kept.
 
 use super::shape::{
-    angle_score, exactly_convex, is_convex, score, score_at_least, screen_score, Level, Screened,
+    angle_score, exactly_convex, is_convex, score, score_at_least, screen_score, AngleLimits,
+    Level, Screened,
 };
 use super::{corner_points, corners, Element};
 use glam::DVec2;
@@ -156,8 +157,8 @@ impl<'a> Stars<'a> {
         let mut cost = 0;
         let mut m = f64::INFINITY;
         // Exact scores found while screening, in star order (None: only known to be at
-        // or above the best's worst): a candidate that survives is then scored exactly
-        // without computing them again.
+        // or above the best's worst, or surely failing below it): a candidate that
+        // survives is then scored exactly without computing them again.
         let mut known: SmallVec<[Option<f64>; 16]> = SmallVec::new();
         for &e in star {
             let (p, n) = self.corner_points(nodes, e as usize);
@@ -174,6 +175,21 @@ impl<'a> Stars<'a> {
                 }
                 // As in `bounded_exact`.
                 Screened::Below if cost >= best.0 => return None,
+                // Here the best star fails (its cost is above 0), so its worst, which this
+                // element is surely below, is below `below`: the element fails too, and
+                // the test against `below` that `bounded_exact` makes would only find
+                // that out again. Its exact score matters only to a candidate that
+                // survives every element, which is then scored exactly: until then it is
+                // surely below the best's worst, all the rejections above ask of it.
+                Screened::Below if levels[1].t() <= levels[0].t() => {
+                    cost += fail_cost[e as usize];
+                    if cost >= best.0 {
+                        return None;
+                    }
+                    m = f64::NEG_INFINITY;
+                    known.push(None);
+                    continue;
+                }
                 Screened::Below => match self.score_at_least(nodes, e as usize, &levels[0]) {
                     Some(x) => x,
                     None if cost + fail_cost[e as usize] >= best.0 => return None,
@@ -587,22 +603,38 @@ fn compass_search(
     how: Measure,
 ) -> usize {
     let is_movable = flags(nodes.len(), movable);
+    // By the angle term, nearly every element is clearly above `below`, which its corners'
+    // cosines show without the inverse trigonometric calls of its exact value: the corner
+    // ranges where the term is at least `below`, half a degree narrower on each side.
+    let screen = (how == Measure::Angle && below > 0.0 && below < 0.9).then(|| {
+        (
+            AngleLimits::new(90.0 * below + 0.5, 180.0 - 90.0 * below - 0.5),
+            AngleLimits::new(60.0 * below + 0.5, 180.0 - 120.0 * below - 0.5),
+        )
+    });
+    let surely_above = |e: &Element| {
+        screen.as_ref().is_some_and(|(quad, tri)| {
+            let (p, n) = corner_points(nodes, e);
+            let p = &p[..n];
+            is_convex(p) && if n == 4 { quad } else { tri }.corners_within(p)
+        })
+    };
+    let mut targets: Vec<u32> = Vec::new();
+    for e in elements {
+        if !surely_above(e) && measure(nodes, e, eg, how) < below {
+            targets.extend(corners(e).iter().filter(|&&k| is_movable[k as usize]));
+        }
+    }
+    // Most calls on a small face find no target: the element values, the incidence and
+    // the short sides are worked out only for a search that runs.
+    if targets.is_empty() {
+        return 0;
+    }
     // Element values, kept current as nodes move.
     let mut value: Vec<f64> = elements
         .iter()
         .map(|e| measure(nodes, e, eg, how))
         .collect();
-    let mut targets: Vec<u32> = Vec::new();
-    for (e, &x) in elements.iter().zip(&value) {
-        if x < below {
-            targets.extend(corners(e).iter().filter(|&&k| is_movable[k as usize]));
-        }
-    }
-    // Most calls on a small face find no target: the incidence and the short sides are
-    // built only for a search that runs.
-    if targets.is_empty() {
-        return 0;
-    }
     let stars = Stars::new(nodes, elements, eg);
     targets.sort_unstable();
     targets.dedup();
