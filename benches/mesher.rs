@@ -15,7 +15,8 @@ mod face_json;
 mod mesh_figures;
 
 use boximprint::field::face_direction;
-use boximprint::io::svg::{colour, Style, SvgCanvas};
+use boximprint::io::picture::domain_mesh;
+use boximprint::io::svg::SvgCanvas;
 use boximprint::mesh::check::check_mesh;
 use boximprint::mesh::{mesh_domain, Domain, Mesh, MeshOutcome, MeshParams};
 use boximprint::quality::{element_failures, Thresholds};
@@ -62,23 +63,7 @@ fn row(name: &str, f: &Figures, t: [f64; 5]) {
 fn write_svg(mesh: &Mesh, domain: &Domain, path: &Path) {
     let masks = element_failures(mesh, &Thresholds::default());
     let mut c = SvgCanvas::fitting(domain.outer.iter().copied(), 1400.0);
-    c.mesh(
-        mesh,
-        |e| {
-            if masks[e] != 0 {
-                colour::FAILED
-            } else if mesh.elements[e][3] == boximprint::mesh::NO_NODE {
-                colour::TRIANGLE
-            } else {
-                colour::QUAD
-            }
-        },
-        0.6,
-    );
-    c.polygon(&domain.outer, Style::line(colour::OUTER, 1.5));
-    for h in &domain.inner {
-        c.polygon(h, Style::line(colour::HOLE, 1.5));
-    }
+    domain_mesh(&mut c, mesh, &domain.outer, &domain.inner, &masks);
     let _ = std::fs::write(path, c.finish());
 }
 

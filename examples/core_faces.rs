@@ -12,7 +12,8 @@ mod face_json;
 #[path = "../tests/common/mesh_figures.rs"]
 mod mesh_figures;
 
-use boximprint::io::svg::{colour, Style, SvgCanvas};
+use boximprint::io::picture::domain_mesh;
+use boximprint::io::svg::SvgCanvas;
 use boximprint::mesh::check::check_mesh;
 use boximprint::mesh::Mesh;
 use boximprint::mesh::{mesh_domain, Domain, MeshOutcome, MeshParams};
@@ -126,22 +127,6 @@ fn write_svg(mesh: &Mesh, domain: &Domain, zoom: Option<&[f64]>, path: &str) {
         _ => domain.outer.clone(),
     };
     let mut c = SvgCanvas::fitting(frame.into_iter(), 1400.0);
-    c.mesh(
-        mesh,
-        |e| {
-            if masks[e] != 0 {
-                colour::FAILED
-            } else if mesh.elements[e][3] == boximprint::mesh::NO_NODE {
-                colour::TRIANGLE
-            } else {
-                colour::QUAD
-            }
-        },
-        0.6,
-    );
-    c.polygon(&domain.outer, Style::line(colour::OUTER, 1.5));
-    for h in &domain.inner {
-        c.polygon(h, Style::line(colour::HOLE, 1.5));
-    }
+    domain_mesh(&mut c, mesh, &domain.outer, &domain.inner, &masks);
     let _ = std::fs::write(path, c.finish());
 }

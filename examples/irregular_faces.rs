@@ -12,7 +12,8 @@ mod face_json;
 #[path = "../tests/common/mesh_figures.rs"]
 mod mesh_figures;
 
-use boximprint::io::svg::{colour, Style, SvgCanvas};
+use boximprint::io::picture::domain_mesh;
+use boximprint::io::svg::{Style, SvgCanvas};
 use boximprint::mesh::check::check_mesh;
 use boximprint::mesh::{corners, mesh_domain, Domain, Mesh};
 use boximprint::quality::{element_failures, Thresholds};
@@ -136,23 +137,7 @@ fn main() {
             }
             _ => SvgCanvas::fitting(domain.outer.iter().copied(), 1400.0),
         };
-        c.mesh(
-            mesh,
-            |e| {
-                if masks[e] != 0 {
-                    colour::FAILED
-                } else if mesh.elements[e][3] == boximprint::mesh::NO_NODE {
-                    colour::TRIANGLE
-                } else {
-                    colour::QUAD
-                }
-            },
-            0.6,
-        );
-        c.polygon(&domain.outer, Style::line(colour::OUTER, 1.5));
-        for h in &domain.inner {
-            c.polygon(h, Style::line(colour::HOLE, 1.5));
-        }
+        domain_mesh(&mut c, mesh, &domain.outer, &domain.inner, &masks);
         for &k in &inner {
             let fill = match valence[k] {
                 4 => continue,

@@ -18,6 +18,35 @@ pub struct Layers<'a> {
     pub title: Option<&'a str>,
 }
 
+/// A mesh of a domain (outer loop and holes, no imprint) drawn onto `c`: failing elements
+/// (`failed[e] != 0`) and triangles coloured, then the loops on top. The mesher's benches
+/// and examples draw every face this way, each on a canvas framed as it needs.
+pub fn domain_mesh(
+    c: &mut SvgCanvas,
+    mesh: &Mesh,
+    outer: &[DVec2],
+    holes: &[Vec<DVec2>],
+    failed: &[u16],
+) {
+    c.mesh(
+        mesh,
+        |e| {
+            if failed.get(e).is_some_and(|&b| b != 0) {
+                colour::FAILED
+            } else if corner_count(&mesh.elements[e]) == 3 {
+                colour::TRIANGLE
+            } else {
+                colour::QUAD
+            }
+        },
+        0.6,
+    );
+    c.polygon(outer, Style::line(colour::OUTER, 1.5));
+    for h in holes {
+        c.polygon(h, Style::line(colour::HOLE, 1.5));
+    }
+}
+
 pub fn face_picture(face: &Face, layers: &Layers, width_px: f64) -> String {
     let mut c = SvgCanvas::fitting(face.outer.iter().copied(), width_px);
     let zone_kind = |z: u32| -> Option<ZoneKind> {

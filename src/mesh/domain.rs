@@ -215,12 +215,9 @@ impl<'a> MeshParams<'a> {
                 )));
             }
         }
-        if !(self.core_min_share.is_finite()
-            && self.core_min_share > 0.0
-            && self.core_min_share <= 1.0)
-        {
+        if !(0.0..=1.0).contains(&self.core_min_share) {
             return Err(Error::MeshingFailed(format!(
-                "core_min_share must lie in (0, 1], got {}",
+                "core_min_share must lie in [0, 1], got {}",
                 self.core_min_share
             )));
         }
@@ -254,7 +251,7 @@ mod tests {
 
     #[test]
     fn a_core_share_outside_0_1_is_named_in_the_error() {
-        for share in [0.0, -0.5, 1.5, f64::NAN] {
+        for share in [-0.5, 1.5, f64::NAN] {
             let mut p = MeshParams::new(1.0);
             p.core_min_share = share;
             let e = p.validate_values().unwrap_err().to_string();
