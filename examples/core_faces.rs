@@ -57,19 +57,10 @@ fn main() {
         "share",
         "ms"
     );
-    for path in face_json::example_faces() {
-        let stem = path.file_stem().unwrap().to_string_lossy().to_string();
-        if !wanted.is_empty() && !wanted.iter().any(|w| stem.contains(w.as_str())) {
-            continue;
-        }
+    for (stem, path) in face_json::chosen_faces(&wanted) {
         let face = face_json::read_face(&path).expect("bad face file");
         let domain = Domain::from_face(&face);
-        let area = boximprint::geom::polygon::signed_area(&domain.outer)
-            - domain
-                .inner
-                .iter()
-                .map(|l| boximprint::geom::polygon::signed_area(l).abs())
-                .sum::<f64>();
+        let area = domain.area();
         for core in [false, true] {
             if only.as_deref().is_some_and(|o| (o == "yes") != core) {
                 continue;

@@ -43,11 +43,7 @@ fn main() {
         "{:<30} {:>6} {:>5} {:>5} {:>5} {:>5} {:>5} {:>5} {:>16}",
         "face", "elems", "tri", "minL", "maxE", "angle", "any", "avoid", "hash"
     );
-    for path in face_json::example_faces() {
-        let stem = path.file_stem().unwrap().to_string_lossy().to_string();
-        if !wanted.is_empty() && !wanted.iter().any(|w| stem.contains(w.as_str())) {
-            continue;
-        }
+    for (stem, path) in face_json::chosen_faces(&wanted) {
         let face = face_json::read_face(&path).expect("bad face file");
         let params = face_json::bench_params(&face);
         let domain = Domain::from_face(&face);

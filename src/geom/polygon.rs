@@ -19,6 +19,15 @@ pub fn signed_area(points: &[DVec2]) -> f64 {
     0.5 * twice
 }
 
+/// Area of the region a counter-clockwise outer loop (the first) bounds less its holes
+/// (the rest, either orientation).
+pub fn region_area<'a>(mut loops: impl Iterator<Item = &'a [DVec2]>) -> f64 {
+    let Some(outer) = loops.next() else {
+        return 0.0;
+    };
+    signed_area(outer) - loops.map(|l| signed_area(l).abs()).sum::<f64>()
+}
+
 /// Perimeter of the closed loop.
 pub fn perimeter(points: &[DVec2]) -> f64 {
     let n = points.len();

@@ -44,7 +44,7 @@ use super::placement::lattice_points;
 use super::quad_dominant::{MeshOutcome, MeshStats, PhaseTimes};
 use super::{Element, Mesh};
 use crate::error::Result;
-use crate::geom::polygon::{contains, signed_area, Containment};
+use crate::geom::polygon::{contains, region_area, signed_area, Containment};
 use glam::DVec2;
 use std::time::Instant;
 
@@ -129,7 +129,7 @@ pub fn core_cells(
     min_share: f64,
 ) -> Option<CoreCells> {
     let anchor = *loops.first()?.first()?;
-    let area = signed_area(loops[0]) - loops[1..].iter().map(|l| signed_area(l).abs()).sum::<f64>();
+    let area = region_area(loops.iter().copied());
     // The strip within the clearance along the outer loop holds no core cell, and unless
     // the loop zigzags finer than the clearance that strip is at least half its perimeter
     // times the clearance (corners overlap it by c^2 each): a face that strip leaves less
@@ -152,7 +152,6 @@ pub fn core_cells(
         far.retain(|&p| !idx.any_within(p, hole_clear));
     }
     // A core has no more cells than far nodes: too few and the share cannot be met.
-    let area = signed_area(loops[0]) - loops[1..].iter().map(|l| signed_area(l).abs()).sum::<f64>();
     if far.len() < MIN_CORE_CELLS || (far.len() as f64) * h * h < min_share * area {
         return None;
     }

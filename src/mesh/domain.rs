@@ -58,6 +58,11 @@ impl Domain {
         std::iter::once(self.outer.as_slice()).chain(self.inner.iter().map(|l| l.as_slice()))
     }
 
+    /// The area between the outer loop and the holes.
+    pub fn area(&self) -> f64 {
+        crate::geom::polygon::region_area(self.loops())
+    }
+
     pub fn loop_point_count(&self) -> usize {
         self.loops().map(|l| l.len()).sum()
     }

@@ -140,13 +140,7 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
 /// One meshing of `domain` with `params` as given, both validated
 /// ([`MeshParams::validate`]).
 fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
-    let area = crate::geom::polygon::signed_area(&domain.outer)
-        - domain
-            .inner
-            .iter()
-            .map(|l| crate::geom::polygon::signed_area(l).abs())
-            .sum::<f64>();
-    super::check_mesh_size(area, params.element_size)?;
+    super::check_mesh_size(domain.area(), params.element_size)?;
     let t_start = Instant::now();
     let eg = params.element_size;
     let mut times = PhaseTimes::default();

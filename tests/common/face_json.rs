@@ -17,6 +17,22 @@ pub fn example_faces() -> Vec<PathBuf> {
         .expect("tests/data/faces")
 }
 
+/// The example faces whose file stem contains one of `wanted` (every face if it is empty),
+/// as (stem, path): the examples' command-line face selection.
+#[allow(dead_code)]
+pub fn chosen_faces(wanted: &[String]) -> Vec<(String, PathBuf)> {
+    example_faces()
+        .into_iter()
+        .map(|path| {
+            (
+                path.file_stem().unwrap().to_string_lossy().to_string(),
+                path,
+            )
+        })
+        .filter(|(stem, _)| wanted.is_empty() || wanted.iter().any(|w| stem.contains(w.as_str())))
+        .collect()
+}
+
 /// The mesher's parameters for an example face as the benchmark meshes it: the face's
 /// element size, and its crash direction as the axis where it has one (else u).
 pub fn bench_params(face: &Face) -> MeshParams<'static> {
