@@ -69,17 +69,35 @@ pub struct OrthoStats {
 /// for a triangle (ideal 60). `None` if the element is not convex by a clear margin (the
 /// test of [`super::shape::is_convex`]).
 fn deviation(p: &[DVec2]) -> Option<(f64, f64)> {
-    let n = p.len();
-    let mut e = [DVec2::ZERO; 4];
-    let mut len = [0.0; 4];
-    for k in 0..n {
-        e[k] = p[(k + 1) % n] - p[k];
+    deviation_within(p, f64::INFINITY)
+}
+
+/// [`deviation`] where its worst-corner measure is at most `limit`, else None: a corner
+/// further off than `limit` puts the worst one further off too (the minimum cosine is at
+/// most that corner's, and rounding keeps the order), so the search's candidates are
+/// refused at that corner, before the others are measured. The corner count is a constant
+/// inside, so the corner indices need no integer division.
+fn deviation_within(p: &[DVec2], limit: f64) -> Option<(f64, f64)> {
+    if let Ok(q) = <&[DVec2; 4]>::try_from(p) {
+        deviation_n(q, limit)
+    } else if let Ok(t) = <&[DVec2; 3]>::try_from(p) {
+        deviation_n(t, limit)
+    } else {
+        None
+    }
+}
+
+fn deviation_n<const N: usize>(p: &[DVec2; N], limit: f64) -> Option<(f64, f64)> {
+    let mut e = [DVec2::ZERO; N];
+    let mut len = [0.0; N];
+    for k in 0..N {
+        e[k] = p[(k + 1) % N] - p[k];
         len[k] = e[k].length();
     }
     let mut sum = 0.0;
     let mut worst_cos = f64::INFINITY;
-    for k in 0..n {
-        let prev = (k + n - 1) % n;
+    for k in 0..N {
+        let prev = (k + N - 1) % N;
         let (a, b) = (e[prev], e[k]);
         let cross = a.perp_dot(b);
         if cross <= 1e-12 * a.length_squared().max(b.length_squared()) {
@@ -87,11 +105,14 @@ fn deviation(p: &[DVec2]) -> Option<(f64, f64)> {
         }
         let ll = len[prev] * len[k];
         let s = cross / ll;
-        let cos_dev = if n == 4 {
+        let cos_dev = if N == 4 {
             s
         } else {
             0.5 * (-a.dot(b) / ll) + 0.5 * 3f64.sqrt() * s
         };
+        if 1.0 - cos_dev > limit {
+            return None;
+        }
         worst_cos = worst_cos.min(cos_dev);
         sum += 2.0 * (1.0 - cos_dev);
     }
@@ -109,14 +130,25 @@ fn worst_at(deg: f64) -> f64 {
 /// Angles enter through their cosines (monotone, so "fails" and "no worse" read the same),
 /// which keeps inverse trigonometric calls out of the search.
 fn badness(p: &[DVec2], eg: f64) -> [f64; CRITERIA] {
-    let n = p.len();
-    let mut e = [DVec2::ZERO; 4];
-    let mut len = [0.0; 4];
+    // The corner count a constant inside, as in [`deviation_within`].
+    if let Ok(q) = <&[DVec2; 4]>::try_from(p) {
+        badness_n(q, eg)
+    } else if let Ok(t) = <&[DVec2; 3]>::try_from(p) {
+        badness_n(t, eg)
+    } else {
+        [f64::INFINITY; CRITERIA]
+    }
+}
+
+fn badness_n<const N: usize>(p: &[DVec2; N], eg: f64) -> [f64; CRITERIA] {
+    let n = N;
+    let mut e = [DVec2::ZERO; N];
+    let mut len = [0.0; N];
     for k in 0..n {
         e[k] = p[(k + 1) % n] - p[k];
         len[k] = e[k].length();
     }
-    let len = &len[..n];
+    let p = &p[..];
     let lmin = len.iter().cloned().fold(f64::INFINITY, f64::min);
     let lmax = len.iter().cloned().fold(0.0, f64::max);
     let mean = len.iter().sum::<f64>() / n as f64;
@@ -327,27 +359,34 @@ pub fn orthogonalize(
                 devs_new.clear();
                 let bound = best.worst.max(near) + 1e-12;
                 let first = worst_at_start;
+                // A candidate is out if an element is not convex by a clear margin, further
+                // off than `bound`, or off by more than 10 degrees once the misses it may
+                // have are spent: each element is measured against the limit that is left
+                // (the first one, the likeliest to refuse, before the others).
+                let limit = |misses: usize| {
+                    if misses >= best.misses {
+                        near.min(bound)
+                    } else {
+                        bound
+                    }
+                };
                 let (q, n) = corner_points(nodes, &elements[star[first] as usize]);
-                let Some(d_first) = deviation(&q[..n]) else {
+                let Some(d_first) = deviation_within(&q[..n], limit(0)) else {
                     return false;
                 };
-                if ((d_first.0 > near) as usize) > best.misses || d_first.0 > bound {
-                    return false;
-                }
-                let mut misses = 0;
+                let mut misses = (d_first.0 > near) as usize;
                 for (i, &e) in star.iter().enumerate() {
                     let d = if i == first {
                         d_first
                     } else {
                         let (q, n) = corner_points(nodes, &elements[e as usize]);
-                        match deviation(&q[..n]) {
+                        match deviation_within(&q[..n], limit(misses)) {
                             Some(d) => d,
                             None => return false,
                         }
                     };
-                    misses += (d.0 > near) as usize;
-                    if misses > best.misses || d.0 > bound {
-                        return false;
+                    if i != first {
+                        misses += (d.0 > near) as usize;
                     }
                     devs_new.push(d);
                 }

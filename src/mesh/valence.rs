@@ -31,7 +31,8 @@
 
 use super::orthogonal::fails_any;
 use super::shape::{
-    corner_angles_deg, frozen_corners_ok, max_edge, min_length, score, score_at_least, Level,
+    corner_angles_deg, frozen_corners_ok, max_edge, min_length, score, score_at_least,
+    screen_score, Level, Screened,
 };
 use super::smooth::COMPASS;
 use super::{corner_count, corner_points, corners, Element, NO_NODE};
@@ -48,6 +49,43 @@ impl std::ops::Deref for PointBuf {
     type Target = [DVec2];
     fn deref(&self) -> &[DVec2] {
         &self.0[..self.1]
+    }
+}
+
+/// One element's min_length, max_edge and angle-limit failures (0 or 1 each): the
+/// look-ahead trades no failure of one criterion for another's, and leaves no element
+/// outside the angle limits (the quality gate would split such a quad into two triangles:
+/// on d_irregular a sequence that cleared two failing quads left one the gate split, two
+/// triangles more).
+fn by_criterion(p: &[DVec2], eg: f64) -> [usize; 3] {
+    let mut a = [0.0; 4];
+    let n = corner_angles_deg(p, &mut a);
+    let (lo, hi) = if n == 4 { (30.0, 150.0) } else { (20.0, 140.0) };
+    [
+        (min_length(p) < 0.5 * eg) as usize,
+        (max_edge(p) > 1.5 * eg) as usize,
+        a[..n].iter().any(|&x| x < lo || x > hi) as usize,
+    ]
+}
+
+/// The lowest of `floor` and the elements' [`score`]s, with an exact score only for the
+/// elements that may be below `floor` (`level` is `floor`'s [`Level`]).
+fn worst_below(pts: &[PointBuf], eg: f64, floor: f64, level: &Level) -> f64 {
+    pts.iter()
+        .fold(floor, |m, p| match screen_score(p, eg, level, level) {
+            Screened::AtLeast { .. } => m,
+            Screened::Exact(s) => m.min(s),
+            Screened::Below => m.min(score(p, eg)),
+        })
+}
+
+/// Whether the element's [`score`] is below `level.t()`, with the exact score only where
+/// the squared lengths and cosines leave it open.
+fn below(p: &[DVec2], eg: f64, level: &Level) -> bool {
+    match screen_score(p, eg, level, level) {
+        Screened::AtLeast { .. } => false,
+        Screened::Below => true,
+        Screened::Exact(s) => s < level.t(),
     }
 }
 
@@ -99,6 +137,9 @@ struct Topology<'a> {
     dirty_next: Vec<bool>,
     frozen: usize,
     eg: f64,
+    /// The levels of [`KEEP_SCORE`] and of 0, worked out once.
+    keep_level: Level,
+    zero_level: Level,
 }
 
 impl Topology<'_> {
@@ -158,73 +199,94 @@ impl Topology<'_> {
         PointBuf(p, n)
     }
 
-    /// The lowest [`score`] among `els`.
-    fn worst_score(&self, els: &[u32]) -> f64 {
-        els.iter()
-            .map(|&ei| score(&self.points(&self.elements[ei as usize]), self.eg))
-            .fold(f64::INFINITY, f64::min)
+    /// Strictly convex by the exact predicate, with the corners at loop nodes allowed.
+    fn element_valid(&self, ei: usize) -> bool {
+        let e = self.elements[ei];
+        let c = corners(&e);
+        let m = c.len();
+        let convex = (0..m).all(|k| {
+            orient(
+                self.nodes[c[k] as usize],
+                self.nodes[c[(k + 1) % m] as usize],
+                self.nodes[c[(k + 2) % m] as usize],
+            ) > 0
+        });
+        convex
+            && (m == 3 || {
+                let q = [c[0], c[1], c[2], c[3]];
+                let p = q.map(|k| self.nodes[k as usize]);
+                frozen_corners_ok(&q, &p, self.frozen)
+            })
     }
 
-    fn failures(&self, els: &[u32]) -> usize {
-        els.iter()
-            .filter(|&&ei| fails_any(&self.points(&self.elements[ei as usize]), self.eg))
-            .count()
-    }
-
-    /// Elements of `els` failing min_length, max_edge and the angle limits, each counted
-    /// apart: the look-ahead trades no failure of one criterion for another's, and leaves
-    /// no element outside the angle limits (the quality gate would split such a quad into
-    /// two triangles: on d_irregular a sequence that cleared two failing quads left one
-    /// the gate split, two triangles more).
-    fn failures_by_criterion(&self, els: &[u32]) -> [usize; 3] {
-        let mut out = [0; 3];
-        for &ei in els {
-            let p = self.points(&self.elements[ei as usize]);
-            let mut a = [0.0; 4];
-            let n = corner_angles_deg(&p, &mut a);
-            let (lo, hi) = if n == 4 { (30.0, 150.0) } else { (20.0, 140.0) };
-            out[0] += (min_length(&p) < 0.5 * self.eg) as usize;
-            out[1] += (max_edge(&p) > 1.5 * self.eg) as usize;
-            out[2] += a[..n].iter().any(|&x| x < lo || x > hi) as usize;
-        }
-        out
-    }
-
-    fn valid(&self, els: &[u32]) -> bool {
-        els.iter().all(|&ei| {
-            let e = self.elements[ei as usize];
-            let c = corners(&e);
-            let m = c.len();
-            let convex = (0..m).all(|k| {
-                orient(
-                    self.nodes[c[k] as usize],
-                    self.nodes[c[(k + 1) % m] as usize],
-                    self.nodes[c[(k + 2) % m] as usize],
-                ) > 0
-            });
-            convex
-                && (m == 3 || {
-                    let q = [c[0], c[1], c[2], c[3]];
-                    let p = q.map(|k| self.nodes[k as usize]);
-                    frozen_corners_ok(&q, &p, self.frozen)
-                })
-        })
-    }
-
-    /// Moves the free nodes among `vs` toward their neighbours' mean, a few sweeps, then
-    /// each by a small compass search that raises its star's worst [`score`].
-    fn relax(&mut self, vs: &[u32]) {
+    /// Moves the free nodes among `vs` (the live nodes an operation touched) toward their
+    /// neighbours' mean, a few sweeps, then each by a small compass search that raises its
+    /// star's worst [`score`]; returns whether the
+    /// elements `region` around them then meet `limits`: each element is judged as soon as
+    /// the last of its free nodes that the relaxation moves has been moved, and the search
+    /// stops at the first refusal (what the remaining moves do is undone anyway). Every
+    /// limit is on a sum or a minimum over the elements, so the answer is that of judging
+    /// the whole region after the whole relaxation.
+    fn relax_within(&mut self, vs: &[u32], region: &[u32], limits: &Limits) -> bool {
         self.laplacian(vs);
-        self.raise(vs);
+        for _ in 1..RAISE_ROUNDS {
+            self.raise(vs);
+        }
+        // Per element, after how many of the last round's moves it is final (0: before any).
+        let last: SmallVec<[(usize, u32); 32]> = region
+            .iter()
+            .map(|&ei| {
+                let c = corners(&self.elements[ei as usize]);
+                let at = vs
+                    .iter()
+                    .rposition(|&v| (v as usize) >= self.frozen && c.contains(&v))
+                    .map_or(0, |i| i + 1);
+                (at, ei)
+            })
+            .collect();
+        let floor = Level::new(limits.floor);
+        let (mut fails, mut by) = (0, [0; 3]);
+        for step in 0..=vs.len() {
+            if step > 0 {
+                let v = vs[step - 1] as usize;
+                if v >= self.frozen {
+                    self.raise_worst(v);
+                }
+            }
+            for &(at, ei) in &last {
+                if at != step {
+                    continue;
+                }
+                if !self.element_valid(ei as usize) {
+                    return false;
+                }
+                let p = self.points(&self.elements[ei as usize]);
+                if below(&p, self.eg, &floor) {
+                    return false;
+                }
+                fails += fails_any(&p, self.eg) as usize;
+                if fails > limits.fails {
+                    return false;
+                }
+                if let Some(before) = limits.by_criterion {
+                    let f = by_criterion(&p, self.eg);
+                    for k in 0..3 {
+                        by[k] += f[k];
+                    }
+                    if f[2] > 0 || (0..3).any(|k| by[k] > before[k]) {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
     }
 
-    /// The max-min compass search of [`Topology::relax`] alone.
+    /// The max-min compass search of [`Topology::relax_within`], one round.
     fn raise(&mut self, vs: &[u32]) {
-        for _ in 0..RAISE_ROUNDS {
-            for &v in vs {
-                if (v as usize) >= self.frozen {
-                    self.raise_worst(v as usize);
-                }
+        for &v in vs {
+            if (v as usize) >= self.frozen {
+                self.raise_worst(v as usize);
             }
         }
     }
@@ -318,6 +380,15 @@ impl Topology<'_> {
     }
 }
 
+/// What an operation's relaxed region may not exceed ([`Topology::attempt`]): failing
+/// elements, the lowest score (below which no element may fall), and with the strict
+/// checks the failures per criterion (none outside the angle limits).
+struct Limits {
+    fails: usize,
+    floor: f64,
+    by_criterion: Option<[usize; 3]>,
+}
+
 /// The state an operation may have to restore.
 struct Undo {
     positions: Vec<(u32, DVec2)>,
@@ -371,13 +442,12 @@ impl Topology<'_> {
             .filter(|&&v| self.irregular(v as usize))
             .count();
         let region_before = self.around(touched);
-        let fails_before = self.failures(&region_before);
-        let worst_before = self.worst_score(&region_before);
-        let by_criterion_before = if strict {
-            self.failures_by_criterion(&region_before)
-        } else {
-            [0; 3]
-        };
+        // The shapes before the change, measured only if the valences allow it: most
+        // operations are refused on valences alone.
+        let before: SmallVec<[PointBuf; 24]> = region_before
+            .iter()
+            .map(|&ei| self.points(&self.elements[ei as usize]))
+            .collect();
         let els: Vec<usize> = changes.iter().map(|c| c.0).collect();
         let undo = self.snapshot(touched, &els);
         for &(ei, e, alive) in changes {
@@ -405,16 +475,27 @@ impl Topology<'_> {
             self.restore(undo);
             return false;
         }
-        self.relax(&live);
-        let region = self.around(&live);
-        if !self.valid(&region)
-            || self.failures(&region) > fails_before
-            || self.worst_score(&region) < worst_before.min(KEEP_SCORE)
-            || (strict && {
-                let after = self.failures_by_criterion(&region);
-                after[2] > 0 || after.iter().zip(by_criterion_before).any(|(&a, b)| a > b)
+        let eg = self.eg;
+        let fails_before = before.iter().filter(|p| fails_any(p, eg)).count();
+        let floor = worst_below(&before, eg, KEEP_SCORE, &self.keep_level);
+        let by_criterion_before = if strict {
+            before.iter().fold([0; 3], |mut acc, p| {
+                let f = by_criterion(p, eg);
+                for k in 0..3 {
+                    acc[k] += f[k];
+                }
+                acc
             })
-        {
+        } else {
+            [0; 3]
+        };
+        let region = self.around(&live);
+        let limits = Limits {
+            fails: fails_before,
+            floor,
+            by_criterion: strict.then_some(by_criterion_before),
+        };
+        if !self.relax_within(&live, &region, &limits) {
             self.restore(undo);
             return false;
         }
@@ -830,23 +911,44 @@ impl Topology<'_> {
             .collect();
         self.laplacian(&live);
         let region = self.around(&live);
-        let worst = if self.valid(&region) {
-            self.worst_score(&region)
-        } else {
-            -1.0
-        };
-        let after = if worst >= 0.0 {
-            self.failures(&region)
-        } else {
-            0
-        };
+        // Convexity and a score of at least 0 first, on the changed mesh; the limits that
+        // need the shapes before, on copies of the relaxed shapes.
+        let eg = self.eg;
+        let mut after: SmallVec<[PointBuf; 32]> = SmallVec::new();
+        let mut fit = true;
+        for &ei in &region {
+            let p = self.points(&self.elements[ei as usize]);
+            if !self.element_valid(ei as usize) || below(&p, eg, &self.zero_level) {
+                fit = false;
+                break;
+            }
+            after.push(p);
+        }
         self.restore(undo);
-        if worst < 0.0 {
+        if !fit {
             return false;
         }
-        let before = self.around(&plan.touched);
-        after <= self.failures(&before) + SCREEN_FAILURES
-            && worst >= self.worst_score(&before).min(KEEP_SCORE) - SCREEN_SCORE
+        let before: SmallVec<[PointBuf; 32]> = self
+            .around(&plan.touched)
+            .iter()
+            .map(|&ei| self.points(&self.elements[ei as usize]))
+            .collect();
+        let allowed = before.iter().filter(|p| fails_any(p, eg)).count() + SCREEN_FAILURES;
+        // At least 0 (above) and at least the floor: the higher of the two.
+        let floor =
+            (worst_below(&before, eg, KEEP_SCORE, &self.keep_level) - SCREEN_SCORE).max(0.0);
+        let level = Level::new(floor);
+        let mut fails = 0;
+        for p in &after {
+            if below(p, eg, &level) {
+                return false;
+            }
+            fails += fails_any(p, eg) as usize;
+            if fails > allowed {
+                return false;
+            }
+        }
+        true
     }
 
     /// Depth-first search for move sequences from the nodes `at`: every move but the
@@ -982,6 +1084,8 @@ pub fn regularize(
         dirty_next: vec![false; n_nodes],
         frozen,
         eg,
+        keep_level: Level::new(KEEP_SCORE),
+        zero_level: Level::new(0.0),
     };
     t.valence_now = (0..t.nodes.len()).map(|v| t.valence(v) as u32).collect();
     let mut stats = ValenceStats::default();
