@@ -122,6 +122,17 @@ type Uses = SmallVec<[u32; 8]>;
 /// Edge neighbours of a node.
 type Neighbours = SmallVec<[u32; 16]>;
 
+/// Elements around a few nodes.
+type Region = SmallVec<[u32; 32]>;
+
+/// Inserts `x` into the sorted `out` unless it is there: the sorted, duplicate-free list a
+/// sort and dedup would give, without a sort of the short lists the cleanup asks for.
+fn insert_sorted<A: smallvec::Array<Item = u32>>(out: &mut SmallVec<A>, x: u32) {
+    if let Err(at) = out.binary_search(&x) {
+        out.insert(at, x);
+    }
+}
+
 /// The mesh as the operations see it: live elements and node-to-element incidence.
 struct Topology<'a> {
     nodes: &'a mut [DVec2],
@@ -164,12 +175,10 @@ impl Topology<'_> {
             let c = corners(&self.elements[ei as usize]);
             let m = c.len();
             if let Some(at) = c.iter().position(|&k| k as usize == v) {
-                out.push(c[(at + 1) % m]);
-                out.push(c[(at + m - 1) % m]);
+                insert_sorted(&mut out, c[if at + 1 == m { 0 } else { at + 1 }]);
+                insert_sorted(&mut out, c[if at == 0 { m - 1 } else { at - 1 }]);
             }
         }
-        out.sort_unstable();
-        out.dedup();
         out
     }
 
@@ -182,13 +191,13 @@ impl Topology<'_> {
     }
 
     /// Elements using any of `vs`, sorted.
-    fn around(&self, vs: &[u32]) -> Vec<u32> {
-        let mut out: Vec<u32> = vs
-            .iter()
-            .flat_map(|&v| self.uses[v as usize].iter().copied())
-            .collect();
-        out.sort_unstable();
-        out.dedup();
+    fn around(&self, vs: &[u32]) -> Region {
+        let mut out = Region::new();
+        for &v in vs {
+            for &ei in &self.uses[v as usize] {
+                insert_sorted(&mut out, ei);
+            }
+        }
         out
     }
 
