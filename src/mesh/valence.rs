@@ -43,6 +43,7 @@ use std::collections::HashSet;
 use std::hash::{Hash, Hasher};
 
 /// An element's corners on the stack, read as a slice.
+#[derive(Clone, Copy)]
 struct PointBuf([DVec2; 4], usize);
 
 impl std::ops::Deref for PointBuf {
@@ -300,69 +301,88 @@ impl Topology<'_> {
         }
     }
 
-    /// The lowest [`score`] in the star of `v`, and where in the star it is (the first
-    /// such element).
-    fn star_worst(&self, v: usize) -> (f64, usize) {
-        let mut worst = (f64::INFINITY, 0);
-        for (i, &ei) in self.uses[v].iter().enumerate() {
-            let s = score(&self.points(&self.elements[ei as usize]), self.eg);
-            if s < worst.0 {
-                worst = (s, i);
-            }
-        }
-        worst
-    }
-
-    /// The star's worst score (and its place) if it is above `level`, else None: elements
-    /// surely below it are found without the exact score ([`score_at_least`]), so the
-    /// decision is the one `star_worst(v) > level` gives, bit for bit. The element at
-    /// place `first` is judged first: the star's worst before the move, which a move that
-    /// does not raise it fails on (the answer does not depend on the order).
-    fn star_worst_above(&self, v: usize, level: &Level, first: usize) -> Option<(f64, usize)> {
-        let star = &self.uses[v];
-        let judge = |i: usize| -> Option<f64> {
-            let ei = star[i];
-            let s = score_at_least(&self.points(&self.elements[ei as usize]), self.eg, level)?;
-            (s > level.t()).then_some(s)
-        };
-        let mut worst = (judge(first)?, first);
-        for i in 0..star.len() {
-            if i == first {
-                continue;
-            }
-            let s = judge(i)?;
-            if s < worst.0 || (s == worst.0 && i < worst.1) {
-                worst = (s, i);
-            }
-        }
-        Some(worst)
-    }
-
+    /// The max-min compass search for the free node `v`: moves it while its star's worst
+    /// [`score`] rises.
     fn raise_worst(&mut self, v: usize) {
         if self.uses[v].is_empty() {
             return;
         }
-        let (mut best, mut at) = self.star_worst(v);
+        // Only `v` moves while it searches: each star element's other corners are read
+        // once, with the places of `v` among its corners.
+        let star: SmallVec<[(PointBuf, u8); 16]> = self.uses[v]
+            .iter()
+            .map(|&ei| {
+                let e = &self.elements[ei as usize];
+                let at_v = corners(e)
+                    .iter()
+                    .enumerate()
+                    .filter(|&(_, &k)| k as usize == v)
+                    .fold(0u8, |m, (k, _)| m | 1 << k);
+                (self.points(e), at_v)
+            })
+            .collect();
+        let eg = self.eg;
+        let with = |i: usize, p: DVec2| -> PointBuf {
+            let (mut q, at_v) = star[i];
+            for k in 0..q.1 {
+                if at_v & 1 << k != 0 {
+                    q.0[k] = p;
+                }
+            }
+            q
+        };
+        // The star's worst (the first such element) where `v` is now.
+        let mut pos = self.nodes[v];
+        let (mut best, mut at) = (f64::INFINITY, 0);
+        for i in 0..star.len() {
+            let s = score(&with(i, pos), eg);
+            if s < best {
+                (best, at) = (s, i);
+            }
+        }
+        // The star's worst score (and its place) with `v` at `p` if it is above `level`,
+        // else None: elements surely below it are found without the exact score
+        // ([`super::shape::score_at_least`]), so the decision is the one the exact worst
+        // gives, bit for bit. The element at place `first` is judged first: the star's
+        // worst before the move, which a move that does not raise it fails on (the answer
+        // does not depend on the order).
+        let above = |p: DVec2, level: &Level, first: usize| -> Option<(f64, usize)> {
+            let judge = |i: usize| -> Option<f64> {
+                let s = score_at_least(&with(i, p), eg, level)?;
+                (s > level.t()).then_some(s)
+            };
+            let mut worst = (judge(first)?, first);
+            for i in 0..star.len() {
+                if i == first {
+                    continue;
+                }
+                let s = judge(i)?;
+                if s < worst.0 || (s == worst.0 && i < worst.1) {
+                    worst = (s, i);
+                }
+            }
+            Some(worst)
+        };
         let mut level = Level::new(best + 1e-9);
-        let mut step = 0.2 * self.eg;
-        while step >= 0.025 * self.eg {
-            let centre = self.nodes[v];
+        let mut step = 0.2 * eg;
+        while step >= 0.025 * eg {
+            let centre = pos;
             let mut moved = false;
             for d in COMPASS {
-                self.nodes[v] = centre + step * d;
-                if let Some((s, i)) = self.star_worst_above(v, &level, at) {
-                    best = s;
-                    at = i;
+                let p = centre + step * d;
+                if let Some((s, i)) = above(p, &level, at) {
+                    (best, at) = (s, i);
                     level = Level::new(best + 1e-9);
+                    pos = p;
                     moved = true;
                     break;
                 }
             }
             if !moved {
-                self.nodes[v] = centre;
                 step *= 0.5;
             }
         }
+        self.nodes[v] = pos;
     }
 
     fn laplacian(&mut self, vs: &[u32]) {
