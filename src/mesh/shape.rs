@@ -397,6 +397,10 @@ pub enum Screened {
 /// Searches need an exact score only where it can decide: an element that is neither
 /// below the star's worst (`hi`) nor undecided at the fail level (`lo`) changes neither
 /// which candidate fails nor how many elements fail.
+// Inlined into each caller: smoothing's compass search calls it for every element it
+// judges, and the valence cleanup's calls left it a call of its own there (rotor_face147
+// 28.6 -> 31.8 M instructions in the compass search).
+#[inline(always)]
 pub fn screen_score(pts: &[DVec2], eg: f64, hi: &Level, lo: &Level) -> Screened {
     if let Ok(q) = <&[DVec2; 4]>::try_from(pts) {
         screen_n(q, eg, hi, lo)
@@ -407,6 +411,7 @@ pub fn screen_score(pts: &[DVec2], eg: f64, hi: &Level, lo: &Level) -> Screened 
     }
 }
 
+#[inline(always)]
 fn screen_n<const N: usize>(pts: &[DVec2; N], eg: f64, hi: &Level, lo: &Level) -> Screened {
     let mut e = [DVec2::ZERO; N];
     let mut len2 = [0.0; N];
