@@ -183,8 +183,31 @@ impl Topology<'_> {
         out
     }
 
+    /// The number of edge neighbours of `v` ([`Topology::neighbours`]'s length), counted
+    /// on the stack without the sorted list: the cleanup asks for every node's valence
+    /// twice and for the touched nodes' around every operation.
     fn valence(&self, v: usize) -> usize {
-        self.neighbours(v).len()
+        let mut seen = [0u32; 24];
+        let mut n = 0;
+        for &ei in &self.uses[v] {
+            let c = corners(&self.elements[ei as usize]);
+            let m = c.len();
+            if let Some(at) = c.iter().position(|&k| k as usize == v) {
+                for x in [
+                    c[if at + 1 == m { 0 } else { at + 1 }],
+                    c[if at == 0 { m - 1 } else { at - 1 }],
+                ] {
+                    if !seen[..n].contains(&x) {
+                        if n == seen.len() {
+                            return self.neighbours(v).len();
+                        }
+                        seen[n] = x;
+                        n += 1;
+                    }
+                }
+            }
+        }
+        n
     }
 
     fn irregular(&self, v: usize) -> bool {
