@@ -547,6 +547,88 @@ mod tests {
             .count()
     }
 
+    /// [`deviation`] as it was written before the corner count became a constant and the
+    /// limit was added: the reference the fast form must match bit for bit.
+    fn deviation_reference(p: &[DVec2]) -> Option<(f64, f64)> {
+        let n = p.len();
+        let mut e = [DVec2::ZERO; 4];
+        let mut len = [0.0; 4];
+        for k in 0..n {
+            e[k] = p[(k + 1) % n] - p[k];
+            len[k] = e[k].length();
+        }
+        let mut sum = 0.0;
+        let mut worst_cos = f64::INFINITY;
+        for k in 0..n {
+            let prev = (k + n - 1) % n;
+            let (a, b) = (e[prev], e[k]);
+            let cross = a.perp_dot(b);
+            if cross <= 1e-12 * a.length_squared().max(b.length_squared()) {
+                return None;
+            }
+            let ll = len[prev] * len[k];
+            let s = cross / ll;
+            let cos_dev = if n == 4 {
+                s
+            } else {
+                0.5 * (-a.dot(b) / ll) + 0.5 * 3f64.sqrt() * s
+            };
+            worst_cos = worst_cos.min(cos_dev);
+            sum += 2.0 * (1.0 - cos_dev);
+        }
+        Some((1.0 - worst_cos, sum))
+    }
+
+    #[test]
+    fn deviation_within_refuses_exactly_beyond_the_limit() {
+        // Random quads and triangles (some not convex) at scales 1e-3..1e3, each against
+        // limits at, just above and just below its worst-corner measure and far off.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut refused = 0;
+        for case in 0..20_000 {
+            let n = 3 + case % 2;
+            let scale = 10f64.powf(6.0 * next() - 3.0);
+            let mut p = [DVec2::ZERO; 4];
+            for (k, q) in p.iter_mut().enumerate().take(n) {
+                let a = std::f64::consts::TAU * (k as f64 + 0.8 * next() - 0.4) / n as f64;
+                let r = scale * (0.3 + next());
+                *q = DVec2::new(r * a.cos(), r * a.sin());
+            }
+            let p = &p[..n];
+            let exact = deviation_reference(p);
+            let bits = |d: Option<(f64, f64)>| d.map(|(w, s)| (w.to_bits(), s.to_bits()));
+            assert_eq!(bits(deviation(p)), bits(exact), "{p:?}");
+            let Some((w, _)) = exact else {
+                assert!(deviation_within(p, f64::INFINITY).is_none());
+                continue;
+            };
+            for limit in [
+                w,
+                w + 1e-15,
+                w - 1e-15,
+                f64::from_bits(w.to_bits().wrapping_sub(1)),
+                0.5 * w,
+                2.0 * w + 1e-3,
+                0.0,
+            ] {
+                let got = deviation_within(p, limit);
+                if w > limit {
+                    assert!(got.is_none(), "{p:?} {limit} {w}");
+                    refused += 1;
+                } else {
+                    assert_eq!(bits(got), bits(exact), "{p:?} {limit}");
+                }
+            }
+        }
+        assert!(refused > 10_000, "{refused}");
+    }
+
     #[test]
     fn deviation_matches_the_angles() {
         let sq = [DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y];
