@@ -95,6 +95,37 @@ pub fn on_short_fixed_side(
         .collect()
 }
 
+/// A star element's corner points with the searched node's corner left to fill in: a
+/// search moves one node only, so its star's other corners are gathered once per search
+/// rather than once per candidate.
+#[derive(Clone, Copy)]
+struct Local {
+    p: [DVec2; 4],
+    n: usize,
+    /// Which corner is the searched node.
+    at: usize,
+}
+
+impl Local {
+    fn new(nodes: &[DVec2], elements: &[Element], ei: u32, v: usize) -> Local {
+        let (p, n) = corner_points(nodes, &elements[ei as usize]);
+        let c = corners(&elements[ei as usize]);
+        let at = c
+            .iter()
+            .position(|&k| k as usize == v)
+            .expect("star element without its node");
+        Local { p, n, at }
+    }
+
+    /// The corner points with the searched node at `x`: the same points
+    /// [`corner_points`] gives once the node is there.
+    fn with(&self, x: DVec2) -> ([DVec2; 4], usize) {
+        let mut p = self.p;
+        p[self.at] = x;
+        (p, self.n)
+    }
+}
+
 /// The elements and their incidence: what every star evaluation needs.
 struct Stars<'a> {
     elements: &'a [Element],
@@ -140,11 +171,15 @@ impl<'a> Stars<'a> {
     /// exact value matters only to a candidate that survives every element, which is then
     /// scored exactly. Measured on rotor_face147: 96 % of the candidates are ruled out, and
     /// of their elements 3 % need the exact score; the rotor faces mesh 10 % faster.
+    /// `local` holds the star's elements in star order, and where the searched
+    /// node now is, `pos` (the score path reads the corners from them).
     #[allow(clippy::too_many_arguments)]
     fn bounded(
         &self,
         nodes: &[DVec2],
         star: &[u32],
+        local: &[Local],
+        pos: DVec2,
         how: Measure,
         below: f64,
         fail_cost: &[usize],
@@ -160,9 +195,11 @@ impl<'a> Stars<'a> {
         // or above the best's worst, or surely failing below it): a candidate that
         // survives is then scored exactly without computing them again.
         let mut known: SmallVec<[Option<f64>; 16]> = SmallVec::new();
-        for &e in star {
-            let (p, n) = self.corner_points(nodes, e as usize);
-            let x = match screen_score(&p[..n], self.eg, &levels[1], &levels[0]) {
+        debug_assert_eq!(local.len(), star.len());
+        for (&e, l) in star.iter().zip(local) {
+            let (p, n) = l.with(pos);
+            let p = &p[..n];
+            let x = match screen_score(p, self.eg, &levels[1], &levels[0]) {
                 Screened::AtLeast { below_low } => {
                     if below_low {
                         cost += fail_cost[e as usize];
@@ -190,10 +227,10 @@ impl<'a> Stars<'a> {
                     known.push(None);
                     continue;
                 }
-                Screened::Below => match self.score_at_least(nodes, e as usize, &levels[0]) {
+                Screened::Below => match score_at_least(p, self.eg, &levels[0]) {
                     Some(x) => x,
                     None if cost + fail_cost[e as usize] >= best.0 => return None,
-                    None => self.measure(nodes, e as usize, how),
+                    None => score(p, self.eg),
                 },
                 Screened::Exact(x) => x,
             };
@@ -216,10 +253,13 @@ impl<'a> Stars<'a> {
         let mut cost = 0;
         let mut m = f64::INFINITY;
         let mut sum = 0.0;
-        for (&e, k) in star.iter().zip(&known) {
+        for ((&e, k), l) in star.iter().zip(&known).zip(local) {
             let x = match k {
                 Some(x) => *x,
-                None => self.measure(nodes, e as usize, how),
+                None => {
+                    let (p, n) = l.with(pos);
+                    score(&p[..n], self.eg)
+                }
             };
             if x <= -1.0 {
                 return None;
@@ -661,6 +701,7 @@ fn compass_search(
     // The star of the node being searched, worst element first: most candidates are ruled
     // out by the element that is worst now, so they are dropped at their first element.
     let mut star: Vec<u32> = Vec::new();
+    let mut local: Vec<Local> = Vec::new();
     for round in 0..COMPASS_ROUNDS {
         for &v in &targets {
             let v = v as usize;
@@ -689,6 +730,10 @@ fn compass_search(
                 best.1 .1 += x;
             }
             searched_at[v] = clock;
+            if how == Measure::Score {
+                local.clear();
+                local.extend(star.iter().map(|&e| Local::new(nodes, elements, e, v)));
+            }
             let mut improved = false;
             let mut levels = [below_level, Level::new(best.1 .0 - 1e-12)];
             let mut step = 0.3 * eg;
@@ -702,10 +747,11 @@ fn compass_search(
                     if back == Some(k) {
                         continue;
                     }
-                    nodes[v] = centre + step * *d;
-                    let Some(c) =
-                        stars.bounded(nodes, &star, how, below, &fail_cost, best, &levels)
-                    else {
+                    let x = centre + step * *d;
+                    nodes[v] = x;
+                    let Some(c) = stars.bounded(
+                        nodes, &star, &local, x, how, below, &fail_cost, best, &levels,
+                    ) else {
                         continue;
                     };
                     // The exact convexity test only for a candidate that would be kept.
