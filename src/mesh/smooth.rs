@@ -14,7 +14,7 @@
 //! exact convexity test runs only for a move that would be kept.
 
 use super::shape::{
-    angle_score, exactly_convex, is_convex, score, score_at_least, screen_score, AngleLimits,
+    angle_score, area, exactly_convex, is_convex, score, score_at_least, screen_score, AngleLimits,
     Level, Screened,
 };
 use super::{corner_points, corners, Element};
@@ -196,10 +196,24 @@ impl<'a> Stars<'a> {
         // survives is then scored exactly without computing them again.
         let mut known: SmallVec<[Option<f64>; 16]> = SmallVec::new();
         debug_assert_eq!(local.len(), star.len());
-        for (&e, l) in star.iter().zip(local) {
+        // Where the best star fails, its worst element mostly fails by its length term, a
+        // loop segment too short for any element on it to pass (src/mesh/forced.rs), and
+        // most candidates shorten it: the first element is tested on that term alone
+        // before its corners are. `Below` is all the branches below ask of it there: an
+        // element surely below the best's worst (a non-convex one is too, at -1), so
+        // surely failing; a survivor is scored exactly all the same. Measured on
+        // rotor_face147: -3.2 % instructions, the same meshes.
+        let size_limit = (levels[1].t() <= levels[0].t())
+            .then(|| size_limit_sq(levels[1].t(), self.eg))
+            .flatten();
+        for (j, (&e, l)) in star.iter().zip(local).enumerate() {
             let (p, n) = l.with(pos);
             let p = &p[..n];
-            let x = match screen_score(p, self.eg, &levels[1], &levels[0]) {
+            let screened = match size_limit {
+                Some(limit) if j == 0 && size_surely_below(p, limit) => Screened::Below,
+                _ => screen_score(p, self.eg, &levels[1], &levels[0]),
+            };
+            let x = match screened {
                 Screened::AtLeast { below_low } => {
                     if below_low {
                         cost += fail_cost[e as usize];
@@ -366,6 +380,38 @@ impl<'a> Stars<'a> {
         }
         improves((m, sum), before)
     }
+}
+
+/// The square of the eq. 17 length (times Eg) below which [`score`]'s length term is
+/// surely below `t`, with the slack [`Level`] allows; `None` where no length is.
+fn size_limit_sq(t: f64, eg: f64) -> Option<f64> {
+    // size_term < t  <=>  L < 0.5 + (t - 1/3) 0.3 Eg (`Level::new`).
+    let limit = 0.5 + (t - 1.0 / 3.0) * 0.3 - 1e-9;
+    (limit > 0.0 && t <= 1.0).then(|| (limit * eg) * (limit * eg))
+}
+
+/// Whether an element's eq. 17 length is below the length whose square is `limit_sq`,
+/// so its score surely below the level that limit came from, or it is not convex (its
+/// score is -1): from its area and squared diagonals or sides alone, no square root.
+/// The limit's slack is far above the rounding of these products.
+fn size_surely_below(p: &[DVec2], limit_sq: f64) -> bool {
+    let a = area(p);
+    if a <= 0.0 {
+        return true;
+    }
+    // L = A / longest diagonal (quad), 2 A / longest side (triangle).
+    let (num, den_sq) = if p.len() == 4 {
+        (
+            a,
+            p[0].distance_squared(p[2]).max(p[1].distance_squared(p[3])),
+        )
+    } else {
+        let longest_sq = (0..3)
+            .map(|k| p[k].distance_squared(p[(k + 1) % 3]))
+            .fold(0.0, f64::max);
+        (2.0 * a, longest_sq)
+    };
+    num * num < limit_sq * den_sq
 }
 
 /// What `how` gives element `e`.
@@ -799,6 +845,65 @@ fn compass_search(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_length_surely_below_a_level_puts_the_score_below_it() {
+        // Quads and triangles of every shape round the limit, at scales 1e-3..1e3 and far
+        // from the origin: whenever the test says below, the score is below the level.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut below, mut total) = (0, 0);
+        for i in 0..40_000 {
+            let eg = 10f64.powi(i % 7 - 3);
+            let origin = DVec2::new(next() - 0.5, next() - 0.5) * 1e3 * eg;
+            let n = if i % 3 == 0 { 3 } else { 4 };
+            let mut p = [DVec2::ZERO; 4];
+            for (k, q) in p.iter_mut().enumerate().take(n) {
+                let a = std::f64::consts::TAU * (k as f64 + 0.6 * (next() - 0.5)) / n as f64;
+                let r = eg * (0.2 + 0.8 * next());
+                *q = origin + r * DVec2::new(a.cos(), a.sin());
+            }
+            let t = 0.9 * next() - 0.2;
+            let Some(limit) = size_limit_sq(t, eg) else {
+                continue;
+            };
+            total += 1;
+            if size_surely_below(&p[..n], limit) {
+                below += 1;
+                assert!(score(&p[..n], eg) < t, "element {i}: {:?} at {t}", &p[..n]);
+            }
+        }
+        // Both answers occur, so the test tests something.
+        assert!(
+            below > total / 10 && below < total * 9 / 10,
+            "{below} of {total}"
+        );
+    }
+
+    #[test]
+    fn a_local_star_element_has_the_corners_of_its_element() {
+        let mut nodes = vec![
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(1.0, 1.0),
+            DVec2::new(0.0, 1.0),
+        ];
+        let elements = [[0, 1, 2, 3], [2, 3, 0, super::super::NO_NODE]];
+        for ei in 0..2u32 {
+            let l = Local::new(&nodes, &elements, ei, 2);
+            let x = DVec2::new(1.3, 0.8);
+            let moved = l.with(x);
+            let old = nodes[2];
+            nodes[2] = x;
+            assert_eq!(moved, corner_points(&nodes, &elements[ei as usize]));
+            nodes[2] = old;
+        }
+    }
 
     #[test]
     fn opposite_directions_cancel() {
