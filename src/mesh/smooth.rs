@@ -198,19 +198,20 @@ impl<'a> Stars<'a> {
         debug_assert_eq!(local.len(), star.len());
         // Where the best star fails, its worst element mostly fails by its length term, a
         // loop segment too short for any element on it to pass (src/mesh/forced.rs), and
-        // most candidates shorten it: the first element is tested on that term alone
-        // before its corners are. `Below` is all the branches below ask of it there: an
+        // most candidates shorten it: each element is tested on that term alone before
+        // its corners are. `Below` is all the branches below ask of it there: an
         // element surely below the best's worst (a non-convex one is too, at -1), so
         // surely failing; a survivor is scored exactly all the same. Measured on
-        // rotor_face147: -3.2 % instructions, the same meshes.
+        // rotor_face147: -3.6 % instructions (-3.2 % testing the first element only), the
+        // same meshes.
         let size_limit = (levels[1].t() <= levels[0].t())
             .then(|| size_limit_sq(levels[1].t(), self.eg))
             .flatten();
-        for (j, (&e, l)) in star.iter().zip(local).enumerate() {
+        for (&e, l) in star.iter().zip(local) {
             let (p, n) = l.with(pos);
             let p = &p[..n];
             let screened = match size_limit {
-                Some(limit) if j == 0 && size_surely_below(p, limit) => Screened::Below,
+                Some(limit) if size_surely_below(p, limit) => Screened::Below,
                 _ => screen_score(p, self.eg, &levels[1], &levels[0]),
             };
             let x = match screened {
