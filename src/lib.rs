@@ -35,6 +35,8 @@ pub mod pipeline;
 pub mod quality;
 pub mod surface;
 pub mod template;
+#[cfg(test)]
+mod test_random;
 pub mod zone_smooth;
 
 pub use error::{Error, LoopId, PointId, Result};

@@ -329,13 +329,7 @@ mod tests {
             ElementLocator::new(m),
             ElementLocator::grouped(m, &bg.children),
         );
-        let mut s = 0x2545f4914f6cdd1du64;
-        let mut rnd = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::test_random::uniform(0x2545f4914f6cdd1d);
         let mut inside = 0;
         for _ in 0..4000 {
             let p = DVec2::new(-90.0 + 260.0 * rnd(), -10.0 + 170.0 * rnd());

@@ -241,13 +241,7 @@ pub(crate) mod tests {
                 .collect();
             let d = face_direction(&f, &Options::default()).unwrap();
             let field = d.field().unwrap();
-            let mut s = 0x853c49e6748fea9bu64;
-            let mut rnd = || {
-                s ^= s << 13;
-                s ^= s >> 7;
-                s ^= s << 17;
-                (s >> 11) as f64 / (1u64 << 53) as f64
-            };
+            let mut rnd = crate::test_random::uniform(0x853c49e6748fea9b);
             let mut worst = 0.0f64;
             for _ in 0..500 {
                 // Uniform over the band, kept 0.5 Eg off its boundary.

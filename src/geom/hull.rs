@@ -76,13 +76,7 @@ mod tests {
 
     #[test]
     fn random_points_are_all_inside_a_strictly_convex_hull() {
-        let mut s = 0x9e3779b97f4a7c15u64;
-        let mut rnd = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::test_random::uniform(0x9e3779b97f4a7c15);
         let pts: Vec<DVec2> = (0..500).map(|_| p(rnd() * 10.0, rnd() * 3.0)).collect();
         let h = convex_hull(&pts);
         let n = h.len();

@@ -216,16 +216,6 @@ mod tests {
     use super::*;
     use crate::geom::polygon::signed_area;
 
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
-
     fn rotate(pts: &[DVec2], deg: f64, shift: DVec2) -> Vec<DVec2> {
         let r = DVec2::from_angle(deg.to_radians());
         pts.iter().map(|p| r.rotate(*p) + shift).collect()
@@ -257,10 +247,10 @@ mod tests {
 
     #[test]
     fn rotated_rectangles_exact_to_1e9_degrees() {
-        let mut rng = Rng(12345);
+        let mut rng = crate::test_random::uniform(12345);
         for _ in 0..200 {
-            let deg = rng.next() * 360.0 - 180.0;
-            let shift = DVec2::new(rng.next() * 2000.0 - 1000.0, rng.next() * 500.0);
+            let deg = rng() * 360.0 - 180.0;
+            let shift = DVec2::new(rng() * 2000.0 - 1000.0, rng() * 500.0);
             let r = rotate(&rectangle(120.0, 37.0, 9), deg, shift);
             let m = min_area_box(&r).unwrap();
             assert!(mod_diff(m.angle_deg(), deg, 90.0) < 1e-9, "{deg} {m:?}");
@@ -291,9 +281,9 @@ mod tests {
             DVec2::new(30., 60.),
             DVec2::new(0., 60.),
         ];
-        let mut rng = Rng(777);
+        let mut rng = crate::test_random::uniform(777);
         for _ in 0..100 {
-            let deg = rng.next() * 360.0;
+            let deg = rng() * 360.0;
             let m = min_area_box(&rotate(&l, deg, DVec2::new(5., -7.))).unwrap();
             assert!(mod_diff(m.axis_angle_deg(), deg, 180.0) < 1e-9, "{deg}");
             assert!((m.area - 6000.0).abs() < 1e-9 * 6000.0);
@@ -316,17 +306,15 @@ mod tests {
 
     #[test]
     fn random_polygons_match_brute_force_over_0_01_degree_steps() {
-        let mut rng = Rng(4242);
+        let mut rng = crate::test_random::uniform(4242);
         for case in 0..40 {
-            let n = 5 + (rng.next() * 40.0) as usize;
+            let n = 5 + (rng() * 40.0) as usize;
             // A random star-shaped polygon: sorted angles, random radii.
-            let mut ang: Vec<f64> = (0..n).map(|_| rng.next() * std::f64::consts::TAU).collect();
+            let mut ang: Vec<f64> = (0..n).map(|_| rng() * std::f64::consts::TAU).collect();
             ang.sort_by(f64::total_cmp);
             let pts: Vec<DVec2> = ang
                 .iter()
-                .map(|&t| {
-                    (10.0 + 90.0 * rng.next()) * DVec2::from_angle(t) + DVec2::new(300., -40.)
-                })
+                .map(|&t| (10.0 + 90.0 * rng()) * DVec2::from_angle(t) + DVec2::new(300., -40.))
                 .collect();
             let m = min_area_box(&pts).unwrap();
             let brute = (0..9000)
@@ -397,9 +385,9 @@ mod tests {
 
     #[test]
     fn independent_of_loop_start_and_point_order() {
-        let mut rng = Rng(99);
+        let mut rng = crate::test_random::uniform(99);
         let pts: Vec<DVec2> = (0..60)
-            .map(|_| DVec2::new(rng.next() * 50., rng.next() * 20.))
+            .map(|_| DVec2::new(rng() * 50., rng() * 20.))
             .collect();
         let a = min_area_box(&pts).unwrap();
         let mut rev = pts.clone();

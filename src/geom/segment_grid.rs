@@ -232,14 +232,7 @@ mod tests {
 
     #[test]
     fn matches_brute_force_on_random_loops() {
-        // A small deterministic generator: the test needs variety, not a dependency.
-        let mut state = 0x9e3779b97f4a7c15u64;
-        let mut rnd = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::test_random::uniform(0x9e3779b97f4a7c15);
         for _ in 0..300 {
             let n = 3 + (rnd() * 9.0) as usize;
             let a: Vec<DVec2> = (0..n)

@@ -299,20 +299,11 @@ mod tests {
         (0..n).any(|i| (i + 1..n).any(|j| segs.meet(i, j)))
     }
 
-    fn rng(mut state: u64) -> impl FnMut() -> f64 {
-        move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
-
     #[test]
     fn agrees_with_all_pairs_on_degenerate_random_loops() {
         // Points on a 5 x 5 integer lattice: collinear runs, vertical segments, shared
         // points and touching loops are the rule, not the exception.
-        let mut rnd = rng(0x2545f4914f6cdd1d);
+        let mut rnd = crate::test_random::uniform(0x2545f4914f6cdd1d);
         let mut meets = 0;
         for _ in 0..4000 {
             let mut lp = |n: usize| -> Vec<DVec2> {
@@ -334,7 +325,7 @@ mod tests {
 
     #[test]
     fn simple_polygons_and_nested_loops_are_apart() {
-        let mut rnd = rng(0x9e3779b97f4a7c15);
+        let mut rnd = crate::test_random::uniform(0x9e3779b97f4a7c15);
         for _ in 0..200 {
             // A star-shaped loop around the origin with a square hole well inside it, then
             // the same hole moved across the loop.

@@ -583,13 +583,7 @@ mod tests {
     fn deviation_within_refuses_exactly_beyond_the_limit() {
         // Random quads and triangles (some not convex) at scales 1e-3..1e3, each against
         // limits at, just above and just below its worst-corner measure and far off.
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::test_random::uniform(0x2545_f491_4f6c_dd1d);
         let mut refused = 0;
         for case in 0..20_000 {
             let n = 3 + case % 2;

@@ -851,13 +851,7 @@ mod tests {
     fn a_length_surely_below_a_level_puts_the_score_below_it() {
         // Quads and triangles of every shape round the limit, at scales 1e-3..1e3 and far
         // from the origin: whenever the test says below, the score is below the level.
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::test_random::uniform(0x2545_f491_4f6c_dd1d);
         let (mut below, mut total) = (0, 0);
         for i in 0..40_000 {
             let eg = 10f64.powi(i % 7 - 3);
