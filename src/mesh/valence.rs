@@ -123,6 +123,18 @@ type Uses = SmallVec<[u32; 8]>;
 /// Edge neighbours of a node.
 type Neighbours = SmallVec<[u32; 16]>;
 
+/// The far ends of node `v`'s two edges in the element with corners `c`, if it has `v`:
+/// what [`Topology::neighbours`] and [`Topology::valence`] collect over `v`'s elements.
+#[inline(always)]
+fn edge_ends(c: &[u32], v: usize) -> Option<[u32; 2]> {
+    let m = c.len();
+    let at = c.iter().position(|&k| k as usize == v)?;
+    Some([
+        c[if at + 1 == m { 0 } else { at + 1 }],
+        c[if at == 0 { m - 1 } else { at - 1 }],
+    ])
+}
+
 /// Elements around a few nodes.
 type Region = SmallVec<[u32; 32]>;
 
@@ -173,11 +185,10 @@ impl Topology<'_> {
     fn neighbours(&self, v: usize) -> Neighbours {
         let mut out = Neighbours::new();
         for &ei in &self.uses[v] {
-            let c = corners(&self.elements[ei as usize]);
-            let m = c.len();
-            if let Some(at) = c.iter().position(|&k| k as usize == v) {
-                insert_sorted(&mut out, c[if at + 1 == m { 0 } else { at + 1 }]);
-                insert_sorted(&mut out, c[if at == 0 { m - 1 } else { at - 1 }]);
+            if let Some(ends) = edge_ends(corners(&self.elements[ei as usize]), v) {
+                for x in ends {
+                    insert_sorted(&mut out, x);
+                }
             }
         }
         out
@@ -190,20 +201,16 @@ impl Topology<'_> {
         let mut seen = [0u32; 24];
         let mut n = 0;
         for &ei in &self.uses[v] {
-            let c = corners(&self.elements[ei as usize]);
-            let m = c.len();
-            if let Some(at) = c.iter().position(|&k| k as usize == v) {
-                for x in [
-                    c[if at + 1 == m { 0 } else { at + 1 }],
-                    c[if at == 0 { m - 1 } else { at - 1 }],
-                ] {
-                    if !seen[..n].contains(&x) {
-                        if n == seen.len() {
-                            return self.neighbours(v).len();
-                        }
-                        seen[n] = x;
-                        n += 1;
+            let Some(ends) = edge_ends(corners(&self.elements[ei as usize]), v) else {
+                continue;
+            };
+            for x in ends {
+                if !seen[..n].contains(&x) {
+                    if n == seen.len() {
+                        return self.neighbours(v).len();
                     }
+                    seen[n] = x;
+                    n += 1;
                 }
             }
         }
