@@ -253,6 +253,30 @@ const SIZE_SLACK: f64 = 1e-9;
 /// change in its cosine is at least 1, the exact angle term is then below `t` too.
 const COS_SLACK: f64 = 1e-9;
 
+/// cos x for x in [0, pi/2], within 1e-15 of the library's: the Taylor series to x^20
+/// (the first term left out is below 2e-17 there), by Horner in x^2. [`Level`]'s
+/// thresholds carry [`COS_SLACK`], so they need no correctly rounded cosine, and a search
+/// makes a level per star it judges: the two library calls were about 1.5 % of the
+/// mesher's instructions on the smoothing-bound faces. No score moves, the thresholds
+/// only decide sooner.
+fn cos_quadrant(x: f64) -> f64 {
+    const C: [f64; 11] = [
+        1.0,
+        -1.0 / 2.0,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40_320.0,
+        -1.0 / 3_628_800.0,
+        1.0 / 479_001_600.0,
+        -1.0 / 87_178_291_200.0,
+        1.0 / 20_922_789_888_000.0,
+        -1.0 / 6_402_373_705_728_000.0,
+        1.0 / 2_432_902_008_176_640_000.0,
+    ];
+    let x2 = x * x;
+    C.iter().rev().fold(0.0, |acc, &c| acc * x2 + c)
+}
+
 fn signed_square(c: f64) -> f64 {
     c * c.abs()
 }
@@ -292,10 +316,10 @@ impl Level {
             };
         }
         // Quad: 1 - asin(m) / 90 deg < t  <=>  m > cos(t * 90 deg).
-        let q = (t * std::f64::consts::FRAC_PI_2).cos();
+        let q = cos_quadrant(t * std::f64::consts::FRAC_PI_2);
         // Triangle: sharpest corner below 60 t deg  <=>  cmax > cos(60 t deg) = k; widest
         // above 180 - 120 t deg  <=>  cmin < cos(180 - 120 t deg) = 1 - 2 k^2.
-        let k = (t * std::f64::consts::FRAC_PI_3).cos();
+        let k = cos_quadrant(t * std::f64::consts::FRAC_PI_3);
         Level {
             t,
             quad: signed_square(q + COS_SLACK),
@@ -654,6 +678,19 @@ mod tests {
             .map(|&b| b + 0.6 * DVec2::new(rnd() - 0.5, rnd() - 0.5))
             .collect();
         (pts, 0.5 + rnd())
+    }
+
+    #[test]
+    fn the_quadrant_cosine_is_the_library_cosine_well_within_the_slack() {
+        let n = 100_000;
+        let worst = (0..=n)
+            .map(|i| {
+                let x = std::f64::consts::FRAC_PI_2 * i as f64 / n as f64;
+                (cos_quadrant(x) - x.cos()).abs()
+            })
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-15, "{worst}");
+        assert!(worst < COS_SLACK * 1e-5);
     }
 
     #[test]

@@ -707,21 +707,33 @@ fn compass_search(
         })
     };
     let mut targets: Vec<u32> = Vec::new();
+    // Element values, kept current as nodes move. By the score no element is screened out
+    // above, so finding the targets already gives every element's value.
+    let mut value: Vec<f64> = Vec::new();
     for e in elements {
-        if !surely_above(e) && measure(nodes, e, eg, how) < below {
+        if surely_above(e) {
+            continue;
+        }
+        let x = measure(nodes, e, eg, how);
+        if screen.is_none() {
+            value.push(x);
+        }
+        if x < below {
             targets.extend(corners(e).iter().filter(|&&k| is_movable[k as usize]));
         }
     }
-    // Most calls on a small face find no target: the element values, the incidence and
-    // the short sides are worked out only for a search that runs.
+    // Most calls on a small face find no target: the element values (by the angle), the
+    // incidence and the short sides are worked out only for a search that runs.
     if targets.is_empty() {
         return 0;
     }
-    // Element values, kept current as nodes move.
-    let mut value: Vec<f64> = elements
-        .iter()
-        .map(|e| measure(nodes, e, eg, how))
-        .collect();
+    if screen.is_some() {
+        value = elements
+            .iter()
+            .map(|e| measure(nodes, e, eg, how))
+            .collect();
+    }
+    debug_assert_eq!(value.len(), elements.len());
     let stars = Stars::new(nodes, elements, eg);
     targets.sort_unstable();
     targets.dedup();
