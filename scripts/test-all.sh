@@ -10,6 +10,8 @@ jobs="${BXI_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 
 echo "== cargo test --all-targets"
 cargo test --all-targets --locked
+echo "== cargo test -p robust (the patched predicate crate, vendor/robust)"
+cargo test -p robust --locked
 echo "== cargo test --doc"
 cargo test --doc --locked
 echo "== cmake configure (build/)"
