@@ -26,7 +26,10 @@
 //! boundary's business), leaves no free node below valence 3, and, after the free nodes it
 //! touches are relaxed to their neighbours' mean, leaves every element around it strictly
 //! convex (exact predicate) with no more Table I failures than before
-//! ([`super::orthogonal::fails_any`]); otherwise it is undone. Candidates are taken in
+//! ([`super::orthogonal::fails_any`]). Where those relaxed nodes alone cannot meet that,
+//! their free neighbours get the max-min search too, judged the same way over the wider
+//! region, and the result is kept only if no fewer elements there count toward eq. 18's
+//! M_ang and M_s ([`Topology::relax_wide`]); otherwise the operation is undone. Candidates are taken in
 //! element and edge order, the larger gain first, so the result is a function of the input.
 
 use super::orthogonal::fails_any;
@@ -67,6 +70,22 @@ fn by_criterion(p: &[DVec2], eg: f64) -> [usize; 3] {
         (max_edge(p) > 1.5 * eg) as usize,
         a[..n].iter().any(|&x| x < lo || x > hi) as usize,
     ]
+}
+
+/// Elements with every angle within 10 degrees of the ideal, and with a mean edge above
+/// 0.9 Eg: what eq. 18's M_ang and M_s count ([`crate::quality`]).
+fn condition_counts(pts: &[PointBuf], eg: f64) -> (usize, usize) {
+    let (mut near, mut sized) = (0, 0);
+    for p in pts {
+        let mut a = [0.0; 4];
+        let n = corner_angles_deg(p, &mut a);
+        let ideal = if n == 4 { 90.0 } else { 60.0 };
+        near += a[..n].iter().all(|&x| (x - ideal).abs() <= 10.0) as usize;
+        let m = p.len();
+        let mean = (0..m).map(|k| p[(k + 1) % m].distance(p[k])).sum::<f64>() / m as f64;
+        sized += (mean > 0.9 * eg) as usize;
+    }
+    (near, sized)
 }
 
 /// The lowest of `floor` and the elements' [`score`]s, with an exact score only for the
@@ -259,16 +278,32 @@ impl Topology<'_> {
             })
     }
 
-    /// Moves the free nodes among `vs` (the live nodes an operation touched) toward their
-    /// neighbours' mean, a few sweeps, then each by a small compass search that raises its
-    /// star's worst [`score`]; returns whether the
+    /// Moves the free nodes among the first `lap` of `vs` (the live nodes an operation
+    /// touched) toward their neighbours' mean, a few sweeps, then each free node of `vs`
+    /// by a small compass search that raises its star's worst [`score`]; returns whether the
     /// elements `region` around them then meet `limits`: each element is judged as soon as
     /// the last of its free nodes that the relaxation moves has been moved, and the search
     /// stops at the first refusal (what the remaining moves do is undone anyway). Every
     /// limit is on a sum or a minimum over the elements, so the answer is that of judging
     /// the whole region after the whole relaxation.
-    fn relax_within(&mut self, vs: &[u32], region: &[u32], limits: &Limits) -> bool {
-        self.laplacian(vs);
+    ///
+    /// With `finish` (the nodes a second try would move after `vs`), a refusal that such a
+    /// try could lift is returned only after the rest of `vs` is moved, so that the try
+    /// can go on from there ([`Topology::relax_wide`]): all but one whose limit depends on
+    /// the refused element's shape alone (convexity, the angle limits) with no corner in
+    /// `finish`. `done` moves of `vs` (and the sweeps, if any) are made already.
+    fn relax_within(
+        &mut self,
+        vs: &[u32],
+        lap: usize,
+        region: &[u32],
+        limits: &Limits,
+        done: usize,
+        finish: Option<&[u32]>,
+    ) -> Result<(), Refusal> {
+        if done == 0 {
+            self.laplacian(&vs[..lap]);
+        }
         for _ in 1..RAISE_ROUNDS {
             self.raise(vs);
         }
@@ -281,13 +316,13 @@ impl Topology<'_> {
                     .iter()
                     .rposition(|&v| (v as usize) >= self.frozen && c.contains(&v))
                     .map_or(0, |i| i + 1);
-                (at, ei)
+                (at.max(done), ei)
             })
             .collect();
         let floor = Level::new(limits.floor);
         let (mut fails, mut by) = (0, [0; 3]);
-        for step in 0..=vs.len() {
-            if step > 0 {
+        for step in done..=vs.len() {
+            if step > done {
                 let v = vs[step - 1] as usize;
                 if v >= self.frozen {
                     self.raise_worst(v);
@@ -297,29 +332,46 @@ impl Topology<'_> {
                 if at != step {
                     continue;
                 }
-                if !self.element_valid(ei as usize) {
-                    return false;
-                }
                 let p = self.points(&self.elements[ei as usize]);
-                if below(&p, self.eg, &floor) {
-                    return false;
-                }
-                fails += fails_any(&p, self.eg) as usize;
-                if fails > limits.fails {
-                    return false;
-                }
-                if let Some(before) = limits.by_criterion {
-                    let f = by_criterion(&p, self.eg);
-                    for k in 0..3 {
-                        by[k] += f[k];
+                let hard = if !self.element_valid(ei as usize) {
+                    Some(true)
+                } else if below(&p, self.eg, &floor) {
+                    Some(false)
+                } else {
+                    fails += fails_any(&p, self.eg) as usize;
+                    if fails > limits.fails {
+                        Some(false)
+                    } else if let Some(before) = limits.by_criterion {
+                        let f = by_criterion(&p, self.eg);
+                        for k in 0..3 {
+                            by[k] += f[k];
+                        }
+                        if f[2] > 0 {
+                            Some(true)
+                        } else {
+                            (0..3).any(|k| by[k] > before[k]).then_some(false)
+                        }
+                    } else {
+                        None
                     }
-                    if f[2] > 0 || (0..3).any(|k| by[k] > before[k]) {
-                        return false;
+                };
+                let Some(hard) = hard else {
+                    continue;
+                };
+                let finished = finish.is_some_and(|ring| {
+                    let lifts = !hard
+                        || corners(&self.elements[ei as usize])
+                            .iter()
+                            .any(|k| ring.contains(k));
+                    if lifts {
+                        self.raise(&vs[step..]);
                     }
-                }
+                    lifts
+                });
+                return Err(Refusal { finished });
             }
         }
-        true
+        Ok(())
     }
 
     /// The max-min compass search of [`Topology::relax_within`], one round.
@@ -448,6 +500,13 @@ struct Limits {
     by_criterion: Option<[usize; 3]>,
 }
 
+/// A relaxation's refusal ([`Topology::relax_within`]): whether its moves were then
+/// finished for a second try.
+#[derive(Clone, Copy)]
+struct Refusal {
+    finished: bool,
+}
+
 /// The state an operation may have to restore.
 struct Undo {
     positions: Vec<(u32, DVec2)>,
@@ -554,20 +613,123 @@ impl Topology<'_> {
             floor,
             by_criterion: strict.then_some(by_criterion_before),
         };
-        if !self.relax_within(&live, &region, &limits) {
-            self.restore(undo);
-            return false;
+        let ring = self.ring(&live);
+        let mut moved = live.clone();
+        let finish = (!ring.is_empty()).then_some(&ring[..]);
+        if let Err(refused) = self.relax_within(&live, live.len(), &region, &limits, 0, finish) {
+            if !refused.finished || !self.relax_wide(&live, &ring, &before, strict) {
+                self.restore(undo);
+                return false;
+            }
+            moved.extend_from_slice(&ring);
         }
         for &v in touched {
             self.valence_now[v as usize] = self.valence(v as usize) as u32;
         }
-        for &v in &live {
+        for &v in &moved {
             self.dirty_next[v as usize] = true;
             for k in self.neighbours(v as usize) {
                 self.dirty_next[k as usize] = true;
             }
         }
         true
+    }
+}
+
+impl Topology<'_> {
+    /// The free neighbours of the free nodes among `live` that are not in it, sorted: the
+    /// ring [`Topology::relax_wide`] moves.
+    fn ring(&self, live: &[u32]) -> Vec<u32> {
+        let mut ring: Vec<u32> = Vec::new();
+        for &v in live {
+            if (v as usize) < self.frozen {
+                continue;
+            }
+            for k in self.neighbours(v as usize) {
+                if (k as usize) >= self.frozen && !live.contains(&k) {
+                    ring.push(k);
+                }
+            }
+        }
+        ring.sort_unstable();
+        ring.dedup();
+        ring
+    }
+
+    /// The second try of [`Topology::attempt`] once relaxing only the touched nodes
+    /// (`live`) failed, from where that left them ([`Topology::relax_within`] with
+    /// `finish`): their free neighbours (`ring`) each moved by the max-min compass search
+    /// only, judged over every element around both against the same elements before the
+    /// change (`before`, around the touched nodes, and the unchanged ones around the
+    /// ring), and kept only if no fewer of those elements count toward eq. 18's M_ang and
+    /// M_s ([`condition_counts`]). Returns whether it is kept; if not, the ring is back
+    /// where it was and the caller restores the rest.
+    ///
+    /// Measured over the 32 example faces against the narrow relaxation alone: irregular
+    /// interior nodes 1 503 -> 1 457, no face with more triangles or failures or a lower
+    /// condition number. Without the M_ang / M_s check 1 394 (1 365 with the ring also
+    /// pulled to its neighbours' mean), but the condition number fell on five faces
+    /// (caxif_as1_lbracket_face2 0.857 -> 0.842 and 0.837, b_lbracket 0.854 -> 0.845 and
+    /// 0.837) and voron20 and rotor_face128 got triangles or failures more. A ring of the
+    /// refused element's free corners only: 1 462, and five faces worse.
+    fn relax_wide(
+        &mut self,
+        live: &[u32],
+        ring: &[u32],
+        before: &[PointBuf],
+        strict: bool,
+    ) -> bool {
+        let ring_at: SmallVec<[DVec2; 16]> = ring.iter().map(|&v| self.nodes[v as usize]).collect();
+        // Elements around the ring with no live corner: unchanged by the operation (whose
+        // touched nodes that are not live have no element left), so their shapes now are
+        // those before it.
+        let extra: SmallVec<[PointBuf; 32]> = self
+            .around(ring)
+            .iter()
+            .filter(|&&ei| {
+                !corners(&self.elements[ei as usize])
+                    .iter()
+                    .any(|k| live.contains(k))
+            })
+            .map(|&ei| self.points(&self.elements[ei as usize]))
+            .collect();
+        let eg = self.eg;
+        let all: SmallVec<[PointBuf; 64]> = before.iter().chain(extra.iter()).copied().collect();
+        let by_criterion = strict.then(|| {
+            all.iter().fold([0; 3], |mut acc, p| {
+                let f = by_criterion(p, eg);
+                for k in 0..3 {
+                    acc[k] += f[k];
+                }
+                acc
+            })
+        });
+        let limits = Limits {
+            fails: all.iter().filter(|p| fails_any(p, eg)).count(),
+            floor: worst_below(&all, eg, KEEP_SCORE, &self.keep_level),
+            by_criterion,
+        };
+        let mut vs: Vec<u32> = live.to_vec();
+        vs.extend_from_slice(ring);
+        let region = self.around(&vs);
+        if self
+            .relax_within(&vs, live.len(), &region, &limits, live.len(), None)
+            .is_ok()
+        {
+            let after: SmallVec<[PointBuf; 64]> = region
+                .iter()
+                .map(|&ei| self.points(&self.elements[ei as usize]))
+                .collect();
+            let (near0, sized0) = condition_counts(&all, eg);
+            let (near1, sized1) = condition_counts(&after, eg);
+            if near1 >= near0 && sized1 >= sized0 {
+                return true;
+            }
+        }
+        for (&v, &p) in ring.iter().zip(&ring_at) {
+            self.nodes[v as usize] = p;
+        }
+        false
     }
 }
 
