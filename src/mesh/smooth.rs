@@ -19,7 +19,6 @@ use super::shape::{
 };
 use super::{corner_points, corners, Element};
 use glam::DVec2;
-use smallvec::SmallVec;
 use std::f64::consts::FRAC_1_SQRT_2;
 
 /// Node-to-element incidence in one flat array.
@@ -185,6 +184,7 @@ impl<'a> Stars<'a> {
         fail_cost: &[usize],
         best: (usize, (f64, f64)),
         levels: &[Level; 2],
+        known: &mut [Option<f64>],
     ) -> Option<(usize, (f64, f64))> {
         if how != Measure::Score {
             return self.bounded_exact(nodes, star, how, below, fail_cost, best, levels);
@@ -193,9 +193,11 @@ impl<'a> Stars<'a> {
         let mut m = f64::INFINITY;
         // Exact scores found while screening, in star order (None: only known to be at
         // or above the best's worst, or surely failing below it): a candidate that
-        // survives is then scored exactly without computing them again.
-        let mut known: SmallVec<[Option<f64>; 16]> = SmallVec::new();
+        // survives is then scored exactly without computing them again. The caller's
+        // buffer, one slot per star element, written in place: a candidate is mostly ruled
+        // out at its first element, and growing a list per candidate cost more than that.
         debug_assert_eq!(local.len(), star.len());
+        debug_assert_eq!(known.len(), star.len());
         // Where the best star fails, its worst element mostly fails by its length term, a
         // loop segment too short for any element on it to pass (src/mesh/forced.rs), and
         // most candidates shorten it: each element is tested on that term alone before
@@ -207,7 +209,7 @@ impl<'a> Stars<'a> {
         let size_limit = (levels[1].t() <= levels[0].t())
             .then(|| size_limit_sq(levels[1].t(), self.eg))
             .flatten();
-        for (&e, l) in star.iter().zip(local) {
+        for ((&e, l), slot) in star.iter().zip(local).zip(known.iter_mut()) {
             let (p, n) = l.with(pos);
             let p = &p[..n];
             let screened = match size_limit {
@@ -222,7 +224,7 @@ impl<'a> Stars<'a> {
                     if cost > best.0 || (cost == best.0 && m < best.1 .0 - 1e-12) {
                         return None;
                     }
-                    known.push(None);
+                    *slot = None;
                     continue;
                 }
                 // As in `bounded_exact`.
@@ -239,7 +241,7 @@ impl<'a> Stars<'a> {
                         return None;
                     }
                     m = f64::NEG_INFINITY;
-                    known.push(None);
+                    *slot = None;
                     continue;
                 }
                 Screened::Below => match score_at_least(p, self.eg, &levels[0]) {
@@ -259,7 +261,7 @@ impl<'a> Stars<'a> {
             if cost > best.0 || (cost == best.0 && m < best.1 .0 - 1e-12) {
                 return None;
             }
-            known.push(Some(x));
+            *slot = Some(x);
         }
         // `bounded_exact` on the exact scores: every score it would find is the exact one
         // (`score_at_least` returns it bit for bit where it returns one), and where it
@@ -268,7 +270,7 @@ impl<'a> Stars<'a> {
         let mut cost = 0;
         let mut m = f64::INFINITY;
         let mut sum = 0.0;
-        for ((&e, k), l) in star.iter().zip(&known).zip(local) {
+        for ((&e, k), l) in star.iter().zip(known.iter()).zip(local) {
             let x = match k {
                 Some(x) => *x,
                 None => {
@@ -761,6 +763,8 @@ fn compass_search(
     // out by the element that is worst now, so they are dropped at their first element.
     let mut star: Vec<u32> = Vec::new();
     let mut local: Vec<Local> = Vec::new();
+    // Exact scores a candidate's screening found, one slot per star element (`bounded`).
+    let mut known: Vec<Option<f64>> = Vec::new();
     for round in 0..COMPASS_ROUNDS {
         for &v in &targets {
             let v = v as usize;
@@ -793,6 +797,8 @@ fn compass_search(
                 local.clear();
                 local.extend(star.iter().map(|&e| Local::new(nodes, elements, e, v)));
             }
+            known.clear();
+            known.resize(star.len(), None);
             let mut improved = false;
             let mut levels = [below_level, Level::new(best.1 .0 - 1e-12)];
             let mut step = 0.3 * eg;
@@ -810,6 +816,7 @@ fn compass_search(
                     nodes[v] = x;
                     let Some(c) = stars.bounded(
                         nodes, &star, &local, x, how, below, &fail_cost, best, &levels,
+                        &mut known,
                     ) else {
                         continue;
                     };
