@@ -7,24 +7,24 @@ mod common;
 
 use common::example_mesh::mesh_example;
 
-/// Per face: irregular % before the look-ahead and the bound now (measured after it, in
-/// the comment), then the triangles and failing elements (min_length, max_edge, any
+/// Per face: irregular % before the look-ahead and the bound now (measured after it and,
+/// where it moved, after the wider second relaxation of refused operations, in the comment), then the triangles and failing elements (min_length, max_edge, any
 /// angle criterion, any criterion) before it, which it may not raise.
 const FACES: [(&str, f64, f64, [usize; 5]); 11] = [
     // 16.5 -> 12.4
     ("b_lbracket", 16.5, 13.0, [0, 0, 0, 0, 0]),
-    // 23.1 -> 21.4
-    ("c_arcstrip", 23.1, 22.2, [1, 0, 0, 0, 1]),
-    // 18.9 -> 15.1
-    ("d_irregular", 18.9, 16.0, [1, 5, 8, 0, 9]),
+    // 23.1 -> 21.4 -> 20.0
+    ("c_arcstrip", 23.1, 20.5, [1, 0, 0, 0, 1]),
+    // 18.9 -> 15.1 -> 14.2
+    ("d_irregular", 18.9, 14.6, [1, 5, 8, 0, 9]),
     // 6.4 -> 5.4
     ("e_panel", 6.4, 5.9, [0, 18, 4, 2, 31]),
     // 16.3 -> 13.6
     ("caxif_as1_lbracket_face2", 16.3, 14.5, [2, 6, 0, 0, 6]),
-    // 7.5 -> 6.1 (Gmsh blossom-fdq 14.6: now within half of it)
-    ("caxif_as1_plate_face1", 7.5, 6.6, [2, 0, 0, 0, 0]),
-    // 17.8 -> 17.1
-    ("exhaust_face5", 17.8, 17.5, [2, 5, 0, 0, 9]),
+    // 7.5 -> 6.1 -> 5.9 (Gmsh blossom-fdq 14.6: within half of it)
+    ("caxif_as1_plate_face1", 7.5, 6.3, [2, 0, 0, 0, 0]),
+    // 17.8 -> 17.1 -> 15.8
+    ("exhaust_face5", 17.8, 16.3, [2, 5, 0, 0, 9]),
     // 4.6 -> 3.2
     ("sw_sheet_assy_face1589", 4.6, 3.7, [4, 4, 2, 0, 4]),
     // 10.0 -> 8.8
