@@ -815,8 +815,7 @@ fn compass_search(
                     let x = centre + step * *d;
                     nodes[v] = x;
                     let Some(c) = stars.bounded(
-                        nodes, &star, &local, x, how, below, &fail_cost, best, &levels,
-                        &mut known,
+                        nodes, &star, &local, x, how, below, &fail_cost, best, &levels, &mut known,
                     ) else {
                         continue;
                     };

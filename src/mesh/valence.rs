@@ -29,8 +29,9 @@
 //! ([`super::orthogonal::fails_any`]). Where those relaxed nodes alone cannot meet that,
 //! their free neighbours get the max-min search too, judged the same way over the wider
 //! region, and the result is kept only if no fewer elements there count toward eq. 18's
-//! M_ang and M_s ([`Topology::relax_wide`]); otherwise the operation is undone. Candidates are taken in
-//! element and edge order, the larger gain first, so the result is a function of the input.
+//! M_ang and M_s ([`Topology::relax_wide`]); otherwise the operation is undone.
+//! Candidates are taken in element and edge order, the larger gain first, so the result is
+//! a function of the input.
 
 use super::orthogonal::fails_any;
 use super::shape::{
