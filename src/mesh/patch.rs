@@ -39,9 +39,9 @@ const RINGS: usize = 2;
 
 /// Placements tried on a patch (row depth factor, row gap, boundary gap in Eg), after the
 /// requested one. Over the example faces the requested placement won twice on
-/// voron_mic6_bed300_face20 and this one once on exhaust_face5; three more (those of
-/// [`super::variants::VARIANTS`]' second tier) won no patch and cost 40 % of the
-/// mesher's instructions.
+/// voron_mic6_bed300_face20 and this one once on exhaust_face5; three more (the deeper
+/// and shallower row placements an earlier [`super::variants`] tried) won no patch and
+/// cost 40 % of the mesher's instructions.
 const PLACEMENTS: [(f64, f64, f64); 1] = [(1.3, 0.5, 0.5)];
 
 fn is_triangle(e: &Element) -> bool {
