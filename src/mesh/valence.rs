@@ -41,6 +41,7 @@ use super::shape::{
 use super::smooth::COMPASS;
 use super::{corner_count, corner_points, corners, Element, NO_NODE};
 use crate::geom::predicates::orient;
+use crate::quality::{angles_count_toward_condition, size_counts_toward_condition};
 use glam::DVec2;
 use smallvec::SmallVec;
 use std::collections::HashSet;
@@ -73,18 +74,22 @@ fn by_criterion(p: &[DVec2], eg: f64) -> [usize; 3] {
     ]
 }
 
-/// Elements with every angle within 10 degrees of the ideal, and with a mean edge above
-/// 0.9 Eg: what eq. 18's M_ang and M_s count ([`crate::quality`]).
+/// How many of the elements eq. 18's M_ang and M_s count ([`crate::quality`]'s tests, on
+/// the mesher's (u, v) corners; the elements judged here are convex).
 fn condition_counts(pts: &[PointBuf], eg: f64) -> (usize, usize) {
     let (mut near, mut sized) = (0, 0);
     for p in pts {
         let mut a = [0.0; 4];
         let n = corner_angles_deg(p, &mut a);
-        let ideal = if n == 4 { 90.0 } else { 60.0 };
-        near += a[..n].iter().all(|&x| (x - ideal).abs() <= 10.0) as usize;
+        let (lo, hi) = a[..n]
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+                (lo.min(x), hi.max(x))
+            });
+        near += angles_count_toward_condition(lo, hi, n == 4) as usize;
         let m = p.len();
         let mean = (0..m).map(|k| p[(k + 1) % m].distance(p[k])).sum::<f64>() / m as f64;
-        sized += (mean > 0.9 * eg) as usize;
+        sized += size_counts_toward_condition(mean, eg) as usize;
     }
     (near, sized)
 }
@@ -501,6 +506,26 @@ struct Limits {
     by_criterion: Option<[usize; 3]>,
 }
 
+impl Limits {
+    /// The limits an operation's region keeps: those of its elements before the operation,
+    /// `before` (the floor is [`KEEP_SCORE`] or their lowest score below it).
+    fn before(before: &[PointBuf], eg: f64, keep_level: &Level, strict: bool) -> Limits {
+        Limits {
+            fails: before.iter().filter(|p| fails_any(p, eg)).count(),
+            floor: worst_below(before, eg, KEEP_SCORE, keep_level),
+            by_criterion: strict.then(|| {
+                before.iter().fold([0; 3], |mut acc, p| {
+                    let f = by_criterion(p, eg);
+                    for k in 0..3 {
+                        acc[k] += f[k];
+                    }
+                    acc
+                })
+            }),
+        }
+    }
+}
+
 /// A relaxation's refusal ([`Topology::relax_within`]): whether its moves were then
 /// finished for a second try.
 #[derive(Clone, Copy)]
@@ -594,26 +619,8 @@ impl Topology<'_> {
             self.restore(undo);
             return false;
         }
-        let eg = self.eg;
-        let fails_before = before.iter().filter(|p| fails_any(p, eg)).count();
-        let floor = worst_below(&before, eg, KEEP_SCORE, &self.keep_level);
-        let by_criterion_before = if strict {
-            before.iter().fold([0; 3], |mut acc, p| {
-                let f = by_criterion(p, eg);
-                for k in 0..3 {
-                    acc[k] += f[k];
-                }
-                acc
-            })
-        } else {
-            [0; 3]
-        };
         let region = self.around(&live);
-        let limits = Limits {
-            fails: fails_before,
-            floor,
-            by_criterion: strict.then_some(by_criterion_before),
-        };
+        let limits = Limits::before(&before, self.eg, &self.keep_level, strict);
         let ring = self.ring(&live);
         let mut moved = live.clone();
         let finish = (!ring.is_empty()).then_some(&ring[..]);
@@ -696,20 +703,7 @@ impl Topology<'_> {
             .collect();
         let eg = self.eg;
         let all: SmallVec<[PointBuf; 64]> = before.iter().chain(extra.iter()).copied().collect();
-        let by_criterion = strict.then(|| {
-            all.iter().fold([0; 3], |mut acc, p| {
-                let f = by_criterion(p, eg);
-                for k in 0..3 {
-                    acc[k] += f[k];
-                }
-                acc
-            })
-        });
-        let limits = Limits {
-            fails: all.iter().filter(|p| fails_any(p, eg)).count(),
-            floor: worst_below(&all, eg, KEEP_SCORE, &self.keep_level),
-            by_criterion,
-        };
+        let limits = Limits::before(&all, eg, &self.keep_level, strict);
         let mut vs: Vec<u32> = live.to_vec();
         vs.extend_from_slice(ring);
         let region = self.around(&vs);

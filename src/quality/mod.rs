@@ -13,7 +13,7 @@ pub mod thresholds;
 
 pub use metrics::{element_metrics, ElementMetrics};
 pub use report::{
-    element_failures, evaluate, format_table, CriterionStats, QualityReport, TimeStep,
-    CRITERION_NAMES,
+    angles_count_toward_condition, element_failures, evaluate, format_table,
+    size_counts_toward_condition, CriterionStats, QualityReport, TimeStep, CRITERION_NAMES,
 };
 pub use thresholds::{ConditionWeights, Thresholds};

@@ -355,8 +355,20 @@ fn mean_edge(p: &[DVec3]) -> f64 {
 
 /// Whether every interior angle lies within 10 degrees of the ideal (90 quad, 60 triangle).
 fn angles_near_ideal(m: &ElementMetrics, quad: bool) -> bool {
+    !m.inverted && angles_count_toward_condition(m.min_angle_deg, m.max_angle_deg, quad)
+}
+
+/// Eq. 18's M_ang counts an element whose angles (the smallest and largest, in degrees)
+/// all lie within 10 degrees of the ideal, 90 for a quad and 60 for a triangle. Shared
+/// with the mesher's valence pass, which judges its moves by the same count.
+pub fn angles_count_toward_condition(min_deg: f64, max_deg: f64, quad: bool) -> bool {
     let ideal = if quad { 90.0 } else { 60.0 };
-    !m.inverted && m.min_angle_deg >= ideal - 10.0 && m.max_angle_deg <= ideal + 10.0
+    min_deg >= ideal - 10.0 && max_deg <= ideal + 10.0
+}
+
+/// Eq. 18's M_s counts an element whose mean edge is above 0.9 Eg.
+pub fn size_counts_toward_condition(mean_edge: f64, eg: f64) -> bool {
+    mean_edge > 0.9 * eg
 }
 
 /// Eq. 18: the weighted harmonic mean of the four terms. A term with weight 0 is left out;
@@ -487,7 +499,7 @@ fn evaluate_each(
         failed(mask);
 
         near_ideal += angles_near_ideal(&m, quad) as usize;
-        sized += (mean > 0.9 * eg) as usize;
+        sized += size_counts_toward_condition(mean, eg) as usize;
         // An inverted element counts as a zero scaled Jacobian even where its own value is
         // positive (a 3D element that is flipped only in (u, v)).
         if m.scaled_jacobian > 0.0 && !m.inverted {
