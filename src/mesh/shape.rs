@@ -185,9 +185,8 @@ fn score_n<const N: usize>(pts: &[DVec2; N], eg: f64) -> f64 {
         cmin = cmin.min(c);
         cmax = cmax.max(c);
     }
-    let angle_term = angle_term(N, cmin, cmax);
     size_terms(pts, &len, eg, |size_term, edge_term| {
-        angle_term.min(size_term).min(edge_term)
+        least_term(N, cmin, cmax, size_term, edge_term)
     })
 }
 
@@ -401,7 +400,7 @@ fn score_at_least_n<const N: usize>(pts: &[DVec2; N], eg: f64, level: &Level) ->
         cmin = cmin.min(c);
         cmax = cmax.max(c);
     }
-    Some(angle_term(N, cmin, cmax).min(size_term).min(edge_term))
+    Some(least_term(N, cmin, cmax, size_term, edge_term))
 }
 
 /// What [`screen_score`] found about an element's [`score`].
@@ -497,6 +496,61 @@ fn screen_n<const N: usize>(pts: &[DVec2; N], eg: f64, hi: &Level, lo: &Level) -
         };
     }
     Screened::Exact(score_n(pts, eg))
+}
+
+/// `angle_term(n, cmin, cmax).min(size_term).min(edge_term)`, bit for bit, without the
+/// inverse trigonometric calls where [`angle_term_floor`] shows the angle term above the
+/// smaller size term: then the minimum is that term whatever the angle term's exact value.
+/// Elements a little smaller or longer than Eg, and the loop elements the compass searches
+/// judge, have their score set by a size term.
+#[inline(always)]
+fn least_term(n: usize, cmin: f64, cmax: f64, size_term: f64, edge_term: f64) -> f64 {
+    let size = size_term.min(edge_term);
+    if angle_term_floor(n, cmin, cmax) > size {
+        size
+    } else {
+        angle_term(n, cmin, cmax).min(size_term).min(edge_term)
+    }
+}
+
+/// The Taylor coefficients of asin x (x^1, x^3, x^5, x^7) and a bound on what the rest adds
+/// for x in [0, 1]: every coefficient is positive and together they sum to pi/2, so the
+/// rest is at most x^9 (pi/2 - the four), 0.284486802985..., rounded up.
+const ASIN_HEAD: [f64; 4] = [1.0, 1.0 / 6.0, 3.0 / 40.0, 5.0 / 112.0];
+const ASIN_REST: f64 = 0.284_486_803;
+
+/// An upper bound on asin x for x in [0, 1] (within 0.02 up to x = 0.8, exact at 0).
+#[inline(always)]
+fn asin_above(x: f64) -> f64 {
+    let x2 = x * x;
+    let tail = ASIN_HEAD[1] + x2 * (ASIN_HEAD[2] + x2 * (ASIN_HEAD[3] + x2 * ASIN_REST));
+    x * (ASIN_HEAD[0] + x2 * tail)
+}
+
+/// Slack below [`angle_term_floor`]'s bound: far above the rounding of the bound and of
+/// [`angle_term`] (a few units in 1e-16).
+const FLOOR_SLACK: f64 = 1e-9;
+
+/// A value [`angle_term`] surely exceeds (or equals): the same expression with asin bounded
+/// by [`asin_above`] (acos x = 90 degrees - asin x), less [`FLOOR_SLACK`]. No inverse
+/// trigonometric call.
+#[inline(always)]
+fn angle_term_floor(n: usize, cmin: f64, cmax: f64) -> f64 {
+    let to_deg = 180.0 / std::f64::consts::PI;
+    if n == 4 {
+        // asin is odd and at most its argument below 0, so the bound at max(m, 0) holds.
+        let m = cmax.max(-cmin).clamp(0.0, 1.0);
+        1.0 - asin_above(m) * to_deg / 90.0 - FLOOR_SLACK
+    } else {
+        // asin x <= x below 0 (and >= x above), so the sharpest corner is at least and the
+        // widest at most what the bounds give.
+        let (sharp, wide) = (cmax.clamp(-1.0, 1.0), cmin.clamp(-1.0, 1.0));
+        let asin_hi = if sharp >= 0.0 { asin_above(sharp) } else { sharp };
+        let asin_lo = if wide >= 0.0 { wide } else { -asin_above(-wide) };
+        let lo = 90.0 - asin_hi * to_deg;
+        let hi = 90.0 - asin_lo * to_deg;
+        (1.0 - (60.0 - lo).max(0.0) / 60.0).min(1.0 - (hi - 60.0).max(0.0) / 120.0) - FLOOR_SLACK
+    }
 }
 
 /// The angle term of [`score`] from the extreme corner cosines.
@@ -678,6 +732,41 @@ mod tests {
             .map(|&b| b + 0.6 * DVec2::new(rnd() - 0.5, rnd() - 0.5))
             .collect();
         (pts, 0.5 + rnd())
+    }
+
+    #[test]
+    fn the_asin_bound_is_above_asin_and_close() {
+        let n = 200_000;
+        for i in 0..=n {
+            let x = i as f64 / n as f64;
+            let (b, a) = (asin_above(x), x.asin());
+            assert!(b >= a, "{x}: {b} < {a}");
+            if x <= 0.8 {
+                assert!(b - a < 0.02, "{x}: {b} vs {a}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_angle_floor_is_below_the_angle_term_and_decides_both_ways() {
+        // Extreme cosines of every kind, the quadrant limits and the clamps included.
+        let mut rnd = lcg(0x9e37_79b9_7f4a_7c15);
+        let (mut skipped, mut total) = (0, 0);
+        for i in 0..200_000 {
+            let n = if i % 3 == 0 { 3 } else { 4 };
+            let (a, b) = (2.2 * rnd() - 1.1, 2.2 * rnd() - 1.1);
+            let (cmin, cmax) = (a.min(b), a.max(b));
+            let floor = angle_term_floor(n, cmin, cmax);
+            let exact = angle_term(n, cmin, cmax);
+            assert!(floor <= exact, "{n} {cmin} {cmax}: {floor} > {exact}");
+            // The least term is the composition bit for bit, whichever way it goes.
+            let (size, edge) = (1.2 * rnd() - 0.1, 1.2 * rnd() - 0.1);
+            let least = least_term(n, cmin, cmax, size, edge);
+            assert_eq!(least.to_bits(), exact.min(size).min(edge).to_bits());
+            total += 1;
+            skipped += (floor > size.min(edge)) as usize;
+        }
+        assert!(skipped > total / 10 && skipped < total * 9 / 10, "{skipped} of {total}");
     }
 
     #[test]
