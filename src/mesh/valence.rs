@@ -19,7 +19,9 @@
 //! the sequence follows nearer valence 4, all but the last keeping the irregular count,
 //! the last lowering it; a sequence is judged as one operation, as below, and
 //! additionally may make no Table I criterion fail more (min_length, max_edge, the
-//! angles counted apart) and leave no element outside the angle limits.
+//! angles counted apart) and leave no element outside the angle limits. A second pass
+//! then searches sequences of up to three moves on what the first left, kept only if they
+//! also leave no fewer elements counting toward eq. 18's M_ang and M_s ([`SECOND_PASS`]).
 //!
 //! An operation is applied only when it lowers the count of irregular free nodes among
 //! the nodes it touches (loop nodes are frozen and not counted: their valence is the
@@ -574,12 +576,16 @@ impl Topology<'_> {
     /// nodes, and keeps the result
     /// if the irregular count over `counted` falls and the elements around stay valid with
     /// no more failures; otherwise restores everything. Returns whether it was kept.
+    /// With `keep_condition`, a result the touched nodes' relaxation alone reaches must
+    /// also leave no fewer elements around them counting toward eq. 18's M_ang and M_s
+    /// (the test [`Topology::relax_wide`] always makes).
     fn attempt(
         &mut self,
         changes: &[(usize, Element, bool)],
         moves: &[(u32, DVec2)],
         touched: &[u32],
         strict: bool,
+        keep_condition: bool,
     ) -> bool {
         let before_irr = touched
             .iter()
@@ -624,12 +630,19 @@ impl Topology<'_> {
         let ring = self.ring(&live);
         let mut moved = live.clone();
         let finish = (!ring.is_empty()).then_some(&ring[..]);
-        if let Err(refused) = self.relax_within(&live, live.len(), &region, &limits, 0, finish) {
-            if !refused.finished || !self.relax_wide(&live, &ring, &before, strict) {
+        match self.relax_within(&live, live.len(), &region, &limits, 0, finish) {
+            Err(refused) => {
+                if !refused.finished || !self.relax_wide(&live, &ring, &before, strict) {
+                    self.restore(undo);
+                    return false;
+                }
+                moved.extend_from_slice(&ring);
+            }
+            Ok(()) if keep_condition && !self.keeps_condition(&before, &region) => {
                 self.restore(undo);
                 return false;
             }
-            moved.extend_from_slice(&ring);
+            Ok(()) => {}
         }
         for &v in touched {
             self.valence_now[v as usize] = self.valence(v as usize) as u32;
@@ -645,6 +658,18 @@ impl Topology<'_> {
 }
 
 impl Topology<'_> {
+    /// Whether the elements `region` leave no fewer counting toward eq. 18's M_ang and M_s
+    /// ([`condition_counts`]) than the shapes `before` did.
+    fn keeps_condition(&self, before: &[PointBuf], region: &[u32]) -> bool {
+        let after: SmallVec<[PointBuf; 32]> = region
+            .iter()
+            .map(|&ei| self.points(&self.elements[ei as usize]))
+            .collect();
+        let (near0, sized0) = condition_counts(before, self.eg);
+        let (near1, sized1) = condition_counts(&after, self.eg);
+        near1 >= near0 && sized1 >= sized0
+    }
+
     /// The free neighbours of the free nodes among `live` that are not in it, sorted: the
     /// ring [`Topology::relax_wide`] moves.
     fn ring(&self, live: &[u32]) -> Vec<u32> {
@@ -710,16 +735,9 @@ impl Topology<'_> {
         if self
             .relax_within(&vs, live.len(), &region, &limits, live.len(), None)
             .is_ok()
+            && self.keeps_condition(&all, &region)
         {
-            let after: SmallVec<[PointBuf; 64]> = region
-                .iter()
-                .map(|&ei| self.points(&self.elements[ei as usize]))
-                .collect();
-            let (near0, sized0) = condition_counts(&all, eg);
-            let (near1, sized1) = condition_counts(&after, eg);
-            if near1 >= near0 && sized1 >= sized0 {
-                return true;
-            }
+            return true;
         }
         for (&v, &p) in ring.iter().zip(&ring_at) {
             self.nodes[v as usize] = p;
@@ -788,7 +806,7 @@ fn try_collapse(t: &mut Topology, ei: usize) -> bool {
             changes.push((x as usize, el, true));
         }
         let mid = 0.5 * (t.nodes[a as usize] + t.nodes[c as usize]);
-        if t.attempt(&changes, &[(a, mid)], &[a, b, dd, c], false) {
+        if t.attempt(&changes, &[(a, mid)], &[a, b, dd, c], false, false) {
             return true;
         }
     }
@@ -852,7 +870,13 @@ fn try_rotation(t: &mut Topology, u: u32, w: u32, q1: usize, q2: usize, option: 
     touched.dedup();
     // `rotations` orders q1 before q2 by which holds u -> w; either way the pair is
     // replaced.
-    t.attempt(&[(q1, n1, true), (q2, n2, true)], &[], &touched, false)
+    t.attempt(
+        &[(q1, n1, true), (q2, n2, true)],
+        &[],
+        &touched,
+        false,
+        false,
+    )
 }
 
 /// A move the look-ahead strings together: an edge rotation (the quads `q`, their new
@@ -895,6 +919,45 @@ const LOOKAHEAD_DEPTH: usize = 2;
 /// first: the rest of the search is on valences alone. Eight kept 91 sequences on the
 /// example faces, three 78, for about a third less of the look-ahead's work.
 const LOOKAHEAD_TRIES: usize = 3;
+
+/// One look-ahead pass over the free valence-3 nodes ([`try_lookahead`]): sequences of up
+/// to `depth` moves, at most `found` of them gathered per start node and the `tries` of
+/// larger gain given the geometric checks, kept with `keep_condition` only if they leave
+/// no fewer elements counting toward eq. 18's M_ang and M_s ([`Topology::attempt`]).
+#[derive(Clone, Copy)]
+struct LookAhead {
+    depth: usize,
+    tries: usize,
+    found: usize,
+    keep_condition: bool,
+}
+
+/// The first look-ahead pass ([`LOOKAHEAD_DEPTH`], [`LOOKAHEAD_TRIES`]). Its sequences
+/// are not held to the condition counts: with that test, irregular interior nodes on the
+/// example faces went 1 457 -> 1 552 and eight faces ended with a lower condition number
+/// (the orthogonalization after the cleanup finishes shapes a sequence leaves off right
+/// angles).
+const FIRST_PASS: LookAhead = LookAhead {
+    depth: LOOKAHEAD_DEPTH,
+    tries: LOOKAHEAD_TRIES,
+    found: 4 * LOOKAHEAD_TRIES,
+    keep_condition: false,
+};
+
+/// The second pass, on what the first leaves: sequences of up to three moves (a 3-5 pair
+/// carried two edges on, or two pairs carried toward each other), held to the condition
+/// counts. Measured over the 32 example faces after the first pass: irregular interior
+/// nodes 1 457 -> 1 424, no face with more triangles or failures or a lower condition
+/// number. Without the condition test 1 394, but sw_sheet_assy_face1599's condition
+/// number 0.819 -> 0.814; at depth 3 in the first pass instead (8 tries) 1 400 and three
+/// faces lower (b_lbracket 0.854 -> 0.852, c_arcstrip 0.755 -> 0.750, face1599 0.814);
+/// 8 tries and 12 sequences gathered here 1 426.
+const SECOND_PASS: LookAhead = LookAhead {
+    depth: 3,
+    tries: 12,
+    found: 32,
+    keep_condition: true,
+};
 
 /// Failing elements more than before that a sequence may leave after the
 /// mean-of-neighbours sweeps alone and still be given the max-min search
@@ -1170,7 +1233,7 @@ impl Topology<'_> {
     /// Depth-first search for move sequences from the nodes `at`: every move but the
     /// last must leave the irregular count at `gain` (0), the last must lower it. The
     /// prefix of moves applied so far is in `prefix` (applied to the topology); complete
-    /// sequences go to `found`.
+    /// sequences go to `found`, up to its cap.
     fn search(
         &mut self,
         at: &[u32],
@@ -1178,14 +1241,14 @@ impl Topology<'_> {
         depth: usize,
         gain: i32,
         prefix: &mut Plan,
-        found: &mut Vec<Plan>,
+        found: &mut Found,
     ) {
         let mut cands: Vec<Move> = Vec::new();
         for &v in at {
             self.moves_fixing(v, skip, &mut cands);
         }
         for m in cands {
-            if found.len() >= 4 * LOOKAHEAD_TRIES {
+            if found.plans.len() >= found.cap {
                 return;
             }
             let g = self.move_gain(&m);
@@ -1202,7 +1265,7 @@ impl Topology<'_> {
                 if self.move_changes(&m, &mut plan) {
                     plan.touched.sort_unstable();
                     plan.touched.dedup();
-                    found.push(plan);
+                    found.plans.push(plan);
                 }
             } else if gain + g == 0 && depth > 1 {
                 let Move::Rotate { q, ends, diag, .. } = m else {
@@ -1232,6 +1295,12 @@ impl Topology<'_> {
     }
 }
 
+/// The sequences a look-ahead search found, and how many it gathers at most.
+struct Found {
+    plans: Vec<Plan>,
+    cap: usize,
+}
+
 /// A hash of a sequence's element changes (a collision only skips a sequence).
 fn plan_key(plan: &Plan) -> u64 {
     let mut h = std::collections::hash_map::DefaultHasher::new();
@@ -1244,8 +1313,11 @@ fn plan_key(plan: &Plan) -> u64 {
 /// order found) through [`Topology::plausible`] and [`Topology::attempt`]'s checks, the
 /// strict ones (no criterion fails more, nothing outside the angle limits). Returns
 /// whether one was kept.
-fn try_lookahead(t: &mut Topology, v: u32, tried: &mut HashSet<u64>) -> bool {
-    let mut found: Vec<Plan> = Vec::new();
+fn try_lookahead(t: &mut Topology, v: u32, pass: LookAhead, tried: &mut HashSet<u64>) -> bool {
+    let mut found = Found {
+        plans: Vec::new(),
+        cap: pass.found,
+    };
     let mut prefix = Plan {
         gain: 0,
         changes: Vec::new(),
@@ -1255,18 +1327,26 @@ fn try_lookahead(t: &mut Topology, v: u32, tried: &mut HashSet<u64>) -> bool {
     t.search(
         &[v],
         [usize::MAX; 2],
-        LOOKAHEAD_DEPTH,
+        pass.depth,
         0,
         &mut prefix,
         &mut found,
     );
-    found.sort_by_key(|p| std::cmp::Reverse(p.gain));
-    for plan in found.into_iter().take(LOOKAHEAD_TRIES) {
+    found.plans.sort_by_key(|p| std::cmp::Reverse(p.gain));
+    for plan in found.plans.into_iter().take(pass.tries) {
         // The same sequence is found again from the pair's other node.
         if !tried.insert(plan_key(&plan)) {
             continue;
         }
-        if t.plausible(&plan) && t.attempt(&plan.changes, &plan.moves, &plan.touched, true) {
+        if t.plausible(&plan)
+            && t.attempt(
+                &plan.changes,
+                &plan.moves,
+                &plan.touched,
+                true,
+                pass.keep_condition,
+            )
+        {
             return true;
         }
     }
@@ -1363,10 +1443,14 @@ pub fn regularize(
     // are found from either end, and starting at both kept 96 -> 104 sequences on the
     // example faces (eight tries, no screen) for twice the search.
     t.valence_now = (0..t.nodes.len()).map(|v| t.valence(v) as u32).collect();
+    // A sequence refused in the first pass is not tried again in the second (`tried`):
+    // retrying them gave the same meshes bit for bit on the example faces.
     let mut tried = HashSet::new();
-    for v in frozen..t.nodes.len() {
-        if t.valence_now[v] == 3 && try_lookahead(&mut t, v as u32, &mut tried) {
-            stats.lookaheads += 1;
+    for pass in [FIRST_PASS, SECOND_PASS] {
+        for v in frozen..t.nodes.len() {
+            if t.valence_now[v] == 3 && try_lookahead(&mut t, v as u32, pass, &mut tried) {
+                stats.lookaheads += 1;
+            }
         }
     }
     let Topology {
