@@ -950,12 +950,14 @@ const FIRST_PASS: LookAhead = LookAhead {
 /// nodes 1 457 -> 1 424, no face with more triangles or failures or a lower condition
 /// number. Without the condition test 1 394, but sw_sheet_assy_face1599's condition
 /// number 0.819 -> 0.814; at depth 3 in the first pass instead (8 tries) 1 400 and three
-/// faces lower (b_lbracket 0.854 -> 0.852, c_arcstrip 0.755 -> 0.750, face1599 0.814);
-/// 8 tries and 12 sequences gathered here 1 426.
+/// faces lower (b_lbracket 0.854 -> 0.852, c_arcstrip 0.755 -> 0.750, face1599 0.814).
+/// Here 8 tries of at most 16 sequences gathered give the meshes of 12 of 32 bit for bit
+/// with fewer checks; 8 of 12 1 426, 6 of 32 1 428. Depth 4 (24 tries of 64) 1 410 with
+/// no face worse, but the valence cleanup's instructions up 68 %, the mesher's 18 %.
 const SECOND_PASS: LookAhead = LookAhead {
     depth: 3,
-    tries: 12,
-    found: 32,
+    tries: 8,
+    found: 16,
     keep_condition: true,
 };
 
