@@ -6,6 +6,7 @@ pub mod cleanup;
 pub mod domain;
 pub mod forced;
 pub mod gate;
+pub mod lift;
 pub mod orthogonal;
 pub mod patch;
 pub mod paving;

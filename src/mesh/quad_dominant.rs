@@ -291,6 +291,8 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         stats.valence = regularize(&mut nodes, &mut elements, frozen, eg);
         let free = frozen..nodes.len();
         stats.orthogonal = orthogonalize(&mut nodes, &elements, free, eg);
+        stats.optimized_nodes +=
+            super::lift::lift_short_elements(&mut nodes, &elements, frozen, eg);
         let gate = split_failing_quads(&mut nodes, &mut elements, frozen, eg);
         (stats.gate_splits, stats.requadded_pairs) = (gate.split, gate.pairs);
         if stats.gate_splits > 0 {

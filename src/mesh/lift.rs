@@ -1,0 +1,223 @@
+//! A late local move for min_length failures (eq. 17, L < 0.5 Eg; issue 6): a
+//! quad that spans two segments of a paved row has its middle row node nearly on the line
+//! between the other two, so the quad is almost a triangle of one long diagonal and too
+//! little area. Lifting that node out of line adds the missing area. Smoothing and the
+//! compass searches judge a move by the worst element score of its star, which the
+//! neighbouring elements on short loop segments (forced to fail min_length anyway) bound,
+//! so they refuse it; this move is judged by failure counts instead.
+//!
+//! For each element failing min_length, every free corner tries a compass of positions
+//! (eight directions, 0.05 to 0.4 Eg). A position is a candidate when the element reaches
+//! L >= 0.5 Eg, every star element stays convex (clear margin and exact predicate), the
+//! star has fewer elements failing min_length, no more avoidable ones (no side on a short
+//! fixed segment, the classes of [`super::forced`]) and no more failing max_edge, the
+//! angle limits or any Table I criterion, and the star's worst angle score does not drop.
+//! Of the candidates the one with the best worst angle score is kept (then the smallest
+//! step, then compass order), so the result depends on the input alone. Elements on short
+//! loop segments are tried too: a 0.6 Eg segment still carries a passing quad about 1 Eg
+//! deep. A few passes, since one lift can make room for the next.
+
+use super::orthogonal::fails_any;
+use super::shape::{angle_score, is_convex, max_edge, min_length, AngleLimits};
+use super::smooth::{on_short_fixed_side, star_exactly_convex, Incidence, COMPASS};
+use super::{corner_points, corners, Element};
+use glam::DVec2;
+
+/// Steps of the compass, in Eg: a row node must come up to about a third of Eg out of line
+/// before a quad over two 0.6 Eg segments holds 0.5 Eg.
+const STEPS: [f64; 8] = [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4];
+
+/// Table I angle limits, quads then triangles.
+/// Passes over the failing elements: a lift can make room for a neighbour's.
+const ROUNDS: usize = 3;
+
+const QUAD_ANGLES: (f64, f64) = (30.0, 150.0);
+const TRI_ANGLES: (f64, f64) = (20.0, 140.0);
+
+/// Failure counts of a star, compared criterion by criterion.
+#[derive(Clone, Copy, Default, PartialEq, Eq, Debug)]
+struct Counts {
+    min_length: usize,
+    /// min_length failures with no side on a short fixed segment.
+    avoidable: usize,
+    max_edge: usize,
+    angle: usize,
+    any: usize,
+}
+
+/// A star's standing: its failure counts and worst angle score; None when an element is
+/// not convex by a clear margin.
+fn standing(
+    nodes: &[DVec2],
+    elements: &[Element],
+    star: &[u32],
+    forced: &[bool],
+    eg: f64,
+    limits: &(AngleLimits, AngleLimits),
+) -> Option<(Counts, f64)> {
+    let mut c = Counts::default();
+    let mut worst = f64::INFINITY;
+    for &ei in star {
+        let (p, n) = corner_points(nodes, &elements[ei as usize]);
+        let p = &p[..n];
+        if !is_convex(p) {
+            return None;
+        }
+        let short = min_length(p) < 0.5 * eg;
+        c.min_length += usize::from(short);
+        c.avoidable += usize::from(short && !forced[ei as usize]);
+        c.max_edge += usize::from(max_edge(p) > 1.5 * eg);
+        let lim = if n == 4 { &limits.0 } else { &limits.1 };
+        c.angle += usize::from(!lim.corners_within(p));
+        c.any += usize::from(fails_any(p, eg));
+        worst = worst.min(angle_score(p));
+    }
+    Some((c, worst))
+}
+
+/// Whether `new` is no worse than `old` on any count and has fewer min_length failures.
+fn fewer_short(new: &Counts, old: &Counts) -> bool {
+    new.min_length < old.min_length
+        && new.avoidable <= old.avoidable
+        && new.max_edge <= old.max_edge
+        && new.angle <= old.angle
+        && new.any <= old.any
+}
+
+/// Lifts free nodes (ids from `frozen` on) of avoidable min_length failures out of line
+/// (module doc). Returns the nodes moved.
+pub fn lift_short_elements(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    frozen: usize,
+    eg: f64,
+) -> usize {
+    let movable: Vec<bool> = (0..nodes.len()).map(|v| v >= frozen).collect();
+    let forced = on_short_fixed_side(nodes, elements, &movable, eg);
+    let inc = Incidence::new(nodes.len(), elements);
+    let limits = (
+        AngleLimits::new(QUAD_ANGLES.0, QUAD_ANGLES.1),
+        AngleLimits::new(TRI_ANGLES.0, TRI_ANGLES.1),
+    );
+    let mut moved = 0;
+    for _ in 0..ROUNDS {
+        let before = moved;
+        for e in elements {
+            for &v in corners(e) {
+                let v = v as usize;
+                if v < frozen || element_passes(nodes, e, eg) {
+                    continue;
+                }
+                if lift_node(nodes, elements, inc.of(v), &forced, e, v, eg, &limits) {
+                    moved += 1;
+                }
+            }
+        }
+        if moved == before {
+            break;
+        }
+    }
+    moved
+}
+
+fn element_passes(nodes: &[DVec2], e: &Element, eg: f64) -> bool {
+    let (p, n) = corner_points(nodes, e);
+    min_length(&p[..n]) >= 0.5 * eg
+}
+
+/// The best candidate position of node `v` for element `e` (module doc), applied; false
+/// and `v` unmoved when there is none.
+fn lift_node(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    star: &[u32],
+    forced: &[bool],
+    e: &Element,
+    v: usize,
+    eg: f64,
+    limits: &(AngleLimits, AngleLimits),
+) -> bool {
+    let old = nodes[v];
+    let Some((before, worst_before)) = standing(nodes, elements, star, forced, eg, limits) else {
+        return false;
+    };
+    // (worst angle score, position): the first of equal scores wins, smallest step first.
+    let mut best: Option<(f64, DVec2)> = None;
+    for &step in &STEPS {
+        for d in COMPASS {
+            nodes[v] = old + step * eg * d;
+            if !element_passes(nodes, e, eg) {
+                continue;
+            }
+            let Some((after, worst)) = standing(nodes, elements, star, forced, eg, limits) else {
+                continue;
+            };
+            if !fewer_short(&after, &before) || worst < worst_before {
+                continue;
+            }
+            if best.map_or(true, |(w, _)| worst > w) && star_exactly_convex(nodes, elements, star) {
+                best = Some((worst, nodes[v]));
+            }
+        }
+    }
+    nodes[v] = best.map_or(old, |(_, p)| p);
+    best.is_some()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::NO_NODE;
+
+    #[test]
+    fn a_quad_over_two_row_segments_is_lifted_to_pass() {
+        // Loop nodes 0..4 (frozen); free row nodes 4, 5, 6 almost on one line, so the quad
+        // [0, 6, 5, 4] is nearly the triangle 0-6-4 and fails min_length at Eg 1.
+        let nodes = vec![
+            DVec2::new(0.0, 0.0),
+            DVec2::new(-1.0, 2.0),
+            DVec2::new(0.0, 2.0),
+            DVec2::new(1.0, 2.0),
+            DVec2::new(-0.65, 0.8),
+            DVec2::new(0.0, 0.82),
+            DVec2::new(0.65, 0.8),
+        ];
+        let elements: Vec<Element> = vec![[0, 6, 5, 4], [4, 5, 2, 1], [5, 6, 3, 2]];
+        let limits = (AngleLimits::new(30.0, 150.0), AngleLimits::new(20.0, 140.0));
+        let star = [0, 1, 2];
+        let before = standing(&nodes, &elements, &star, &[false; 3], 1.0, &limits).unwrap();
+        assert_eq!(before.0.min_length, 1);
+        let mut lifted = nodes.clone();
+        assert!(lift_short_elements(&mut lifted, &elements, 4, 1.0) >= 1);
+        let after = standing(&lifted, &elements, &star, &[false; 3], 1.0, &limits).unwrap();
+        assert_eq!(after.0.min_length, 0);
+        assert!(after.0.any <= before.0.any && after.0.angle <= before.0.angle);
+        assert!(after.1 >= before.1);
+        assert!(elements
+            .iter()
+            .all(|e| crate::mesh::shape::exactly_convex(&lifted, corners(e))));
+        // Loop nodes stay bit for bit.
+        assert_eq!(lifted[..4], nodes[..4]);
+    }
+
+    #[test]
+    fn a_failure_that_cannot_pass_moves_nothing() {
+        // A quad like the one above standing on a short loop segment 0-4 (0.3 Eg): no
+        // position within the compass gives it 0.5 Eg, so nothing moves (a lift is never
+        // traded for a star that is merely different).
+        let nodes = vec![
+            DVec2::new(-0.15, 0.0),
+            DVec2::new(-1.0, 2.0),
+            DVec2::new(0.0, 2.0),
+            DVec2::new(1.0, 2.0),
+            DVec2::new(0.15, 0.0),
+            DVec2::new(-0.65, 0.8),
+            DVec2::new(0.0, 0.82),
+            DVec2::new(0.65, 0.8),
+        ];
+        let elements: Vec<Element> = vec![[0, 4, 6, 5], [5, 6, 2, 1], [6, 7, 3, 2]];
+        let mut same = nodes.clone();
+        let _ = lift_short_elements(&mut same, &elements, 5, 1.0);
+        assert_eq!(same[5..], nodes[5..]);
+    }
+}
