@@ -167,7 +167,6 @@ fn lift_node(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::NO_NODE;
 
     #[test]
     fn a_quad_over_two_row_segments_is_lifted_to_pass() {
