@@ -73,16 +73,30 @@ pub fn offset_rows(
     for (li, lp) in loops.iter().enumerate() {
         let n = lp.len();
         let left = domain_on_left(lp, li == 0);
-        let reach = if ring_wide(lp, left, index, depth, strip) {
-            f64::INFINITY
-        } else {
-            strip.1
-        };
         for i in 0..n {
-            let Some((n_in, interior)) = bisector(lp, i, left) else {
-                continue;
+            let a = lp[(i + n - 1) % n];
+            let v = lp[i];
+            let b = lp[(i + 1) % n];
+            let t1 = (v - a).normalize_or_zero();
+            let t2 = (b - v).normalize_or_zero();
+            // Interior angle on the domain side.
+            let turn = t1.perp_dot(t2).atan2(t1.dot(t2)); // left turn positive
+            let interior = if left {
+                std::f64::consts::PI - turn
+            } else {
+                std::f64::consts::PI + turn
             };
-            let (a, v, b) = (lp[(i + n - 1) % n], lp[i], lp[(i + 1) % n]);
+            if interior.to_degrees() < MIN_CORNER_DEG {
+                continue;
+            }
+            let mut n_in = (t1 + t2).perp();
+            if n_in.length_squared() < 1e-24 {
+                continue;
+            }
+            n_in = n_in.normalize();
+            if !left {
+                n_in = -n_in;
+            }
             let local = 0.5 * ((v - a).length() + (b - v).length());
             let mut dist = depth / (0.5 * interior).sin();
             // How far the point must stay from every segment: 0.9 depth for a row, 3/4
@@ -95,8 +109,7 @@ pub fn offset_rows(
             // sides carry different segment counts (one layer cannot absorb the
             // difference without triangles).
             let mut coarse_side = false;
-            let reach = reach.min(2.0 * dist + 0.9 * depth).max(strip.1);
-            if let Some((w, far)) = index.ray_hit(v, n_in, 1e-9 * depth, reach) {
+            if let Some((w, far)) = index.ray_hit(v, n_in, 1e-9 * depth, strip.1) {
                 if w < strip.0 {
                     continue;
                 }
@@ -192,59 +205,6 @@ pub fn offset_rows(
         }
     }
     rows
-}
-
-/// The inward bisector of loop node `i` and its interior angle (radians), or None for a
-/// corner sharper than [`MIN_CORNER_DEG`] or a degenerate one (no row point).
-fn bisector(lp: &[DVec2], i: usize, left: bool) -> Option<(DVec2, f64)> {
-    let n = lp.len();
-    let (a, v, b) = (lp[(i + n - 1) % n], lp[i], lp[(i + 1) % n]);
-    let t1 = (v - a).normalize_or_zero();
-    let t2 = (b - v).normalize_or_zero();
-    // Interior angle on the domain side.
-    let turn = t1.perp_dot(t2).atan2(t1.dot(t2)); // left turn positive
-    let interior = if left {
-        std::f64::consts::PI - turn
-    } else {
-        std::f64::consts::PI + turn
-    };
-    if interior.to_degrees() < MIN_CORNER_DEG {
-        return None;
-    }
-    let n_in = (t1 + t2).perp();
-    if n_in.length_squared() < 1e-24 {
-        return None;
-    }
-    let n_in = n_in.normalize();
-    Some((if left { n_in } else { -n_in }, interior))
-}
-
-/// Whether every row node of the loop looks across a strip wider than `strip.1` but
-/// narrower than two rows need (2 depth + 0.9 depth): a ring of nearly even width just
-/// too wide for the per-node rule. Two rows there leave a middle layer
-/// under a depth wide whose quads fail min_length wherever the loop segments are short
-/// (caxif_pm2_rotor_face147, a ring 2.59 Eg wide at 0.6 Eg segments); one mid row gives
-/// two layers of half the width. Judged per loop, not per node: a band whose width
-/// crosses `strip.1` here and there would switch layouts along it, each switch a fan
-/// (caxif_pm2_rotor_face97, 2.0-2.8 Eg wide: 2 -> 6 triangles when judged per node).
-fn ring_wide(
-    lp: &[DVec2],
-    left: bool,
-    index: &SegmentIndex,
-    depth: f64,
-    strip: (f64, f64),
-) -> bool {
-    for i in 0..lp.len() {
-        let Some((n_in, interior)) = bisector(lp, i, left) else {
-            continue;
-        };
-        let two_rows = 2.0 * depth / (0.5 * interior).sin() + 0.9 * depth;
-        match index.ray_hit(lp[i], n_in, 1e-9 * depth, two_rows) {
-            Some((w, _)) if w > strip.1 => {}
-            _ => return false,
-        }
-    }
-    true
 }
 
 /// Points binned on a uniform grid for "is any point closer than r" queries.
