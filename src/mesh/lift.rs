@@ -7,7 +7,7 @@
 //! so they refuse it; this move is judged by failure counts instead.
 //!
 //! For each element failing min_length, every free corner tries a compass of positions
-//! (eight directions, 0.05 to 0.4 Eg). A position is a candidate when the element reaches
+//! (sixteen directions, 0.05 to 0.4 Eg). A position is a candidate when the element reaches
 //! L >= 0.5 Eg, every star element stays convex (clear margin and exact predicate), the
 //! star has fewer elements failing min_length, no more avoidable ones (no side on a short
 //! fixed segment, the classes of [`super::forced`]) and no more failing max_edge, the
@@ -19,18 +19,23 @@
 
 use super::orthogonal::fails_any;
 use super::shape::{angle_score, is_convex, max_edge, min_length, AngleLimits};
-use super::smooth::{on_short_fixed_side, star_exactly_convex, Incidence, COMPASS};
+use super::smooth::{on_short_fixed_side, star_exactly_convex, Incidence};
 use super::{corner_points, corners, Element};
 use glam::DVec2;
 
-/// Steps of the compass, in Eg: a row node must come up to about a third of Eg out of line
-/// before a quad over two 0.6 Eg segments holds 0.5 Eg.
+/// Steps of the compass, in Eg: a row node must come up to about a third of Eg out of
+/// line before a quad over two 0.6 Eg segments holds 0.5 Eg.
 const STEPS: [f64; 8] = [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4];
 
-/// Table I angle limits, quads then triangles.
+/// Directions of the compass, evenly spaced from +x. Sixteen against the smoothing
+/// compass's eight, over the 32 example faces: minL 725 -> 719, angle 92 -> 90, any 889 ->
+/// 883, no face worse.
+const DIRECTIONS: usize = 16;
+
 /// Passes over the failing elements: a lift can make room for a neighbour's.
 const ROUNDS: usize = 3;
 
+/// Table I angle limits, quads then triangles.
 const QUAD_ANGLES: (f64, f64) = (30.0, 150.0);
 const TRI_ANGLES: (f64, f64) = (20.0, 140.0);
 
@@ -144,8 +149,9 @@ fn lift_node(
     // (worst angle score, position): the first of equal scores wins, smallest step first.
     let mut best: Option<(f64, DVec2)> = None;
     for &step in &STEPS {
-        for d in COMPASS {
-            nodes[v] = old + step * eg * d;
+        for k in 0..DIRECTIONS {
+            let a = std::f64::consts::TAU * k as f64 / DIRECTIONS as f64;
+            nodes[v] = old + step * eg * DVec2::new(a.cos(), a.sin());
             if !element_passes(nodes, e, eg) {
                 continue;
             }
