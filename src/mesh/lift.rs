@@ -7,7 +7,8 @@
 //! so they refuse it; this move is judged by failure counts instead.
 //!
 //! For each element failing min_length, every free corner tries a compass of positions
-//! (sixteen directions, 0.05 to 0.4 Eg). A position is a candidate when the element reaches
+//! (sixteen directions, 0.05 to 0.4 Eg), then, where none made it pass, every side with
+//! two free ends tries the same compass for both ends together. A position is a candidate when the element reaches
 //! L >= 0.5 Eg, every star element stays convex (clear margin and exact predicate), the
 //! star has fewer elements failing min_length, no more avoidable ones (no side on a short
 //! fixed segment, the classes of [`super::forced`]) and no more failing max_edge, the
@@ -105,16 +106,34 @@ pub fn lift_short_elements(
         AngleLimits::new(TRI_ANGLES.0, TRI_ANGLES.1),
     );
     let mut moved = 0;
+    let mut star: Vec<u32> = Vec::new();
     for _ in 0..ROUNDS {
         let before = moved;
         for e in elements {
-            for &v in corners(e) {
+            let c = corners(e);
+            for &v in c {
                 let v = v as usize;
                 if v < frozen || element_passes(nodes, e, eg) {
                     continue;
                 }
-                if lift_node(nodes, elements, inc.of(v), &forced, e, v, eg, &limits) {
+                if lift_nodes(nodes, elements, inc.of(v), &forced, e, &[v], eg, &limits) {
                     moved += 1;
+                }
+            }
+            // Where no single corner can, a free side moved as one: both its ends
+            // lift the element's far side without folding the side's other element.
+            for k in 0..c.len() {
+                let (u, w) = (c[k] as usize, c[(k + 1) % c.len()] as usize);
+                if u < frozen || w < frozen || element_passes(nodes, e, eg) {
+                    continue;
+                }
+                star.clear();
+                star.extend_from_slice(inc.of(u));
+                star.extend_from_slice(inc.of(w));
+                star.sort_unstable();
+                star.dedup();
+                if lift_nodes(nodes, elements, &star, &forced, e, &[u, w], eg, &limits) {
+                    moved += 2;
                 }
             }
         }
@@ -130,28 +149,33 @@ fn element_passes(nodes: &[DVec2], e: &Element, eg: f64) -> bool {
     min_length(&p[..n]) >= 0.5 * eg
 }
 
-/// The best candidate position of node `v` for element `e` (module doc), applied; false
-/// and `v` unmoved when there is none.
-fn lift_node(
+/// The best common displacement of the nodes `moving` (one, or both ends of a side) for
+/// element `e` (module doc), applied; false and the nodes unmoved when there is none.
+/// `star` holds every element of any moving node.
+fn lift_nodes(
     nodes: &mut [DVec2],
     elements: &[Element],
     star: &[u32],
     forced: &[bool],
     e: &Element,
-    v: usize,
+    moving: &[usize],
     eg: f64,
     limits: &(AngleLimits, AngleLimits),
 ) -> bool {
-    let old = nodes[v];
+    let old: Vec<DVec2> = moving.iter().map(|&v| nodes[v]).collect();
     let Some((before, worst_before)) = standing(nodes, elements, star, forced, eg, limits) else {
         return false;
     };
-    // (worst angle score, position): the first of equal scores wins, smallest step first.
+    // (worst angle score, displacement): the first of equal scores wins, smallest step
+    // first.
     let mut best: Option<(f64, DVec2)> = None;
     for &step in &STEPS {
         for k in 0..DIRECTIONS {
             let a = std::f64::consts::TAU * k as f64 / DIRECTIONS as f64;
-            nodes[v] = old + step * eg * DVec2::new(a.cos(), a.sin());
+            let d = step * eg * DVec2::new(a.cos(), a.sin());
+            for (&v, &o) in moving.iter().zip(&old) {
+                nodes[v] = o + d;
+            }
             if !element_passes(nodes, e, eg) {
                 continue;
             }
@@ -162,11 +186,14 @@ fn lift_node(
                 continue;
             }
             if best.map_or(true, |(w, _)| worst > w) && star_exactly_convex(nodes, elements, star) {
-                best = Some((worst, nodes[v]));
+                best = Some((worst, d));
             }
         }
     }
-    nodes[v] = best.map_or(old, |(_, p)| p);
+    let d = best.map_or(DVec2::ZERO, |(_, d)| d);
+    for (&v, &o) in moving.iter().zip(&old) {
+        nodes[v] = o + d;
+    }
     best.is_some()
 }
 
