@@ -128,6 +128,22 @@ const RELAX_SWEEPS: usize = 4;
 /// the mesher's time.
 const RAISE_ROUNDS: usize = 1;
 
+/// Rounds of the max-min compass in the second try of a look-ahead sequence that the
+/// one-round relaxation refused ([`Topology::attempt`]), kept only if it also leaves no
+/// fewer elements counting toward eq. 18's M_ang and M_s. Measured over the 32 example
+/// faces (irregular interior nodes 1 424 before, quick-profile callgrind of mesh_faces):
+/// 2 rounds 1 391, mesh_faces min_length 712 -> 709 and any 878 -> 872 (no face worse),
+/// valence cleanup 449 -> 564 M instructions, the mesher's +4.7 %; rotor_face287's
+/// condition number 0.330 -> 0.328 with two failing elements fewer. 3 rounds 1 383, 4
+/// rounds 1 386 (no face's condition number lower, but only exhaust_face5's failures
+/// fewer), for +6.5 % and +7.5 % of the mesher. Without the condition test, 3 rounds
+/// 1 352, but four faces' condition number lower (caxif_as1_lbracket_face2 0.870 ->
+/// 0.856, c_arcstrip 0.780 -> 0.773); the retry in the second pass only, 1 390. Most of
+/// the cost is the retry itself (relaxing the region again), not the rounds: of about
+/// 190 retries on the faces, 20 are kept, nearly all after a refusal on the failure or
+/// score limits rather than on convexity.
+const RETRY_ROUNDS: usize = 2;
+
 /// The element score ([`score`]) an operation may bring its worst element down to, if it
 /// was above: well clear of the fail level 1/3, so that smoothing can still finish the
 /// shapes (a collapse next to a small hole otherwise left two failing quads for good).
@@ -191,6 +207,9 @@ struct Topology<'a> {
     /// The levels of [`KEEP_SCORE`] and of 0, worked out once.
     keep_level: Level,
     zero_level: Level,
+    /// Rounds of the max-min compass per relaxation: [`RAISE_ROUNDS`], or
+    /// [`RETRY_ROUNDS`] while a refused look-ahead sequence is tried again.
+    raise_rounds: usize,
 }
 
 impl Topology<'_> {
@@ -312,8 +331,11 @@ impl Topology<'_> {
         if done == 0 {
             self.laplacian(&vs[..lap]);
         }
-        for _ in 1..RAISE_ROUNDS {
-            self.raise(vs);
+        for _ in 1..self.raise_rounds {
+            // A round that moves no node leaves the next the same start.
+            if !self.raise(vs) {
+                break;
+            }
         }
         // Per element, after how many of the last round's moves it is final (0: before any).
         let last: SmallVec<[(usize, u32); 32]> = region
@@ -382,20 +404,23 @@ impl Topology<'_> {
         Ok(())
     }
 
-    /// The max-min compass search of [`Topology::relax_within`], one round.
-    fn raise(&mut self, vs: &[u32]) {
+    /// The max-min compass search of [`Topology::relax_within`], one round; returns
+    /// whether a node moved.
+    fn raise(&mut self, vs: &[u32]) -> bool {
+        let mut moved = false;
         for &v in vs {
             if (v as usize) >= self.frozen {
-                self.raise_worst(v as usize);
+                moved |= self.raise_worst(v as usize);
             }
         }
+        moved
     }
 
     /// The max-min compass search for the free node `v`: moves it while its star's worst
-    /// [`score`] rises.
-    fn raise_worst(&mut self, v: usize) {
+    /// [`score`] rises; returns whether it moved.
+    fn raise_worst(&mut self, v: usize) -> bool {
         if self.uses[v].is_empty() {
-            return;
+            return false;
         }
         // Only `v` moves while it searches: each star element's other corners are read
         // once, with the places of `v` among its corners.
@@ -472,7 +497,9 @@ impl Topology<'_> {
                 step *= 0.5;
             }
         }
+        let moved = pos != self.nodes[v];
         self.nodes[v] = pos;
+        moved
     }
 
     fn laplacian(&mut self, vs: &[u32]) {
@@ -628,21 +655,34 @@ impl Topology<'_> {
         let region = self.around(&live);
         let limits = Limits::before(&before, self.eg, &self.keep_level, strict);
         let ring = self.ring(&live);
+        let start: SmallVec<[DVec2; 16]> = live.iter().map(|&v| self.nodes[v as usize]).collect();
+        let mut wide = self.relax_checked(
+            &live,
+            &ring,
+            &region,
+            &limits,
+            &before,
+            strict,
+            keep_condition,
+        );
+        if wide.is_none() && strict {
+            // A look-ahead sequence the one-round relaxation refused: again from the same
+            // start with more rounds of the max-min search, held to the condition counts
+            // (RETRY_ROUNDS).
+            for (&v, &p) in live.iter().zip(&start) {
+                self.nodes[v as usize] = p;
+            }
+            self.raise_rounds = RETRY_ROUNDS;
+            wide = self.relax_checked(&live, &ring, &region, &limits, &before, strict, true);
+            self.raise_rounds = RAISE_ROUNDS;
+        }
+        let Some(wide) = wide else {
+            self.restore(undo);
+            return false;
+        };
         let mut moved = live.clone();
-        let finish = (!ring.is_empty()).then_some(&ring[..]);
-        match self.relax_within(&live, live.len(), &region, &limits, 0, finish) {
-            Err(refused) => {
-                if !refused.finished || !self.relax_wide(&live, &ring, &before, strict) {
-                    self.restore(undo);
-                    return false;
-                }
-                moved.extend_from_slice(&ring);
-            }
-            Ok(()) if keep_condition && !self.keeps_condition(&before, &region) => {
-                self.restore(undo);
-                return false;
-            }
-            Ok(()) => {}
+        if wide {
+            moved.extend_from_slice(&ring);
         }
         for &v in touched {
             self.valence_now[v as usize] = self.valence(v as usize) as u32;
@@ -658,6 +698,31 @@ impl Topology<'_> {
 }
 
 impl Topology<'_> {
+    /// [`Topology::attempt`]'s relaxation and checks: the live nodes, then, if refused,
+    /// the ring too ([`Topology::relax_wide`]). Some(whether the ring moved) if kept; None
+    /// if refused, with the ring back in place and the live nodes where the search left
+    /// them.
+    #[allow(clippy::too_many_arguments)]
+    fn relax_checked(
+        &mut self,
+        live: &[u32],
+        ring: &[u32],
+        region: &[u32],
+        limits: &Limits,
+        before: &[PointBuf],
+        strict: bool,
+        keep_condition: bool,
+    ) -> Option<bool> {
+        let finish = (!ring.is_empty()).then_some(ring);
+        match self.relax_within(live, live.len(), region, limits, 0, finish) {
+            Err(refused) => {
+                (refused.finished && self.relax_wide(live, ring, before, strict)).then_some(true)
+            }
+            Ok(()) if keep_condition && !self.keeps_condition(before, region) => None,
+            Ok(()) => Some(false),
+        }
+    }
+
     /// Whether the elements `region` leave no fewer counting toward eq. 18's M_ang and M_s
     /// ([`condition_counts`]) than the shapes `before` did.
     fn keeps_condition(&self, before: &[PointBuf], region: &[u32]) -> bool {
@@ -1384,6 +1449,7 @@ pub fn regularize(
         eg,
         keep_level: Level::new(KEEP_SCORE),
         zero_level: Level::new(0.0),
+        raise_rounds: RAISE_ROUNDS,
     };
     t.valence_now = (0..t.nodes.len()).map(|v| t.valence(v) as u32).collect();
     let mut stats = ValenceStats::default();
