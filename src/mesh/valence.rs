@@ -210,6 +210,9 @@ struct Topology<'a> {
     /// Rounds of the max-min compass per relaxation: [`RAISE_ROUNDS`], or
     /// [`RETRY_ROUNDS`] while a refused look-ahead sequence is tried again.
     raise_rounds: usize,
+    /// Whether the look-ahead running may carry a sequence one irregular node behind
+    /// ([`LookAhead::deficit`]).
+    deficit: bool,
 }
 
 impl Topology<'_> {
@@ -995,6 +998,9 @@ struct LookAhead {
     tries: usize,
     found: usize,
     keep_condition: bool,
+    /// Whether a sequence of three moves may have its first leave one irregular node
+    /// more, for a last move that removes two or more.
+    deficit: bool,
 }
 
 /// The first look-ahead pass ([`LOOKAHEAD_DEPTH`], [`LOOKAHEAD_TRIES`]). Its sequences
@@ -1007,6 +1013,7 @@ const FIRST_PASS: LookAhead = LookAhead {
     tries: LOOKAHEAD_TRIES,
     found: 4 * LOOKAHEAD_TRIES,
     keep_condition: false,
+    deficit: false,
 };
 
 /// The second pass, on what the first leaves: sequences of up to three moves (a 3-5 pair
@@ -1019,11 +1026,16 @@ const FIRST_PASS: LookAhead = LookAhead {
 /// Here 8 tries of at most 16 sequences gathered give the meshes of 12 of 32 bit for bit
 /// with fewer checks; 8 of 12 1 426, 6 of 32 1 428. Depth 4 (24 tries of 64) 1 410 with
 /// no face worse, but the valence cleanup's instructions up 68 %, the mesher's 18 %.
+/// With a first move that leaves one irregular node more (`deficit`, a 3-5 pair split to
+/// meet two others, on the retry of [`RETRY_ROUNDS`]): 1 391 -> 1 385, mesh_faces
+/// triangles 82 -> 78 (voron_mic6_bed300_face20 4 -> 0), any 872 -> 871, no face worse,
+/// no condition number lower, for the mesher's instructions 2 485 -> 2 513 M (+1.1 %).
 const SECOND_PASS: LookAhead = LookAhead {
     depth: 3,
     tries: 8,
     found: 16,
     keep_condition: true,
+    deficit: true,
 };
 
 /// Failing elements more than before that a sequence may leave after the
@@ -1334,7 +1346,8 @@ impl Topology<'_> {
                     plan.touched.dedup();
                     found.plans.push(plan);
                 }
-            } else if gain + g == 0 && depth > 1 {
+            } else if depth > 1 && (gain + g == 0 || (gain + g == -1 && depth > 2 && self.deficit))
+            {
                 let Move::Rotate { q, ends, diag, .. } = m else {
                     continue;
                 };
@@ -1381,6 +1394,7 @@ fn plan_key(plan: &Plan) -> u64 {
 /// strict ones (no criterion fails more, nothing outside the angle limits). Returns
 /// whether one was kept.
 fn try_lookahead(t: &mut Topology, v: u32, pass: LookAhead, tried: &mut HashSet<u64>) -> bool {
+    t.deficit = pass.deficit;
     let mut found = Found {
         plans: Vec::new(),
         cap: pass.found,
@@ -1450,6 +1464,7 @@ pub fn regularize(
         keep_level: Level::new(KEEP_SCORE),
         zero_level: Level::new(0.0),
         raise_rounds: RAISE_ROUNDS,
+        deficit: false,
     };
     t.valence_now = (0..t.nodes.len()).map(|v| t.valence(v) as u32).collect();
     let mut stats = ValenceStats::default();
