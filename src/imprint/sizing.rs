@@ -17,6 +17,7 @@
 //! Shrinking, when a box does not fit, goes down to the larger of the template's smallest
 //! box and eq. 16's lower bound.
 
+use crate::mesh::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR};
 use crate::template::{
     build, smallest_box_side, BoxSpec, HoleOrientation, HoleSpec, TemplateChoice, WasherSpec,
 };
@@ -52,8 +53,8 @@ pub fn size_box(
     forced: Option<&TemplateChoice>,
 ) -> Result<Sizing, String> {
     let eg = element_size;
-    let d_mel = 0.5 * eg;
-    let d_max = 1.5 * eg;
+    let d_mel = MIN_LENGTH_FACTOR * eg;
+    let d_max = MAX_EDGE_FACTOR * eg;
     let lo16 = 1.25 * K_TOL1 * d_mel;
     let hi16 = 2.0 * K_TOL2 * d_max;
     let hole = HoleSpec {

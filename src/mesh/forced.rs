@@ -65,7 +65,7 @@ pub fn min_length_failures(
         let c = corners(e);
         pts.clear();
         pts.extend(c.iter().map(|&k| nodes[k as usize]));
-        if min_length(&pts) >= 0.5 * eg {
+        if min_length(&pts) >= super::limits::MIN_LENGTH_FACTOR * eg {
             continue;
         }
         f.failed += 1;

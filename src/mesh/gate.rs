@@ -9,16 +9,11 @@
 //! the example faces, and where no split passes it gained 2 failing elements over all of
 //! them for 0.45 % of the mesher's instructions.
 
+use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR, QUAD_ANGLES_DEG, TRIA_ANGLES_DEG};
 use super::requad::remove_triangle_pairs;
 use super::shape::{max_edge, min_length, score, AngleLimits};
 use super::{Element, NO_NODE};
 use glam::DVec2;
-
-/// Table I angle limits and size limits in Eg.
-const QUAD_MIN: f64 = 30.0;
-const QUAD_MAX: f64 = 150.0;
-const TRI_MIN: f64 = 20.0;
-const TRI_MAX: f64 = 140.0;
 
 /// What the gate did.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -32,8 +27,8 @@ pub struct GateStats {
 fn triangle_passes(p: &[DVec2; 3], eg: f64, limits: &AngleLimits) -> bool {
     (p[1] - p[0]).perp_dot(p[2] - p[0]) > 0.0
         && limits.corners_within(p)
-        && min_length(p) >= 0.5 * eg
-        && max_edge(p) <= 1.5 * eg
+        && min_length(p) >= MIN_LENGTH_FACTOR * eg
+        && max_edge(p) <= MAX_EDGE_FACTOR * eg
 }
 
 /// Splits the failing quads of `elements` (angles outside the limits; the new triangles
@@ -48,8 +43,8 @@ pub fn split_failing_quads(
     let mut stats = GateStats::default();
     // The gate asks this of every quad, nearly all well within the limits: decided from
     // the corners' cosines where that is sure.
-    let quad_limits = AngleLimits::new(QUAD_MIN, QUAD_MAX);
-    let tri_limits = AngleLimits::new(TRI_MIN, TRI_MAX);
+    let quad_limits = AngleLimits::new(QUAD_ANGLES_DEG.0, QUAD_ANGLES_DEG.1);
+    let tri_limits = AngleLimits::new(TRIA_ANGLES_DEG.0, TRIA_ANGLES_DEG.1);
     let n = elements.len();
     for ei in 0..n {
         let e = elements[ei];

@@ -18,6 +18,7 @@
 //! loop segments are tried too: a 0.6 Eg segment still carries a passing quad about 1 Eg
 //! deep. A few passes, since one lift can make room for the next.
 
+use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR, QUAD_ANGLES_DEG, TRIA_ANGLES_DEG};
 use super::orthogonal::fails_any;
 use super::shape::{angle_score, is_convex, max_edge, min_length, AngleLimits};
 use super::smooth::{on_short_fixed_side, star_exactly_convex, Incidence};
@@ -35,10 +36,6 @@ const DIRECTIONS: usize = 16;
 
 /// Passes over the failing elements: a lift can make room for a neighbour's.
 const ROUNDS: usize = 3;
-
-/// Table I angle limits, quads then triangles.
-const QUAD_ANGLES: (f64, f64) = (30.0, 150.0);
-const TRI_ANGLES: (f64, f64) = (20.0, 140.0);
 
 /// Failure counts of a star, compared criterion by criterion.
 #[derive(Clone, Copy, Default, PartialEq, Eq, Debug)]
@@ -69,10 +66,10 @@ fn standing(
         if !is_convex(p) {
             return None;
         }
-        let short = min_length(p) < 0.5 * eg;
+        let short = min_length(p) < MIN_LENGTH_FACTOR * eg;
         c.min_length += usize::from(short);
         c.avoidable += usize::from(short && !forced[ei as usize]);
-        c.max_edge += usize::from(max_edge(p) > 1.5 * eg);
+        c.max_edge += usize::from(max_edge(p) > MAX_EDGE_FACTOR * eg);
         let lim = if n == 4 { &limits.0 } else { &limits.1 };
         c.angle += usize::from(!lim.corners_within(p));
         c.any += usize::from(fails_any(p, eg));
@@ -102,8 +99,8 @@ pub fn lift_short_elements(
     let forced = on_short_fixed_side(nodes, elements, &movable, eg);
     let inc = Incidence::new(nodes.len(), elements);
     let limits = (
-        AngleLimits::new(QUAD_ANGLES.0, QUAD_ANGLES.1),
-        AngleLimits::new(TRI_ANGLES.0, TRI_ANGLES.1),
+        AngleLimits::new(QUAD_ANGLES_DEG.0, QUAD_ANGLES_DEG.1),
+        AngleLimits::new(TRIA_ANGLES_DEG.0, TRIA_ANGLES_DEG.1),
     );
     let mut moved = 0;
     let mut star: Vec<u32> = Vec::new();
@@ -146,7 +143,7 @@ pub fn lift_short_elements(
 
 fn element_passes(nodes: &[DVec2], e: &Element, eg: f64) -> bool {
     let (p, n) = corner_points(nodes, e);
-    min_length(&p[..n]) >= 0.5 * eg
+    min_length(&p[..n]) >= MIN_LENGTH_FACTOR * eg
 }
 
 /// The best common displacement of the nodes `moving` (one, or both ends of a side) for

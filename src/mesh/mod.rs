@@ -7,6 +7,7 @@ pub mod domain;
 pub mod forced;
 pub mod gate;
 pub mod lift;
+pub mod limits;
 pub mod orthogonal;
 pub mod patch;
 pub mod paving;

@@ -22,6 +22,7 @@
 //! The Table I measures are the mesher's own (u, v) copies with the default thresholds,
 //! like [`super::shape`]'s: the mesh module sits below the quality module.
 
+use super::limits;
 use super::shape::min_length;
 use super::smooth::{next_sweep, opposite, star_exactly_convex, Incidence, COMPASS};
 use super::{corner_points, corners, Element};
@@ -170,17 +171,17 @@ fn badness_n<const N: usize>(p: &[DVec2; N], eg: f64) -> [f64; CRITERIA] {
     let line = |a: DVec2, b: DVec2| (a.dot(b).abs() / (a.length() * b.length())).clamp(0.0, 1.0);
     let never = f64::NEG_INFINITY;
     // Skew above 40 degrees is a line cosine above cos 50 degrees.
-    let skew_limit = 50f64.to_radians().cos();
+    let skew_limit = (90.0 - limits::MAX_SKEW_DEG).to_radians().cos();
     let (sj, skew, taper, lo, hi) = if n == 4 {
         let x1 = (p[1] + p[2]) - (p[0] + p[3]);
         let x2 = (p[2] + p[3]) - (p[0] + p[1]);
         let taper = 1.0 - corner_min / (0.25 * corner_sum);
         (
-            0.48 - smin,
+            limits::MIN_SCALED_JACOBIAN - smin,
             line(x1, x2) - skew_limit,
-            taper - 0.6,
-            cmax - 30f64.to_radians().cos(),
-            150f64.to_radians().cos() - cmin,
+            taper - limits::MAX_TAPER,
+            cmax - limits::QUAD_ANGLES_DEG.0.to_radians().cos(),
+            limits::QUAD_ANGLES_DEG.1.to_radians().cos() - cmin,
         )
     } else {
         let m01 = 0.5 * (p[0] + p[1]);
@@ -194,15 +195,15 @@ fn badness_n<const N: usize>(p: &[DVec2; N], eg: f64) -> [f64; CRITERIA] {
             never,
             c - skew_limit,
             never,
-            cmax - 20f64.to_radians().cos(),
-            140f64.to_radians().cos() - cmin,
+            cmax - limits::TRIA_ANGLES_DEG.0.to_radians().cos(),
+            limits::TRIA_ANGLES_DEG.1.to_radians().cos() - cmin,
         )
     };
     [
-        0.5 - min_length(p) / eg,
-        lmax / eg - 1.5,
+        limits::MIN_LENGTH_FACTOR - min_length(p) / eg,
+        lmax / eg - limits::MAX_EDGE_FACTOR,
         sj,
-        lmax / lmin - 4.0,
+        lmax / lmin - limits::MAX_ASPECT_RATIO,
         skew,
         taper,
         lo,

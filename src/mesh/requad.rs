@@ -20,6 +20,7 @@
 //! faces (the mesher benchmark): 98 -> 88 triangles, rotor_face287 16 -> 12 of 212, for
 //! 0.4 % more of the mesher's instructions.
 
+use super::limits;
 use super::shape::{exactly_convex, score};
 use super::{corners, Element, Mesh, NO_NODE};
 use crate::quality::report::{condition_number, ConditionTerms};
@@ -238,15 +239,15 @@ fn element_fails(pts: &[DVec2], eg: f64) -> (Fails, bool) {
     }
     let m = element_metrics(&p[..pts.len()]);
     let quad = pts.len() == 4;
-    let ml = m.min_length < 0.5 * eg;
-    let me = m.max_edge > 1.5 * eg;
-    let (lo, hi) = if quad { (30.0, 150.0) } else { (20.0, 140.0) };
+    let ml = m.min_length < limits::MIN_LENGTH_FACTOR * eg;
+    let me = m.max_edge > limits::MAX_EDGE_FACTOR * eg;
+    let (lo, hi) = limits::angles_deg(pts.len());
     let angle = m.min_angle_deg < lo || m.max_angle_deg > hi;
     let other = m.inverted
-        || (quad && m.scaled_jacobian < 0.48)
-        || m.aspect_ratio > 4.0
-        || m.skew_deg > 40.0
-        || m.taper.is_some_and(|t| t > 0.6);
+        || (quad && m.scaled_jacobian < limits::MIN_SCALED_JACOBIAN)
+        || m.aspect_ratio > limits::MAX_ASPECT_RATIO
+        || m.skew_deg > limits::MAX_SKEW_DEG
+        || m.taper.is_some_and(|t| t > limits::MAX_TAPER);
     let f = [ml, me, angle || m.inverted, ml || me || angle || other];
     let ideal = if quad { 90.0 } else { 60.0 };
     let near = !m.inverted && m.min_angle_deg >= ideal - 10.0 && m.max_angle_deg <= ideal + 10.0;

@@ -545,8 +545,16 @@ fn angle_term_floor(n: usize, cmin: f64, cmax: f64) -> f64 {
         // asin x <= x below 0 (and >= x above), so the sharpest corner is at least and the
         // widest at most what the bounds give.
         let (sharp, wide) = (cmax.clamp(-1.0, 1.0), cmin.clamp(-1.0, 1.0));
-        let asin_hi = if sharp >= 0.0 { asin_above(sharp) } else { sharp };
-        let asin_lo = if wide >= 0.0 { wide } else { -asin_above(-wide) };
+        let asin_hi = if sharp >= 0.0 {
+            asin_above(sharp)
+        } else {
+            sharp
+        };
+        let asin_lo = if wide >= 0.0 {
+            wide
+        } else {
+            -asin_above(-wide)
+        };
         let lo = 90.0 - asin_hi * to_deg;
         let hi = 90.0 - asin_lo * to_deg;
         (1.0 - (60.0 - lo).max(0.0) / 60.0).min(1.0 - (hi - 60.0).max(0.0) / 120.0) - FLOOR_SLACK
@@ -621,7 +629,7 @@ pub fn frozen_corners_ok(q: &[u32; 4], pts: &[DVec2; 4], frozen: usize) -> bool 
                 pts[(k + 3) % 4],
                 pts[k],
                 pts[(k + 1) % 4],
-                (30.0, 150.0),
+                super::limits::QUAD_ANGLES_DEG,
                 QUAD_LIMIT_COS,
             )
     })
@@ -766,7 +774,10 @@ mod tests {
             total += 1;
             skipped += (floor > size.min(edge)) as usize;
         }
-        assert!(skipped > total / 10 && skipped < total * 9 / 10, "{skipped} of {total}");
+        assert!(
+            skipped > total / 10 && skipped < total * 9 / 10,
+            "{skipped} of {total}"
+        );
     }
 
     #[test]

@@ -35,6 +35,7 @@
 //! Candidates are taken in element and edge order, the larger gain first, so the result is
 //! a function of the input.
 
+use super::limits;
 use super::orthogonal::fails_any;
 use super::shape::{
     corner_angles_deg, frozen_corners_ok, max_edge, min_length, score, score_at_least,
@@ -68,10 +69,10 @@ impl std::ops::Deref for PointBuf {
 fn by_criterion(p: &[DVec2], eg: f64) -> [usize; 3] {
     let mut a = [0.0; 4];
     let n = corner_angles_deg(p, &mut a);
-    let (lo, hi) = if n == 4 { (30.0, 150.0) } else { (20.0, 140.0) };
+    let (lo, hi) = limits::angles_deg(n);
     [
-        (min_length(p) < 0.5 * eg) as usize,
-        (max_edge(p) > 1.5 * eg) as usize,
+        (min_length(p) < limits::MIN_LENGTH_FACTOR * eg) as usize,
+        (max_edge(p) > limits::MAX_EDGE_FACTOR * eg) as usize,
         a[..n].iter().any(|&x| x < lo || x > hi) as usize,
     ]
 }

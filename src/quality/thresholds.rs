@@ -1,5 +1,8 @@
 //! Table I of the paper, with HyperMesh's default fail levels where the table says
-//! "solver dependent". Length thresholds are factors of Eg.
+//! "solver dependent". Length thresholds are factors of Eg. The defaults are
+//! [`crate::mesh::limits`], the levels the mesher steers by.
+
+use crate::mesh::limits;
 
 /// Fail levels of the quality report, and the material and weights of its whole-mesh figures.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -78,17 +81,17 @@ pub fn sound_speed(e: f64, rho: f64, nu: f64) -> f64 {
 impl Default for Thresholds {
     fn default() -> Self {
         Thresholds {
-            min_length_factor: 0.5,
-            max_edge_factor: 1.5,
-            min_scaled_jacobian: 0.48,
-            max_aspect_ratio: 4.0,
-            max_warpage_deg: 15.0,
-            max_skew_deg: 40.0,
-            max_taper: 0.6,
-            quad_min_angle_deg: 30.0,
-            quad_max_angle_deg: 150.0,
-            tria_min_angle_deg: 20.0,
-            tria_max_angle_deg: 140.0,
+            min_length_factor: limits::MIN_LENGTH_FACTOR,
+            max_edge_factor: limits::MAX_EDGE_FACTOR,
+            min_scaled_jacobian: limits::MIN_SCALED_JACOBIAN,
+            max_aspect_ratio: limits::MAX_ASPECT_RATIO,
+            max_warpage_deg: limits::MAX_WARPAGE_DEG,
+            max_skew_deg: limits::MAX_SKEW_DEG,
+            max_taper: limits::MAX_TAPER,
+            quad_min_angle_deg: limits::QUAD_ANGLES_DEG.0,
+            quad_max_angle_deg: limits::QUAD_ANGLES_DEG.1,
+            tria_min_angle_deg: limits::TRIA_ANGLES_DEG.0,
+            tria_max_angle_deg: limits::TRIA_ANGLES_DEG.1,
             max_tria_percent: 5.0,
             goal_failed_percent: 0.005,
             sound_speed: sound_speed(STEEL_E, STEEL_RHO, STEEL_NU),
