@@ -9,7 +9,7 @@
 //! the example faces, and where no split passes it gained 2 failing elements over all of
 //! them for 0.45 % of the mesher's instructions.
 
-use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR, QUAD_ANGLES_DEG, TRIA_ANGLES_DEG};
+use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR};
 use super::requad::remove_triangle_pairs;
 use super::shape::{max_edge, min_length, score, AngleLimits};
 use super::{Element, NO_NODE};
@@ -43,8 +43,8 @@ pub fn split_failing_quads(
     let mut stats = GateStats::default();
     // The gate asks this of every quad, nearly all well within the limits: decided from
     // the corners' cosines where that is sure.
-    let quad_limits = AngleLimits::new(QUAD_ANGLES_DEG.0, QUAD_ANGLES_DEG.1);
-    let tri_limits = AngleLimits::new(TRIA_ANGLES_DEG.0, TRIA_ANGLES_DEG.1);
+    let quad_limits = AngleLimits::quad();
+    let tri_limits = AngleLimits::tria();
     let n = elements.len();
     for ei in 0..n {
         let e = elements[ei];

@@ -18,7 +18,7 @@
 //! loop segments are tried too: a 0.6 Eg segment still carries a passing quad about 1 Eg
 //! deep. A few passes, since one lift can make room for the next.
 
-use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR, QUAD_ANGLES_DEG, TRIA_ANGLES_DEG};
+use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR};
 use super::orthogonal::fails_any;
 use super::shape::{angle_score, is_convex, max_edge, min_length, AngleLimits};
 use super::smooth::{on_short_fixed_side, star_exactly_convex, Incidence};
@@ -98,10 +98,7 @@ pub fn lift_short_elements(
     let movable: Vec<bool> = (0..nodes.len()).map(|v| v >= frozen).collect();
     let forced = on_short_fixed_side(nodes, elements, &movable, eg);
     let inc = Incidence::new(nodes.len(), elements);
-    let limits = (
-        AngleLimits::new(QUAD_ANGLES_DEG.0, QUAD_ANGLES_DEG.1),
-        AngleLimits::new(TRIA_ANGLES_DEG.0, TRIA_ANGLES_DEG.1),
-    );
+    let limits = (AngleLimits::quad(), AngleLimits::tria());
     let mut moved = 0;
     let mut star: Vec<u32> = Vec::new();
     for _ in 0..ROUNDS {
@@ -212,7 +209,7 @@ mod tests {
             DVec2::new(0.65, 0.8),
         ];
         let elements: Vec<Element> = vec![[0, 6, 5, 4], [4, 5, 2, 1], [5, 6, 3, 2]];
-        let limits = (AngleLimits::new(30.0, 150.0), AngleLimits::new(20.0, 140.0));
+        let limits = (AngleLimits::quad(), AngleLimits::tria());
         let star = [0, 1, 2];
         let before = standing(&nodes, &elements, &star, &[false; 3], 1.0, &limits).unwrap();
         assert_eq!(before.0.min_length, 1);

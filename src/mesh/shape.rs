@@ -83,6 +83,18 @@ impl AngleLimits {
         }
     }
 
+    /// Table I's quad limits ([`super::limits::QUAD_ANGLES_DEG`]).
+    pub(crate) fn quad() -> AngleLimits {
+        let (lo, hi) = super::limits::QUAD_ANGLES_DEG;
+        AngleLimits::new(lo, hi)
+    }
+
+    /// Table I's triangle limits ([`super::limits::TRIA_ANGLES_DEG`]).
+    pub(crate) fn tria() -> AngleLimits {
+        let (lo, hi) = super::limits::TRIA_ANGLES_DEG;
+        AngleLimits::new(lo, hi)
+    }
+
     /// Whether every corner of `pts` lies within the limits: the answer of testing every
     /// angle [`corner_angles_deg`] gives.
     pub(crate) fn corners_within(&self, pts: &[DVec2]) -> bool {
@@ -519,7 +531,8 @@ fn least_term(n: usize, cmin: f64, cmax: f64, size_term: f64, edge_term: f64) ->
 const ASIN_HEAD: [f64; 4] = [1.0, 1.0 / 6.0, 3.0 / 40.0, 5.0 / 112.0];
 const ASIN_REST: f64 = 0.284_486_803;
 
-/// An upper bound on asin x for x in [0, 1] (within 0.02 up to x = 0.8, exact at 0).
+/// An upper bound on asin x for x in [0, 1], up to rounding in the last unit (within 0.02
+/// at x = 0.76, 0.031 at x = 0.8, exact at 0 and 1).
 #[inline(always)]
 fn asin_above(x: f64) -> f64 {
     let x2 = x * x;
@@ -748,9 +761,11 @@ mod tests {
         for i in 0..=n {
             let x = i as f64 / n as f64;
             let (b, a) = (asin_above(x), x.asin());
-            assert!(b >= a, "{x}: {b} < {a}");
+            // Up to rounding: near 0 the polynomial and libm's asin may differ in the last
+            // unit, far below the FLOOR_SLACK the bound's user subtracts.
+            assert!(b >= a * (1.0 - 4.0 * f64::EPSILON), "{x}: {b} < {a}");
             if x <= 0.8 {
-                assert!(b - a < 0.02, "{x}: {b} vs {a}");
+                assert!(b - a < 0.031, "{x}: {b} vs {a}");
             }
         }
     }
@@ -900,11 +915,11 @@ mod tests {
         assert!(near > 10000, "only {near} corners near a limit");
         // Whole elements as the quality gate sees them.
         let sq = [p(0., 0.), p(1., 0.), p(1., 1.), p(0., 1.)];
-        assert!(AngleLimits::new(30.0, 150.0).corners_within(&sq));
+        assert!(AngleLimits::quad().corners_within(&sq));
         let flat = [p(0., 0.), p(1., -0.05), p(2., 0.), p(1., 1.2)];
-        assert!(!AngleLimits::new(30.0, 150.0).corners_within(&flat));
+        assert!(!AngleLimits::quad().corners_within(&flat));
         let tri = [p(0., 0.), p(1., 0.), p(0.5, 0.8)];
-        assert!(AngleLimits::new(20.0, 140.0).corners_within(&tri));
+        assert!(AngleLimits::tria().corners_within(&tri));
     }
 
     #[test]
