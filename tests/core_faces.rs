@@ -19,7 +19,9 @@ fn below_the_share_the_core_gains_condition_and_loses_elsewhere() {
     // triangles and failures: e_panel taper 8 -> 38, max_edge 2 -> 11; plate_face1
     // max_edge 0 -> 9; face1628 triangles 0 -> 4.
     for (name, gain, with_min, triangles, failing) in [
-        ("e_panel", 0.02, 0.95, 18, [54, 26, 11, 19]),
+        // 18 triangles when pinned; 22 (0.23 %) since the merges of valence's second
+        // look-ahead and the lift (not told apart), with fewer failures (40 / 4 / 9 / 12).
+        ("e_panel", 0.02, 0.95, 22, [54, 26, 11, 19]),
         ("caxif_as1_plate_face1", 0.01, 0.95, 0, [10, 0, 9, 0]),
         ("sw_sheet_assy_face1589", 0.07, 0.965, 4, [5, 4, 2, 0]),
         ("sw_sheet_assy_face1628", 0.03, 0.96, 4, [2, 1, 2, 0]),

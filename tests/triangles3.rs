@@ -18,8 +18,10 @@ const PATCHED: [(&str, usize, [usize; 4], f64, usize); 3] = [
     // 4 of 3743 (0.11 %), 14 / 9 / 0 / 2, cond 0.986: two pairs by the small holes.
     ("voron_mic6_bed300_face20", 0, [14, 9, 0, 2], 0.986, 0),
     // 5 of 25 (20 %), 7 / 6 / 0 / 0, cond 0.123, one pair touching: the gap between the
-    // hole and the outer loop's right side re-meshed with two rings round the pair.
-    ("caxif_pm2_rotor_face301", 3, [7, 6, 0, 0], 0.123, 1),
+    // hole and the outer loop's right side was re-meshed with two rings round the pair, 3
+    // triangles. Since the late lift (mesh::lift) the plain mesh fails one element less
+    // (6 / 5 / 0 / 0, cond 0.119) and that patch, failing more, is refused: no patch wins.
+    ("caxif_pm2_rotor_face301", 5, [6, 5, 0, 0], 0.118, 1),
 ];
 
 fn check(cases: &[(&str, usize, [usize; 4], f64, usize)]) {
