@@ -66,3 +66,23 @@ fn triangle_pairs_a_few_quads_apart_are_re_split_into_quads() {
         assert!(out.stats.requadded_pairs > 0, "{name}: {:?}", out.stats);
     }
 }
+
+#[test]
+fn a_face_above_the_limit_trades_irregular_nodes_for_triangle_pairs() {
+    // mesh::requad's pass over faces the gate leaves above 5 % triangles, with the valence
+    // and condition-number guards off: rotor_face301 (29 loop segments, one triangle
+    // forced) had 5 of 25 with two touching in the corner between the outer loop and the
+    // hole (5 min_length, 6 failing any); the touching pair and the quad beside it are
+    // re-split into two quads of loop nodes only, failing no more. Its condition number
+    // goes to 0 with it (the one quad within 10 degrees of square is replaced).
+    let (_, f) = mesh_example("caxif_pm2_rotor_face301");
+    assert!(
+        f.triangles <= 3,
+        "{} triangles of {}",
+        f.triangles,
+        f.elements
+    );
+    assert_eq!(f.touching_triangles, 0);
+    assert!(f.fail_any <= 6 && f.fail_min_length <= 5, "{f:?}");
+    assert!(f.fail_max_edge == 0 && f.fail_angle == 0, "{f:?}");
+}

@@ -16,7 +16,8 @@
 //!    criterion ([`super::orthogonal`]);
 //! 7. quality gate: quads still outside the angle limits split where both triangles pass;
 //!    then triangle pairs a few quads apart re-split into quads ([`super::gate`],
-//!    [`super::requad`]).
+//!    [`super::requad`]); on a face still above 5 % triangles, once more with the
+//!    valence and condition-number guards off.
 //!
 //! A map-meshable face (no holes, four logical sides, equal opposite counts) goes to the
 //! transfinite mesher instead ([`super::transfinite`]).
@@ -32,6 +33,7 @@ use super::orthogonal::{orthogonalize, OrthoStats};
 use super::paving::{offset_rows, Rows};
 use super::placement::{lattice_points, SegmentIndex};
 use super::recombine::{recombine, RecombineStats};
+use super::requad::remove_triangle_pairs_over_limit;
 use super::smooth::{open_degenerate, optimize_failing, smooth, SmoothStats};
 use super::transfinite::transfinite_mesh;
 use super::triangulate::triangulate;
@@ -297,6 +299,12 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         (stats.gate_splits, stats.requadded_pairs) = (gate.split, gate.pairs);
         if stats.gate_splits > 0 {
             stats.relocation_steps += relocate_triangles(&nodes, &mut elements, frozen, eg);
+        }
+        // Still above 5 % triangles (issue 6's hard limit): pairs worth an irregular node or
+        // a lower condition number, never a failing element ([`super::requad`]).
+        if variants::over_limit(&elements) {
+            let pairs = remove_triangle_pairs_over_limit(&mut nodes, &mut elements, frozen, eg);
+            stats.requadded_pairs += pairs;
         }
     }
     drop_unused_nodes(&mut nodes, &mut elements, frozen);

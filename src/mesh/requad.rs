@@ -340,11 +340,16 @@ impl Totals {
 /// as changes are made.
 struct Guard {
     totals: Option<Totals>,
+    /// Whether the condition number is guarded at all (see [`Pass::OverLimit`]).
+    enforce: bool,
 }
 
 impl Guard {
-    fn new() -> Guard {
-        Guard { totals: None }
+    fn new(enforce: bool) -> Guard {
+        Guard {
+            totals: None,
+            enforce,
+        }
     }
 
     /// Whether replacing the elements summed in `old` by those in `new` leaves the face's
@@ -358,6 +363,9 @@ impl Guard {
         old: &Totals,
         new: &Totals,
     ) -> bool {
+        if !self.enforce {
+            return true;
+        }
         let now = *self.totals.get_or_insert_with(|| {
             let live: Vec<Element> = elements
                 .iter()
@@ -398,10 +406,6 @@ fn is_triangle(e: &Element) -> bool {
     e[3] == NO_NODE
 }
 
-/// Shortest element paths from triangle `t` through at most [`MAX_PATH_QUADS`] quads to
-/// another live triangle, nearest first (breadth-first in element edge order, so
-/// deterministic); each is [t, quads..., goal] with at least one quad (adjacent triangles
-/// merge into a quad or not at all, which is cleanup's business).
 /// The path of a breadth-first search from its start to `goal`, reached from entry
 /// `head`: the entries' elements back along `entry`'s links (element, entry it was
 /// reached from; `usize::MAX` at the start), start first.
@@ -417,12 +421,18 @@ pub(crate) fn path_back(goal: u32, head: usize, entry: impl Fn(usize) -> (u32, u
     path
 }
 
+/// Shortest element paths from triangle `t` through at most [`MAX_PATH_QUADS`] quads to
+/// another live triangle, nearest first (breadth-first in element edge order, so
+/// deterministic); each is [t, quads..., goal] with at least one quad unless `adjacent`
+/// (adjacent triangles merge into a quad or not at all, which is cleanup's business, save
+/// in the pass over a face above the triangle limit).
 fn paths_from(
     t: u32,
     elements: &[Element],
     dead: &[bool],
     inc: &Incidence,
     stamps: &mut Stamps,
+    adjacent: bool,
 ) -> Vec<Vec<u32>> {
     stamps.next();
     let mut paths = Vec::new();
@@ -442,7 +452,7 @@ fn paths_from(
             // A goal triangle may be reached again by another way round; a quad is
             // entered once.
             if is_triangle(&elements[y as usize]) {
-                if depth >= 1 {
+                if depth >= 1 || adjacent {
                     paths.push(path_back(y, head, |i| (seen[i].0, seen[i].1)));
                     if paths.len() == MAX_PATHS {
                         return paths;
@@ -506,9 +516,9 @@ fn resplit(
     inc: &Incidence,
     slots: &[u32],
     poly: &[u32],
-    frozen: usize,
-    eg: f64,
+    (frozen, eg): (usize, f64),
     search: bool,
+    pass: Pass,
 ) -> Option<Resplit> {
     // The node search only on short paths: on paths of 5 and 6 quads it cost 0.5 % of the
     // mesher's instructions over the example faces and won no pair there.
@@ -541,7 +551,8 @@ fn resplit(
             .count()
     };
     let in_quads = |v: u32| quads.iter().filter(|q| q.contains(&v)).count();
-    if irregular(&|v| star(v) - in_slots(v) + in_quads(v)) > irregular(&star) {
+    if pass == Pass::Gate && irregular(&|v| star(v) - in_slots(v) + in_quads(v)) > irregular(&star)
+    {
         return None;
     }
     // The region: the polygon's elements and the stars of its free nodes, which may move.
@@ -758,14 +769,72 @@ pub fn remove_triangle_pairs(
     frozen: usize,
     eg: f64,
 ) -> usize {
+    remove_pairs(nodes, elements, frozen, eg, Pass::Gate)
+}
+
+/// [`remove_triangle_pairs`] for a face the gate leaves above the 5 % triangle limit, with
+/// two guards off: free nodes may become irregular and the face's condition number may
+/// fall. The triangle share and two triangles touching are issue 6's hard targets, the
+/// irregular nodes a target over all faces; no group of [`failures_of`] fails more often
+/// still. Two touching triangles are tried as a path too: the walks of
+/// [`super::cleanup`] judged their merge before the last passes moved the nodes.
+///
+/// Measured over the example faces (examples/mesh_faces): only caxif_pm2_rotor_face301
+/// changes, 5 -> 3 triangles of 25 -> 23 elements, no touching pair left, no failure group
+/// worse; its condition number 0.119 -> 0 (its one quad within 10 degrees of square, and
+/// with it eq. 18's M_ang, goes: both new quads have loop nodes only, nothing can square
+/// them) and irregular interior nodes 62.5 -> 71.4 %. Keeping either guard pairs nothing
+/// on the three faces above the limit. On the pipeline's faces also
+/// caxif_pm2_rotor_face121 10 -> 8 of 140 -> 138, condition number 0.294 -> 0.280.
+pub fn remove_triangle_pairs_over_limit(
+    nodes: &mut [DVec2],
+    elements: &mut Vec<Element>,
+    frozen: usize,
+    eg: f64,
+) -> usize {
+    remove_pairs(nodes, elements, frozen, eg, Pass::OverLimit)
+}
+
+/// Which guards a pass of [`remove_pairs`] keeps.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Pass {
+    /// Every guard of the module doc, on paths of at least one quad.
+    Gate,
+    /// A face still above the 5 % triangle limit after the gate
+    /// ([`remove_triangle_pairs_over_limit`]): free nodes may become irregular, the
+    /// condition number may fall, and two touching triangles are a path too.
+    OverLimit,
+}
+
+fn remove_pairs(
+    nodes: &mut [DVec2],
+    elements: &mut Vec<Element>,
+    frozen: usize,
+    eg: f64,
+    pass: Pass,
+) -> usize {
     if elements.iter().filter(|e| is_triangle(e)).take(2).count() < 2 {
         return 0;
     }
     let (mut inc, mut dead) = incidence(nodes, elements);
-    let mut guard = Guard::new();
-    let removed = remove_pairs_with(nodes, elements, &mut dead, &mut inc, &mut guard, frozen, eg);
+    let mut guard = Guard::new(pass == Pass::Gate);
+    let mut ctx = Ctx {
+        guard: &mut guard,
+        frozen,
+        eg,
+        pass,
+    };
+    let removed = remove_pairs_with(nodes, elements, &mut dead, &mut inc, &mut ctx);
     compact(elements, &dead);
     removed
+}
+
+/// What a pass of [`remove_pairs_with`] judges by.
+struct Ctx<'a> {
+    guard: &'a mut Guard,
+    frozen: usize,
+    eg: f64,
+    pass: Pass,
 }
 
 /// [`remove_triangle_pairs`] with the caller's incidence of `elements`, dead marks
@@ -775,10 +844,12 @@ fn remove_pairs_with(
     elements: &mut [Element],
     dead: &mut [bool],
     inc: &mut Incidence,
-    guard: &mut Guard,
-    frozen: usize,
-    eg: f64,
+    ctx: &mut Ctx,
 ) -> usize {
+    let (frozen, eg) = (ctx.frozen, ctx.eg);
+    // Over the limit two touching triangles are a path too (their merged quad): the walks
+    // judged that merge before the last passes moved the nodes.
+    let adjacent = ctx.pass == Pass::OverLimit;
     let tris: Vec<u32> = (0..elements.len() as u32)
         .filter(|&i| !dead[i as usize] && is_triangle(&elements[i as usize]))
         .collect();
@@ -788,17 +859,29 @@ fn remove_pairs_with(
         if dead[t as usize] || !is_triangle(&elements[t as usize]) {
             continue;
         }
-        for path in paths_from(t, elements, dead, inc, &mut stamps) {
+        for path in paths_from(t, elements, dead, inc, &mut stamps, adjacent) {
             let Some(poly) = union_boundary(elements, &path) else {
                 continue;
             };
             // The split as it stands first: no node moves, so nothing round it changes.
             let done = [false, true].into_iter().any(|search| {
-                let Some(r) = resplit(nodes, elements, dead, inc, &path, &poly, frozen, eg, search)
-                else {
+                let Some(r) = resplit(
+                    nodes,
+                    elements,
+                    dead,
+                    inc,
+                    &path,
+                    &poly,
+                    (frozen, eg),
+                    search,
+                    ctx.pass,
+                ) else {
                     return false;
                 };
-                if !guard.admit(nodes, elements, dead, eg, &r.totals.0, &r.totals.1) {
+                if !ctx
+                    .guard
+                    .admit(nodes, elements, dead, eg, &r.totals.0, &r.totals.1)
+                {
                     return false;
                 }
                 apply(nodes, elements, dead, inc, &path, r);

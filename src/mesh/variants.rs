@@ -38,10 +38,14 @@ const TRIANGLE_LIMIT_PERCENT: f64 = 5.0;
 
 /// Whether `mesh` is a small face above the triangle limit.
 pub fn wants_variants(mesh: &Mesh) -> bool {
-    let n = mesh.elements.len();
-    n > 0
-        && n < SMALL_FACE_ELEMENTS
-        && 100.0 * mesh.triangle_count() as f64 > TRIANGLE_LIMIT_PERCENT * n as f64
+    mesh.elements.len() < SMALL_FACE_ELEMENTS && over_limit(&mesh.elements)
+}
+
+/// Whether more than 5 % of `elements` are triangles.
+pub fn over_limit(elements: &[super::Element]) -> bool {
+    let n = elements.len();
+    let tris = elements.iter().filter(|e| e[3] == NO_NODE).count();
+    n > 0 && 100.0 * tris as f64 > TRIANGLE_LIMIT_PERCENT * n as f64
 }
 
 /// Failure counts of a mesh, as the mesher bench reports them: min_length, max_edge, any
