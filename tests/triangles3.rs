@@ -12,16 +12,14 @@ use common::example_mesh::{assert_at_most, mesh_example_with};
 /// (face, triangles at most, failing any / min_length / max_edge / angle at most, the
 /// condition number at least, touching triangle pairs at most): the figures with the
 /// patches; before them, in the comments.
-const PATCHED: [(&str, usize, [usize; 4], f64, usize); 3] = [
+/// caxif_pm2_rotor_face301 was a third case (5 -> 3 of 25): since the late lift and
+/// requad's pass over faces above 5 % (tests/triangles.rs) its plain mesh has those 3
+/// triangles, and no patch wins there any more.
+const PATCHED: [(&str, usize, [usize; 4], f64, usize); 2] = [
     // 2 of 635 (0.31 %), 9 / 5 / 0 / 0, cond 0.733: a pair next to the hole.
     ("exhaust_face5", 0, [9, 5, 0, 0], 0.733, 0),
     // 4 of 3743 (0.11 %), 14 / 9 / 0 / 2, cond 0.986: two pairs by the small holes.
     ("voron_mic6_bed300_face20", 0, [14, 9, 0, 2], 0.986, 0),
-    // 5 of 25 (20 %), 7 / 6 / 0 / 0, cond 0.123, one pair touching: the gap between the
-    // hole and the outer loop's right side was re-meshed with two rings round the pair, 3
-    // triangles. Since the late lift (mesh::lift) the plain mesh fails one element less
-    // (6 / 5 / 0 / 0, cond 0.119) and that patch, failing more, is refused: no patch wins.
-    ("caxif_pm2_rotor_face301", 5, [6, 5, 0, 0], 0.118, 1),
 ];
 
 fn check(cases: &[(&str, usize, [usize; 4], f64, usize)]) {
