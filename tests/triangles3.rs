@@ -12,6 +12,7 @@ use common::example_mesh::{assert_at_most, mesh_example_with};
 /// (face, triangles at most, failing any / min_length / max_edge / angle at most, the
 /// condition number at least, touching triangle pairs at most): the figures with the
 /// patches; before them, in the comments.
+///
 /// caxif_pm2_rotor_face301 was a third case (5 -> 3 of 25): since the late lift and
 /// requad's pass over faces above 5 % (tests/triangles.rs) its plain mesh has those 3
 /// triangles, and no patch wins there any more.
