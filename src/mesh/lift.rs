@@ -78,6 +78,67 @@ fn standing(
     Some((c, worst))
 }
 
+/// What a candidate position's star must clear in [`lift_nodes`]: fewer min_length
+/// failures than `counts` and no more of the others ([`fewer_short`]), a worst angle score
+/// of at least `worst`, and above `best`, the best candidate's so far.
+struct Bar<'a> {
+    counts: &'a Counts,
+    worst: f64,
+    best: Option<f64>,
+}
+
+/// The star's worst angle score where its [`standing`] clears `bar`, else None: the same
+/// answer as comparing the full standing, but the counts only grow and the worst score
+/// only falls element by element, so most positions are refused after an element or two.
+fn clears(
+    nodes: &[DVec2],
+    elements: &[Element],
+    star: &[u32],
+    forced: &[bool],
+    eg: f64,
+    limits: &(AngleLimits, AngleLimits),
+    bar: &Bar,
+) -> Option<f64> {
+    let old = bar.counts;
+    let mut c = Counts::default();
+    // The size counts first, over the whole star: they refuse most positions, and cost no
+    // inverse trigonometric call.
+    for &ei in star {
+        let (p, n) = corner_points(nodes, &elements[ei as usize]);
+        let p = &p[..n];
+        if !is_convex(p) {
+            return None;
+        }
+        let short = min_length(p) < MIN_LENGTH_FACTOR * eg;
+        c.min_length += usize::from(short);
+        c.avoidable += usize::from(short && !forced[ei as usize]);
+        c.max_edge += usize::from(max_edge(p) > MAX_EDGE_FACTOR * eg);
+        if c.min_length >= old.min_length
+            || c.avoidable > old.avoidable
+            || c.max_edge > old.max_edge
+        {
+            return None;
+        }
+    }
+    let mut worst = f64::INFINITY;
+    for &ei in star {
+        let (p, n) = corner_points(nodes, &elements[ei as usize]);
+        let p = &p[..n];
+        worst = worst.min(angle_score(p));
+        if worst < bar.worst || bar.best.is_some_and(|b| worst <= b) {
+            return None;
+        }
+        let lim = if n == 4 { &limits.0 } else { &limits.1 };
+        c.angle += usize::from(!lim.corners_within(p));
+        c.any += usize::from(fails_any(p, eg));
+        if c.angle > old.angle || c.any > old.any {
+            return None;
+        }
+    }
+    debug_assert!(fewer_short(&c, old));
+    Some(worst)
+}
+
 /// Whether `new` is no worse than `old` on any count and has fewer min_length failures.
 fn fewer_short(new: &Counts, old: &Counts) -> bool {
     new.min_length < old.min_length
@@ -98,23 +159,28 @@ pub fn lift_short_elements(
     let movable: Vec<bool> = (0..nodes.len()).map(|v| v >= frozen).collect();
     let forced = on_short_fixed_side(nodes, elements, &movable, eg);
     let inc = Incidence::new(nodes.len(), elements);
-    let limits = (
-        AngleLimits::new(QUAD_ANGLES_DEG.0, QUAD_ANGLES_DEG.1),
-        AngleLimits::new(TRIA_ANGLES_DEG.0, TRIA_ANGLES_DEG.1),
-    );
+    let probe = Probe::new();
     let mut moved = 0;
     let mut star: Vec<u32> = Vec::new();
+    let mut memo = Attempts::new(nodes.len(), elements.len());
     for _ in 0..ROUNDS {
         let before = moved;
-        for e in elements {
+        for (ei, e) in elements.iter().enumerate() {
             let c = corners(e);
-            for &v in c {
+            for (k, &v) in c.iter().enumerate() {
                 let v = v as usize;
                 if v < frozen || element_passes(nodes, e, eg) {
                     continue;
                 }
-                if lift_nodes(nodes, elements, inc.of(v), &forced, e, &[v], eg, &limits) {
+                let star = inc.of(v);
+                if memo.settled(ei, k, elements, star) {
+                    continue;
+                }
+                if lift_nodes(nodes, elements, star, &forced, e, &[v], eg, &probe) {
+                    memo.moved(&[v]);
                     moved += 1;
+                } else {
+                    memo.failed(ei, k);
                 }
             }
             // Where no single corner can, a free side moved as one: both its ends
@@ -129,8 +195,14 @@ pub fn lift_short_elements(
                 star.extend_from_slice(inc.of(w));
                 star.sort_unstable();
                 star.dedup();
-                if lift_nodes(nodes, elements, &star, &forced, e, &[u, w], eg, &limits) {
+                if memo.settled(ei, 4 + k, elements, &star) {
+                    continue;
+                }
+                if lift_nodes(nodes, elements, &star, &forced, e, &[u, w], eg, &probe) {
+                    memo.moved(&[u, w]);
                     moved += 2;
+                } else {
+                    memo.failed(ei, 4 + k);
                 }
             }
         }
@@ -141,9 +213,78 @@ pub fn lift_short_elements(
     moved
 }
 
+/// Which lift attempts failed and when, so a later round skips an attempt whose star no
+/// lift has touched since: [`lift_nodes`] reads nothing but the positions of its star's
+/// corners, so it would fail again, the nodes unmoved. Most attempts of a round after the
+/// first are such repeats (abc_0_13_face7, rotor faces: dozens of elements on short loop
+/// segments that no position makes pass).
+struct Attempts {
+    /// Moves made so far; `stamp[v]` is the count when node v last moved (0: never).
+    clock: u32,
+    stamp: Vec<u32>,
+    /// Per element, per attempt (corner k, then side k at 4 + k): the clock when it
+    /// failed, or `u32::MAX` when it has not failed yet.
+    failed_at: Vec<[u32; 8]>,
+}
+
+impl Attempts {
+    fn new(n_nodes: usize, n_elements: usize) -> Attempts {
+        Attempts {
+            clock: 0,
+            stamp: vec![0; n_nodes],
+            failed_at: vec![[u32::MAX; 8]; n_elements],
+        }
+    }
+
+    /// Whether attempt `slot` of element `ei` failed before and no corner of its `star`
+    /// has moved since.
+    fn settled(&self, ei: usize, slot: usize, elements: &[Element], star: &[u32]) -> bool {
+        let at = self.failed_at[ei][slot];
+        at != u32::MAX
+            && star.iter().all(|&s| {
+                corners(&elements[s as usize])
+                    .iter()
+                    .all(|&v| self.stamp[v as usize] <= at)
+            })
+    }
+
+    fn failed(&mut self, ei: usize, slot: usize) {
+        self.failed_at[ei][slot] = self.clock;
+    }
+
+    fn moved(&mut self, nodes: &[usize]) {
+        self.clock += 1;
+        for &v in nodes {
+            self.stamp[v] = self.clock;
+        }
+    }
+}
+
 fn element_passes(nodes: &[DVec2], e: &Element, eg: f64) -> bool {
     let (p, n) = corner_points(nodes, e);
     min_length(&p[..n]) >= MIN_LENGTH_FACTOR * eg
+}
+
+/// The angle limits and the compass's unit directions, worked out once per call of
+/// [`lift_short_elements`] rather than per attempt (two trigonometric calls per position).
+struct Probe {
+    limits: (AngleLimits, AngleLimits),
+    compass: [DVec2; DIRECTIONS],
+}
+
+impl Probe {
+    fn new() -> Probe {
+        Probe {
+            limits: (
+                AngleLimits::new(QUAD_ANGLES_DEG.0, QUAD_ANGLES_DEG.1),
+                AngleLimits::new(TRIA_ANGLES_DEG.0, TRIA_ANGLES_DEG.1),
+            ),
+            compass: std::array::from_fn(|k| {
+                let a = std::f64::consts::TAU * k as f64 / DIRECTIONS as f64;
+                DVec2::new(a.cos(), a.sin())
+            }),
+        }
+    }
 }
 
 /// The best common displacement of the nodes `moving` (one, or both ends of a side) for
@@ -157,8 +298,9 @@ fn lift_nodes(
     e: &Element,
     moving: &[usize],
     eg: f64,
-    limits: &(AngleLimits, AngleLimits),
+    probe: &Probe,
 ) -> bool {
+    let limits = &probe.limits;
     let old: Vec<DVec2> = moving.iter().map(|&v| nodes[v]).collect();
     let Some((before, worst_before)) = standing(nodes, elements, star, forced, eg, limits) else {
         return false;
@@ -167,22 +309,23 @@ fn lift_nodes(
     // first.
     let mut best: Option<(f64, DVec2)> = None;
     for &step in &STEPS {
-        for k in 0..DIRECTIONS {
-            let a = std::f64::consts::TAU * k as f64 / DIRECTIONS as f64;
-            let d = step * eg * DVec2::new(a.cos(), a.sin());
+        for &dir in &probe.compass {
+            let d = step * eg * dir;
             for (&v, &o) in moving.iter().zip(&old) {
                 nodes[v] = o + d;
             }
             if !element_passes(nodes, e, eg) {
                 continue;
             }
-            let Some((after, worst)) = standing(nodes, elements, star, forced, eg, limits) else {
+            let bar = Bar {
+                counts: &before,
+                worst: worst_before,
+                best: best.map(|(w, _)| w),
+            };
+            let Some(worst) = clears(nodes, elements, star, forced, eg, limits, &bar) else {
                 continue;
             };
-            if !fewer_short(&after, &before) || worst < worst_before {
-                continue;
-            }
-            if best.map_or(true, |(w, _)| worst > w) && star_exactly_convex(nodes, elements, star) {
+            if star_exactly_convex(nodes, elements, star) {
                 best = Some((worst, d));
             }
         }
