@@ -166,6 +166,10 @@ pub fn lift_short_elements(
     for _ in 0..ROUNDS {
         let before = moved;
         for (ei, e) in elements.iter().enumerate() {
+            // Nearly every element passes, and nothing of it moves while it does.
+            if element_passes(nodes, e, eg) {
+                continue;
+            }
             let c = corners(e);
             for (k, &v) in c.iter().enumerate() {
                 let v = v as usize;
