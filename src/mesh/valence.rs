@@ -529,6 +529,25 @@ impl Limits {
     }
 }
 
+impl Limits {
+    /// The limits of two sets of elements together, as [`Limits::before`] gives them over
+    /// both at once: failure counts add up, the floor is the lower one (the minimum over
+    /// the elements, [`worst_below`], does not depend on their order).
+    fn and(&self, other: &Limits) -> Limits {
+        Limits {
+            fails: self.fails + other.fails,
+            floor: self.floor.min(other.floor),
+            by_criterion: self.by_criterion.zip(other.by_criterion).map(|(a, b)| {
+                let mut s = a;
+                for k in 0..3 {
+                    s[k] += b[k];
+                }
+                s
+            }),
+        }
+    }
+}
+
 /// A relaxation's refusal ([`Topology::relax_within`]): whether its moves were then
 /// finished for a second try.
 #[derive(Clone, Copy)]
@@ -633,7 +652,7 @@ impl Topology<'_> {
         let finish = (!ring.is_empty()).then_some(&ring[..]);
         match self.relax_within(&live, live.len(), &region, &limits, 0, finish) {
             Err(refused) => {
-                if !refused.finished || !self.relax_wide(&live, &ring, &before, strict) {
+                if !refused.finished || !self.relax_wide(&live, &ring, &before, &limits, strict) {
                     self.restore(undo);
                     return false;
                 }
@@ -711,6 +730,7 @@ impl Topology<'_> {
         live: &[u32],
         ring: &[u32],
         before: &[PointBuf],
+        before_limits: &Limits,
         strict: bool,
     ) -> bool {
         let ring_at: SmallVec<[DVec2; 16]> = ring.iter().map(|&v| self.nodes[v as usize]).collect();
@@ -729,7 +749,9 @@ impl Topology<'_> {
             .collect();
         let eg = self.eg;
         let all: SmallVec<[PointBuf; 64]> = before.iter().chain(extra.iter()).copied().collect();
-        let limits = Limits::before(&all, eg, &self.keep_level, strict);
+        // The limits of `all`, from those of `before` (worked out already) and of `extra`:
+        // sums and a minimum, so the same values as over `all` at once.
+        let limits = before_limits.and(&Limits::before(&extra, eg, &self.keep_level, strict));
         let mut vs: Vec<u32> = live.to_vec();
         vs.extend_from_slice(ring);
         let region = self.around(&vs);
