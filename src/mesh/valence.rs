@@ -35,6 +35,7 @@
 //! Candidates are taken in element and edge order, the larger gain first, so the result is
 //! a function of the input.
 
+use super::limits;
 use super::orthogonal::fails_any;
 use super::shape::{
     corner_angles_deg, frozen_corners_ok, max_edge, min_length, score, score_at_least,
@@ -68,10 +69,10 @@ impl std::ops::Deref for PointBuf {
 fn by_criterion(p: &[DVec2], eg: f64) -> [usize; 3] {
     let mut a = [0.0; 4];
     let n = corner_angles_deg(p, &mut a);
-    let (lo, hi) = if n == 4 { (30.0, 150.0) } else { (20.0, 140.0) };
+    let (lo, hi) = limits::angles_deg(n);
     [
-        (min_length(p) < 0.5 * eg) as usize,
-        (max_edge(p) > 1.5 * eg) as usize,
+        (min_length(p) < limits::MIN_LENGTH_FACTOR * eg) as usize,
+        (max_edge(p) > limits::MAX_EDGE_FACTOR * eg) as usize,
         a[..n].iter().any(|&x| x < lo || x > hi) as usize,
     ]
 }
@@ -558,6 +559,25 @@ impl Limits {
     }
 }
 
+impl Limits {
+    /// The limits of two sets of elements together, as [`Limits::before`] gives them over
+    /// both at once: failure counts add up, the floor is the lower one (the minimum over
+    /// the elements, [`worst_below`], does not depend on their order).
+    fn and(&self, other: &Limits) -> Limits {
+        Limits {
+            fails: self.fails + other.fails,
+            floor: self.floor.min(other.floor),
+            by_criterion: self.by_criterion.zip(other.by_criterion).map(|(a, b)| {
+                let mut s = a;
+                for k in 0..3 {
+                    s[k] += b[k];
+                }
+                s
+            }),
+        }
+    }
+}
+
 /// A relaxation's refusal ([`Topology::relax_within`]): whether its moves were then
 /// finished for a second try.
 #[derive(Clone, Copy)]
@@ -718,9 +738,9 @@ impl Topology<'_> {
     ) -> Option<bool> {
         let finish = (!ring.is_empty()).then_some(ring);
         match self.relax_within(live, live.len(), region, limits, 0, finish) {
-            Err(refused) => {
-                (refused.finished && self.relax_wide(live, ring, before, strict)).then_some(true)
-            }
+            Err(refused) => (refused.finished
+                && self.relax_wide(live, ring, before, limits, strict))
+            .then_some(true),
             Ok(()) if keep_condition && !self.keeps_condition(before, region) => None,
             Ok(()) => Some(false),
         }
@@ -778,6 +798,7 @@ impl Topology<'_> {
         live: &[u32],
         ring: &[u32],
         before: &[PointBuf],
+        before_limits: &Limits,
         strict: bool,
     ) -> bool {
         let ring_at: SmallVec<[DVec2; 16]> = ring.iter().map(|&v| self.nodes[v as usize]).collect();
@@ -796,7 +817,9 @@ impl Topology<'_> {
             .collect();
         let eg = self.eg;
         let all: SmallVec<[PointBuf; 64]> = before.iter().chain(extra.iter()).copied().collect();
-        let limits = Limits::before(&all, eg, &self.keep_level, strict);
+        // The limits of `all`, from those of `before` (worked out already) and of `extra`:
+        // sums and a minimum, so the same values as over `all` at once.
+        let limits = before_limits.and(&Limits::before(&extra, eg, &self.keep_level, strict));
         let mut vs: Vec<u32> = live.to_vec();
         vs.extend_from_slice(ring);
         let region = self.around(&vs);
