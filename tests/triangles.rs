@@ -86,3 +86,22 @@ fn a_face_above_the_limit_trades_irregular_nodes_for_triangle_pairs() {
     assert!(f.fail_any <= 6 && f.fail_min_length <= 5, "{f:?}");
     assert!(f.fail_max_edge == 0 && f.fail_angle == 0, "{f:?}");
 }
+
+#[test]
+fn a_face_above_the_target_trades_condition_number_for_triangle_pairs() {
+    // mesh::requad's pass over faces within 5 % but above 0.5 % triangles, with the
+    // condition-number guard off and the valence guard on: nx_piattello_face11 had 9 of
+    // 194 (24 min_length, 2 max_edge, 2 angle, 29 failing any; condition number 0.333,
+    // irregular interior nodes 38.8 %); a pair is re-split into quads failing no more.
+    let (_, f) = mesh_example("nx_piattello_face11");
+    assert!(
+        f.triangles <= 7,
+        "{} triangles of {}",
+        f.triangles,
+        f.elements
+    );
+    assert_eq!(f.touching_triangles, 0);
+    assert!(f.fail_any <= 29 && f.fail_min_length <= 24, "{f:?}");
+    assert!(f.fail_max_edge <= 2 && f.fail_angle <= 2, "{f:?}");
+    assert!(f.irregular_percent <= 35.3 + 0.05, "{f:?}");
+}

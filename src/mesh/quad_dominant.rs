@@ -33,7 +33,7 @@ use super::orthogonal::{orthogonalize, OrthoStats};
 use super::paving::{offset_rows, Rows};
 use super::placement::{lattice_points, SegmentIndex};
 use super::recombine::{recombine, RecombineStats};
-use super::requad::remove_triangle_pairs_over_limit;
+use super::requad::{remove_triangle_pairs_above_target, remove_triangle_pairs_over_limit};
 use super::smooth::{open_degenerate, optimize_failing, smooth, SmoothStats};
 use super::transfinite::transfinite_mesh;
 use super::triangulate::triangulate;
@@ -304,6 +304,11 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         // a lower condition number, never a failing element ([`super::requad`]).
         if variants::over_limit(&elements) {
             let pairs = remove_triangle_pairs_over_limit(&mut nodes, &mut elements, frozen, eg);
+            stats.requadded_pairs += pairs;
+        } else if variants::above_target(&elements) {
+            // Within the limit but above Gmsh's share plus 0.5 point: pairs worth a lower
+            // condition number, not an irregular node.
+            let pairs = remove_triangle_pairs_above_target(&mut nodes, &mut elements, frozen, eg);
             stats.requadded_pairs += pairs;
         }
     }

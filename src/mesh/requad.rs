@@ -552,7 +552,8 @@ fn resplit(
             .count()
     };
     let in_quads = |v: u32| quads.iter().filter(|q| q.contains(&v)).count();
-    if pass == Pass::Gate && irregular(&|v| star(v) - in_slots(v) + in_quads(v)) > irregular(&star)
+    if pass.keeps_regular()
+        && irregular(&|v| star(v) - in_slots(v) + in_quads(v)) > irregular(&star)
     {
         return None;
     }
@@ -637,6 +638,13 @@ fn resplit(
     if !no_worse(&fails, &old) {
         return None;
     }
+    // As many min_length failures may still be more of them avoidable: a split that moves
+    // a short side off a fixed one.
+    let frozen_local = |k: u32| (ids[k as usize] as usize) < frozen;
+    let avoidable = avoidable_short(&pts, &after, frozen_local, eg);
+    if avoidable > 0 && avoidable > avoidable_short(nodes, &before, |k| (k as usize) < frozen, eg) {
+        return None;
+    }
     let totals = (Totals::of(nodes, &before, eg), Totals::of(&pts, &after, eg));
     let moved = free
         .iter()
@@ -648,6 +656,34 @@ fn resplit(
         moved,
         totals,
     })
+}
+
+/// Elements of `elements` failing min_length with no side shorter than Eg / sqrt(2)
+/// between two fixed nodes (`fixed`): the failures no free node forces, as
+/// [`super::forced`] and [`super::lift`] count them.
+fn avoidable_short(
+    nodes: &[DVec2],
+    elements: &[Element],
+    fixed: impl Fn(u32) -> bool,
+    eg: f64,
+) -> usize {
+    let short_side = eg * std::f64::consts::FRAC_1_SQRT_2;
+    elements
+        .iter()
+        .filter(|e| {
+            let c = corners(e);
+            let mut p = [DVec2::ZERO; 4];
+            for (q, &k) in p.iter_mut().zip(c) {
+                *q = nodes[k as usize];
+            }
+            let p = &p[..c.len()];
+            super::shape::min_length(p) < limits::MIN_LENGTH_FACTOR * eg
+                && !(0..c.len()).any(|k| {
+                    let (a, b) = (c[k], c[(k + 1) % c.len()]);
+                    fixed(a) && fixed(b) && p[k].distance(p[(k + 1) % c.len()]) < short_side
+                })
+        })
+        .count()
 }
 
 /// An element's corner positions.
@@ -796,6 +832,30 @@ pub fn remove_triangle_pairs_over_limit(
     remove_pairs(nodes, elements, frozen, eg, Pass::OverLimit)
 }
 
+/// [`remove_triangle_pairs`] for a face the gate leaves within the 5 % limit but above
+/// [`super::variants::TRIANGLE_TARGET_PERCENT`], with the condition-number guard off: issue
+/// 6 asks for no more triangles than Gmsh's Blossom plus 0.5 point, and Blossom leaves
+/// 0-0.4 % on faces like ours. Free nodes may not become irregular (that guard alone pairs
+/// nothing more on the example faces).
+///
+/// Measured over the example faces (examples/irregular_faces, mesh_faces, pipeline_faces):
+/// nx_piattello_face11 9 -> 7 triangles of 194 -> 193 (4.64 -> 3.63 %), condition number
+/// 0.333 -> 0.324, irregular interior nodes 38.8 -> 35.3 %; in the pipeline d_irregular
+/// 8 -> 6 of 664 -> 662, condition number 0.492 -> 0.491; no failure count higher, for
+/// 0.75 % of the mesher's instructions (13 faces run the pass). sw_sheet_assy_face39's
+/// 6 -> 4 (within Gmsh's 0.33 % plus 0.5) is refused: its re-split kept the min_length
+/// count but made 3 of those failures avoidable ([`avoidable_short`]). On
+/// caxif_as1_lbracket_face2 and abc_0_13_face15 (2 triangles each, Gmsh 0) no re-split is
+/// no worse even so.
+pub fn remove_triangle_pairs_above_target(
+    nodes: &mut [DVec2],
+    elements: &mut Vec<Element>,
+    frozen: usize,
+    eg: f64,
+) -> usize {
+    remove_pairs(nodes, elements, frozen, eg, Pass::AboveTarget)
+}
+
 /// Which guards a pass of [`remove_pairs`] keeps.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Pass {
@@ -805,6 +865,24 @@ enum Pass {
     /// ([`remove_triangle_pairs_over_limit`]): free nodes may become irregular, the
     /// condition number may fall, and two touching triangles are a path too.
     OverLimit,
+    /// A face within the limit but above the triangle target after the gate
+    /// ([`remove_triangle_pairs_above_target`]): the condition number may fall, free nodes
+    /// stay as regular.
+    AboveTarget,
+}
+
+impl Pass {
+    fn keeps_regular(self) -> bool {
+        self != Pass::OverLimit
+    }
+
+    fn keeps_condition(self) -> bool {
+        self == Pass::Gate
+    }
+
+    fn takes_touching(self) -> bool {
+        self == Pass::OverLimit
+    }
 }
 
 fn remove_pairs(
@@ -818,7 +896,7 @@ fn remove_pairs(
         return 0;
     }
     let (mut inc, mut dead) = incidence(nodes, elements);
-    let mut guard = Guard::new(pass == Pass::Gate);
+    let mut guard = Guard::new(pass.keeps_condition());
     let mut ctx = Ctx {
         guard: &mut guard,
         frozen,
@@ -850,7 +928,7 @@ fn remove_pairs_with(
     let (frozen, eg) = (ctx.frozen, ctx.eg);
     // Over the limit two touching triangles are a path too (their merged quad): the walks
     // judged that merge before the last passes moved the nodes.
-    let adjacent = ctx.pass == Pass::OverLimit;
+    let adjacent = ctx.pass.takes_touching();
     let tris: Vec<u32> = (0..elements.len() as u32)
         .filter(|&i| !dead[i as usize] && is_triangle(&elements[i as usize]))
         .collect();
@@ -1024,5 +1102,34 @@ mod tests {
         let mut el = vec![[0, 1, 2, NO_NODE]];
         assert_eq!(remove_triangle_pairs(&mut nodes, &mut el, 0, 1.0), 0);
         assert_eq!(el.len(), 1);
+    }
+
+    #[test]
+    fn a_short_side_between_fixed_nodes_makes_a_failure_forced() {
+        // Eg 1: a quad on a fixed side 0.4 long, a free quad 0.4 wide, a unit square.
+        let nodes = vec![
+            p(0.0, 0.0),
+            p(0.4, 0.0),
+            p(0.4, 1.0),
+            p(0.0, 1.0),
+            p(2.0, 0.0),
+            p(2.4, 0.0),
+            p(2.4, 1.0),
+            p(2.0, 1.0),
+            p(4.0, 0.0),
+            p(5.0, 0.0),
+            p(5.0, 1.0),
+            p(4.0, 1.0),
+        ];
+        let el = vec![[0, 1, 2, 3], [4, 5, 6, 7], [8, 9, 10, 11]];
+        // Nodes 0 and 1 fixed: only the free narrow quad is avoidable.
+        assert_eq!(avoidable_short(&nodes, &el, |k| k < 2, 1.0), 1);
+        // Nothing fixed: both narrow quads are.
+        assert_eq!(avoidable_short(&nodes, &el, |_| false, 1.0), 2);
+        // 4 and 5 fixed too: neither is.
+        assert_eq!(
+            avoidable_short(&nodes, &el, |k| k < 2 || k == 4 || k == 5, 1.0),
+            0
+        );
     }
 }

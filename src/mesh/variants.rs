@@ -36,6 +36,11 @@ pub const DEPTH_FACTORS: [f64; 1] = [0.9];
 /// The triangle share (percent) above which a small face gets variants.
 const TRIANGLE_LIMIT_PERCENT: f64 = 5.0;
 
+/// The triangle share (percent) above which a face may trade condition number for fewer
+/// triangles ([`super::requad::remove_triangle_pairs_above_target`]): issue 6's "Gmsh's
+/// Blossom plus 0.5 point", Blossom's own share being near 0 on faces like ours.
+pub const TRIANGLE_TARGET_PERCENT: f64 = 0.5;
+
 /// Whether `mesh` is a small face above the triangle limit.
 pub fn wants_variants(mesh: &Mesh) -> bool {
     mesh.elements.len() < SMALL_FACE_ELEMENTS && over_limit(&mesh.elements)
@@ -43,9 +48,18 @@ pub fn wants_variants(mesh: &Mesh) -> bool {
 
 /// Whether more than 5 % of `elements` are triangles.
 pub fn over_limit(elements: &[super::Element]) -> bool {
+    triangles_above(elements, TRIANGLE_LIMIT_PERCENT)
+}
+
+/// Whether more than [`TRIANGLE_TARGET_PERCENT`] of `elements` are triangles.
+pub fn above_target(elements: &[super::Element]) -> bool {
+    triangles_above(elements, TRIANGLE_TARGET_PERCENT)
+}
+
+fn triangles_above(elements: &[super::Element], percent: f64) -> bool {
     let n = elements.len();
     let tris = elements.iter().filter(|e| e[3] == NO_NODE).count();
-    n > 0 && 100.0 * tris as f64 > TRIANGLE_LIMIT_PERCENT * n as f64
+    n > 0 && 100.0 * tris as f64 > percent * n as f64
 }
 
 /// Failure counts of a mesh, as the mesher bench reports them: min_length, max_edge, any
