@@ -31,7 +31,9 @@
 //! ([`super::orthogonal::fails_any`]). Where those relaxed nodes alone cannot meet that,
 //! their free neighbours get the max-min search too, judged the same way over the wider
 //! region, and the result is kept only if no fewer elements there count toward eq. 18's
-//! M_ang and M_s ([`Topology::relax_wide`]); otherwise the operation is undone.
+//! M_ang and M_s ([`Topology::relax_wide`]); a look-ahead sequence that gives a loop node
+//! an edge gets a last try with those neighbours relaxed together with the touched nodes
+//! ([`Topology::relax_together`]); otherwise the operation is undone.
 //! Candidates are taken in element and edge order, the larger gain first, so the result is
 //! a function of the input.
 
@@ -650,6 +652,16 @@ impl Topology<'_> {
             .collect();
         let els: Vec<usize> = changes.iter().map(|c| c.0).collect();
         let undo = self.snapshot(touched, &els);
+        // The loop nodes' valences, for a sequence only (the last try below is for them).
+        let loop_before: SmallVec<[(u32, usize); 4]> = if strict {
+            touched
+                .iter()
+                .filter(|&&v| (v as usize) < self.frozen)
+                .map(|&v| (v, self.valence(v as usize)))
+                .collect()
+        } else {
+            SmallVec::new()
+        };
         for &(ei, e, alive) in changes {
             self.set_element(ei, e, alive);
         }
@@ -698,6 +710,20 @@ impl Topology<'_> {
             self.raise_rounds = RETRY_ROUNDS;
             wide = self.relax_checked(&live, &ring, &region, &limits, &before, strict, true);
             self.raise_rounds = RAISE_ROUNDS;
+        }
+        if wide.is_none()
+            && loop_before
+                .iter()
+                .any(|&(v, n)| self.valence(v as usize) > n)
+        {
+            // A sequence that gives a loop node an edge: once more from the same start,
+            // the ring relaxed with the touched nodes (relax_together).
+            for (&v, &p) in live.iter().zip(&start) {
+                self.nodes[v as usize] = p;
+            }
+            if self.relax_together(&live, &ring, &before, &limits) {
+                wide = Some(true);
+            }
         }
         let Some(wide) = wide else {
             self.restore(undo);
@@ -777,6 +803,89 @@ impl Topology<'_> {
         ring
     }
 
+    /// The last try of [`Topology::attempt`] for a look-ahead sequence that gives a loop
+    /// node an edge, from the touched nodes' (`live`) start: they and their free
+    /// neighbours (`ring`) moved toward their neighbours' mean together, then each by the
+    /// max-min compass search, judged as [`Topology::relax_wide`] judges (every element
+    /// around both, against the same elements before the change, the condition counts
+    /// held). Returns whether it is kept; if not, the ring is back where it was and the
+    /// caller restores the rest.
+    ///
+    /// Such a sequence moves a defect onto the loop (a hole node with a second interior
+    /// edge, a box corner), and the quads that then reach the loop node were the second
+    /// row's: their far corners must come a row nearer, which the touched nodes' own
+    /// relaxation cannot do while the ring stays (on caxif_as1_lbracket_face1 a move
+    /// removing three irregular nodes left its hole quad's longest edge 1.43 Eg, score
+    /// 0.470 against 0.497 before). Measured over the 32 example faces: irregular interior
+    /// nodes 1 385 -> 1 377 (caxif_as1_plate_face1 53 -> 46, e_panel 437 -> 436), no face
+    /// with more triangles or failures or a lower condition number in mesh_faces,
+    /// pipeline_faces or irregular_faces; of 58 tries 3 kept, for the mesher's instructions
+    /// 2 121.3 -> 2 151.7 M (+1.4 %, quick-profile callgrind of mesh_faces). The targets
+    /// of the hole defects, caxif_as1_lbracket_face1 and sw_sheet_assy_face1589, are not
+    /// among the changed faces: there the sequences onto the hole fail the screen
+    /// ([`Topology::plausible`]; let through, this try refuses them too), and a single
+    /// move that would remove three, given this try, is refused on the condition counts
+    /// (M_ang's near-right-angled elements 5 -> 1 of 22 around it: the first box corner
+    /// leaves its neighbours off right angles until the others are made). The same try
+    /// for the single moves too: also
+    /// 1 377, but abc_0_13_face15's pipeline condition number 0.234 -> 0.215; for every
+    /// refused operation, loop or not, 1 371 and two faces lower (exhaust_face5 0.748 ->
+    /// 0.740); two rings instead of one 1 381, two rounds of the max-min search 1 374,
+    /// each with a face lower (nx_piattello_face11 0.333 -> 0.301 with two rounds);
+    /// without the condition counts 1 370, but caxif_as1_lbracket_face2 0.880 -> 0.838.
+    fn relax_together(
+        &mut self,
+        live: &[u32],
+        ring: &[u32],
+        before: &[PointBuf],
+        before_limits: &Limits,
+    ) -> bool {
+        let ring_at: SmallVec<[DVec2; 16]> = ring.iter().map(|&v| self.nodes[v as usize]).collect();
+        let (all, limits) = self.with_ring(live, ring, before, before_limits, true);
+        let mut vs: Vec<u32> = live.to_vec();
+        vs.extend_from_slice(ring);
+        let region = self.around(&vs);
+        if self
+            .relax_within(&vs, vs.len(), &region, &limits, 0, None)
+            .is_ok()
+            && self.keeps_condition(&all, &region)
+        {
+            return true;
+        }
+        for (&v, &p) in ring.iter().zip(&ring_at) {
+            self.nodes[v as usize] = p;
+        }
+        false
+    }
+
+    /// The shapes `before` (around the touched nodes `live`, before the change) with
+    /// those of the elements around `ring` that have no live corner (unchanged by the
+    /// operation, whose touched nodes that are not live have no element left), and the
+    /// limits of them all, from `before_limits` (those of `before`): sums and a minimum,
+    /// so the same values as over all of them at once.
+    fn with_ring(
+        &self,
+        live: &[u32],
+        ring: &[u32],
+        before: &[PointBuf],
+        before_limits: &Limits,
+        strict: bool,
+    ) -> (SmallVec<[PointBuf; 64]>, Limits) {
+        let extra: SmallVec<[PointBuf; 32]> = self
+            .around(ring)
+            .iter()
+            .filter(|&&ei| {
+                !corners(&self.elements[ei as usize])
+                    .iter()
+                    .any(|k| live.contains(k))
+            })
+            .map(|&ei| self.points(&self.elements[ei as usize]))
+            .collect();
+        let all = before.iter().chain(extra.iter()).copied().collect();
+        let limits = before_limits.and(&Limits::before(&extra, self.eg, &self.keep_level, strict));
+        (all, limits)
+    }
+
     /// The second try of [`Topology::attempt`] once relaxing only the touched nodes
     /// (`live`) failed, from where that left them ([`Topology::relax_within`] with
     /// `finish`): their free neighbours (`ring`) each moved by the max-min compass search
@@ -802,24 +911,7 @@ impl Topology<'_> {
         strict: bool,
     ) -> bool {
         let ring_at: SmallVec<[DVec2; 16]> = ring.iter().map(|&v| self.nodes[v as usize]).collect();
-        // Elements around the ring with no live corner: unchanged by the operation (whose
-        // touched nodes that are not live have no element left), so their shapes now are
-        // those before it.
-        let extra: SmallVec<[PointBuf; 32]> = self
-            .around(ring)
-            .iter()
-            .filter(|&&ei| {
-                !corners(&self.elements[ei as usize])
-                    .iter()
-                    .any(|k| live.contains(k))
-            })
-            .map(|&ei| self.points(&self.elements[ei as usize]))
-            .collect();
-        let eg = self.eg;
-        let all: SmallVec<[PointBuf; 64]> = before.iter().chain(extra.iter()).copied().collect();
-        // The limits of `all`, from those of `before` (worked out already) and of `extra`:
-        // sums and a minimum, so the same values as over `all` at once.
-        let limits = before_limits.and(&Limits::before(&extra, eg, &self.keep_level, strict));
+        let (all, limits) = self.with_ring(live, ring, before, before_limits, strict);
         let mut vs: Vec<u32> = live.to_vec();
         vs.extend_from_slice(ring);
         let region = self.around(&vs);
