@@ -13,7 +13,7 @@ use common::example_mesh::{assert_at_most, mesh_example, mesh_example_with};
 fn below_the_share_the_core_gains_condition_and_loses_elsewhere() {
     // (face, least condition gain over the plain mesh, condition with at least, triangles
     // with, failing any / min_length / max_edge / angle with). Without the core: e_panel 0.926 with 0 triangles and 25 / 17 /
-    // 2 / 1 failing; caxif_as1_plate_face1 0.940, 2, 0 failing; sw_sheet_assy_face1589
+    // 2 / 1 failing; caxif_as1_plate_face1 0.945, 2, 0 failing; sw_sheet_assy_face1589
     // 0.895, 4, 4 / 4 / 2 / 0; sw_sheet_assy_face1628 0.929, 0, 3 / 3 / 0 / 0. With it the
     // strips and the holes of the core (small holes closed in by frozen core nodes) cost
     // triangles and failures: e_panel taper 8 -> 38, max_edge 2 -> 11; plate_face1
@@ -22,7 +22,9 @@ fn below_the_share_the_core_gains_condition_and_loses_elsewhere() {
         // 18 triangles when pinned; 22 (0.23 %) since the merges of valence's second
         // look-ahead and the lift (not told apart), with fewer failures (40 / 4 / 9 / 12).
         ("e_panel", 0.02, 0.95, 22, [54, 26, 11, 19]),
-        ("caxif_as1_plate_face1", 0.01, 0.95, 0, [10, 0, 9, 0]),
+        // 0.01 when pinned; 0.007 since valence's last try for sequences onto a loop
+        // raised the plain mesh 0.940 -> 0.945 (the core's the same, 0.952).
+        ("caxif_as1_plate_face1", 0.005, 0.95, 0, [10, 0, 9, 0]),
         ("sw_sheet_assy_face1589", 0.07, 0.965, 4, [5, 4, 2, 0]),
         ("sw_sheet_assy_face1628", 0.03, 0.96, 4, [2, 1, 2, 0]),
     ] {
