@@ -170,6 +170,9 @@ pub struct MeshParams<'a> {
     /// nothing. Never on the patches themselves or a Cartesian core's zones (the face's
     /// own pass sees their triangles).
     pub pair_patches: bool,
+    /// Give a small convex hole in an open part of the face a ring of points on a
+    /// rectangle of the lattice instead of its paved row ([`super::boxring`]).
+    pub box_rings: bool,
 }
 
 impl<'a> MeshParams<'a> {
@@ -189,6 +192,7 @@ impl<'a> MeshParams<'a> {
             cartesian_core: true,
             core_min_share: super::cartesian::MIN_CORE_SHARE,
             pair_patches: false,
+            box_rings: true,
         }
     }
 

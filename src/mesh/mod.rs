@@ -1,5 +1,6 @@
 //! The mesh a face becomes, and the checker every test runs on every mesh it makes.
 
+pub mod boxring;
 pub mod cartesian;
 pub mod check;
 pub mod cleanup;

@@ -104,12 +104,21 @@ impl SegmentIndex {
 
     /// Whether some segment lies closer than `r` to `p`.
     pub fn any_within(&self, p: DVec2, r: f64) -> bool {
+        self.any_within_where(p, r, |_| true)
+    }
+
+    /// Whether some segment for whose index (in the order given to [`Self::new`]) `counts`
+    /// holds lies closer than `r` to `p`.
+    pub fn any_within_where(&self, p: DVec2, r: f64, counts: impl Fn(usize) -> bool) -> bool {
         let (x0, y0, x1, y1) = self.cell_range(p - DVec2::splat(r), p + DVec2::splat(r));
         let r2 = r * r;
         for y in y0..=y1 {
             for x in x0..=x1 {
                 let c = y * self.nx + x;
                 for &si in &self.items[self.start[c] as usize..self.start[c + 1] as usize] {
+                    if !counts(si as usize) {
+                        continue;
+                    }
                     let (a, b) = self.segs[si as usize];
                     if point_segment_distance_sq(p, a, b) < r2 {
                         return true;

@@ -1,8 +1,10 @@
 //! The quad-dominant mesher for the boolean (residual) face, paper sections 7.4 and 8, by
 //! an indirect pipeline that inherits Delaunay robustness:
 //!
-//! 1. placement: one paved row of points along every loop ([`super::paving`]), then
-//!    interior points on a lattice aligned with the face direction ([`super::placement`]);
+//! 1. placement: one paved row of points along every loop ([`super::paving`]), or round a
+//!    small convex hole in the open a ring on a rectangle of the lattice
+//!    ([`super::boxring`]), then interior points on a lattice aligned with the face
+//!    direction ([`super::placement`]);
 //! 2. triangulation: constrained Delaunay of loops plus points ([`super::triangulate`]);
 //! 3. recombination: the triangulation smoothed a little, then triangles paired into
 //!    quads ([`super::recombine`]);
@@ -188,26 +190,46 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
             loop_segs.push((l[i], l[(i + 1) % l.len()]));
         }
     }
+    let frame = super::boxring::Frame::new(loops[0][0], theta, eg);
+    let mut rings = Vec::new();
     let rows = if params.paved_row {
         let index = SegmentIndex::new(loop_segs, eg);
-        offset_rows(
-            &loops,
+        if params.box_rings {
+            rings = super::boxring::box_rings(&loops, &frame, &index);
+        }
+        // A boxed hole gets its ring instead of a paved row.
+        let paved: Vec<&[glam::DVec2]> = loops
+            .iter()
+            .enumerate()
+            .filter(|(li, _)| !rings.iter().any(|r| r.loop_index == *li))
+            .map(|(_, l)| *l)
+            .collect();
+        let mut rows = offset_rows(
+            &paved,
             &index,
             params.row_depth * eg,
             0.7 * eg,
             1.3 * eg,
             (STRIP_MIN * eg, STRIP_MAX * eg),
-        )
+        );
+        for r in &rings {
+            rows.points.extend_from_slice(&r.points);
+            rows.segments.extend(r.segments());
+        }
+        rows
     } else {
         Rows::default()
     };
-    let lattice = lattice_points(
+    let mut lattice = lattice_points(
         &loops,
         eg,
         theta,
         params.boundary_gap * eg,
         (&rows.segments, params.row_gap * eg),
     );
+    if !rings.is_empty() {
+        lattice.retain(|&p| !rings.iter().any(|r| r.covers(&frame, p)));
+    }
     let mut interior = rows.points;
     interior.extend(lattice);
     times.placement_s = t.elapsed().as_secs_f64();

@@ -1,0 +1,426 @@
+//! Box rings: a small convex hole in an open, near-Cartesian part of a face gets, instead
+//! of its paved row, a ring of points on a rectangle of the lattice around it, so that the
+//! quads between the hole and the rectangle take the hole's turn of 360 degrees on the
+//! hole itself rather than on interior nodes.
+//!
+//! Why: by the quad-mesh index count (sum over interior nodes of 4 - valence, plus sum
+//! over boundary nodes of 2 - quads at the node, is 4 x the Euler characteristic), a hole
+//! all of whose nodes carry 2 quads (the paved row: one quad per segment) leaves a net -4
+//! of interior defects, four valence-5 nodes near the hole, and the valence cleanup
+//! ([`super::valence`]) cannot move them onto the hole one at a time (the first such move
+//! leaves its neighbours off right angles until the other three are made). If four hole
+//! nodes about 90 degrees apart carry 3 quads each, the ring can be regular: a node's
+//! third quad is a corner quad (the hole node and three nodes of the rectangle, one of
+//! them its corner), every other ring quad spans one hole segment. The rectangle then has
+//! n + 8 edges for a hole of n segments, every node of it valence 4 once the lattice
+//! outside meets it. The points are only placed: triangulation, recombination, smoothing
+//! and the cleanups make the quads, and do (the rectangle's nodes are free like row
+//! points, so smoothing rounds the ring off).
+//!
+//! The rectangle's nodes are lattice positions (same anchor, axes and spacing as
+//! [`super::placement::lattice_points`]), so the lattice outside continues it. A hole
+//! qualifies when it has an even number of segments in
+//! [`MIN_SEGMENTS`]..=[`MAX_SEGMENTS`] and is convex; its rectangle (the one of n + 8
+//! edges whose centre and aspect are nearest the hole's, at most [`MAX_OFFSET`] off
+//! centre) must leave [`MIN_CLEARANCE`] Eg between itself and the hole,
+//! [`OUTER_CLEARANCE`] Eg to the outer loop and [`OTHER_CLEARANCE`] Eg to every other
+//! hole without a ring, and one lattice line between itself and every other ring.
+//!
+//! Measured with the mesher bench's setup (irregular interior nodes, valence != 4):
+//! caxif_as1_lbracket_face1 (one 10-segment hole in a near-Cartesian plate) 5.6 -> 0.0 %
+//! (11 -> 0 nodes, condition number 0.953 -> 0.974), d_irregular 13.5 -> 12.3 %
+//! (0.764 -> 0.791), no other example face changed, 0.1 % fewer instructions; through
+//! the pipeline, e_panel's 20 square template boxes of 8 and 12 segments take rings:
+//! condition number 0.854 -> 0.875, 1 044 -> 1 042 failing elements, its residual mesh's
+//! irregular interior nodes 466 -> 342, and about 5.5 % fewer pipeline instructions. Looser
+//! clearances to other holes (1.5 Eg) also ring the clustered holes of
+//! caxif_as1_lbracket_face2 (10.1 -> 7.0 %, 2 -> 0 triangles, but condition number
+//! 0.880 -> 0.873) and caxif_as1_plate_face1 (4.9 -> 5.3 %, 0 -> 9 failing elements: a
+//! neighbour's paved row crowds the ring); hexagons (6 segments) as well took e_panel
+//! 5.0 -> 3.1 % but 0 -> 18 triangles and c_arcstrip 17.0 -> 21.2 %.
+
+use super::placement::SegmentIndex;
+use glam::DVec2;
+
+/// Fewest and most hole segments a box ring is tried for.
+pub const MIN_SEGMENTS: usize = 8;
+pub const MAX_SEGMENTS: usize = 16;
+
+/// Least distance (Eg) from every hole node to the rectangle's sides.
+pub const MIN_CLEARANCE: f64 = 0.5;
+
+/// Largest offset (Eg) of the rectangle's centre from the hole's along either axis.
+pub const MAX_OFFSET: f64 = 0.5 + 1e-9;
+
+/// Least distance (Eg) from every rectangle node to the outer loop: its paved row lies at
+/// 1 Eg, the lattice line between row and rectangle at 1.5 Eg or more is kept.
+pub const OUTER_CLEARANCE: f64 = 1.5;
+
+/// Least distance (Eg) from every rectangle node to every other hole without a ring.
+pub const OTHER_CLEARANCE: f64 = 2.0;
+
+/// The ring of one hole: its points (counter-clockwise) and the rectangle in lattice
+/// coordinates (node indices, lower-left and upper-right).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoxRing {
+    /// Index of the hole in the face's loops (outer loop 0).
+    pub loop_index: usize,
+    pub points: Vec<DVec2>,
+    lo: (i64, i64),
+    hi: (i64, i64),
+}
+
+/// The lattice frame: anchor, axes and spacing.
+#[derive(Debug, Clone, Copy)]
+pub struct Frame {
+    anchor: DVec2,
+    e1: DVec2,
+    e2: DVec2,
+    h: f64,
+}
+
+impl Frame {
+    pub fn new(anchor: DVec2, theta: f64, h: f64) -> Frame {
+        let e1 = DVec2::new(theta.cos(), theta.sin());
+        Frame {
+            anchor,
+            e1,
+            e2: e1.perp(),
+            h,
+        }
+    }
+
+    /// Lattice coordinates (in units of h).
+    fn coords(&self, p: DVec2) -> DVec2 {
+        let d = p - self.anchor;
+        DVec2::new(d.dot(self.e1), d.dot(self.e2)) / self.h
+    }
+
+    /// Position of lattice node (i, j), by the lattice's own formula.
+    fn node(&self, i: i64, j: i64) -> DVec2 {
+        let x = i as f64 * self.h;
+        let y = j as f64 * self.h;
+        self.anchor + x * self.e1 + y * self.e2
+    }
+}
+
+impl BoxRing {
+    /// Whether `p` lies inside the rectangle or within half a cell of it (lattice points
+    /// there would crowd the ring).
+    pub fn covers(&self, frame: &Frame, p: DVec2) -> bool {
+        let q = frame.coords(p);
+        q.x > self.lo.0 as f64 - 0.5
+            && q.x < self.hi.0 as f64 + 0.5
+            && q.y > self.lo.1 as f64 - 0.5
+            && q.y < self.hi.1 as f64 + 0.5
+    }
+
+    /// The ring's closed polyline as segments.
+    pub fn segments(&self) -> impl Iterator<Item = (DVec2, DVec2)> + '_ {
+        let n = self.points.len();
+        (0..n).map(move |k| (self.points[k], self.points[(k + 1) % n]))
+    }
+}
+
+fn is_convex(l: &[DVec2]) -> bool {
+    let n = l.len();
+    let mut sign = 0.0f64;
+    for i in 0..n {
+        let a = l[(i + n - 1) % n];
+        let v = l[i];
+        let b = l[(i + 1) % n];
+        let c = (v - a).perp_dot(b - v);
+        if c == 0.0 {
+            continue;
+        }
+        if sign == 0.0 {
+            sign = c.signum();
+        } else if c.signum() != sign {
+            return false;
+        }
+    }
+    sign != 0.0
+}
+
+/// Whether rectangles `p` and `q` (lattice node indices) leave at least one lattice
+/// line between them.
+fn apart(p: &BoxRing, q: &BoxRing) -> bool {
+    p.hi.0 < q.lo.0 - 1 || q.hi.0 < p.lo.0 - 1 || p.hi.1 < q.lo.1 - 1 || q.hi.1 < p.lo.1 - 1
+}
+
+/// Whether the unboxed loop `l`, whose bounding box is `bounds`, comes within `r` of ring
+/// `b` or lies inside it.
+fn crowds(b: &BoxRing, frame: &Frame, l: &[DVec2], bounds: (DVec2, DVec2), r: f64) -> bool {
+    // The cheap test first: a face may have many holes, most far from any one ring.
+    let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+    for p in &b.points {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    if bounds.0.cmpgt(hi + r).any() || bounds.1.cmplt(lo - r).any() {
+        return false;
+    }
+    let n = l.len();
+    b.covers(frame, l[0])
+        || b.points.iter().any(|&p| {
+            (0..n).any(|k| {
+                super::placement::point_segment_distance_sq(p, l[k], l[(k + 1) % n]) < r * r
+            })
+        })
+}
+
+/// The rectangles a hole could take, best first: every one with n + 8 edges that keeps
+/// [`MIN_CLEARANCE`] from the hole and, for each `(r, counts)` of `clear`, `r` from every
+/// segment `counts` holds (by index), ranked by how far its centre and aspect are from
+/// the hole's.
+fn candidates(
+    li: usize,
+    l: &[DVec2],
+    frame: &Frame,
+    index: &SegmentIndex,
+    clear: &[(f64, &dyn Fn(usize) -> bool)],
+) -> Vec<BoxRing> {
+    let n = l.len();
+    let q: Vec<DVec2> = l.iter().map(|&p| frame.coords(p)).collect();
+    let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+    for p in &q {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    let ext = hi - lo;
+    let centre = 0.5 * (lo + hi);
+    // Half the rectangle's perimeter, in cells: n + 8 edges in all.
+    let half = ((n + 8) / 2) as i64;
+    let mut ranked: Vec<(f64, BoxRing)> = Vec::new();
+    for a in 2..=half - 2 {
+        let b = half - a;
+        let aspect = ((a - b) as f64 - (ext.x - ext.y)).abs();
+        let i_lo = (hi.x + MIN_CLEARANCE - a as f64).ceil() as i64;
+        let i_hi = (lo.x - MIN_CLEARANCE).floor() as i64;
+        let j_lo = (hi.y + MIN_CLEARANCE - b as f64).ceil() as i64;
+        let j_hi = (lo.y - MIN_CLEARANCE).floor() as i64;
+        for i0 in i_lo..=i_hi {
+            for j0 in j_lo..=j_hi {
+                let (i1, j1) = (i0 + a, j0 + b);
+                let off = DVec2::new(
+                    (0.5 * (i0 + i1) as f64 - centre.x).abs(),
+                    (0.5 * (j0 + j1) as f64 - centre.y).abs(),
+                );
+                // Off centre by more than the lattice's rounding, one side's quads grow
+                // long.
+                if off.max_element() > MAX_OFFSET {
+                    continue;
+                }
+                let off = off.x + off.y;
+                let mut points = Vec::with_capacity(2 * (a + b) as usize);
+                for i in i0..i1 {
+                    points.push(frame.node(i, j0));
+                }
+                for j in j0..j1 {
+                    points.push(frame.node(i1, j));
+                }
+                for i in (i0 + 1..=i1).rev() {
+                    points.push(frame.node(i, j1));
+                }
+                for j in (j0 + 1..=j1).rev() {
+                    points.push(frame.node(i0, j));
+                }
+                let middle = frame.node(i0, j0).lerp(frame.node(i1, j1), 0.5);
+                let half_diag = 0.5 * frame.h * ((a * a + b * b) as f64).sqrt();
+                let crowded = clear.iter().any(|(r, counts)| {
+                    points
+                        .iter()
+                        .any(|&p| index.any_within_where(p, *r, counts))
+                        || index.any_within_where(middle, half_diag, counts)
+                });
+                if crowded {
+                    continue;
+                }
+                let ring = BoxRing {
+                    loop_index: li,
+                    points,
+                    lo: (i0, j0),
+                    hi: (i1, j1),
+                };
+                ranked.push((aspect + off, ring));
+            }
+        }
+    }
+    // Stable: ties keep the enumeration order, a function of the input alone.
+    ranked.sort_by(|x, y| x.0.total_cmp(&y.0));
+    ranked.into_iter().map(|(_, r)| r).collect()
+}
+
+/// Box rings for the qualifying inner loops of `loops` (outer first), on the lattice
+/// `frame`; `index` holds every loop segment in loop order. Holes are taken in order, each
+/// its best rectangle one lattice line apart from those taken before and clear of the
+/// holes left without one.
+pub fn box_rings(loops: &[&[DVec2]], frame: &Frame, index: &SegmentIndex) -> Vec<BoxRing> {
+    let mut seg_loop: Vec<usize> = Vec::new();
+    for (li, l) in loops.iter().enumerate() {
+        seg_loop.extend(std::iter::repeat_n(li, l.len()));
+    }
+    let qualifies: Vec<bool> = loops
+        .iter()
+        .enumerate()
+        .map(|(li, l)| {
+            let n = l.len();
+            li > 0 && (MIN_SEGMENTS..=MAX_SEGMENTS).contains(&n) && n % 2 == 0 && is_convex(l)
+        })
+        .collect();
+    if !qualifies.iter().any(|&q| q) {
+        return Vec::new();
+    }
+    let r_outer = OUTER_CLEARANCE * frame.h;
+    let r = OTHER_CLEARANCE * frame.h;
+    let outer = |si: usize| seg_loop[si] == 0;
+    let inner = |si: usize| seg_loop[si] > 0 && !qualifies[seg_loop[si]];
+    let clear: [(f64, &dyn Fn(usize) -> bool); 2] = [(r_outer, &outer), (r, &inner)];
+    let cands: Vec<Vec<BoxRing>> = loops
+        .iter()
+        .enumerate()
+        .map(|(li, l)| {
+            if qualifies[li] {
+                candidates(li, l, frame, index, &clear)
+            } else {
+                Vec::new()
+            }
+        })
+        .collect();
+    let bounds: Vec<(DVec2, DVec2)> = loops
+        .iter()
+        .map(|l| {
+            l.iter().fold(
+                (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+                |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+            )
+        })
+        .collect();
+    // A hole left without a ring is a plain loop to every other ring: rings are chosen
+    // again, in order, until no hole loses its ring.
+    let mut plain = vec![false; loops.len()];
+    loop {
+        let mut taken: Vec<BoxRing> = Vec::new();
+        let mut lost = false;
+        for (li, c) in cands.iter().enumerate() {
+            if !qualifies[li] || plain[li] {
+                continue;
+            }
+            let fits = |b: &BoxRing| {
+                taken.iter().all(|t| apart(b, t))
+                    && loops.iter().enumerate().all(|(lj, l)| {
+                        !plain[lj] || !qualifies[lj] || !crowds(b, frame, l, bounds[lj], r)
+                    })
+            };
+            match c.iter().find(|b| fits(b)) {
+                Some(b) => taken.push(b.clone()),
+                None => {
+                    plain[li] = true;
+                    lost = true;
+                }
+            }
+        }
+        if !lost {
+            return taken;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::check::check_mesh;
+    use crate::mesh::test_loops::{circle, rect};
+    use crate::mesh::{corners, mesh_domain, Domain, Mesh, MeshParams};
+
+    fn rings_of(domain: &Domain, eg: f64) -> Vec<BoxRing> {
+        let loops: Vec<&[DVec2]> = domain.loops().collect();
+        let mut segs = Vec::new();
+        for l in &loops {
+            for i in 0..l.len() {
+                segs.push((l[i], l[(i + 1) % l.len()]));
+            }
+        }
+        let index = SegmentIndex::new(segs, eg);
+        box_rings(&loops, &Frame::new(loops[0][0], 0.0, eg), &index)
+    }
+
+    /// Interior nodes whose edge valence is not 4.
+    fn irregular(mesh: &Mesh, frozen: usize) -> usize {
+        let mut edges: Vec<(u32, u32)> = Vec::new();
+        for e in &mesh.elements {
+            let c = corners(e);
+            for k in 0..c.len() {
+                let (a, b) = (c[k], c[(k + 1) % c.len()]);
+                edges.push((a.min(b), a.max(b)));
+            }
+        }
+        edges.sort_unstable();
+        edges.dedup();
+        let mut valence = vec![0u32; mesh.nodes.len()];
+        for (a, b) in edges {
+            valence[a as usize] += 1;
+            valence[b as usize] += 1;
+        }
+        valence[frozen..].iter().filter(|&&v| v != 4).count()
+    }
+
+    fn plate(holes: Vec<Vec<DVec2>>) -> Domain {
+        Domain {
+            name: "plate".into(),
+            outer: rect(40.0, 30.0, 2.0),
+            inner: holes,
+        }
+    }
+
+    #[test]
+    fn a_round_hole_in_the_open_gets_a_ring_of_n_plus_8_lattice_points() {
+        let domain = plate(vec![circle(DVec2::new(20.3, 15.2), 2.0, 10)]);
+        let rings = rings_of(&domain, 2.0);
+        assert_eq!(rings.len(), 1);
+        assert_eq!(rings[0].loop_index, 1);
+        assert_eq!(rings[0].points.len(), 18);
+        for p in &rings[0].points {
+            assert!((p.x / 2.0 - (p.x / 2.0).round()).abs() < 1e-9, "{p}");
+            assert!((p.y / 2.0 - (p.y / 2.0).round()).abs() < 1e-9, "{p}");
+            assert!(p.distance(DVec2::new(20.3, 15.2)) > 3.0, "{p}");
+        }
+    }
+
+    #[test]
+    fn the_ring_takes_the_holes_turn_off_the_interior_nodes() {
+        let domain = plate(vec![circle(DVec2::new(20.3, 15.2), 2.0, 10)]);
+        let frozen = domain.loop_point_count();
+        let mut p = MeshParams::new(2.0);
+        p.cartesian_core = false;
+        let ringed = mesh_domain(&domain, &p).unwrap();
+        check_mesh(&domain.to_face(2.0), &ringed.mesh).unwrap();
+        p.box_rings = false;
+        let paved = mesh_domain(&domain, &p).unwrap();
+        let (a, b) = (
+            irregular(&ringed.mesh, frozen),
+            irregular(&paved.mesh, frozen),
+        );
+        assert!(a < b, "ring {a}, paved row {b} irregular nodes");
+        assert!(a <= 2, "ring {a} irregular nodes");
+        assert_eq!(ringed.mesh.triangle_count(), 0);
+    }
+
+    #[test]
+    fn crowded_holes_keep_their_paved_rows() {
+        // Near the outer loop, and two holes too close for one lattice line between
+        // their rectangles.
+        let near_edge = plate(vec![circle(DVec2::new(4.0, 15.0), 2.0, 10)]);
+        assert!(rings_of(&near_edge, 2.0).is_empty());
+        let pair = plate(vec![
+            circle(DVec2::new(14.0, 15.0), 2.0, 10),
+            circle(DVec2::new(21.0, 15.0), 2.0, 10),
+        ]);
+        assert!(rings_of(&pair, 2.0).is_empty());
+        // A concave or odd loop never gets one.
+        let mut odd = circle(DVec2::new(20.3, 15.2), 2.0, 9);
+        assert!(rings_of(&plate(vec![odd.clone()]), 2.0).is_empty());
+        odd.push(DVec2::new(20.3, 15.2));
+        assert!(rings_of(&plate(vec![odd]), 2.0).is_empty());
+    }
+}
