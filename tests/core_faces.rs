@@ -23,8 +23,10 @@ fn below_the_share_the_core_gains_condition_and_loses_elsewhere() {
         // look-ahead and the lift (not told apart), with fewer failures (40 / 4 / 9 / 12).
         ("e_panel", 0.02, 0.95, 22, [54, 26, 11, 19]),
         // 0.01 when pinned; 0.007 since valence's last try for sequences onto a loop
-        // raised the plain mesh 0.940 -> 0.945 (the core's the same, 0.952).
-        ("caxif_as1_plate_face1", 0.005, 0.95, 0, [10, 0, 9, 0]),
+        // raised the plain mesh 0.940 -> 0.945 (the core's the same, 0.952); none since
+        // the box rings raised the plain mesh 0.945 -> 0.952 (mesh::boxring): the core
+        // now only has to be no worse than 0.005 below it.
+        ("caxif_as1_plate_face1", -0.005, 0.95, 0, [10, 0, 9, 0]),
         ("sw_sheet_assy_face1589", 0.07, 0.965, 4, [5, 4, 2, 0]),
         ("sw_sheet_assy_face1628", 0.03, 0.96, 4, [2, 1, 2, 0]),
     ] {

@@ -24,20 +24,25 @@
 //! edges whose centre and aspect are nearest the hole's, at most [`MAX_OFFSET`] off
 //! centre) must leave [`MIN_CLEARANCE`] Eg between itself and the hole,
 //! [`OUTER_CLEARANCE`] Eg to the outer loop and [`OTHER_CLEARANCE`] Eg to every other
-//! hole without a ring, and one lattice line between itself and every other ring.
+//! hole without a ring (more from a side far from its hole, [`WIDE_GAP`]), and must not
+//! overlap another ring; two rings may share a lattice line (its nodes once), each node
+//! on it then carrying two quads of each ring.
 //!
 //! Measured with the mesher bench's setup (irregular interior nodes, valence != 4):
 //! caxif_as1_lbracket_face1 (one 10-segment hole in a near-Cartesian plate) 5.6 -> 0.0 %
-//! (11 -> 0 nodes, condition number 0.953 -> 0.974), d_irregular 13.5 -> 12.3 %
-//! (0.764 -> 0.791), no other example face changed, 0.1 % fewer instructions; through
-//! the pipeline, e_panel's 20 square template boxes of 8 and 12 segments take rings:
-//! condition number 0.854 -> 0.875, 1 044 -> 1 042 failing elements, its residual mesh's
-//! irregular interior nodes 466 -> 342, and about 5.5 % fewer pipeline instructions. Looser
-//! clearances to other holes (1.5 Eg) also ring the clustered holes of
-//! caxif_as1_lbracket_face2 (10.1 -> 7.0 %, 2 -> 0 triangles, but condition number
-//! 0.880 -> 0.873) and caxif_as1_plate_face1 (4.9 -> 5.3 %, 0 -> 9 failing elements: a
-//! neighbour's paved row crowds the ring); hexagons (6 segments) as well took e_panel
-//! 5.0 -> 3.1 % but 0 -> 18 triangles and c_arcstrip 17.0 -> 21.2 %.
+//! (11 -> 0 nodes, condition number 0.953 -> 0.974), caxif_as1_plate_face1 (two clusters
+//! of three 10-segment holes, rings side by side) 4.9 -> 1.9 % (47 -> 18, 0.945 ->
+//! 0.952), d_irregular 13.5 -> 12.3 % (0.764 -> 0.791), no other example face changed,
+//! no triangle or failing element more; through the pipeline, e_panel's 20 square template
+//! boxes of 8 and 12 segments take rings: condition number 0.854 -> 0.875, 1 044 -> 1 042
+//! failing elements, its residual mesh's irregular interior nodes 466 -> 342, and about
+//! 5.5 % fewer pipeline instructions. Tried and measured worse: rings kept one lattice
+//! line apart (plate_face1's clusters then get none); without the wide-side rule, the
+//! plate's outermost rings (2 Eg from the outer loop on their far side) left 8 max_edge
+//! failures between the loop's row and the ring; looser clearances to holes without a
+//! ring (1.5 Eg) also ring caxif_as1_lbracket_face2 (10.1 -> 7.0 %, 2 -> 0 triangles, but
+//! condition number 0.880 -> 0.873); hexagons (6 segments) took e_panel 5.0 -> 3.1 % but
+//! 0 -> 18 triangles and c_arcstrip 17.0 -> 21.2 %.
 
 use super::placement::SegmentIndex;
 use glam::DVec2;
@@ -55,6 +60,14 @@ pub const MAX_OFFSET: f64 = 0.5 + 1e-9;
 /// Least distance (Eg) from every rectangle node to the outer loop: its paved row lies at
 /// 1 Eg, the lattice line between row and rectangle at 1.5 Eg or more is kept.
 pub const OUTER_CLEARANCE: f64 = 1.5;
+
+/// The nodes of a side of the rectangle farther than WIDE_GAP Eg from the hole need
+/// WIDE_GAP_FACTOR times the excess more clearance from other loops: smoothing pulls such
+/// a side toward its hole and stretches the cells beyond it (caxif_as1_plate_face1's
+/// outermost rings, 2 Eg from the outer loop on a side 2 Eg from the hole: 8 max_edge
+/// failures without the rule, a factor of 1 lets them through).
+pub const WIDE_GAP: f64 = 1.5;
+pub const WIDE_GAP_FACTOR: f64 = 2.0;
 
 /// Least distance (Eg) from every rectangle node to every other hole without a ring.
 pub const OTHER_CLEARANCE: f64 = 2.0;
@@ -142,10 +155,10 @@ fn is_convex(l: &[DVec2]) -> bool {
     sign != 0.0
 }
 
-/// Whether rectangles `p` and `q` (lattice node indices) leave at least one lattice
-/// line between them.
+/// Whether rectangles `p` and `q` (lattice node indices) do not overlap (they may share
+/// a side or part of one).
 fn apart(p: &BoxRing, q: &BoxRing) -> bool {
-    p.hi.0 < q.lo.0 - 1 || q.hi.0 < p.lo.0 - 1 || p.hi.1 < q.lo.1 - 1 || q.hi.1 < p.lo.1 - 1
+    p.hi.0 <= q.lo.0 || q.hi.0 <= p.lo.0 || p.hi.1 <= q.lo.1 || q.hi.1 <= p.lo.1
 }
 
 /// Whether the unboxed loop `l`, whose bounding box is `bounds`, comes within `r` of ring
@@ -212,25 +225,43 @@ fn candidates(
                     continue;
                 }
                 let off = off.x + off.y;
-                let mut points = Vec::with_capacity(2 * (a + b) as usize);
-                for i in i0..i1 {
-                    points.push(frame.node(i, j0));
-                }
-                for j in j0..j1 {
-                    points.push(frame.node(i1, j));
-                }
-                for i in (i0 + 1..=i1).rev() {
-                    points.push(frame.node(i, j1));
-                }
-                for j in (j0 + 1..=j1).rev() {
-                    points.push(frame.node(i0, j));
-                }
+                let mut ij = Vec::with_capacity(2 * (a + b) as usize);
+                ij.extend((i0..i1).map(|i| (i, j0)));
+                ij.extend((j0..j1).map(|j| (i1, j)));
+                ij.extend((i0 + 1..=i1).rev().map(|i| (i, j1)));
+                ij.extend((j0 + 1..=j1).rev().map(|j| (i0, j)));
+                let points: Vec<DVec2> = ij.iter().map(|&(i, j)| frame.node(i, j)).collect();
                 let middle = frame.node(i0, j0).lerp(frame.node(i1, j1), 0.5);
                 let half_diag = 0.5 * frame.h * ((a * a + b * b) as f64).sqrt();
+                // A side far from the hole: smoothing pulls it in and stretches the cells
+                // outside it, which need the more room (along its normal: its corners
+                // stand on the sides next to it).
+                let gaps = [
+                    lo.y - j0 as f64,
+                    i1 as f64 - hi.x,
+                    j1 as f64 - hi.y,
+                    lo.x - i0 as f64,
+                ];
+                let extra = |k: usize| {
+                    let (i, j) = ij[k];
+                    let (inside_i, inside_j) = (i > i0 && i < i1, j > j0 && j < j1);
+                    let on = [
+                        j == j0 && inside_i,
+                        i == i1 && inside_j,
+                        j == j1 && inside_i,
+                        i == i0 && inside_j,
+                    ];
+                    (0..4)
+                        .filter(|&s| on[s])
+                        .map(|s| (WIDE_GAP_FACTOR * (gaps[s] - WIDE_GAP)).max(0.0))
+                        .fold(0.0, f64::max)
+                        * frame.h
+                };
                 let crowded = clear.iter().any(|(r, counts)| {
                     points
                         .iter()
-                        .any(|&p| index.any_within_where(p, *r, counts))
+                        .enumerate()
+                        .any(|(k, &p)| index.any_within_where(p, *r + extra(k), counts))
                         || index.any_within_where(middle, half_diag, counts)
                 });
                 if crowded {
@@ -253,8 +284,8 @@ fn candidates(
 
 /// Box rings for the qualifying inner loops of `loops` (outer first), on the lattice
 /// `frame`; `index` holds every loop segment in loop order. Holes are taken in order, each
-/// its best rectangle one lattice line apart from those taken before and clear of the
-/// holes left without one.
+/// its best rectangle not overlapping those taken before and clear of the holes left
+/// without one. Rings sharing a side list its nodes each: the caller keeps one of each.
 pub fn box_rings(loops: &[&[DVec2]], frame: &Frame, index: &SegmentIndex) -> Vec<BoxRing> {
     let mut seg_loop: Vec<usize> = Vec::new();
     for (li, l) in loops.iter().enumerate() {
@@ -407,14 +438,35 @@ mod tests {
     }
 
     #[test]
+    fn holes_side_by_side_share_a_side_of_their_rings() {
+        let domain = plate(vec![
+            circle(DVec2::new(14.0, 15.0), 2.0, 10),
+            circle(DVec2::new(22.0, 15.0), 2.0, 10),
+        ]);
+        let rings = rings_of(&domain, 2.0);
+        assert_eq!(rings.len(), 2);
+        let shared = rings[0]
+            .points
+            .iter()
+            .filter(|p| rings[1].points.contains(p))
+            .count();
+        assert!(shared >= 2, "{shared} shared nodes");
+        let mut p = MeshParams::new(2.0);
+        p.cartesian_core = false;
+        let out = mesh_domain(&domain, &p).unwrap();
+        check_mesh(&domain.to_face(2.0), &out.mesh).unwrap();
+        assert_eq!(out.mesh.triangle_count(), 0);
+    }
+
+    #[test]
     fn crowded_holes_keep_their_paved_rows() {
-        // Near the outer loop, and two holes too close for one lattice line between
-        // their rectangles.
+        // Near the outer loop, and two holes too close for rectangles that do not
+        // overlap.
         let near_edge = plate(vec![circle(DVec2::new(4.0, 15.0), 2.0, 10)]);
         assert!(rings_of(&near_edge, 2.0).is_empty());
         let pair = plate(vec![
             circle(DVec2::new(14.0, 15.0), 2.0, 10),
-            circle(DVec2::new(21.0, 15.0), 2.0, 10),
+            circle(DVec2::new(19.0, 15.0), 2.0, 10),
         ]);
         assert!(rings_of(&pair, 2.0).is_empty());
         // A concave or odd loop never gets one.

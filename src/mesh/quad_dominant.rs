@@ -212,8 +212,14 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
             1.3 * eg,
             (STRIP_MIN * eg, STRIP_MAX * eg),
         );
+        // Rings sharing a side list its nodes each (bit for bit the same positions).
+        let mut seen = std::collections::HashSet::new();
         for r in &rings {
-            rows.points.extend_from_slice(&r.points);
+            for p in &r.points {
+                if seen.insert([p.x.to_bits(), p.y.to_bits()]) {
+                    rows.points.push(*p);
+                }
+            }
             rows.segments.extend(r.segments());
         }
         rows
