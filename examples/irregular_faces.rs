@@ -15,39 +15,14 @@ mod mesh_figures;
 use boximprint::io::picture::domain_mesh;
 use boximprint::io::svg::{Style, SvgCanvas};
 use boximprint::mesh::check::check_mesh;
-use boximprint::mesh::{corners, mesh_domain, Domain, Mesh};
+use boximprint::mesh::{edge_valences, mesh_domain, Domain, Mesh};
 use boximprint::quality::{element_failures, Thresholds};
 use glam::DVec2;
 use std::path::Path;
 
 /// Edge valence of every node and whether it lies on a mesh boundary edge.
 fn valences(mesh: &Mesh) -> (Vec<u32>, Vec<bool>) {
-    let mut edges: Vec<(u32, u32)> = Vec::new();
-    for e in &mesh.elements {
-        let c = corners(e);
-        for k in 0..c.len() {
-            let (a, b) = (c[k], c[(k + 1) % c.len()]);
-            edges.push((a.min(b), a.max(b)));
-        }
-    }
-    edges.sort_unstable();
-    let mut valence = vec![0u32; mesh.nodes.len()];
-    let mut boundary = vec![false; mesh.nodes.len()];
-    let mut i = 0;
-    while i < edges.len() {
-        let mut j = i + 1;
-        while j < edges.len() && edges[j] == edges[i] {
-            j += 1;
-        }
-        valence[edges[i].0 as usize] += 1;
-        valence[edges[i].1 as usize] += 1;
-        if j - i == 1 {
-            boundary[edges[i].0 as usize] = true;
-            boundary[edges[i].1 as usize] = true;
-        }
-        i = j;
-    }
-    (valence, boundary)
+    edge_valences(mesh.nodes.len(), &mesh.elements)
 }
 
 fn main() {

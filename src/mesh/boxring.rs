@@ -378,21 +378,7 @@ mod tests {
 
     /// Interior nodes whose edge valence is not 4.
     fn irregular(mesh: &Mesh, frozen: usize) -> usize {
-        let mut edges: Vec<(u32, u32)> = Vec::new();
-        for e in &mesh.elements {
-            let c = corners(e);
-            for k in 0..c.len() {
-                let (a, b) = (c[k], c[(k + 1) % c.len()]);
-                edges.push((a.min(b), a.max(b)));
-            }
-        }
-        edges.sort_unstable();
-        edges.dedup();
-        let mut valence = vec![0u32; mesh.nodes.len()];
-        for (a, b) in edges {
-            valence[a as usize] += 1;
-            valence[b as usize] += 1;
-        }
+        let (valence, _) = crate::mesh::edge_valences(mesh.nodes.len(), &mesh.elements);
         valence[frozen..].iter().filter(|&&v| v != 4).count()
     }
 

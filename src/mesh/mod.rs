@@ -71,6 +71,38 @@ pub fn corners(e: &Element) -> &[u32] {
     &e[..corner_count(e)]
 }
 
+/// Per node of a mesh of `node_count` nodes, its edge valence (distinct edges) and whether
+/// one of them bounds a single element (the node lies on the mesh's boundary): what the
+/// irregular-node counts of the tests, examples and benches are made of.
+pub fn edge_valences(node_count: usize, elements: &[Element]) -> (Vec<u32>, Vec<bool>) {
+    let mut edges: Vec<(u32, u32)> = Vec::new();
+    for e in elements {
+        let c = corners(e);
+        for k in 0..c.len() {
+            let (a, b) = (c[k], c[(k + 1) % c.len()]);
+            edges.push((a.min(b), a.max(b)));
+        }
+    }
+    edges.sort_unstable();
+    let mut valence = vec![0u32; node_count];
+    let mut boundary = vec![false; node_count];
+    let mut i = 0;
+    while i < edges.len() {
+        let mut j = i + 1;
+        while j < edges.len() && edges[j] == edges[i] {
+            j += 1;
+        }
+        valence[edges[i].0 as usize] += 1;
+        valence[edges[i].1 as usize] += 1;
+        if j - i == 1 {
+            boundary[edges[i].0 as usize] = true;
+            boundary[edges[i].1 as usize] = true;
+        }
+        i = j;
+    }
+    (valence, boundary)
+}
+
 /// An element's corner positions on the stack, with their count: the searches evaluate
 /// element after element for every candidate position, so no allocation per element.
 pub(crate) fn corner_points(nodes: &[DVec2], e: &Element) -> ([DVec2; 4], usize) {

@@ -1710,21 +1710,10 @@ mod tests {
     }
 
     fn irregular_count(nodes: &[DVec2], el: &[Element], frozen: usize) -> usize {
-        let mut nb: Vec<Vec<u32>> = vec![Vec::new(); nodes.len()];
-        for e in el {
-            let c = corners(e);
-            for k in 0..c.len() {
-                nb[c[k] as usize].push(c[(k + 1) % c.len()]);
-                nb[c[(k + 1) % c.len()] as usize].push(c[k]);
-            }
-        }
-        (frozen..nodes.len())
-            .filter(|&v| {
-                let mut l = nb[v].clone();
-                l.sort_unstable();
-                l.dedup();
-                !l.is_empty() && l.len() != 4
-            })
+        let (valence, _) = crate::mesh::edge_valences(nodes.len(), el);
+        valence[frozen..]
+            .iter()
+            .filter(|&&v| v != 0 && v != 4)
             .count()
     }
 
