@@ -362,7 +362,7 @@ mod tests {
     use super::*;
     use crate::mesh::check::check_mesh;
     use crate::mesh::test_loops::{circle, rect};
-    use crate::mesh::{corners, mesh_domain, Domain, Mesh, MeshParams};
+    use crate::mesh::{mesh_domain, Domain, Mesh, MeshParams};
 
     fn rings_of(domain: &Domain, eg: f64) -> Vec<BoxRing> {
         let loops: Vec<&[DVec2]> = domain.loops().collect();

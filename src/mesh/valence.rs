@@ -840,22 +840,7 @@ impl Topology<'_> {
         before: &[PointBuf],
         before_limits: &Limits,
     ) -> bool {
-        let ring_at: SmallVec<[DVec2; 16]> = ring.iter().map(|&v| self.nodes[v as usize]).collect();
-        let (all, limits) = self.with_ring(live, ring, before, before_limits, true);
-        let mut vs: Vec<u32> = live.to_vec();
-        vs.extend_from_slice(ring);
-        let region = self.around(&vs);
-        if self
-            .relax_within(&vs, vs.len(), &region, &limits, 0, None)
-            .is_ok()
-            && self.keeps_condition(&all, &region)
-        {
-            return true;
-        }
-        for (&v, &p) in ring.iter().zip(&ring_at) {
-            self.nodes[v as usize] = p;
-        }
-        false
+        self.relax_ring(live, ring, before, before_limits, true, true)
     }
 
     /// The shapes `before` (around the touched nodes `live`, before the change) with
@@ -910,13 +895,37 @@ impl Topology<'_> {
         before_limits: &Limits,
         strict: bool,
     ) -> bool {
+        self.relax_ring(live, ring, before, before_limits, strict, false)
+    }
+
+    /// [`Topology::relax_together`] (`together`: every node of `live` and `ring` pulled to
+    /// its neighbours' mean, then the max-min search, from the same start) or
+    /// [`Topology::relax_wide`] (the ring only searched, the live nodes where the first
+    /// try left them), judged against `before` and the unchanged elements around the ring
+    /// ([`Topology::with_ring`]); the ring is put back if refused.
+    fn relax_ring(
+        &mut self,
+        live: &[u32],
+        ring: &[u32],
+        before: &[PointBuf],
+        before_limits: &Limits,
+        strict: bool,
+        together: bool,
+    ) -> bool {
         let ring_at: SmallVec<[DVec2; 16]> = ring.iter().map(|&v| self.nodes[v as usize]).collect();
         let (all, limits) = self.with_ring(live, ring, before, before_limits, strict);
         let mut vs: Vec<u32> = live.to_vec();
         vs.extend_from_slice(ring);
         let region = self.around(&vs);
+        // Together: all of `vs` get the mean sweeps, nothing done yet; wide: the live nodes'
+        // moves (and sweeps) are made already, the ring goes on from there.
+        let (lap, done) = if together {
+            (vs.len(), 0)
+        } else {
+            (live.len(), live.len())
+        };
         if self
-            .relax_within(&vs, live.len(), &region, &limits, live.len(), None)
+            .relax_within(&vs, lap, &region, &limits, done, None)
             .is_ok()
             && self.keeps_condition(&all, &region)
         {

@@ -3,7 +3,7 @@
 //! interior nodes, alignment with the cross field, triangles touching triangles.
 
 use boximprint::mesh::shape::cross_deviation_deg;
-use boximprint::mesh::{corners, Mesh};
+use boximprint::mesh::{edge_valences, Mesh};
 use boximprint::quality::{element_failures, evaluate, Thresholds, CRITERION_NAMES};
 use glam::DVec2;
 
@@ -79,38 +79,22 @@ pub fn figures(mesh: &Mesh, cross: &dyn Fn(DVec2) -> f64) -> Figures {
         f.align_p95_deg = devs[((devs.len() as f64 * 0.95) as usize).min(devs.len() - 1)];
     }
 
-    // Edges: boundary nodes, valences, touching triangles.
-    let mut edges: Vec<(u32, u32, u32)> = Vec::new();
-    for (ei, e) in mesh.elements.iter().enumerate() {
-        let c = corners(e);
-        for k in 0..c.len() {
-            let (a, b) = (c[k], c[(k + 1) % c.len()]);
-            edges.push((a.min(b), a.max(b), ei as u32));
-        }
-    }
-    edges.sort_unstable();
+    // Valences and boundary nodes, then triangles sharing an edge.
     let nn = mesh.nodes.len();
-    let mut valence = vec![0u32; nn];
-    let mut boundary = vec![false; nn];
-    let mut i = 0;
-    while i < edges.len() {
-        let mut j = i + 1;
-        while j < edges.len() && edges[j].0 == edges[i].0 && edges[j].1 == edges[i].1 {
-            j += 1;
+    let (valence, boundary) = edge_valences(nn, &mesh.elements);
+    let mut tri_edges: Vec<(u32, u32)> = Vec::new();
+    for e in mesh
+        .elements
+        .iter()
+        .filter(|e| e[3] == boximprint::mesh::NO_NODE)
+    {
+        for k in 0..3 {
+            let (a, b) = (e[k], e[(k + 1) % 3]);
+            tri_edges.push((a.min(b), a.max(b)));
         }
-        valence[edges[i].0 as usize] += 1;
-        valence[edges[i].1 as usize] += 1;
-        if j - i == 1 {
-            boundary[edges[i].0 as usize] = true;
-            boundary[edges[i].1 as usize] = true;
-        } else if j - i == 2 {
-            let tri = |e: u32| mesh.elements[e as usize][3] == boximprint::mesh::NO_NODE;
-            if tri(edges[i].2) && tri(edges[i + 1].2) {
-                f.touching_triangles += 1;
-            }
-        }
-        i = j;
     }
+    tri_edges.sort_unstable();
+    f.touching_triangles = tri_edges.windows(2).filter(|w| w[0] == w[1]).count();
     let interior: Vec<usize> = (0..nn)
         .filter(|&k| !boundary[k] && valence[k] > 0)
         .collect();
