@@ -10,7 +10,7 @@
 //! them for 0.45 % of the mesher's instructions.
 
 use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR};
-use super::requad::remove_triangle_pairs;
+use super::requad::{remove_triangle_pairs, Judgements};
 use super::shape::{max_edge, min_length, score, AngleLimits};
 use super::{Element, NO_NODE};
 use glam::DVec2;
@@ -32,13 +32,14 @@ fn triangle_passes(p: &[DVec2; 3], eg: f64, limits: &AngleLimits) -> bool {
 }
 
 /// Splits the failing quads of `elements` (angles outside the limits; the new triangles
-/// replace the quad and are appended), then removes triangle pairs. Nodes below `frozen`
-/// never move.
+/// replace the quad and are appended), then removes triangle pairs (judging elements
+/// through `judged`). Nodes below `frozen` never move.
 pub fn split_failing_quads(
     nodes: &mut [DVec2],
     elements: &mut Vec<Element>,
     frozen: usize,
     eg: f64,
+    judged: &mut Judgements,
 ) -> GateStats {
     let mut stats = GateStats::default();
     // The gate asks this of every quad, nearly all well within the limits: decided from
@@ -76,7 +77,7 @@ pub fn split_failing_quads(
             stats.split += 1;
         }
     }
-    stats.pairs = remove_triangle_pairs(nodes, elements, frozen, eg);
+    stats.pairs = remove_triangle_pairs(nodes, elements, frozen, eg, judged);
     stats
 }
 
@@ -96,13 +97,13 @@ mod tests {
         ];
         // Quad 0-1-2-3 has a 174 degree corner at node 1.
         let mut el = vec![[0, 1, 2, 3]];
-        let s = split_failing_quads(&mut nodes, &mut el, 6, 1.2);
+        let s = split_failing_quads(&mut nodes, &mut el, 6, 1.2, &mut Judgements::new(1.2));
         assert_eq!((s.split, s.pairs), (1, 0));
         assert_eq!(el.len(), 2);
         assert!(el.iter().all(|e| e[3] == NO_NODE));
         let mut sq = vec![[0, 2, 5, 4]];
         assert_eq!(
-            split_failing_quads(&mut nodes, &mut sq, 6, 1.5),
+            split_failing_quads(&mut nodes, &mut sq, 6, 1.5, &mut Judgements::new(1.5)),
             GateStats::default()
         );
     }

@@ -35,7 +35,9 @@ use super::orthogonal::{orthogonalize, OrthoStats};
 use super::paving::{offset_rows, Rows};
 use super::placement::{lattice_points, SegmentIndex};
 use super::recombine::{recombine, RecombineStats};
-use super::requad::{remove_triangle_pairs_above_target, remove_triangle_pairs_over_limit};
+use super::requad::{
+    remove_triangle_pairs_above_target, remove_triangle_pairs_over_limit, Judgements,
+};
 use super::smooth::{open_degenerate, optimize_failing, smooth, SmoothStats};
 use super::transfinite::transfinite_mesh;
 use super::triangulate::triangulate;
@@ -323,7 +325,10 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         stats.orthogonal = orthogonalize(&mut nodes, &elements, free, eg);
         stats.optimized_nodes +=
             super::lift::lift_short_elements(&mut nodes, &elements, frozen, eg);
-        let gate = split_failing_quads(&mut nodes, &mut elements, frozen, eg);
+        // One set of element judgements for the gate's pair pass and the one after it:
+        // the second meets most of the first's polygons again ([`Judgements`]).
+        let mut judged = Judgements::new(eg);
+        let gate = split_failing_quads(&mut nodes, &mut elements, frozen, eg, &mut judged);
         (stats.gate_splits, stats.requadded_pairs) = (gate.split, gate.pairs);
         if stats.gate_splits > 0 {
             stats.relocation_steps += relocate_triangles(&nodes, &mut elements, frozen, eg);
@@ -331,12 +336,24 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         // Still above 5 % triangles (issue 6's hard limit): pairs worth an irregular node or
         // a lower condition number, never a failing element ([`super::requad`]).
         if variants::over_limit(&elements) {
-            let pairs = remove_triangle_pairs_over_limit(&mut nodes, &mut elements, frozen, eg);
+            let pairs = remove_triangle_pairs_over_limit(
+                &mut nodes,
+                &mut elements,
+                frozen,
+                eg,
+                &mut judged,
+            );
             stats.requadded_pairs += pairs;
         } else if variants::above_target(&elements) {
             // Within the limit but above Gmsh's share plus 0.5 point: pairs worth a lower
             // condition number, not an irregular node.
-            let pairs = remove_triangle_pairs_above_target(&mut nodes, &mut elements, frozen, eg);
+            let pairs = remove_triangle_pairs_above_target(
+                &mut nodes,
+                &mut elements,
+                frozen,
+                eg,
+                &mut judged,
+            );
             stats.requadded_pairs += pairs;
         }
     }

@@ -25,10 +25,10 @@ use super::shape::{exactly_convex, score};
 use super::{corners, Element, Mesh, NO_NODE};
 use crate::quality::report::{condition_number, ConditionTerms};
 use crate::quality::{
-    element_failures, element_metrics, ConditionWeights, Thresholds, CRITERION_NAMES,
+    element_failures, element_metrics, ConditionWeights, ElementJudge, Thresholds, CRITERION_NAMES,
 };
-use glam::DVec2;
-use std::collections::BTreeMap;
+use glam::{DVec2, DVec3};
+use std::collections::{BTreeMap, HashMap};
 
 /// Most quads on the path between two triangles (the polygon then has at most 16
 /// corners). Measured over the example faces: 4 -> 6 paired abc_0_13_face7's two last
@@ -208,6 +208,19 @@ pub(crate) fn local_mesh(nodes: &[DVec2], elements: &[Element], eg: f64) -> Mesh
 }
 
 pub(crate) fn failures_of(mesh: &Mesh) -> Fails {
+    let groups = failure_groups();
+    let mut count = [0usize; 4];
+    for mask in element_failures(mesh, &Thresholds::default()) {
+        for (c, g) in count.iter_mut().zip(groups) {
+            *c += usize::from(mask & g != 0);
+        }
+    }
+    count
+}
+
+/// The criterion bits of each group of [`failures_of`] in a failure mask: min_length,
+/// max_edge, any angle criterion, any criterion.
+fn failure_groups() -> [u16; 4] {
     let bit = |name: &str| {
         CRITERION_NAMES
             .iter()
@@ -219,14 +232,7 @@ pub(crate) fn failures_of(mesh: &Mesh) -> Fails {
         .enumerate()
         .filter(|(_, n)| n.contains("angle"))
         .fold(0u16, |m, (i, _)| m | (1 << i));
-    let groups = [bit("min_length"), bit("max_edge"), angle, u16::MAX];
-    let mut count = [0usize; 4];
-    for mask in element_failures(mesh, &Thresholds::default()) {
-        for (c, g) in count.iter_mut().zip(groups) {
-            *c += usize::from(mask & g != 0);
-        }
-    }
-    count
+    [bit("min_length"), bit("max_edge"), angle, u16::MAX]
 }
 
 /// [`failures_of`] of one element, from the report's metrics with the Table I defaults (no
@@ -505,28 +511,25 @@ struct Resplit {
     totals: (Totals, Totals),
 }
 
-/// The best split of `poly`, the polygon of the elements in `slots`, into quads
-/// ([`quadrangulate`]); with `search`, the polygon's free nodes then moved by the local
-/// max-min search over their stars. `None` unless the elements it touches fail no group of
-/// [`failures_of`] more often than before, or if the split is the elements as they are.
+/// The split of `poly`, the polygon of the elements in `slots`, into quads
+/// ([`quadrangulate`]) that [`resplit`] may try: `None` if there is none, if it is the
+/// elements as they are, or (where the pass keeps the guard) if it makes more free nodes
+/// irregular. Worked out once per path: both tries of [`resplit`] (as it stands, then with
+/// the search) start from the same split of the same nodes, since a refused try moves
+/// nothing.
 #[allow(clippy::too_many_arguments)]
-fn resplit(
+fn split_to_try(
     nodes: &[DVec2],
     elements: &[Element],
     dead: &[bool],
     inc: &Incidence,
     slots: &[u32],
     poly: &[u32],
-    (frozen, eg): (usize, f64),
-    search: bool,
+    frozen: usize,
     pass: Pass,
-) -> Option<Resplit> {
-    // The node search only on short paths: on paths of 5 and 6 quads it cost 0.5 % of the
-    // mesher's instructions over the example faces and won no pair there.
-    if search && slots.len() > MAX_SEARCH_SLOTS {
-        return None;
-    }
-    let quads = quadrangulate(nodes, poly, eg)?;
+    memo: &mut Judgements,
+) -> Option<Vec<Element>> {
+    let quads = quadrangulate(nodes, poly, memo)?;
     // The same quads again: only the node moves, which smoothing has tried already.
     if quads.len() == slots.len()
         && quads.iter().all(|q| {
@@ -557,6 +560,48 @@ fn resplit(
     {
         return None;
     }
+    Some(quads)
+}
+
+/// The split `quads` of `poly`, the polygon of the elements in `slots` ([`split_to_try`]);
+/// with `search`, the polygon's free nodes then moved by the local max-min search over
+/// their stars. `None` unless the elements it touches fail no group of [`failures_of`]
+/// more often than before.
+#[allow(clippy::too_many_arguments)]
+fn resplit(
+    nodes: &[DVec2],
+    elements: &[Element],
+    dead: &[bool],
+    inc: &Incidence,
+    slots: &[u32],
+    poly: &[u32],
+    quads: &[Element],
+    (frozen, eg): (usize, f64),
+    search: bool,
+    memo: &mut Judgements,
+) -> Option<Resplit> {
+    // The node search only on short paths: on paths of 5 and 6 quads it cost 0.5 % of the
+    // mesher's instructions over the example faces and won no pair there.
+    if search && slots.len() > MAX_SEARCH_SLOTS {
+        return None;
+    }
+    if search {
+        // A split whose quads fail far more often than the elements they replace is out of
+        // the search's reach (measured over the example faces: no pair it removed started
+        // more than 3 failing elements behind); skip the search's cost there. (Decided
+        // before the region is gathered: it depends on the path's elements alone.)
+        let behind = quads
+            .iter()
+            .map(|q| memo.fails(&q.map(|k| nodes[k as usize]))[ANY])
+            .sum::<usize>() as isize
+            - slots
+                .iter()
+                .map(|&x| element_fails(&corner_pts(nodes, &elements[x as usize]), eg).0[ANY])
+                .sum::<usize>() as isize;
+        if behind > MAX_BEHIND {
+            return None;
+        }
+    }
     // The region: the polygon's elements and the stars of its free nodes, which may move.
     // (A second ring of free nodes moved too paired fewer triangles over the example
     // faces, at twice the cost.)
@@ -582,8 +627,7 @@ fn resplit(
         .collect();
     let mut before = around.clone();
     before.extend(slots.iter().map(|&x| elements[x as usize]));
-    let before_mesh = local_mesh(nodes, &before, eg);
-    let old = failures_of(&before_mesh);
+    let old = memo.failures(nodes, &before);
     // A local copy of the region's corners, so the searches cost what the region has; the
     // free nodes last, so they are a range.
     let mut fixed: Vec<u32> = before
@@ -609,20 +653,6 @@ fn resplit(
     let mut after: Vec<Element> = around.iter().map(remap).collect();
     after.extend(quads.iter().map(remap));
     if search {
-        // A split whose quads fail far more often than the elements they replace is out of
-        // the search's reach (measured over the example faces: no pair it removed started
-        // more than 3 failing elements behind); skip the search's cost there.
-        let behind = quads
-            .iter()
-            .map(|q| element_fails(&q.map(|k| nodes[k as usize]), eg).0[ANY])
-            .sum::<usize>() as isize
-            - slots
-                .iter()
-                .map(|&x| element_fails(&corner_pts(nodes, &elements[x as usize]), eg).0[ANY])
-                .sum::<usize>() as isize;
-        if behind > MAX_BEHIND {
-            return None;
-        }
         // The max-min search makes the new quads pass where it can; the orthogonality
         // pass then squares their corners, which eq. 18's M_ang counts and the triangles
         // it replaces often had (it makes no element fail).
@@ -633,8 +663,7 @@ fn resplit(
     if !after.iter().all(|e| exactly_convex(&pts, corners(e))) {
         return None;
     }
-    let after_mesh = local_mesh(&pts, &after, eg);
-    let fails = failures_of(&after_mesh);
+    let fails = memo.failures(&pts, &after);
     if !no_worse(&fails, &old) {
         return None;
     }
@@ -652,7 +681,7 @@ fn resplit(
         .filter(|&(v, p)| p != nodes[v as usize])
         .collect();
     Some(Resplit {
-        quads,
+        quads: quads.to_vec(),
         moved,
         totals,
     })
@@ -720,6 +749,110 @@ fn apply(
     }
 }
 
+/// What [`quadrangulate`] asks of a candidate quad: its [`element_fails`] and score.
+#[derive(Clone, Copy)]
+struct Judgement {
+    fails: Fails,
+    near: bool,
+    score: f64,
+}
+
+/// The elements the passes over one mesh have judged, by their corner positions' bit
+/// patterns: for a
+/// candidate quad of [`quadrangulate`], whether it is strictly convex by the exact
+/// predicate and, if so, its [`Judgement`]; for an element a split is judged by, its
+/// failure mask as the quality report has it ([`ElementJudge`]). All are pure functions
+/// of the corner positions and Eg (fixed for the mesh). The pass after the gate's
+/// ([`remove_triangle_pairs_over_limit`], [`remove_triangle_pairs_above_target`]) meets
+/// the polygons the gate's pass refused again, nodes unmoved, so most of its elements
+/// come up again; each is judged once. (Keyed by positions, not node ids, so a moved node
+/// can never return a stale judgement. Measured on nx_piattello_face36: 766 quad
+/// judgements per pass, 660 distinct, the second pass the same 660.) Hashed by foldhash's
+/// fixed-seed hasher: the keys are a few hundred per pass, and SipHash cost more than the
+/// judgements it saved.
+pub struct Judgements {
+    eg: f64,
+    judged: FastMap<Option<Judgement>>,
+    masks: FastMap<u16>,
+    report: ElementJudge,
+    groups: [u16; 4],
+}
+
+type FastMap<V> = HashMap<[u64; 8], V, foldhash::fast::FixedState>;
+
+impl Judgements {
+    /// No element judged yet, at element size `eg`.
+    pub fn new(eg: f64) -> Judgements {
+        Judgements {
+            eg,
+            judged: FastMap::default(),
+            masks: FastMap::default(),
+            report: ElementJudge::new(&Thresholds::default(), eg),
+            groups: failure_groups(),
+        }
+    }
+
+    /// The key of an element with corners `p` (a triangle's fourth corner all ones, a NaN
+    /// no node has).
+    fn key(p: &[DVec2]) -> [u64; 8] {
+        std::array::from_fn(|i| {
+            p.get(i / 2)
+                .map_or(u64::MAX, |c| if i % 2 == 0 { c.x } else { c.y }.to_bits())
+        })
+    }
+
+    /// The judgement of quad `q` (node ids into `nodes`), `None` if it is not strictly
+    /// convex by the exact predicate.
+    fn judge(&mut self, nodes: &[DVec2], q: &[u32; 4]) -> Option<Judgement> {
+        let p = q.map(|k| nodes[k as usize]);
+        let eg = self.eg;
+        *self.judged.entry(Self::key(&p)).or_insert_with(|| {
+            exactly_convex(nodes, q).then(|| {
+                let (fails, near) = element_fails(&p, eg);
+                Judgement {
+                    fails,
+                    near,
+                    score: score(&p, eg),
+                }
+            })
+        })
+    }
+
+    /// [`element_fails`] of the quad with corners `p`.
+    fn fails(&mut self, p: &[DVec2; 4]) -> Fails {
+        match self.judged.get(&Self::key(p)) {
+            Some(Some(j)) => j.fails,
+            _ => element_fails(p, self.eg).0,
+        }
+    }
+
+    /// [`failures_of`] the mesh of `elements` (ids into `nodes`) would give, element by
+    /// element.
+    fn failures(&mut self, nodes: &[DVec2], elements: &[Element]) -> Fails {
+        let mut count = [0usize; 4];
+        for e in elements {
+            let c = corners(e);
+            let mut p = [DVec2::ZERO; 4];
+            for (q, &k) in p.iter_mut().zip(c) {
+                *q = nodes[k as usize];
+            }
+            let p = &p[..c.len()];
+            let report = &self.report;
+            let mask = *self.masks.entry(Self::key(p)).or_insert_with(|| {
+                let mut xyz = [DVec3::ZERO; 4];
+                for (x, q) in xyz.iter_mut().zip(p) {
+                    *x = q.extend(0.0);
+                }
+                report.mask(&xyz[..p.len()])
+            });
+            for (n, g) in count.iter_mut().zip(self.groups) {
+                *n += usize::from(mask & g != 0);
+            }
+        }
+        count
+    }
+}
+
 /// Most polygon corners [`quadrangulate`] takes on (its cost grows with the fourth power):
 /// the polygon of [`MAX_PATH_QUADS`] quads and two triangles.
 const MAX_DP_CORNERS: usize = 4 + 2 * MAX_PATH_QUADS;
@@ -729,8 +862,8 @@ const MAX_DP_CORNERS: usize = 4 + 2 * MAX_PATH_QUADS;
 /// best worst score; each quad strictly convex by the exact predicate, so they tile the
 /// polygon. Dynamic programming over the sub-polygons cut off by a diagonal: the quad on
 /// diagonal (i, j) is (i, a, b, j) with an odd number of sides between consecutive
-/// corners.
-fn quadrangulate(nodes: &[DVec2], poly: &[u32], eg: f64) -> Option<Vec<Element>> {
+/// corners. Each candidate quad is judged through `memo` (at its Eg).
+fn quadrangulate(nodes: &[DVec2], poly: &[u32], memo: &mut Judgements) -> Option<Vec<Element>> {
     let n = poly.len();
     if n % 2 != 0 || !(4..=MAX_DP_CORNERS).contains(&n) {
         return None;
@@ -760,14 +893,13 @@ fn quadrangulate(nodes: &[DVec2], poly: &[u32], eg: f64) -> Option<Vec<Element>>
                     };
                     let q = [poly[i], poly[a], poly[b], poly[j]];
                     if let (Some(s1), Some(s2), Some(s3)) = (sub(i, a), sub(a, b), sub(b, j)) {
-                        if exactly_convex(nodes, &q) {
-                            let p = q.map(|k| nodes[k as usize]);
-                            let (f, near) = element_fails(&p, eg);
+                        if let Some(j) = memo.judge(nodes, &q) {
+                            let f = j.fails;
                             let cost = (
                                 s1.0 + s2.0 + s3.0 + f[ANY],
                                 s1.1 + s2.1 + s3.1 + f[0] + f[1] + f[2],
-                                s1.2 + s2.2 + s3.2 - isize::from(near),
-                                s1.3.max(s2.3).max(s3.3).max(-score(&p, eg)),
+                                s1.2 + s2.2 + s3.2 - isize::from(j.near),
+                                s1.3.max(s2.3).max(s3.3).max(-j.score),
                             );
                             if cell.is_none_or(|c| cost < c.0) {
                                 cell = Some((cost, (a, b)));
@@ -805,8 +937,9 @@ pub fn remove_triangle_pairs(
     elements: &mut Vec<Element>,
     frozen: usize,
     eg: f64,
+    judged: &mut Judgements,
 ) -> usize {
-    remove_pairs(nodes, elements, frozen, eg, Pass::Gate)
+    remove_pairs(nodes, elements, frozen, eg, Pass::Gate, judged)
 }
 
 /// [`remove_triangle_pairs`] for a face the gate leaves above the 5 % triangle limit, with
@@ -828,8 +961,9 @@ pub fn remove_triangle_pairs_over_limit(
     elements: &mut Vec<Element>,
     frozen: usize,
     eg: f64,
+    judged: &mut Judgements,
 ) -> usize {
-    remove_pairs(nodes, elements, frozen, eg, Pass::OverLimit)
+    remove_pairs(nodes, elements, frozen, eg, Pass::OverLimit, judged)
 }
 
 /// [`remove_triangle_pairs`] for a face the gate leaves within the 5 % limit but above
@@ -852,8 +986,9 @@ pub fn remove_triangle_pairs_above_target(
     elements: &mut Vec<Element>,
     frozen: usize,
     eg: f64,
+    judged: &mut Judgements,
 ) -> usize {
-    remove_pairs(nodes, elements, frozen, eg, Pass::AboveTarget)
+    remove_pairs(nodes, elements, frozen, eg, Pass::AboveTarget, judged)
 }
 
 /// Which guards a pass of [`remove_pairs`] keeps.
@@ -891,10 +1026,17 @@ fn remove_pairs(
     frozen: usize,
     eg: f64,
     pass: Pass,
+    memo: &mut Judgements,
 ) -> usize {
     if elements.iter().filter(|e| is_triangle(e)).take(2).count() < 2 {
         return 0;
     }
+    // The judgements hold for the size they were made at.
+    assert_eq!(
+        memo.eg.to_bits(),
+        eg.to_bits(),
+        "judgements of another size"
+    );
     let (mut inc, mut dead) = incidence(nodes, elements);
     let mut guard = Guard::new(pass.keeps_condition());
     let mut ctx = Ctx {
@@ -902,6 +1044,7 @@ fn remove_pairs(
         frozen,
         eg,
         pass,
+        memo,
     };
     let removed = remove_pairs_with(nodes, elements, &mut dead, &mut inc, &mut ctx);
     compact(elements, &dead);
@@ -914,6 +1057,7 @@ struct Ctx<'a> {
     frozen: usize,
     eg: f64,
     pass: Pass,
+    memo: &'a mut Judgements,
 }
 
 /// [`remove_triangle_pairs`] with the caller's incidence of `elements`, dead marks
@@ -942,6 +1086,11 @@ fn remove_pairs_with(
             let Some(poly) = union_boundary(elements, &path) else {
                 continue;
             };
+            let Some(quads) = split_to_try(
+                nodes, elements, dead, inc, &path, &poly, frozen, ctx.pass, ctx.memo,
+            ) else {
+                continue;
+            };
             // The split as it stands first: no node moves, so nothing round it changes.
             let done = [false, true].into_iter().any(|search| {
                 let Some(r) = resplit(
@@ -951,9 +1100,10 @@ fn remove_pairs_with(
                     inc,
                     &path,
                     &poly,
+                    &quads,
                     (frozen, eg),
                     search,
-                    ctx.pass,
+                    ctx.memo,
                 ) else {
                     return false;
                 };
@@ -1048,7 +1198,10 @@ mod tests {
         ];
         let before = nodes.clone();
         let mut el = vec![[0, 1, 5, NO_NODE], [1, 2, 4, 5], [2, 3, 4, NO_NODE]];
-        assert_eq!(remove_triangle_pairs(&mut nodes, &mut el, 6, 1.0), 1);
+        assert_eq!(
+            remove_triangle_pairs(&mut nodes, &mut el, 6, 1.0, &mut Judgements::new(1.0)),
+            1
+        );
         assert_eq!(nodes, before);
         let mut sorted: Vec<Vec<u32>> = el
             .iter()
@@ -1081,7 +1234,7 @@ mod tests {
             p(1.0, 1.05),
             p(0.0, 1.0),
         ];
-        let q = quadrangulate(&nodes, &[0, 1, 2, 3, 4, 5], 1.0).unwrap();
+        let q = quadrangulate(&nodes, &[0, 1, 2, 3, 4, 5], &mut Judgements::new(1.0)).unwrap();
         let mut q: Vec<Vec<u32>> = q
             .iter()
             .map(|e| {
@@ -1093,14 +1246,17 @@ mod tests {
         q.sort();
         assert_eq!(q, vec![vec![0, 1, 4, 5], vec![1, 2, 3, 4]]);
         // An odd polygon has no split into quads.
-        assert!(quadrangulate(&nodes, &[0, 1, 2, 3, 4], 1.0).is_none());
+        assert!(quadrangulate(&nodes, &[0, 1, 2, 3, 4], &mut Judgements::new(1.0)).is_none());
     }
 
     #[test]
     fn a_lone_triangle_is_left_alone() {
         let mut nodes = vec![p(0.0, 0.0), p(1.0, 0.0), p(0.0, 1.0)];
         let mut el = vec![[0, 1, 2, NO_NODE]];
-        assert_eq!(remove_triangle_pairs(&mut nodes, &mut el, 0, 1.0), 0);
+        assert_eq!(
+            remove_triangle_pairs(&mut nodes, &mut el, 0, 1.0, &mut Judgements::new(1.0)),
+            0
+        );
         assert_eq!(el.len(), 1);
     }
 

@@ -146,7 +146,9 @@ pub fn best_of<E>(
     mut remesh: impl FnMut(f64) -> Result<MeshOutcome, E>,
 ) -> Result<MeshOutcome, E> {
     let mut best = first;
-    let mut best_failures = Failures::of(&best.mesh);
+    // Worked out only for a variant with fewer triangles: most variants have as many or
+    // more and are dropped on that alone.
+    let mut best_failures: Option<Failures> = None;
     let mut total_s = best.times.total_s;
     for factor in DEPTH_FACTORS {
         if !wants_variants(&best.mesh) {
@@ -158,9 +160,9 @@ pub fn best_of<E>(
             continue;
         }
         let f = Failures::of(&alt.mesh);
-        if f.no_worse_than(&best_failures) {
+        if f.no_worse_than(best_failures.get_or_insert_with(|| Failures::of(&best.mesh))) {
             best = alt;
-            best_failures = f;
+            best_failures = Some(f);
         }
     }
     best.times.total_s = total_s;

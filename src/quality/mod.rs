@@ -14,6 +14,7 @@ pub mod thresholds;
 pub use metrics::{element_metrics, ElementMetrics};
 pub use report::{
     angles_count_toward_condition, element_failures, evaluate, format_table,
-    size_counts_toward_condition, CriterionStats, QualityReport, TimeStep, CRITERION_NAMES,
+    size_counts_toward_condition, CriterionStats, ElementJudge, QualityReport, TimeStep,
+    CRITERION_NAMES,
 };
 pub use thresholds::{ConditionWeights, Thresholds};

@@ -408,6 +408,81 @@ pub fn evaluate(mesh: &Mesh, thresholds: &Thresholds) -> QualityReport {
     evaluate_each(mesh, thresholds, |_| {})
 }
 
+/// Each threshold as a bound on the badness (the value, negated for a lower limit), with
+/// the rounding allowance; a value fails when its badness exceeds it.
+fn bounds(specs: &[Spec; CRITERION_COUNT], eg: f64) -> [Option<f64>; CRITERION_COUNT] {
+    std::array::from_fn(|i| {
+        let spec = &specs[i];
+        spec.threshold.map(|t| {
+            let tol = 1e-9 * t.abs().max(if spec.length { eg } else { 1.0 });
+            match spec.limit {
+                Limit::Lower => -(t - tol),
+                Limit::Upper => t + tol,
+            }
+        })
+    })
+}
+
+/// An element's value of criterion `spec` and how bad it is (larger worse; NaN is the
+/// worst there is); `None` where the criterion does not apply to the element or gives no
+/// value.
+fn judged(spec: &Spec, m: &ElementMetrics, quad: bool) -> Option<(f64, f64)> {
+    let applies = match spec.applies {
+        Applies::All => true,
+        Applies::Quads => quad,
+        Applies::Triangles => !quad,
+    };
+    if !applies {
+        return None;
+    }
+    let v = (spec.value)(m)?;
+    let badness = match (v.is_nan(), spec.limit) {
+        (true, _) => f64::INFINITY,
+        (false, Limit::Lower) => -v,
+        (false, Limit::Upper) => v,
+    };
+    Some((v, badness))
+}
+
+/// Whether an element with metrics `m` and that badness of criterion `spec` fails it
+/// (`bound` from [`bounds`]).
+fn fails(spec: &Spec, bound: Option<f64>, m: &ElementMetrics, quad: bool, badness: f64) -> bool {
+    bound.is_some_and(|bound| !(spec.quads_only_fail && !quad) && (m.inverted || badness > bound))
+}
+
+/// The failure mask [`element_failures`] gives one element of a mesh without 3D
+/// positions, from its corners alone: no other element enters an element's mask, so a
+/// caller judging many small sets of elements (the mesher's re-splits) can judge each
+/// element once. The criteria and their bounds are worked out once, at `eg`.
+pub struct ElementJudge {
+    specs: [Spec; CRITERION_COUNT],
+    bounds: [Option<f64>; CRITERION_COUNT],
+}
+
+impl ElementJudge {
+    pub fn new(thresholds: &Thresholds, eg: f64) -> ElementJudge {
+        let specs = specs(thresholds, eg);
+        let bounds = bounds(&specs, eg);
+        ElementJudge { specs, bounds }
+    }
+
+    /// The mask of the element with corners `p` (3 or 4, in order; z = 0 for (u, v)).
+    pub fn mask(&self, p: &[DVec3]) -> u16 {
+        let m = element_metrics(p);
+        let quad = p.len() == 4;
+        let mut mask = 0u16;
+        for (i, (spec, &bound)) in self.specs.iter().zip(&self.bounds).enumerate() {
+            let Some((_, badness)) = judged(spec, &m, quad) else {
+                continue;
+            };
+            if fails(spec, bound, &m, quad, badness) {
+                mask |= 1 << i;
+            }
+        }
+        mask
+    }
+}
+
 /// Which criteria each element fails: bit i set when it fails criterion i of
 /// `Criteria::iter` (`CRITERION_NAMES`), for pictures and for finding what to fix.
 pub fn element_failures(mesh: &Mesh, thresholds: &Thresholds) -> Vec<u16> {
@@ -425,18 +500,7 @@ fn evaluate_each(
     let eg = mesh.element_size;
     let specs = specs(thresholds, eg);
     let mut accs: [Acc; CRITERION_COUNT] = std::array::from_fn(|_| Acc::new());
-    // Each threshold as a bound on the badness (the value, negated for a lower limit), with
-    // the rounding allowance; a value fails when its badness exceeds it.
-    let bounds: [Option<f64>; CRITERION_COUNT] = std::array::from_fn(|i| {
-        let spec = &specs[i];
-        spec.threshold.map(|t| {
-            let tol = 1e-9 * t.abs().max(if spec.length { eg } else { 1.0 });
-            match spec.limit {
-                Limit::Lower => -(t - tol),
-                Limit::Upper => t + tol,
-            }
-        })
-    });
+    let bounds = bounds(&specs, eg);
     let n = mesh.elements.len();
     let (mut quads, mut inverted, mut failed_elements) = (0usize, 0usize, 0usize);
     let (mut near_ideal, mut sized, mut inverse_sj_sum) = (0usize, 0usize, 0.0f64);
@@ -463,36 +527,19 @@ fn evaluate_each(
         let mut mask = 0u16;
         for (i, ((spec, acc), &bound)) in specs.iter().zip(accs.iter_mut()).zip(&bounds).enumerate()
         {
-            let applies = match spec.applies {
-                Applies::All => true,
-                Applies::Quads => quad,
-                Applies::Triangles => !quad,
-            };
-            if !applies {
+            let Some((v, badness)) = judged(spec, &m, quad) else {
                 continue;
-            }
-            let Some(v) = (spec.value)(&m) else { continue };
+            };
             if v.is_finite() {
                 acc.count += 1;
                 acc.sum += v;
                 acc.min = acc.min.min(v);
                 acc.max = acc.max.max(v);
             }
-            // How bad the value is, larger worse; NaN is the worst there is.
-            let badness = match (v.is_nan(), spec.limit) {
-                (true, _) => f64::INFINITY,
-                (false, Limit::Lower) => -v,
-                (false, Limit::Upper) => v,
-            };
             acc.rank((m.inverted, badness, id));
-            if let Some(bound) = bound {
-                if spec.quads_only_fail && !quad {
-                    continue;
-                }
-                if m.inverted || badness > bound {
-                    acc.failed += 1;
-                    mask |= 1 << i;
-                }
+            if fails(spec, bound, &m, quad, badness) {
+                acc.failed += 1;
+                mask |= 1 << i;
             }
         }
         failed_elements += (mask != 0) as usize;
@@ -671,6 +718,48 @@ mod tests {
     use crate::mesh::check::check_mesh;
     use crate::mesh::NO_NODE;
     use glam::DVec2;
+
+    #[test]
+    fn an_element_judge_gives_each_element_its_mask_in_the_mesh() {
+        // Jittered quads and triangles, from near squares to folded ones, with every
+        // criterion failing somewhere: each element's mask on its own is its mask in the
+        // whole mesh's report.
+        let mut next = crate::test_random::uniform(0x9e37_79b9_7f4a_7c15);
+        let eg = 1.5;
+        let mut nodes = Vec::new();
+        let mut elements = Vec::new();
+        for i in 0..4000u32 {
+            let n = if i % 3 == 0 { 3 } else { 4 };
+            let origin = DVec2::new(next() - 0.5, next() - 0.5) * 100.0;
+            let mut e = [NO_NODE; 4];
+            for (k, slot) in e.iter_mut().enumerate().take(n) {
+                let a = std::f64::consts::TAU * (k as f64 + 0.9 * (next() - 0.5)) / n as f64;
+                let r = eg * (0.1 + 1.4 * next());
+                *slot = nodes.len() as u32;
+                nodes.push(origin + r * DVec2::new(a.cos(), a.sin()));
+            }
+            elements.push(e);
+        }
+        let mesh = Mesh {
+            element_size: eg,
+            nodes,
+            elements,
+            ..Mesh::default()
+        };
+        let th = Thresholds::default();
+        let masks = element_failures(&mesh, &th);
+        let judge = ElementJudge::new(&th, eg);
+        let mut seen = 0u16;
+        for (e, &mask) in mesh.elements.iter().zip(&masks) {
+            let p: Vec<DVec3> = corners(e)
+                .iter()
+                .map(|&k| mesh.nodes[k as usize].extend(0.0))
+                .collect();
+            assert_eq!(judge.mask(&p), mask, "{p:?}");
+            seen |= mask;
+        }
+        assert_eq!(seen.count_ones(), 11, "{seen:b}");
+    }
 
     /// An nx x ny grid of eg x eg squares with its face (outer loop = the boundary nodes,
     /// counter-clockwise from the origin).
