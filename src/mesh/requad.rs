@@ -792,6 +792,16 @@ impl Judgements {
         }
     }
 
+    /// Room for the judgements of a small face's passes, made at the first pass that has
+    /// pairs to try (most meshes have none): growing the maps from empty rehashed every
+    /// key several times (2.4 % of nx_piattello_face36's instructions).
+    fn reserve(&mut self) {
+        if self.judged.capacity() == 0 {
+            self.judged.reserve(1024);
+            self.masks.reserve(256);
+        }
+    }
+
     /// The key of an element with corners `p` (a triangle's fourth corner all ones, a NaN
     /// no node has).
     fn key(p: &[DVec2]) -> [u64; 8] {
@@ -1037,6 +1047,7 @@ fn remove_pairs(
         eg.to_bits(),
         "judgements of another size"
     );
+    memo.reserve();
     let (mut inc, mut dead) = incidence(nodes, elements);
     let mut guard = Guard::new(pass.keeps_condition());
     let mut ctx = Ctx {
