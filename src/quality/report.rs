@@ -447,7 +447,7 @@ fn judged(spec: &Spec, m: &ElementMetrics, quad: bool) -> Option<(f64, f64)> {
 /// Whether an element with metrics `m` and that badness of criterion `spec` fails it
 /// (`bound` from [`bounds`]).
 fn fails(spec: &Spec, bound: Option<f64>, m: &ElementMetrics, quad: bool, badness: f64) -> bool {
-    bound.is_some_and(|bound| !(spec.quads_only_fail && !quad) && (m.inverted || badness > bound))
+    bound.is_some_and(|bound| (quad || !spec.quads_only_fail) && (m.inverted || badness > bound))
 }
 
 /// The failure mask [`element_failures`] gives one element of a mesh without 3D
