@@ -21,14 +21,21 @@ fn below_the_share_the_core_gains_condition_and_loses_elsewhere() {
     for (name, gain, with_min, triangles, failing) in [
         // 18 triangles when pinned; 22 (0.23 %) since the merges of valence's second
         // look-ahead and the lift (not told apart), with fewer failures (40 / 4 / 9 / 12).
-        ("e_panel", 0.02, 0.95, 22, [54, 26, 11, 19]),
+        // Gain 0.02 when pinned; 0.01 since the shear relaxation (mesh::shear) raised the
+        // plain mesh 0.929 -> 0.941 (the core's 0.954).
+        ("e_panel", 0.01, 0.95, 22, [54, 26, 11, 19]),
         // 0.01 when pinned; 0.007 since valence's last try for sequences onto a loop
         // raised the plain mesh 0.940 -> 0.945 (the core's the same, 0.952); none since
         // the box rings raised the plain mesh 0.945 -> 0.952 (mesh::boxring): the core
-        // now only has to be no worse than 0.005 below it.
-        ("caxif_as1_plate_face1", -0.005, 0.95, 0, [10, 0, 9, 0]),
-        ("sw_sheet_assy_face1589", 0.07, 0.965, 4, [5, 4, 2, 0]),
-        ("sw_sheet_assy_face1628", 0.03, 0.96, 4, [2, 1, 2, 0]),
+        // now only has to be no worse than 0.005 below it; 0.01 since the shear
+        // relaxation (mesh::shear) raised the plain mesh 0.952 -> 0.959.
+        ("caxif_as1_plate_face1", -0.01, 0.95, 0, [10, 0, 9, 0]),
+        // 0.07 when pinned; 0.04 since the shear relaxation raised the plain mesh 0.895 ->
+        // 0.924 (the core's 0.970).
+        ("sw_sheet_assy_face1589", 0.04, 0.965, 4, [5, 4, 2, 0]),
+        // 0.03 when pinned; 0.01 since the shear relaxation (0.929 -> 0.949; the core's
+        // 0.963).
+        ("sw_sheet_assy_face1628", 0.01, 0.96, 4, [2, 1, 2, 0]),
     ] {
         let (plain, f0) = mesh_example(name);
         assert_eq!(

@@ -173,6 +173,9 @@ pub struct MeshParams<'a> {
     /// Give a small convex hole in an open part of the face a ring of points on a
     /// rectangle of the lattice instead of its paved row ([`super::boxring`]).
     pub box_rings: bool,
+    /// After the orthogonality pass, relax the regular part of the mesh as a whole and
+    /// square it again, kept where the face gains near-square elements ([`super::shear`]).
+    pub shear_relax: bool,
 }
 
 impl<'a> MeshParams<'a> {
@@ -193,6 +196,7 @@ impl<'a> MeshParams<'a> {
             core_min_share: super::cartesian::MIN_CORE_SHARE,
             pair_patches: false,
             box_rings: true,
+            shear_relax: true,
         }
     }
 

@@ -17,6 +17,7 @@ pub mod quad_dominant;
 pub mod recombine;
 pub mod requad;
 pub mod shape;
+pub mod shear;
 pub mod smooth;
 #[cfg(test)]
 pub(crate) mod test_loops;

@@ -54,7 +54,7 @@ const MAX_ROUNDS: usize = 24;
 
 /// Guarded criteria per element, each as a badness that is > 0 when the element fails it
 /// (in the order of [`badness`]).
-const CRITERIA: usize = 9;
+pub(super) const CRITERIA: usize = 9;
 
 /// What the pass did.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -69,7 +69,7 @@ pub struct OrthoStats {
 /// cosine of a corner's deviation is s for a quad (ideal 90 degrees) and c/2 + s sqrt(3)/2
 /// for a triangle (ideal 60). `None` if the element is not convex by a clear margin (the
 /// test of [`super::shape::is_convex`]).
-fn deviation(p: &[DVec2]) -> Option<(f64, f64)> {
+pub(super) fn deviation(p: &[DVec2]) -> Option<(f64, f64)> {
     deviation_within(p, f64::INFINITY)
 }
 
@@ -121,7 +121,7 @@ fn deviation_n<const N: usize>(p: &[DVec2; N], limit: f64) -> Option<(f64, f64)>
 }
 
 /// [`deviation`]'s worst-corner measure at a deviation of `deg` degrees.
-fn worst_at(deg: f64) -> f64 {
+pub(super) fn worst_at(deg: f64) -> f64 {
     1.0 - deg.to_radians().cos()
 }
 
@@ -130,7 +130,7 @@ fn worst_at(deg: f64) -> f64 {
 /// (quads), aspect ratio, skew, taper (quads), min angle, max angle, mean edge (M_s).
 /// Angles enter through their cosines (monotone, so "fails" and "no worse" read the same),
 /// which keeps inverse trigonometric calls out of the search.
-fn badness(p: &[DVec2], eg: f64) -> [f64; CRITERIA] {
+pub(super) fn badness(p: &[DVec2], eg: f64) -> [f64; CRITERIA] {
     // The corner count a constant inside, as in [`deviation_within`].
     if let Ok(q) = <&[DVec2; 4]>::try_from(p) {
         badness_n(q, eg)
@@ -224,7 +224,7 @@ pub(crate) fn fails_any(p: &[DVec2], eg: f64) -> bool {
 
 /// Whether `new` is no worse than `old` in any criterion: a value that fails (> 0) must
 /// not exceed what it was.
-fn no_worse(new: &[f64; CRITERIA], old: &[f64; CRITERIA]) -> bool {
+pub(super) fn no_worse(new: &[f64; CRITERIA], old: &[f64; CRITERIA]) -> bool {
     new.iter()
         .zip(old)
         .all(|(&n, &o)| n <= 0.0 || n <= o + 1e-12)

@@ -15,7 +15,10 @@
 //!    loops), a few more sweeps, a search that opens flat corners, and a local max-min
 //!    search on the nodes of elements still failing;
 //! 6. orthogonality: free nodes moved toward right angles, guarded by every Table I
-//!    criterion ([`super::orthogonal`]);
+//!    criterion ([`super::orthogonal`]); then the regular part relaxed as a whole, which
+//!    spreads sheared bands over many columns, and the orthogonality pass again, kept
+//!    where the face has more near-square elements and no more failures
+//!    ([`super::shear`]);
 //! 7. quality gate: quads still outside the angle limits split where both triangles pass;
 //!    then triangle pairs a few quads apart re-split into quads ([`super::gate`],
 //!    [`super::requad`]); on a face still above 5 % triangles, once more with the
@@ -101,6 +104,8 @@ pub struct MeshStats {
     pub min_length: MinLengthFailures,
     /// Quads of the Cartesian core ([`super::cartesian`]).
     pub core_quads: usize,
+    /// What the shear relaxation did ([`super::shear`]).
+    pub shear: super::shear::ShearStats,
 }
 
 /// The mesh and how it was made.
@@ -321,6 +326,9 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         stats.valence = regularize(&mut nodes, &mut elements, frozen, eg);
         let free = frozen..nodes.len();
         stats.orthogonal = orthogonalize(&mut nodes, &elements, free, eg);
+        if params.shear_relax {
+            stats.shear = super::shear::relax_shear_and_square(&mut nodes, &elements, frozen, eg);
+        }
         stats.optimized_nodes +=
             super::lift::lift_short_elements(&mut nodes, &elements, frozen, eg);
         let gate = split_failing_quads(&mut nodes, &mut elements, frozen, eg);

@@ -1,0 +1,332 @@
+//! Shear relaxation: the regular part of the mesh relaxed as a whole, so that a shear the
+//! lattice takes between two holes or a hole and a loop is spread over many columns of
+//! quads instead of bending one band of them.
+//!
+//! Why a global step: where a lattice line meets a paved row out of step, smoothing
+//! settles the mismatch into one band of parallelograms a few degrees past eq. 18's
+//! 10-degree tolerance (M_ang), along a whole row or column. Every node of such a band is
+//! at its star's best position for moves of its own: moving one node of a straight slanted
+//! line bends it, one side steeper, the other flatter, which is worse by any sum of squared
+//! corner deviations, so the node-wise searches ([`super::smooth`], [`super::orthogonal`])
+//! leave it. Only moving the band's lines together helps, and Laplacian sweeps over the
+//! nodes whose stars are four quads do that: on a regular grid they converge to the
+//! harmonic map, whose shear is spread evenly between the fixed nodes.
+//!
+//! The sweeps move every regular free node, including where the mesh was fine (near curved
+//! loops, the Laplacian pulls rows off their offsets); so each node then keeps its relaxed
+//! position only if its star is better there than at its old one (more elements within 10
+//! degrees of ideal, or as many and a smaller sum of squared deviations), and only if no
+//! element of the star is worse than before the pass in any Table I criterion it fails or
+//! M_s (orthogonal's `badness`). A last check takes back, corner by corner, whatever still
+//! leaves an element not strictly convex (exact predicate) or worse in a criterion, until
+//! none does; the mesh before the pass passes that check, so this ends.
+//!
+//! [`relax_shear_and_square`] runs it after the orthogonality pass, squares the result
+//! again and keeps it only where the face gains. Measured over the example faces with the
+//! mesher bench's setup: condition number (eq. 18) higher on 15 faces and lower on none
+//! (sw_sheet_assy_face1589 0.895 -> 0.924, face1599 0.819 -> 0.854, face1628 0.929 ->
+//! 0.949, exhaust_face5 0.748 -> 0.783, d_irregular 0.791 -> 0.823, a_flange 0.903 ->
+//! 0.926, e_panel 0.929 -> 0.941), M_ang the term that moves (face1628 0.794 -> 0.843);
+//! triangles and every failure count the same or lower on every face (rotor_face143 one
+//! min_length and one angle failure fewer); through the pipeline exhaust_face5 4 -> 2
+//! triangles, e_panel 0.875 -> 0.890. Tried: before the orthogonality pass (e_panel 5
+//! more skew and taper failures at the end, that pass having less to mend;
+//! nx_piattello_face36 0.304 -> 0.231), after it without squaring again (lower on 9
+//! faces), squaring again without the face-level check (nx_piattello_face11 7 -> 9
+//! triangles, lower on it and on sw_sheet_assy_face37).
+
+use super::orthogonal::{badness, deviation, no_worse, worst_at, CRITERIA};
+use super::shape::exactly_convex;
+use super::smooth::Incidence;
+use super::{corner_points, corners, Element};
+use glam::DVec2;
+
+/// Gauss-Seidel sweeps and over-relaxation factor: fifteen sweeps at 1.7 spread the bands
+/// of the example faces as far as a hundred plain ones (M_ang within 0.001).
+const SWEEPS: usize = 15;
+const OMEGA: f64 = 1.7;
+
+/// Rounds of the node-by-node choice between relaxed and old position: a node taken back
+/// changes its neighbours' stars, which a further round judges again.
+const CHOICE_ROUNDS: usize = 4;
+
+/// M_ang's tolerance (eq. 18), as [`deviation`]'s worst-corner measure.
+const NEAR_IDEAL_DEG: f64 = 10.0;
+
+/// What the pass did.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ShearStats {
+    /// Free nodes whose stars are four quads (the ones the sweeps move).
+    pub regular: usize,
+    /// Of those, the nodes left at their relaxed position.
+    pub moved: usize,
+    /// Whether [`relax_shear_and_square`] kept the result.
+    pub kept: bool,
+}
+
+/// A star's standing: elements within M_ang's tolerance (more is better), then the sum of
+/// squared corner deviations (less is better); None if an element of it is not convex by
+/// a clear margin or is worse than `base` in a criterion.
+fn standing(
+    nodes: &[DVec2],
+    elements: &[Element],
+    star: &[u32],
+    base: &[[f64; CRITERIA]],
+    eg: f64,
+) -> Option<(usize, f64)> {
+    let near = worst_at(NEAR_IDEAL_DEG);
+    let (mut count, mut sum) = (0, 0.0);
+    for &ei in star {
+        let (buf, n) = corner_points(nodes, &elements[ei as usize]);
+        let p = &buf[..n];
+        let (worst, s) = deviation(p)?;
+        if !no_worse(&badness(p, eg), &base[ei as usize]) {
+            return None;
+        }
+        count += (worst <= near) as usize;
+        sum += s;
+    }
+    Some((count, sum))
+}
+
+fn better(a: (usize, f64), b: (usize, f64)) -> bool {
+    a.0 > b.0 || (a.0 == b.0 && a.1 < b.1)
+}
+
+/// The face's standing for [`relax_shear_and_square`]: elements failing a Table I
+/// criterion or not convex by a clear margin, elements within M_ang's tolerance, elements
+/// M_s counts.
+fn face_counts(nodes: &[DVec2], elements: &[Element], eg: f64) -> (usize, usize, usize) {
+    let near = worst_at(NEAR_IDEAL_DEG);
+    let (mut fails, mut square, mut sized) = (0, 0, 0);
+    for e in elements {
+        let (buf, n) = corner_points(nodes, e);
+        let p = &buf[..n];
+        let Some((worst, _)) = deviation(p) else {
+            fails += 1;
+            continue;
+        };
+        let b = badness(p, eg);
+        fails += b[..CRITERIA - 1].iter().any(|&x| x > 0.0) as usize;
+        square += (worst <= near) as usize;
+        sized += (b[CRITERIA - 1] <= 0.0) as usize;
+    }
+    (fails, square, sized)
+}
+
+/// [`relax_shear`], then the orthogonality pass again on the free nodes; the result is
+/// kept only if the face has more elements within M_ang's tolerance, no more failing a
+/// Table I criterion and no fewer counting toward M_s, else every node goes back. Run
+/// after the orthogonality pass: before it, the relaxed start left that pass fewer skew
+/// and taper failures to mend (e_panel 5 more failing elements at the end), and without
+/// the second pass the relaxation undoes some of the first's squaring.
+pub fn relax_shear_and_square(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    frozen: usize,
+    eg: f64,
+) -> ShearStats {
+    let start = nodes.to_vec();
+    let (fails, square, sized) = face_counts(nodes, elements, eg);
+    let mut stats = relax_shear(nodes, elements, frozen, eg);
+    if stats.moved == 0 {
+        return stats;
+    }
+    super::orthogonal::orthogonalize(nodes, elements, frozen..nodes.len(), eg);
+    let (f, q, z) = face_counts(nodes, elements, eg);
+    if q > square && f <= fails && z >= sized {
+        stats.kept = true;
+    } else {
+        nodes.copy_from_slice(&start);
+    }
+    stats
+}
+
+/// Relaxes the free nodes (index `frozen` and up) whose stars are four quads, as the
+/// module doc says; every other node stays bit for bit.
+pub fn relax_shear(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    frozen: usize,
+    eg: f64,
+) -> ShearStats {
+    let inc = Incidence::new(nodes.len(), elements);
+    // Each regular node with its four edge neighbours.
+    let mut regular: Vec<(u32, [u32; 4])> = Vec::new();
+    for v in frozen..nodes.len() {
+        let star = inc.of(v);
+        if star.len() != 4 || star.iter().any(|&ei| corners(&elements[ei as usize]).len() != 4) {
+            continue;
+        }
+        let mut nb: Vec<u32> = Vec::with_capacity(8);
+        for &ei in star {
+            let e = &elements[ei as usize];
+            let k = e.iter().position(|&c| c as usize == v).expect("star element holds its node");
+            nb.push(e[(k + 1) % 4]);
+            nb.push(e[(k + 3) % 4]);
+        }
+        nb.sort_unstable();
+        nb.dedup();
+        if let Ok(nb) = <[u32; 4]>::try_from(nb.as_slice()) {
+            regular.push((v as u32, nb));
+        }
+    }
+    let mut stats = ShearStats {
+        regular: regular.len(),
+        ..ShearStats::default()
+    };
+    if regular.is_empty() {
+        return stats;
+    }
+    let old: Vec<DVec2> = nodes.to_vec();
+    let base: Vec<[f64; CRITERIA]> = elements
+        .iter()
+        .map(|e| {
+            let (buf, n) = corner_points(&old, e);
+            badness(&buf[..n], eg)
+        })
+        .collect();
+
+    for _ in 0..SWEEPS {
+        for &(v, nb) in &regular {
+            let mean = nb.iter().map(|&k| nodes[k as usize]).sum::<DVec2>() * 0.25;
+            let p = nodes[v as usize];
+            nodes[v as usize] = p + OMEGA * (mean - p);
+        }
+    }
+
+    for _ in 0..CHOICE_ROUNDS {
+        let mut changed = false;
+        for &(v, _) in &regular {
+            let v = v as usize;
+            let relaxed = nodes[v];
+            if relaxed == old[v] {
+                continue;
+            }
+            let star = inc.of(v);
+            let here = standing(nodes, elements, star, &base, eg);
+            nodes[v] = old[v];
+            let before = standing(nodes, elements, star, &base, eg);
+            let keep = match (here, before) {
+                (Some(h), Some(b)) => !better(b, h),
+                (Some(_), None) => true,
+                (None, _) => false,
+            };
+            if keep {
+                nodes[v] = relaxed;
+            } else {
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+
+    // Whatever is still not convex or worse in a criterion goes back, corner by corner.
+    loop {
+        let mut reverted = false;
+        for (ei, e) in elements.iter().enumerate() {
+            let c = corners(e);
+            if c.iter().all(|&k| nodes[k as usize] == old[k as usize]) {
+                continue;
+            }
+            let (buf, n) = corner_points(nodes, e);
+            if exactly_convex(nodes, c) && no_worse(&badness(&buf[..n], eg), &base[ei]) {
+                continue;
+            }
+            for &k in c {
+                nodes[k as usize] = old[k as usize];
+            }
+            reverted = true;
+        }
+        if !reverted {
+            break;
+        }
+    }
+    stats.moved = regular
+        .iter()
+        .filter(|&&(v, _)| nodes[v as usize] != old[v as usize])
+        .count();
+    stats
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An n x n grid of unit quads with its boundary nodes first; interior node (i, j) is
+    /// the returned id.
+    fn grid(n: usize) -> (Vec<DVec2>, Vec<Element>, usize, Vec<Vec<u32>>) {
+        let mut id = vec![vec![u32::MAX; n + 1]; n + 1];
+        let mut nodes = Vec::new();
+        for j in 0..=n {
+            for i in 0..=n {
+                if i == 0 || j == 0 || i == n || j == n {
+                    id[j][i] = nodes.len() as u32;
+                    nodes.push(DVec2::new(i as f64, j as f64));
+                }
+            }
+        }
+        let frozen = nodes.len();
+        for j in 1..n {
+            for i in 1..n {
+                id[j][i] = nodes.len() as u32;
+                nodes.push(DVec2::new(i as f64, j as f64));
+            }
+        }
+        let mut el = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                el.push([id[j][i], id[j][i + 1], id[j + 1][i + 1], id[j + 1][i]]);
+            }
+        }
+        (nodes, el, frozen, id)
+    }
+
+    fn near_count(nodes: &[DVec2], el: &[Element]) -> usize {
+        el.iter()
+            .filter(|e| {
+                let (buf, n) = corner_points(nodes, e);
+                deviation(&buf[..n]).is_some_and(|(w, _)| w <= worst_at(10.0))
+            })
+            .count()
+    }
+
+    #[test]
+    fn a_sheared_band_is_spread_over_the_columns() {
+        // One column line of a 10 x 10 grid slanted by 0.35 (about 19 degrees) at the
+        // top, the rest straight: the two columns beside it are out of M_ang's tolerance.
+        let n = 10;
+        let (mut nodes, el, frozen, id) = grid(n);
+        for j in 1..n {
+            let k = id[j][5] as usize;
+            nodes[k].x += 0.35 * j as f64 / n as f64;
+        }
+        let before = near_count(&nodes, &el);
+        let st = relax_shear(&mut nodes, &el, frozen, 1.0);
+        let after = near_count(&nodes, &el);
+        assert_eq!(st.regular, (n - 1) * (n - 1));
+        assert!(after > before, "near-ideal quads {before} -> {after}");
+        for e in &el {
+            assert!(exactly_convex(&nodes, corners(e)));
+        }
+        // Loop nodes never move.
+        for j in 0..=n {
+            for i in 0..=n {
+                if i == 0 || j == 0 || i == n || j == n {
+                    assert_eq!(nodes[id[j][i] as usize], DVec2::new(i as f64, j as f64));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_regular_grid_stays_bit_for_bit() {
+        let (mut nodes, el, frozen, _) = grid(6);
+        let start = nodes.clone();
+        let st = relax_shear(&mut nodes, &el, frozen, 1.0);
+        assert_eq!(st.moved, 0);
+        assert_eq!(nodes, start);
+    }
+}
