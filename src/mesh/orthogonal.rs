@@ -313,12 +313,24 @@ pub fn orthogonalize(
     movable: std::ops::Range<usize>,
     eg: f64,
 ) -> OrthoStats {
+    let active = vec![true; nodes.len()];
+    orthogonalize_from(nodes, elements, movable, eg, active)
+}
+
+/// [`orthogonalize`] whose first sweep visits only the nodes flagged in `active` (later
+/// sweeps, as always, only nodes next to a move).
+pub(super) fn orthogonalize_from(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    movable: std::ops::Range<usize>,
+    eg: f64,
+    mut active: Vec<bool>,
+) -> OrthoStats {
     let inc = Incidence::new(nodes.len(), elements);
     let near = worst_at(NEAR_IDEAL_DEG);
     let touch = worst_at(TOUCH_DEG);
     let mut cache: Vec<State> = elements.iter().map(|e| state(nodes, e, eg)).collect();
     let mut stats = OrthoStats::default();
-    let mut active = vec![true; nodes.len()];
     let mut next_active = vec![false; nodes.len()];
     let mut fresh: Vec<State> = Vec::new();
     let mut best_fresh: Vec<State> = Vec::new();

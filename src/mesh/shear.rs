@@ -24,16 +24,19 @@
 //! [`relax_shear_and_square`] runs it after the orthogonality pass, squares the result
 //! again and keeps it only where the face gains. Measured over the example faces with the
 //! mesher bench's setup: condition number (eq. 18) higher on 15 faces and lower on none
-//! (sw_sheet_assy_face1589 0.895 -> 0.924, face1599 0.819 -> 0.854, face1628 0.929 ->
-//! 0.949, exhaust_face5 0.748 -> 0.783, d_irregular 0.791 -> 0.823, a_flange 0.903 ->
-//! 0.926, e_panel 0.929 -> 0.941), M_ang the term that moves (face1628 0.794 -> 0.843);
-//! triangles and every failure count the same or lower on every face (rotor_face143 one
-//! min_length and one angle failure fewer); through the pipeline exhaust_face5 4 -> 2
-//! triangles, e_panel 0.875 -> 0.890. Tried: before the orthogonality pass (e_panel 5
-//! more skew and taper failures at the end, that pass having less to mend;
-//! nx_piattello_face36 0.304 -> 0.231), after it without squaring again (lower on 9
-//! faces), squaring again without the face-level check (nx_piattello_face11 7 -> 9
-//! triangles, lower on it and on sw_sheet_assy_face37).
+//! (sw_sheet_assy_face1589 0.895 -> 0.921, face1599 0.819 -> 0.855, face1628 0.929 ->
+//! 0.947, exhaust_face5 0.748 -> 0.784, d_irregular 0.791 -> 0.821, a_flange 0.903 ->
+//! 0.926, e_panel 0.929 -> 0.940), M_ang the term that moves (face1628 0.794 -> 0.849,
+//! a_flange 0.729 -> 0.789); triangles and every failure count the same or lower on every
+//! face (rotor_face143 one min_length and one angle failure fewer); through the pipeline
+//! higher on 14 faces (e_panel 0.875 -> 0.888), no failure count higher. Cost: about 12 %
+//! more mesher instructions over the faces, half of it the second orthogonality pass.
+//! Tried: before the orthogonality pass (e_panel 5 more skew and taper failures at the
+//! end, that pass having less to mend; nx_piattello_face36 0.304 -> 0.231), after it
+//! without squaring again (lower on 9 faces), squaring again without the face-level check
+//! (nx_piattello_face11 7 -> 9 triangles, lower on it and on sw_sheet_assy_face37).
+//! What is left: a band along a loop whose node spacing is out of step with the lattice's
+//! rows (face1628's left side) keeps its slant, the loop's nodes being fixed.
 
 use super::orthogonal::{badness, deviation, no_worse, worst_at, CRITERIA};
 use super::shape::exactly_convex;
@@ -66,41 +69,45 @@ pub struct ShearStats {
 
 /// A star's standing: elements within M_ang's tolerance (more is better), then the sum of
 /// squared corner deviations (less is better); None if an element of it is not convex by
-/// a clear margin or is worse than `base` in a criterion.
-fn standing(
-    nodes: &[DVec2],
-    elements: &[Element],
-    star: &[u32],
-    base: &[[f64; CRITERIA]],
-    eg: f64,
-) -> Option<(usize, f64)> {
+/// a clear margin.
+fn standing(nodes: &[DVec2], elements: &[Element], star: &[u32]) -> Option<(usize, f64)> {
     let near = worst_at(NEAR_IDEAL_DEG);
     let (mut count, mut sum) = (0, 0.0);
     for &ei in star {
         let (buf, n) = corner_points(nodes, &elements[ei as usize]);
-        let p = &buf[..n];
-        let (worst, s) = deviation(p)?;
-        if !no_worse(&badness(p, eg), &base[ei as usize]) {
-            return None;
-        }
+        let (worst, s) = deviation(&buf[..n])?;
         count += (worst <= near) as usize;
         sum += s;
     }
     Some((count, sum))
 }
 
+/// Whether no element of the star is worse than `base` in a criterion it fails.
+fn guarded(
+    nodes: &[DVec2],
+    elements: &[Element],
+    star: &[u32],
+    base: &[[f64; CRITERIA]],
+    eg: f64,
+) -> bool {
+    star.iter().all(|&ei| {
+        let (buf, n) = corner_points(nodes, &elements[ei as usize]);
+        no_worse(&badness(&buf[..n], eg), &base[ei as usize])
+    })
+}
+
 fn better(a: (usize, f64), b: (usize, f64)) -> bool {
     a.0 > b.0 || (a.0 == b.0 && a.1 < b.1)
 }
 
-/// The face's standing for [`relax_shear_and_square`]: elements failing a Table I
-/// criterion or not convex by a clear margin, elements within M_ang's tolerance, elements
-/// M_s counts.
-fn face_counts(nodes: &[DVec2], elements: &[Element], eg: f64) -> (usize, usize, usize) {
+/// The standing of elements `els` for [`relax_shear_and_square`]: how many fail a Table I
+/// criterion or are not convex by a clear margin, are within M_ang's tolerance, count
+/// toward M_s.
+fn counts(nodes: &[DVec2], elements: &[Element], els: &[usize], eg: f64) -> (usize, usize, usize) {
     let near = worst_at(NEAR_IDEAL_DEG);
     let (mut fails, mut square, mut sized) = (0, 0, 0);
-    for e in elements {
-        let (buf, n) = corner_points(nodes, e);
+    for &ei in els {
+        let (buf, n) = corner_points(nodes, &elements[ei]);
         let p = &buf[..n];
         let Some((worst, _)) = deviation(p) else {
             fails += 1;
@@ -127,13 +134,32 @@ pub fn relax_shear_and_square(
     eg: f64,
 ) -> ShearStats {
     let start = nodes.to_vec();
-    let (fails, square, sized) = face_counts(nodes, elements, eg);
     let mut stats = relax_shear(nodes, elements, frozen, eg);
     if stats.moved == 0 {
         return stats;
     }
-    super::orthogonal::orthogonalize(nodes, elements, frozen..nodes.len(), eg);
-    let (f, q, z) = face_counts(nodes, elements, eg);
+    // Squared again where the relaxation moved a node: every node of an element with a
+    // moved corner (the rest is where the first pass left it).
+    let mut active = vec![false; nodes.len()];
+    for e in elements {
+        let c = corners(e);
+        if c.iter().any(|&k| nodes[k as usize] != start[k as usize]) {
+            for &k in c {
+                active[k as usize] = true;
+            }
+        }
+    }
+    super::orthogonal::orthogonalize_from(nodes, elements, frozen..nodes.len(), eg, active);
+    // The face's counts change only on elements with a moved corner.
+    let changed: Vec<usize> = (0..elements.len())
+        .filter(|&ei| {
+            corners(&elements[ei])
+                .iter()
+                .any(|&k| nodes[k as usize] != start[k as usize])
+        })
+        .collect();
+    let (fails, square, sized) = counts(&start, elements, &changed, eg);
+    let (f, q, z) = counts(nodes, elements, &changed, eg);
     if q > square && f <= fails && z >= sized {
         stats.kept = true;
     } else {
@@ -155,13 +181,20 @@ pub fn relax_shear(
     let mut regular: Vec<(u32, [u32; 4])> = Vec::new();
     for v in frozen..nodes.len() {
         let star = inc.of(v);
-        if star.len() != 4 || star.iter().any(|&ei| corners(&elements[ei as usize]).len() != 4) {
+        if star.len() != 4
+            || star
+                .iter()
+                .any(|&ei| corners(&elements[ei as usize]).len() != 4)
+        {
             continue;
         }
         let mut nb: Vec<u32> = Vec::with_capacity(8);
         for &ei in star {
             let e = &elements[ei as usize];
-            let k = e.iter().position(|&c| c as usize == v).expect("star element holds its node");
+            let k = e
+                .iter()
+                .position(|&c| c as usize == v)
+                .expect("star element holds its node");
             nb.push(e[(k + 1) % 4]);
             nb.push(e[(k + 3) % 4]);
         }
@@ -195,38 +228,54 @@ pub fn relax_shear(
         }
     }
 
+    // A node is judged again only after a neighbour went back (its star changed).
+    let mut open = vec![true; nodes.len()];
+    let mut open_next = vec![false; nodes.len()];
     for _ in 0..CHOICE_ROUNDS {
         let mut changed = false;
-        for &(v, _) in &regular {
+        for &(v, nb) in &regular {
             let v = v as usize;
             let relaxed = nodes[v];
-            if relaxed == old[v] {
+            if relaxed == old[v] || !open[v] {
                 continue;
             }
             let star = inc.of(v);
-            let here = standing(nodes, elements, star, &base, eg);
+            // The criteria only for a position the angles would keep: taking a node back
+            // is always safe (the last check below mends what it leaves).
+            let here = standing(nodes, elements, star);
             nodes[v] = old[v];
-            let before = standing(nodes, elements, star, &base, eg);
+            let before = standing(nodes, elements, star);
             let keep = match (here, before) {
                 (Some(h), Some(b)) => !better(b, h),
                 (Some(_), None) => true,
                 (None, _) => false,
-            };
-            if keep {
+            } && {
                 nodes[v] = relaxed;
-            } else {
+                guarded(nodes, elements, star, &base, eg)
+            };
+            if !keep {
+                nodes[v] = old[v];
                 changed = true;
+                for k in nb {
+                    open_next[k as usize] = true;
+                }
             }
         }
         if !changed {
             break;
         }
+        std::mem::swap(&mut open, &mut open_next);
+        open_next.iter_mut().for_each(|o| *o = false);
     }
 
-    // Whatever is still not convex or worse in a criterion goes back, corner by corner.
+    // Whatever is still not convex or worse in a criterion goes back, corner by corner;
+    // after the first round only elements next to a node taken back are judged again.
+    let mut check: Vec<usize> = (0..elements.len()).collect();
     loop {
         let mut reverted = false;
-        for (ei, e) in elements.iter().enumerate() {
+        let mut again: Vec<usize> = Vec::new();
+        for &ei in &check {
+            let e = &elements[ei];
             let c = corners(e);
             if c.iter().all(|&k| nodes[k as usize] == old[k as usize]) {
                 continue;
@@ -237,12 +286,16 @@ pub fn relax_shear(
             }
             for &k in c {
                 nodes[k as usize] = old[k as usize];
+                again.extend(inc.of(k as usize).iter().map(|&x| x as usize));
             }
             reverted = true;
         }
         if !reverted {
             break;
         }
+        again.sort_unstable();
+        again.dedup();
+        check = again;
     }
     stats.moved = regular
         .iter()
@@ -254,35 +307,7 @@ pub fn relax_shear(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// An n x n grid of unit quads with its boundary nodes first; interior node (i, j) is
-    /// the returned id.
-    fn grid(n: usize) -> (Vec<DVec2>, Vec<Element>, usize, Vec<Vec<u32>>) {
-        let mut id = vec![vec![u32::MAX; n + 1]; n + 1];
-        let mut nodes = Vec::new();
-        for j in 0..=n {
-            for i in 0..=n {
-                if i == 0 || j == 0 || i == n || j == n {
-                    id[j][i] = nodes.len() as u32;
-                    nodes.push(DVec2::new(i as f64, j as f64));
-                }
-            }
-        }
-        let frozen = nodes.len();
-        for j in 1..n {
-            for i in 1..n {
-                id[j][i] = nodes.len() as u32;
-                nodes.push(DVec2::new(i as f64, j as f64));
-            }
-        }
-        let mut el = Vec::new();
-        for j in 0..n {
-            for i in 0..n {
-                el.push([id[j][i], id[j][i + 1], id[j + 1][i + 1], id[j + 1][i]]);
-            }
-        }
-        (nodes, el, frozen, id)
-    }
+    use crate::mesh::test_loops::unit_grid as grid;
 
     fn near_count(nodes: &[DVec2], el: &[Element]) -> usize {
         el.iter()
@@ -300,7 +325,7 @@ mod tests {
         let n = 10;
         let (mut nodes, el, frozen, id) = grid(n);
         for j in 1..n {
-            let k = id[j][5] as usize;
+            let k = id[5][j] as usize;
             nodes[k].x += 0.35 * j as f64 / n as f64;
         }
         let before = near_count(&nodes, &el);
@@ -312,10 +337,10 @@ mod tests {
             assert!(exactly_convex(&nodes, corners(e)));
         }
         // Loop nodes never move.
-        for j in 0..=n {
-            for i in 0..=n {
-                if i == 0 || j == 0 || i == n || j == n {
-                    assert_eq!(nodes[id[j][i] as usize], DVec2::new(i as f64, j as f64));
+        for (x, column) in id.iter().enumerate() {
+            for (y, &k) in column.iter().enumerate() {
+                if (k as usize) < frozen {
+                    assert_eq!(nodes[k as usize], DVec2::new(x as f64, y as f64));
                 }
             }
         }
