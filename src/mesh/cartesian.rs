@@ -446,6 +446,7 @@ pub fn mesh_with_core(
     let mut zone_params = *params;
     zone_params.cartesian_core = false;
     zone_params.pair_patches = false;
+    zone_params.far_pairs = false;
     let mut stats = MeshStats {
         core_quads,
         ..MeshStats::default()

@@ -173,6 +173,10 @@ pub struct MeshParams<'a> {
     /// Give a small convex hole in an open part of the face a ring of points on a
     /// rectangle of the lattice instead of its paved row ([`super::boxring`]).
     pub box_rings: bool,
+    /// Pair the triangles of a face left above the triangle target across longer paths,
+    /// last ([`super::requad::remove_far_triangle_pairs`]). Off for a Cartesian core's
+    /// zones and for patches, whose callers choose between meshings by their triangles.
+    pub far_pairs: bool,
 }
 
 impl<'a> MeshParams<'a> {
@@ -193,6 +197,7 @@ impl<'a> MeshParams<'a> {
             core_min_share: super::cartesian::MIN_CORE_SHARE,
             pair_patches: false,
             box_rings: true,
+            far_pairs: true,
         }
     }
 

@@ -175,6 +175,7 @@ fn remesh_patch(
     for mut p in tries {
         p.row_variants = false;
         p.cartesian_core = false;
+        p.far_pairs = false;
         p.pair_patches = false;
         let Ok(new) = mesh(&sub, &p) else {
             continue;

@@ -20,6 +20,9 @@
 //!    then triangle pairs a few quads apart re-split into quads ([`super::gate`],
 //!    [`super::requad`]); on a face still above 5 % triangles, once more with the
 //!    valence and condition-number guards off.
+//! 8. after the row variants, on a face still above the triangle target: pairs on longer
+//!    paths, from splits the node search must make convex
+//!    ([`super::requad::remove_far_triangle_pairs`]).
 //!
 //! A map-meshable face (no holes, four logical sides, equal opposite counts) goes to the
 //! transfinite mesher instead ([`super::transfinite`]).
@@ -35,7 +38,9 @@ use super::orthogonal::{orthogonalize, OrthoStats};
 use super::paving::{offset_rows, Rows};
 use super::placement::{lattice_points, SegmentIndex};
 use super::recombine::{recombine, RecombineStats};
-use super::requad::{remove_triangle_pairs_above_target, remove_triangle_pairs_over_limit};
+use super::requad::{
+    remove_far_triangle_pairs, remove_triangle_pairs_above_target, remove_triangle_pairs_over_limit,
+};
 use super::smooth::{open_degenerate, optimize_failing, smooth, SmoothStats};
 use super::transfinite::transfinite_mesh;
 use super::triangulate::triangulate;
@@ -134,11 +139,35 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
     } else {
         first
     };
+    if params.far_pairs && out.stats.core_quads == 0 && variants::above_target(&out.mesh.elements) {
+        out.stats.requadded_pairs += remove_far_pairs(domain, params, &mut out);
+    }
     if params.pair_patches {
         out.stats.requadded_pairs +=
             super::patch::remesh_triangle_pairs(domain, params, &mut out, mesh_domain);
     }
     Ok(out)
+}
+
+/// The last pass over a face still above the triangle target, after the variants
+/// ([`super::requad::remove_far_triangle_pairs`]): the pairs removed.
+fn remove_far_pairs(domain: &Domain, params: &MeshParams, out: &mut MeshOutcome) -> usize {
+    let started = Instant::now();
+    let frozen = domain.loop_point_count();
+    let eg = params.element_size;
+    let m = &mut out.mesh;
+    let pairs = remove_far_triangle_pairs(&mut m.nodes, &mut m.elements, frozen, eg);
+    if pairs > 0 {
+        // A path round a free node re-splits without it.
+        drop_unused_nodes(&mut m.nodes, &mut m.elements, frozen);
+        let loop_sizes: Vec<usize> = domain.loops().map(|l| l.len()).collect();
+        let short = short_loop_segments(&m.nodes, &loop_sizes, eg);
+        out.stats.min_length = min_length_failures(&m.nodes, &m.elements, &short, frozen, eg);
+    }
+    let spent = started.elapsed().as_secs_f64();
+    out.times.smoothing_s += spent;
+    out.times.total_s += spent;
+    pairs
 }
 
 /// One meshing of `domain` with `params` as given, both validated

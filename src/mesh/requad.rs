@@ -18,7 +18,9 @@
 //! condition number does not fall ([`Guard`]). Every new quad is convex by the exact
 //! predicate, and no loop node moves, so the mesh stays valid. Measured over the example
 //! faces (the mesher benchmark): 98 -> 88 triangles, rotor_face287 16 -> 12 of 212, for
-//! 0.4 % more of the mesher's instructions.
+//! 0.4 % more of the mesher's instructions. The mesher's last pass
+//! ([`remove_far_triangle_pairs`]) takes paths of up to [`LATE_PATH_QUADS`] quads and
+//! splits with concave quads for the node search to mend.
 
 use super::limits;
 use super::shape::{exactly_convex, score};
@@ -39,11 +41,23 @@ const MAX_PATH_QUADS: usize = 6;
 /// Longest path (elements, the two triangles included) on which [`resplit`] moves nodes.
 const MAX_SEARCH_SLOTS: usize = 6;
 
+/// [`MAX_PATH_QUADS`] and [`MAX_SEARCH_SLOTS`] of the last pass over a face above the
+/// triangle target ([`remove_far_triangle_pairs`]), which runs on few faces: there the
+/// split may also start from concave quads ([`quadrangulate`]'s `relaxed`) that the node
+/// search must make convex, with no bound on how far behind it starts ([`MAX_BEHIND`]).
+/// Measured over the example faces: caxif_as1_lbracket_face2's two triangles, 9 quads
+/// apart, pair (2 -> 0 of 187 -> 185: the path encloses a free node, which goes); 8 quads
+/// pair nothing, 12 nothing more (nor 18 on abc_0_13_face15, whose two triangles are 14
+/// quads apart round a hole: every split there leaves more irregular or failing elements).
+const LATE_PATH_QUADS: usize = 9;
+const LATE_SEARCH_SLOTS: usize = LATE_PATH_QUADS + 2;
+
 /// Paths tried per triangle, nearest first.
 const MAX_PATHS: usize = 6;
 
 /// How many more failing elements a split's quads may have than the elements they replace
-/// before the node search ([`resplit`]) is tried on it.
+/// before the node search ([`resplit`]) is tried on it (the pass above the target has no
+/// such bound: lbracket_face2's pair starts 8 behind).
 const MAX_BEHIND: isize = 3;
 
 /// Free slots per node in [`Incidence`]: room for the elements a re-split adds round a node
@@ -422,7 +436,7 @@ pub(crate) fn path_back(goal: u32, head: usize, entry: impl Fn(usize) -> (u32, u
     path
 }
 
-/// Shortest element paths from triangle `t` through at most [`MAX_PATH_QUADS`] quads to
+/// Shortest element paths from triangle `t` through at most `max_quads` quads to
 /// another live triangle, nearest first (breadth-first in element edge order, so
 /// deterministic); each is [t, quads..., goal] with at least one quad unless `adjacent`
 /// (adjacent triangles merge into a quad or not at all, which is cleanup's business, save
@@ -434,6 +448,7 @@ fn paths_from(
     inc: &Incidence,
     stamps: &mut Stamps,
     adjacent: bool,
+    max_quads: usize,
 ) -> Vec<Vec<u32>> {
     stamps.next();
     let mut paths = Vec::new();
@@ -459,7 +474,7 @@ fn paths_from(
                         return paths;
                     }
                 }
-            } else if depth < MAX_PATH_QUADS && stamps.mark(y) {
+            } else if depth < max_quads && stamps.mark(y) {
                 seen.push((y, head, depth + 1));
             }
         }
@@ -523,10 +538,11 @@ fn resplit(
 ) -> Option<Resplit> {
     // The node search only on short paths: on paths of 5 and 6 quads it cost 0.5 % of the
     // mesher's instructions over the example faces and won no pair there.
-    if search && slots.len() > MAX_SEARCH_SLOTS {
+    if search && slots.len() > pass.max_search_slots() {
         return None;
     }
-    let quads = quadrangulate(nodes, poly, eg)?;
+    // Concave quads only where the node search follows, which must make them convex.
+    let quads = quadrangulate(nodes, poly, eg, search && pass.relaxed())?;
     // The same quads again: only the node moves, which smoothing has tried already.
     if quads.len() == slots.len()
         && quads.iter().all(|q| {
@@ -620,7 +636,7 @@ fn resplit(
                 .iter()
                 .map(|&x| element_fails(&corner_pts(nodes, &elements[x as usize]), eg).0[ANY])
                 .sum::<usize>() as isize;
-        if behind > MAX_BEHIND {
+        if !pass.relaxed() && behind > MAX_BEHIND {
             return None;
         }
         // The max-min search makes the new quads pass where it can; the orthogonality
@@ -721,16 +737,23 @@ fn apply(
 }
 
 /// Most polygon corners [`quadrangulate`] takes on (its cost grows with the fourth power):
-/// the polygon of [`MAX_PATH_QUADS`] quads and two triangles.
-const MAX_DP_CORNERS: usize = 4 + 2 * MAX_PATH_QUADS;
+/// the polygon of [`LATE_PATH_QUADS`] quads and two triangles.
+const MAX_DP_CORNERS: usize = 4 + 2 * LATE_PATH_QUADS;
+
+/// What a concave quad costs a relaxed split ([`quadrangulate`]), in failing quads: more
+/// than a convex split of [`MAX_DP_CORNERS`] corners can fail, so a concave quad is chosen
+/// only where no split is convex.
+const CONCAVE_COST: usize = MAX_DP_CORNERS;
 
 /// The split of the polygon `poly` (counter-clockwise, an even number of corners) into
 /// quads by its diagonals that fails fewest quads by [`score`] (below 1/3), then has the
 /// best worst score; each quad strictly convex by the exact predicate, so they tile the
-/// polygon. Dynamic programming over the sub-polygons cut off by a diagonal: the quad on
+/// polygon. With `relaxed`, a quad may be concave at the nodes' present places, counted
+/// [`CONCAVE_COST`] failing quads: where no split is convex, one the node search can make
+/// so (the caller checks every quad is convex after the search). Dynamic programming over the sub-polygons cut off by a diagonal: the quad on
 /// diagonal (i, j) is (i, a, b, j) with an odd number of sides between consecutive
 /// corners.
-fn quadrangulate(nodes: &[DVec2], poly: &[u32], eg: f64) -> Option<Vec<Element>> {
+fn quadrangulate(nodes: &[DVec2], poly: &[u32], eg: f64, relaxed: bool) -> Option<Vec<Element>> {
     let n = poly.len();
     if n % 2 != 0 || !(4..=MAX_DP_CORNERS).contains(&n) {
         return None;
@@ -760,11 +783,13 @@ fn quadrangulate(nodes: &[DVec2], poly: &[u32], eg: f64) -> Option<Vec<Element>>
                     };
                     let q = [poly[i], poly[a], poly[b], poly[j]];
                     if let (Some(s1), Some(s2), Some(s3)) = (sub(i, a), sub(a, b), sub(b, j)) {
-                        if exactly_convex(nodes, &q) {
+                        let convex = exactly_convex(nodes, &q);
+                        if convex || relaxed {
                             let p = q.map(|k| nodes[k as usize]);
                             let (f, near) = element_fails(&p, eg);
+                            let concave = if convex { 0 } else { CONCAVE_COST };
                             let cost = (
-                                s1.0 + s2.0 + s3.0 + f[ANY],
+                                s1.0 + s2.0 + s3.0 + f[ANY] + concave,
                                 s1.1 + s2.1 + s3.1 + f[0] + f[1] + f[2],
                                 s1.2 + s2.2 + s3.2 - isize::from(near),
                                 s1.3.max(s2.3).max(s3.3).max(-score(&p, eg)),
@@ -856,6 +881,24 @@ pub fn remove_triangle_pairs_above_target(
     remove_pairs(nodes, elements, frozen, eg, Pass::AboveTarget)
 }
 
+/// [`remove_triangle_pairs_above_target`] on paths of up to [`LATE_PATH_QUADS`] quads, the
+/// split allowed to start from concave quads that the node search must make convex, and
+/// then no bound on how far behind its failures start ([`MAX_BEHIND`]). The mesher runs it
+/// last ([`super::mesh_domain`]), after the row variants: on a first meshing it would
+/// pair triangles the variant that follows removes with fewer failures, and a variant
+/// is kept only with fewer triangles (over the limit it took caxif_pm2_rotor_face121's
+/// first meshing 6 -> 4 triangles, any criterion 43 -> 52 against the variant's; in a
+/// Cartesian core's zone it took sw_sheet_assy_face1628's core mesh 4 -> 2 triangles for
+/// 3 min_length failures the zone variant it kept out had not, tests/core_faces.rs).
+pub fn remove_far_triangle_pairs(
+    nodes: &mut [DVec2],
+    elements: &mut Vec<Element>,
+    frozen: usize,
+    eg: f64,
+) -> usize {
+    remove_pairs(nodes, elements, frozen, eg, Pass::Far)
+}
+
 /// Which guards a pass of [`remove_pairs`] keeps.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Pass {
@@ -869,6 +912,9 @@ enum Pass {
     /// ([`remove_triangle_pairs_above_target`]): the condition number may fall, free nodes
     /// stay as regular.
     AboveTarget,
+    /// The mesher's last look at a face above the target ([`remove_far_triangle_pairs`]):
+    /// as [`Pass::AboveTarget`], on longer paths from concave splits.
+    Far,
 }
 
 impl Pass {
@@ -882,6 +928,27 @@ impl Pass {
 
     fn takes_touching(self) -> bool {
         self == Pass::OverLimit
+    }
+
+    /// Longer paths, concave starting splits and no [`MAX_BEHIND`] bound.
+    fn relaxed(self) -> bool {
+        self == Pass::Far
+    }
+
+    fn max_path_quads(self) -> usize {
+        if self.relaxed() {
+            LATE_PATH_QUADS
+        } else {
+            MAX_PATH_QUADS
+        }
+    }
+
+    fn max_search_slots(self) -> usize {
+        if self.relaxed() {
+            LATE_SEARCH_SLOTS
+        } else {
+            MAX_SEARCH_SLOTS
+        }
     }
 }
 
@@ -938,7 +1005,8 @@ fn remove_pairs_with(
         if dead[t as usize] || !is_triangle(&elements[t as usize]) {
             continue;
         }
-        for path in paths_from(t, elements, dead, inc, &mut stamps, adjacent) {
+        let max_quads = ctx.pass.max_path_quads();
+        for path in paths_from(t, elements, dead, inc, &mut stamps, adjacent, max_quads) {
             let Some(poly) = union_boundary(elements, &path) else {
                 continue;
             };
@@ -1081,7 +1149,7 @@ mod tests {
             p(1.0, 1.05),
             p(0.0, 1.0),
         ];
-        let q = quadrangulate(&nodes, &[0, 1, 2, 3, 4, 5], 1.0).unwrap();
+        let q = quadrangulate(&nodes, &[0, 1, 2, 3, 4, 5], 1.0, false).unwrap();
         let mut q: Vec<Vec<u32>> = q
             .iter()
             .map(|e| {
@@ -1093,7 +1161,33 @@ mod tests {
         q.sort();
         assert_eq!(q, vec![vec![0, 1, 4, 5], vec![1, 2, 3, 4]]);
         // An odd polygon has no split into quads.
-        assert!(quadrangulate(&nodes, &[0, 1, 2, 3, 4], 1.0).is_none());
+        assert!(quadrangulate(&nodes, &[0, 1, 2, 3, 4], 1.0, false).is_none());
+    }
+
+    #[test]
+    fn a_relaxed_split_takes_a_concave_quad_where_no_split_is_convex() {
+        // A hexagon with a reflex corner (3) that every split into two quads keeps as a
+        // reflex quad corner: no convex split, a relaxed one for the node search to mend.
+        let nodes = vec![
+            p(0.0, 0.0),
+            p(3.0, 0.0),
+            p(3.0, 2.0),
+            p(1.5, 0.5),
+            p(0.0, 2.0),
+            p(-0.1, 1.0),
+        ];
+        let poly = [0, 1, 2, 3, 4, 5];
+        assert!(quadrangulate(&nodes, &poly, 1.0, false).is_none());
+        let q = quadrangulate(&nodes, &poly, 1.0, true).unwrap();
+        assert_eq!(q.len(), 2);
+        assert_eq!(
+            q.iter().filter(|e| !exactly_convex(&nodes, &e[..])).count(),
+            1
+        );
+        let mut used: Vec<u32> = q.iter().flatten().copied().collect();
+        used.sort_unstable();
+        used.dedup();
+        assert_eq!(used, poly);
     }
 
     #[test]
