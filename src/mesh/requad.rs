@@ -436,7 +436,7 @@ pub(crate) fn path_back(goal: u32, head: usize, entry: impl Fn(usize) -> (u32, u
     path
 }
 
-/// Shortest element paths from triangle `t` through at most `max_quads` quads to
+/// Shortest element paths from triangle `t` through `min_quads` to `max_quads` quads to
 /// another live triangle, nearest first (breadth-first in element edge order, so
 /// deterministic); each is [t, quads..., goal] with at least one quad unless `adjacent`
 /// (adjacent triangles merge into a quad or not at all, which is cleanup's business, save
@@ -448,7 +448,7 @@ fn paths_from(
     inc: &Incidence,
     stamps: &mut Stamps,
     adjacent: bool,
-    max_quads: usize,
+    (min_quads, max_quads): (usize, usize),
 ) -> Vec<Vec<u32>> {
     stamps.next();
     let mut paths = Vec::new();
@@ -468,7 +468,7 @@ fn paths_from(
             // A goal triangle may be reached again by another way round; a quad is
             // entered once.
             if is_triangle(&elements[y as usize]) {
-                if depth >= 1 || adjacent {
+                if depth >= min_quads.max(1) || adjacent {
                     paths.push(path_back(y, head, |i| (seen[i].0, seen[i].1)));
                     if paths.len() == MAX_PATHS {
                         return paths;
@@ -890,6 +890,10 @@ pub fn remove_triangle_pairs_above_target(
 /// first meshing 6 -> 4 triangles, any criterion 43 -> 52 against the variant's; in a
 /// Cartesian core's zone it took sw_sheet_assy_face1628's core mesh 4 -> 2 triangles for
 /// 3 min_length failures the zone variant it kept out had not, tests/core_faces.rs).
+///
+/// Measured over the example faces: caxif_as1_lbracket_face2 2 -> 0 triangles, nothing else
+/// changes; it runs on 16 meshings and costs 125 M instructions (callgrind on
+/// examples/mesh_faces, release: 2 067 M -> 2 192 M, +6.1 %), a cost still to cut.
 pub fn remove_far_triangle_pairs(
     nodes: &mut [DVec2],
     elements: &mut Vec<Element>,
@@ -935,11 +939,15 @@ impl Pass {
         self == Pass::Far
     }
 
-    fn max_path_quads(self) -> usize {
+    /// Fewest and most quads on a path. The last pass takes only the paths the pass
+    /// above the target did not reach: concave starting splits on those paired nothing
+    /// over the example faces, for 40 M instructions (callgrind on examples/mesh_faces,
+    /// 2 244 M -> 2 204 M).
+    fn path_quads(self) -> (usize, usize) {
         if self.relaxed() {
-            LATE_PATH_QUADS
+            (MAX_PATH_QUADS + 1, LATE_PATH_QUADS)
         } else {
-            MAX_PATH_QUADS
+            (1, MAX_PATH_QUADS)
         }
     }
 
@@ -1005,13 +1013,20 @@ fn remove_pairs_with(
         if dead[t as usize] || !is_triangle(&elements[t as usize]) {
             continue;
         }
-        let max_quads = ctx.pass.max_path_quads();
-        for path in paths_from(t, elements, dead, inc, &mut stamps, adjacent, max_quads) {
+        let quads = ctx.pass.path_quads();
+        for path in paths_from(t, elements, dead, inc, &mut stamps, adjacent, quads) {
             let Some(poly) = union_boundary(elements, &path) else {
                 continue;
             };
-            // The split as it stands first: no node moves, so nothing round it changes.
-            let done = [false, true].into_iter().any(|search| {
+            // The split as it stands first: no node moves, so nothing round it changes. (The
+            // last pass's long paths go straight to the search: as they stood, none split
+            // over the example faces.)
+            let tries: &[bool] = if ctx.pass.relaxed() {
+                &[true]
+            } else {
+                &[false, true]
+            };
+            let done = tries.iter().any(|&search| {
                 let Some(r) = resplit(
                     nodes,
                     elements,
