@@ -145,7 +145,14 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
     } else {
         first
     };
-    if params.far_pairs && out.stats.core_quads == 0 && variants::above_target(&out.mesh.elements) {
+    // Not on faces above 5 %: the far pass won no pair on the example faces there, and on
+    // the smallest it cost most (nx_piattello_face36, 25 elements: 9.1 -> 25.6 M
+    // instructions).
+    if params.far_pairs
+        && out.stats.core_quads == 0
+        && variants::above_target(&out.mesh.elements)
+        && !variants::over_limit(&out.mesh.elements)
+    {
         out.stats.requadded_pairs += remove_far_pairs(domain, params, &mut out);
     }
     if params.pair_patches {
