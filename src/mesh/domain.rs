@@ -176,6 +176,10 @@ pub struct MeshParams<'a> {
     /// After the orthogonality pass, relax the regular part of the mesh as a whole and
     /// square it again, kept where the face gains near-square elements ([`super::shear`]).
     pub shear_relax: bool,
+    /// Pair the triangles of a face left above the triangle target across longer paths,
+    /// last ([`super::requad::remove_far_triangle_pairs`]). Off for a Cartesian core's
+    /// zones and for patches, whose callers choose between meshings by their triangles.
+    pub far_pairs: bool,
 }
 
 impl<'a> MeshParams<'a> {
@@ -197,6 +201,7 @@ impl<'a> MeshParams<'a> {
             pair_patches: false,
             box_rings: true,
             shear_relax: true,
+            far_pairs: true,
         }
     }
 

@@ -18,7 +18,9 @@
 //! condition number does not fall ([`Guard`]). Every new quad is convex by the exact
 //! predicate, and no loop node moves, so the mesh stays valid. Measured over the example
 //! faces (the mesher benchmark): 98 -> 88 triangles, rotor_face287 16 -> 12 of 212, for
-//! 0.4 % more of the mesher's instructions.
+//! 0.4 % more of the mesher's instructions. The mesher's last pass
+//! ([`remove_far_triangle_pairs`]) takes paths of up to [`LATE_PATH_QUADS`] quads and
+//! splits with concave quads for the node search to mend.
 
 use super::limits;
 use super::shape::{exactly_convex, score};
@@ -39,11 +41,23 @@ const MAX_PATH_QUADS: usize = 6;
 /// Longest path (elements, the two triangles included) on which [`resplit`] moves nodes.
 const MAX_SEARCH_SLOTS: usize = 6;
 
+/// [`MAX_PATH_QUADS`] and [`MAX_SEARCH_SLOTS`] of the last pass over a face above the
+/// triangle target ([`remove_far_triangle_pairs`]), which runs on few faces: there the
+/// split may also start from concave quads ([`quadrangulate`]'s `relaxed`) that the node
+/// search must make convex, with no bound on how far behind it starts ([`MAX_BEHIND`]).
+/// Measured over the example faces: caxif_as1_lbracket_face2's two triangles, 9 quads
+/// apart, pair (2 -> 0 of 187 -> 185: the path encloses a free node, which goes); 8 quads
+/// pair nothing, 12 nothing more (nor 18 on abc_0_13_face15, whose two triangles are 14
+/// quads apart round a hole: every split there leaves more irregular or failing elements).
+const LATE_PATH_QUADS: usize = 9;
+const LATE_SEARCH_SLOTS: usize = LATE_PATH_QUADS + 2;
+
 /// Paths tried per triangle, nearest first.
 const MAX_PATHS: usize = 6;
 
 /// How many more failing elements a split's quads may have than the elements they replace
-/// before the node search ([`resplit`]) is tried on it.
+/// before the node search ([`resplit`]) is tried on it (the pass above the target has no
+/// such bound: lbracket_face2's pair starts 8 behind).
 const MAX_BEHIND: isize = 3;
 
 /// Free slots per node in [`Incidence`]: room for the elements a re-split adds round a node
@@ -428,7 +442,7 @@ pub(crate) fn path_back(goal: u32, head: usize, entry: impl Fn(usize) -> (u32, u
     path
 }
 
-/// Shortest element paths from triangle `t` through at most [`MAX_PATH_QUADS`] quads to
+/// Shortest element paths from triangle `t` through `min_quads` to `max_quads` quads to
 /// another live triangle, nearest first (breadth-first in element edge order, so
 /// deterministic); each is [t, quads..., goal] with at least one quad unless `adjacent`
 /// (adjacent triangles merge into a quad or not at all, which is cleanup's business, save
@@ -440,6 +454,7 @@ fn paths_from(
     inc: &Incidence,
     stamps: &mut Stamps,
     adjacent: bool,
+    (min_quads, max_quads): (usize, usize),
 ) -> Vec<Vec<u32>> {
     stamps.next();
     let mut paths = Vec::new();
@@ -459,13 +474,13 @@ fn paths_from(
             // A goal triangle may be reached again by another way round; a quad is
             // entered once.
             if is_triangle(&elements[y as usize]) {
-                if depth >= 1 || adjacent {
+                if depth >= min_quads.max(1) || adjacent {
                     paths.push(path_back(y, head, |i| (seen[i].0, seen[i].1)));
                     if paths.len() == MAX_PATHS {
                         return paths;
                     }
                 }
-            } else if depth < MAX_PATH_QUADS && stamps.mark(y) {
+            } else if depth < max_quads && stamps.mark(y) {
                 seen.push((y, head, depth + 1));
             }
         }
@@ -529,7 +544,9 @@ fn split_to_try(
     pass: Pass,
     memo: &mut Judgements,
 ) -> Option<Vec<Element>> {
-    let quads = quadrangulate(nodes, poly, memo)?;
+    // Concave quads only on the last pass, where the node search follows every split and
+    // must make them convex ([`resplit`] checks).
+    let quads = quadrangulate(nodes, poly, memo, pass.relaxed())?;
     // The same quads again: only the node moves, which smoothing has tried already.
     if quads.len() == slots.len()
         && quads.iter().all(|q| {
@@ -578,14 +595,16 @@ fn resplit(
     quads: &[Element],
     (frozen, eg): (usize, f64),
     search: bool,
+    pass: Pass,
     memo: &mut Judgements,
 ) -> Option<Resplit> {
     // The node search only on short paths: on paths of 5 and 6 quads it cost 0.5 % of the
     // mesher's instructions over the example faces and won no pair there.
-    if search && slots.len() > MAX_SEARCH_SLOTS {
+    if search && slots.len() > pass.max_search_slots() {
         return None;
     }
-    if search {
+    // (The last pass has no such bound: caxif_as1_lbracket_face2's pair starts 8 behind.)
+    if search && !pass.relaxed() {
         // A split whose quads fail far more often than the elements they replace is out of
         // the search's reach (measured over the example faces: no pair it removed started
         // more than 3 failing elements behind); skip the search's cost there. (Decided
@@ -760,7 +779,8 @@ struct Judgement {
 /// The elements the passes over one mesh have judged, by their corner positions' bit
 /// patterns: for a
 /// candidate quad of [`quadrangulate`], whether it is strictly convex by the exact
-/// predicate and, if so, its [`Judgement`]; for an element a split is judged by, its
+/// predicate and, if so (or once the last pass asks for a concave one, [`Quad`]), its
+/// [`Judgement`]; for an element a split is judged by, its
 /// failure mask as the quality report has it ([`ElementJudge`]). All are pure functions
 /// of the corner positions and Eg (fixed for the mesh). The pass after the gate's
 /// ([`remove_triangle_pairs_over_limit`], [`remove_triangle_pairs_above_target`]) meets
@@ -772,10 +792,19 @@ struct Judgement {
 /// judgements it saved.
 pub struct Judgements {
     eg: f64,
-    judged: FastMap<Option<Judgement>>,
+    judged: FastMap<Quad>,
     masks: FastMap<u16>,
     report: ElementJudge,
     groups: [u16; 4],
+}
+
+/// A candidate quad of [`quadrangulate`] as judged: a concave one's [`Judgement`] only
+/// once the last pass, which may take concave quads, has asked for it (the other passes
+/// never pay for it).
+#[derive(Clone, Copy)]
+enum Quad {
+    Convex(Judgement),
+    Concave(Option<Judgement>),
 }
 
 type FastMap<V> = HashMap<[u64; 8], V, foldhash::fast::FixedState>;
@@ -811,27 +840,37 @@ impl Judgements {
         })
     }
 
-    /// The judgement of quad `q` (node ids into `nodes`), `None` if it is not strictly
-    /// convex by the exact predicate.
-    fn judge(&mut self, nodes: &[DVec2], q: &[u32; 4]) -> Option<Judgement> {
+    /// The judgement of quad `q` (node ids into `nodes`) and whether it is strictly convex
+    /// by the exact predicate; `None` for a concave quad unless `relaxed`.
+    fn judge(&mut self, nodes: &[DVec2], q: &[u32; 4], relaxed: bool) -> Option<(Judgement, bool)> {
         let p = q.map(|k| nodes[k as usize]);
         let eg = self.eg;
-        *self.judged.entry(Self::key(&p)).or_insert_with(|| {
-            exactly_convex(nodes, q).then(|| {
-                let (fails, near) = element_fails(&p, eg);
-                Judgement {
-                    fails,
-                    near,
-                    score: score(&p, eg),
-                }
-            })
-        })
+        let of = |p: &[DVec2; 4]| {
+            let (fails, near) = element_fails(p, eg);
+            Judgement {
+                fails,
+                near,
+                score: score(p, eg),
+            }
+        };
+        let quad = self.judged.entry(Self::key(&p)).or_insert_with(|| {
+            if exactly_convex(nodes, q) {
+                Quad::Convex(of(&p))
+            } else {
+                Quad::Concave(None)
+            }
+        });
+        match quad {
+            Quad::Convex(j) => Some((*j, true)),
+            Quad::Concave(_) if !relaxed => None,
+            Quad::Concave(j) => Some((*j.get_or_insert_with(|| of(&p)), false)),
+        }
     }
 
     /// [`element_fails`] of the quad with corners `p`.
     fn fails(&mut self, p: &[DVec2; 4]) -> Fails {
         match self.judged.get(&Self::key(p)) {
-            Some(Some(j)) => j.fails,
+            Some(Quad::Convex(j) | Quad::Concave(Some(j))) => j.fails,
             _ => element_fails(p, self.eg).0,
         }
     }
@@ -864,16 +903,29 @@ impl Judgements {
 }
 
 /// Most polygon corners [`quadrangulate`] takes on (its cost grows with the fourth power):
-/// the polygon of [`MAX_PATH_QUADS`] quads and two triangles.
-const MAX_DP_CORNERS: usize = 4 + 2 * MAX_PATH_QUADS;
+/// the polygon of [`LATE_PATH_QUADS`] quads and two triangles.
+const MAX_DP_CORNERS: usize = 4 + 2 * LATE_PATH_QUADS;
+
+/// What a concave quad costs a relaxed split ([`quadrangulate`]), in failing quads: more
+/// than a convex split of [`MAX_DP_CORNERS`] corners can fail, so a concave quad is chosen
+/// only where no split is convex.
+const CONCAVE_COST: usize = MAX_DP_CORNERS;
 
 /// The split of the polygon `poly` (counter-clockwise, an even number of corners) into
 /// quads by its diagonals that fails fewest quads by [`score`] (below 1/3), then has the
 /// best worst score; each quad strictly convex by the exact predicate, so they tile the
-/// polygon. Dynamic programming over the sub-polygons cut off by a diagonal: the quad on
-/// diagonal (i, j) is (i, a, b, j) with an odd number of sides between consecutive
-/// corners. Each candidate quad is judged through `memo` (at its Eg).
-fn quadrangulate(nodes: &[DVec2], poly: &[u32], memo: &mut Judgements) -> Option<Vec<Element>> {
+/// polygon. With `relaxed`, a quad may be concave at the nodes' present places, counted
+/// [`CONCAVE_COST`] failing quads: where no split is convex, one the node search can make
+/// so (the caller checks every quad is convex after the search). Dynamic programming over
+/// the sub-polygons cut off by a diagonal: the quad on diagonal (i, j) is (i, a, b, j) with
+/// an odd number of sides between consecutive corners. Each candidate quad is judged
+/// through `memo` (at its Eg).
+fn quadrangulate(
+    nodes: &[DVec2],
+    poly: &[u32],
+    memo: &mut Judgements,
+    relaxed: bool,
+) -> Option<Vec<Element>> {
     let n = poly.len();
     if n % 2 != 0 || !(4..=MAX_DP_CORNERS).contains(&n) {
         return None;
@@ -903,10 +955,11 @@ fn quadrangulate(nodes: &[DVec2], poly: &[u32], memo: &mut Judgements) -> Option
                     };
                     let q = [poly[i], poly[a], poly[b], poly[j]];
                     if let (Some(s1), Some(s2), Some(s3)) = (sub(i, a), sub(a, b), sub(b, j)) {
-                        if let Some(j) = memo.judge(nodes, &q) {
+                        if let Some((j, convex)) = memo.judge(nodes, &q, relaxed) {
                             let f = j.fails;
+                            let concave = if convex { 0 } else { CONCAVE_COST };
                             let cost = (
-                                s1.0 + s2.0 + s3.0 + f[ANY],
+                                s1.0 + s2.0 + s3.0 + f[ANY] + concave,
                                 s1.1 + s2.1 + s3.1 + f[0] + f[1] + f[2],
                                 s1.2 + s2.2 + s3.2 - isize::from(j.near),
                                 s1.3.max(s2.3).max(s3.3).max(-j.score),
@@ -1001,6 +1054,31 @@ pub fn remove_triangle_pairs_above_target(
     remove_pairs(nodes, elements, frozen, eg, Pass::AboveTarget, judged)
 }
 
+/// [`remove_triangle_pairs_above_target`] on paths of up to [`LATE_PATH_QUADS`] quads, the
+/// split allowed to start from concave quads that the node search must make convex, and
+/// then no bound on how far behind its failures start ([`MAX_BEHIND`]). The mesher runs it
+/// last ([`super::mesh_domain`]), after the row variants: on a first meshing it would
+/// pair triangles the variant that follows removes with fewer failures, and a variant
+/// is kept only with fewer triangles (over the limit it took caxif_pm2_rotor_face121's
+/// first meshing 6 -> 4 triangles, any criterion 43 -> 52 against the variant's; in a
+/// Cartesian core's zone it took sw_sheet_assy_face1628's core mesh 4 -> 2 triangles for
+/// 3 min_length failures the zone variant it kept out had not, tests/core_faces.rs).
+///
+/// Measured over the example faces: caxif_as1_lbracket_face2 2 -> 0 triangles, nothing else
+/// changes; it runs on 16 meshings and costs 121 M instructions (callgrind on
+/// examples/mesh_faces, quick profile: 2 390 M -> 2 509 M, +5.0 %; about a third judging
+/// candidate quads, a third the node search), a cost still to cut. Its judgements go
+/// through a [`Judgements`] of its own, concave quads included ([`Quad`]).
+pub fn remove_far_triangle_pairs(
+    nodes: &mut [DVec2],
+    elements: &mut Vec<Element>,
+    frozen: usize,
+    eg: f64,
+    judged: &mut Judgements,
+) -> usize {
+    remove_pairs(nodes, elements, frozen, eg, Pass::Far, judged)
+}
+
 /// Which guards a pass of [`remove_pairs`] keeps.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Pass {
@@ -1014,6 +1092,9 @@ enum Pass {
     /// ([`remove_triangle_pairs_above_target`]): the condition number may fall, free nodes
     /// stay as regular.
     AboveTarget,
+    /// The mesher's last look at a face above the target ([`remove_far_triangle_pairs`]):
+    /// as [`Pass::AboveTarget`], on longer paths from concave splits.
+    Far,
 }
 
 impl Pass {
@@ -1027,6 +1108,31 @@ impl Pass {
 
     fn takes_touching(self) -> bool {
         self == Pass::OverLimit
+    }
+
+    /// Longer paths, concave starting splits and no [`MAX_BEHIND`] bound.
+    fn relaxed(self) -> bool {
+        self == Pass::Far
+    }
+
+    /// Fewest and most quads on a path. The last pass takes only the paths the pass
+    /// above the target did not reach: concave starting splits on those paired nothing
+    /// over the example faces, for 40 M instructions (callgrind on examples/mesh_faces,
+    /// release, before the judgements' memo: 2 244 M -> 2 204 M).
+    fn path_quads(self) -> (usize, usize) {
+        if self.relaxed() {
+            (MAX_PATH_QUADS + 1, LATE_PATH_QUADS)
+        } else {
+            (1, MAX_PATH_QUADS)
+        }
+    }
+
+    fn max_search_slots(self) -> usize {
+        if self.relaxed() {
+            LATE_SEARCH_SLOTS
+        } else {
+            MAX_SEARCH_SLOTS
+        }
     }
 }
 
@@ -1093,7 +1199,8 @@ fn remove_pairs_with(
         if dead[t as usize] || !is_triangle(&elements[t as usize]) {
             continue;
         }
-        for path in paths_from(t, elements, dead, inc, &mut stamps, adjacent) {
+        let quads = ctx.pass.path_quads();
+        for path in paths_from(t, elements, dead, inc, &mut stamps, adjacent, quads) {
             let Some(poly) = union_boundary(elements, &path) else {
                 continue;
             };
@@ -1102,8 +1209,16 @@ fn remove_pairs_with(
             ) else {
                 continue;
             };
-            // The split as it stands first: no node moves, so nothing round it changes.
-            let done = [false, true].into_iter().any(|search| {
+            // The split as it stands first: no node moves, so nothing round it changes. (The
+            // last pass's long paths go straight to the search, which must also mend the
+            // concave quads its splits may have: as they stood, none split over the example
+            // faces.)
+            let tries: &[bool] = if ctx.pass.relaxed() {
+                &[true]
+            } else {
+                &[false, true]
+            };
+            let done = tries.iter().any(|&search| {
                 let Some(r) = resplit(
                     nodes,
                     elements,
@@ -1114,6 +1229,7 @@ fn remove_pairs_with(
                     &quads,
                     (frozen, eg),
                     search,
+                    ctx.pass,
                     ctx.memo,
                 ) else {
                     return false;
@@ -1245,7 +1361,13 @@ mod tests {
             p(1.0, 1.05),
             p(0.0, 1.0),
         ];
-        let q = quadrangulate(&nodes, &[0, 1, 2, 3, 4, 5], &mut Judgements::new(1.0)).unwrap();
+        let q = quadrangulate(
+            &nodes,
+            &[0, 1, 2, 3, 4, 5],
+            &mut Judgements::new(1.0),
+            false,
+        )
+        .unwrap();
         let mut q: Vec<Vec<u32>> = q
             .iter()
             .map(|e| {
@@ -1257,7 +1379,39 @@ mod tests {
         q.sort();
         assert_eq!(q, vec![vec![0, 1, 4, 5], vec![1, 2, 3, 4]]);
         // An odd polygon has no split into quads.
-        assert!(quadrangulate(&nodes, &[0, 1, 2, 3, 4], &mut Judgements::new(1.0)).is_none());
+        assert!(
+            quadrangulate(&nodes, &[0, 1, 2, 3, 4], &mut Judgements::new(1.0), false).is_none()
+        );
+    }
+
+    #[test]
+    fn a_relaxed_split_takes_a_concave_quad_where_no_split_is_convex() {
+        // A hexagon with a reflex corner (3) that every split into two quads keeps as a
+        // reflex quad corner: no convex split, a relaxed one for the node search to mend.
+        let nodes = vec![
+            p(0.0, 0.0),
+            p(3.0, 0.0),
+            p(3.0, 2.0),
+            p(1.5, 0.5),
+            p(0.0, 2.0),
+            p(-0.1, 1.0),
+        ];
+        let poly = [0, 1, 2, 3, 4, 5];
+        // One memo for all three: a concave quad judged unrelaxed first, its judgement made
+        // when the relaxed split asks, and still no convex split unrelaxed after that.
+        let mut memo = Judgements::new(1.0);
+        assert!(quadrangulate(&nodes, &poly, &mut memo, false).is_none());
+        let q = quadrangulate(&nodes, &poly, &mut memo, true).unwrap();
+        assert!(quadrangulate(&nodes, &poly, &mut memo, false).is_none());
+        assert_eq!(q.len(), 2);
+        assert_eq!(
+            q.iter().filter(|e| !exactly_convex(&nodes, &e[..])).count(),
+            1
+        );
+        let mut used: Vec<u32> = q.iter().flatten().copied().collect();
+        used.sort_unstable();
+        used.dedup();
+        assert_eq!(used, poly);
     }
 
     #[test]
