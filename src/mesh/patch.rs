@@ -20,7 +20,6 @@
 //! by default for its cost on the small faces it does not help; not measured on the
 //! pipeline's boolean faces).
 
-use super::forced::{min_length_failures, short_loop_segments};
 use super::quad_dominant::MeshOutcome;
 use super::requad::{failures_of, local_mesh, no_worse, path_back, union_boundary};
 use super::{corners, Domain, Element, Mesh, MeshParams, NO_NODE};
@@ -239,7 +238,6 @@ pub fn remesh_triangle_pairs(
 ) -> usize {
     let started = Instant::now();
     let frozen = domain.loop_point_count();
-    let eg = params.element_size;
     let before = out.mesh.triangle_count();
     // The face's condition number, worked out when a patch first needs it.
     let mut cond: Option<f64> = None;
@@ -285,16 +283,7 @@ pub fn remesh_triangle_pairs(
         }
     }
     let removed = (before - out.mesh.triangle_count()) / 2;
-    if removed > 0 {
-        let loop_sizes: Vec<usize> = domain.loops().map(|l| l.len()).collect();
-        let m = &out.mesh;
-        let short = short_loop_segments(&m.nodes, &loop_sizes, eg);
-        out.stats.min_length = min_length_failures(&m.nodes, &m.elements, &short, frozen, eg);
-    }
-    // Part of the mesher's work after smoothing: its time goes with smoothing's.
-    let spent = started.elapsed().as_secs_f64();
-    out.times.smoothing_s += spent;
-    out.times.total_s += spent;
+    out.after_late_pass(domain, removed > 0, started);
     removed
 }
 

@@ -122,6 +122,25 @@ pub struct MeshOutcome {
     pub times: PhaseTimes,
 }
 
+impl MeshOutcome {
+    /// The bookkeeping of a pass run on the finished mesh of `domain` since `started`: the
+    /// min_length figures counted again if the pass `changed` it, and its time added to
+    /// smoothing's (the mesher's work after smoothing goes there).
+    pub(super) fn after_late_pass(&mut self, domain: &Domain, changed: bool, started: Instant) {
+        if changed {
+            let m = &self.mesh;
+            let frozen = domain.loop_point_count();
+            let loop_sizes: Vec<usize> = domain.loops().map(|l| l.len()).collect();
+            let short = short_loop_segments(&m.nodes, &loop_sizes, m.element_size);
+            self.stats.min_length =
+                min_length_failures(&m.nodes, &m.elements, &short, frozen, m.element_size);
+        }
+        let spent = started.elapsed().as_secs_f64();
+        self.times.smoothing_s += spent;
+        self.times.total_s += spent;
+    }
+}
+
 /// Meshes `domain` quad-dominant at size `params.element_size`. Every loop node is a mesh
 /// node, bit for bit, and no other node lies on a loop. A small face left above 5 %
 /// triangles is meshed again with shallower rows, the variant kept only where it has
@@ -176,13 +195,8 @@ fn remove_far_pairs(domain: &Domain, params: &MeshParams, out: &mut MeshOutcome)
     if pairs > 0 {
         // A path round a free node re-splits without it.
         drop_unused_nodes(&mut m.nodes, &mut m.elements, frozen);
-        let loop_sizes: Vec<usize> = domain.loops().map(|l| l.len()).collect();
-        let short = short_loop_segments(&m.nodes, &loop_sizes, eg);
-        out.stats.min_length = min_length_failures(&m.nodes, &m.elements, &short, frozen, eg);
     }
-    let spent = started.elapsed().as_secs_f64();
-    out.times.smoothing_s += spent;
-    out.times.total_s += spent;
+    out.after_late_pass(domain, pairs > 0, started);
     pairs
 }
 

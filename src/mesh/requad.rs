@@ -1065,9 +1065,11 @@ pub fn remove_triangle_pairs_above_target(
 /// 3 min_length failures the zone variant it kept out had not, tests/core_faces.rs).
 ///
 /// Measured over the example faces: caxif_as1_lbracket_face2 2 -> 0 triangles, nothing else
-/// changes; it runs on 16 meshings and costs 121 M instructions (callgrind on
-/// examples/mesh_faces, quick profile: 2 390 M -> 2 509 M, +5.0 %; about a third judging
-/// candidate quads, a third the node search), a cost still to cut. Its judgements go
+/// changes; callgrind on examples/mesh_faces, quick profile: 2 390 M -> 2 484 M
+/// instructions (+3.9 %; about a third judging candidate quads, a third the node search),
+/// a cost still to cut, spent on the faces above the target where it wins nothing. Off
+/// above 5 % triangles ([`super::mesh_domain`]): there it won nothing and cost most
+/// (2 509 M with it on). Its judgements go
 /// through a [`Judgements`] of its own, concave quads included ([`Quad`]).
 pub fn remove_far_triangle_pairs(
     nodes: &mut [DVec2],
