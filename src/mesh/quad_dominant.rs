@@ -23,8 +23,8 @@
 //!    then triangle pairs a few quads apart re-split into quads ([`super::gate`],
 //!    [`super::requad`]); on a face still above 5 % triangles, once more with the
 //!    valence and condition-number guards off.
-//! 8. after the row variants, on a face still above the triangle target: pairs on longer
-//!    paths, from splits the node search must make convex
+//! 8. after the row variants, on a face still above the triangle target but within 5 %:
+//!    pairs on longer paths, from splits the node search must make convex
 //!    ([`super::requad::remove_far_triangle_pairs`]).
 //!
 //! A map-meshable face (no holes, four logical sides, equal opposite counts) goes to the
@@ -42,7 +42,7 @@ use super::paving::{offset_rows, Rows};
 use super::placement::{lattice_points, SegmentIndex};
 use super::recombine::{recombine, RecombineStats};
 use super::requad::{
-    remove_far_triangle_pairs, remove_triangle_pairs_above_target,
+    self, remove_far_triangle_pairs, remove_triangle_pairs_above_target,
     remove_triangle_pairs_over_limit, Judgements,
 };
 use super::smooth::{open_degenerate, optimize_failing, smooth, SmoothStats};
@@ -394,27 +394,18 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
             stats.relocation_steps += relocate_triangles(&nodes, &mut elements, frozen, eg);
         }
         // Still above 5 % triangles (issue 6's hard limit): pairs worth an irregular node or
-        // a lower condition number, never a failing element ([`super::requad`]).
-        if variants::over_limit(&elements) {
-            let pairs = remove_triangle_pairs_over_limit(
-                &mut nodes,
-                &mut elements,
-                frozen,
-                eg,
-                &mut judged,
-            );
-            stats.requadded_pairs += pairs;
+        // a lower condition number, never a failing element ([`super::requad`]). Within the
+        // limit but above Gmsh's share plus 0.5 point: pairs worth a lower condition
+        // number, not an irregular node.
+        let late_pairs = if variants::over_limit(&elements) {
+            Some(remove_triangle_pairs_over_limit as requad::Pairing)
         } else if variants::above_target(&elements) {
-            // Within the limit but above Gmsh's share plus 0.5 point: pairs worth a lower
-            // condition number, not an irregular node.
-            let pairs = remove_triangle_pairs_above_target(
-                &mut nodes,
-                &mut elements,
-                frozen,
-                eg,
-                &mut judged,
-            );
-            stats.requadded_pairs += pairs;
+            Some(remove_triangle_pairs_above_target as requad::Pairing)
+        } else {
+            None
+        };
+        if let Some(pairing) = late_pairs {
+            stats.requadded_pairs += pairing(&mut nodes, &mut elements, frozen, eg, &mut judged);
         }
     }
     drop_unused_nodes(&mut nodes, &mut elements, frozen);

@@ -991,6 +991,10 @@ fn quadrangulate(
     Some(out)
 }
 
+/// The signature the pair passes share: nodes, elements, frozen node count, Eg, the mesh's
+/// judgements; returns the pairs removed.
+pub type Pairing = fn(&mut [DVec2], &mut Vec<Element>, usize, f64, &mut Judgements) -> usize;
+
 /// Removes triangle pairs: for each triangle in element order, the paths to triangles at
 /// most [`MAX_PATH_QUADS`] quads away, nearest first; the first whose polygon takes a
 /// no-worse re-split ([`resplit`]) is re-split. Nodes below `frozen` never move. Returns
