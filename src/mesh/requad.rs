@@ -955,6 +955,20 @@ fn quadrangulate(
                     };
                     let q = [poly[i], poly[a], poly[b], poly[j]];
                     if let (Some(s1), Some(s2), Some(s3)) = (sub(i, a), sub(a, b), sub(b, j)) {
+                        // The sub-polygons' costs bound the quad's from below (every term
+                        // the quad adds is at least 0, or -1 for M_ang, and the worst score
+                        // is a maximum): a quad whose bound cannot beat the cell's best is
+                        // not judged, and its cost, were it judged, could not replace it.
+                        let floor = (
+                            s1.0 + s2.0 + s3.0,
+                            s1.1 + s2.1 + s3.1,
+                            s1.2 + s2.2 + s3.2 - 1,
+                            s1.3.max(s2.3).max(s3.3),
+                        );
+                        if cell.is_some_and(|c| cannot_beat(&floor, &c.0)) {
+                            b += 2;
+                            continue;
+                        }
                         if let Some((j, convex)) = memo.judge(nodes, &q, relaxed) {
                             let f = j.fails;
                             let concave = if convex { 0 } else { CONCAVE_COST };
@@ -989,6 +1003,18 @@ fn quadrangulate(
         stack.extend([(i, a), (a, b), (b, j)]);
     }
     Some(out)
+}
+
+/// Whether no cost at or above `floor` in each term can be below `best` ([`quadrangulate`]'s
+/// lexicographic order): its integer terms already above `best`'s, or equal to them with
+/// the worst-score term not below. A NaN term proves nothing (the cost is then judged).
+fn cannot_beat(
+    floor: &(usize, usize, isize, f64),
+    best: &(usize, usize, isize, f64),
+) -> bool {
+    let head = (floor.0, floor.1, floor.2);
+    let best_head = (best.0, best.1, best.2);
+    head > best_head || (head == best_head && floor.3 >= best.3)
 }
 
 /// The signature the pair passes share: nodes, elements, frozen node count, Eg, the mesh's
