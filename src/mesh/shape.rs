@@ -10,14 +10,27 @@ use glam::DVec2;
 /// the exact predicate: the one convexity test the mesher's topology and search steps
 /// share.
 pub(crate) fn exactly_convex(nodes: &[DVec2], c: &[u32]) -> bool {
-    let m = c.len();
-    (0..m).all(|k| {
-        orient(
-            nodes[c[k] as usize],
-            nodes[c[(k + 1) % m] as usize],
-            nodes[c[(k + 2) % m] as usize],
-        ) > 0
-    })
+    // The corner count a constant inside, so the corner indices need no integer division
+    // (the searches ask this of every move they keep); the same predicates in the same
+    // order as for any other count.
+    match *c {
+        [a, b, x, d] => exactly_convex_n(&[a, b, x, d].map(|k| nodes[k as usize])),
+        [a, b, x] => exactly_convex_n(&[a, b, x].map(|k| nodes[k as usize])),
+        _ => {
+            let m = c.len();
+            (0..m).all(|k| {
+                orient(
+                    nodes[c[k] as usize],
+                    nodes[c[(k + 1) % m] as usize],
+                    nodes[c[(k + 2) % m] as usize],
+                ) > 0
+            })
+        }
+    }
+}
+
+fn exactly_convex_n<const N: usize>(p: &[DVec2; N]) -> bool {
+    (0..N).all(|k| orient(p[k], p[(k + 1) % N], p[(k + 2) % N]) > 0)
 }
 
 /// Interior corner angles in degrees, corner k at `pts[k]`. Meaningful for a
