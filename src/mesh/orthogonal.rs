@@ -24,7 +24,7 @@
 
 use super::limits;
 use super::shape::min_length;
-use super::smooth::{next_sweep, opposite, star_exactly_convex, Incidence, COMPASS};
+use super::smooth::{next_sweep, opposite, star_exactly_convex, Incidence, Local, COMPASS};
 use super::{corner_points, corners, Element};
 use glam::DVec2;
 
@@ -230,26 +230,16 @@ pub(super) fn no_worse(new: &[f64; CRITERIA], old: &[f64; CRITERIA]) -> bool {
         .all(|(&n, &o)| n <= 0.0 || n <= o + 1e-12)
 }
 
-/// What is cached per element: its deviation (None: not convex by a clear margin) and its
-/// criteria.
+/// What is cached per element: its deviation (None: not convex by a clear margin) and,
+/// once a search needs them, its criteria. Both are pure functions of the corners, and a
+/// move replaces the states of its whole star, so a state made when first asked for is
+/// the one made at the start and kept current: the pass makes them only for the stars it
+/// visits, and the criteria only for the stars it searches (after the shear relaxation it
+/// visits a few, and most stars are within [`TOUCH_DEG`]).
 #[derive(Clone, Copy)]
 struct State {
     dev: Option<(f64, f64)>,
-    bad: [f64; CRITERIA],
-}
-
-fn state(nodes: &[DVec2], e: &Element, eg: f64) -> State {
-    let (p, n) = corner_points(nodes, e);
-    let p = &p[..n];
-    let dev = deviation(p);
-    State {
-        dev,
-        bad: if dev.is_some() {
-            badness(p, eg)
-        } else {
-            [f64::INFINITY; CRITERIA]
-        },
-    }
+    bad: Option<[f64; CRITERIA]>,
 }
 
 /// A star's standing: elements off by more than 10 degrees, the worst deviation, the sum
@@ -329,12 +319,15 @@ pub(super) fn orthogonalize_from(
     let inc = Incidence::new(nodes.len(), elements);
     let near = worst_at(NEAR_IDEAL_DEG);
     let touch = worst_at(TOUCH_DEG);
-    let mut cache: Vec<State> = elements.iter().map(|e| state(nodes, e, eg)).collect();
+    let mut cache: Vec<Option<State>> = vec![None; elements.len()];
+    // The cached state of an element that has one.
+    let got = |cache: &[Option<State>], e: u32| cache[e as usize].expect("state made");
     let mut stats = OrthoStats::default();
     let mut next_active = vec![false; nodes.len()];
     let mut fresh: Vec<State> = Vec::new();
     let mut best_fresh: Vec<State> = Vec::new();
     let mut devs_new: Vec<(f64, f64)> = Vec::new();
+    let mut local: Vec<Local> = Vec::new();
     for _ in 0..SWEEPS {
         let mut moved = 0;
         for v in movable.clone() {
@@ -347,20 +340,41 @@ pub(super) fn orthogonalize_from(
             }
             // A star with an element that is not convex by a clear margin is left to the
             // searches that judge by convexity first.
-            if star.iter().any(|&e| cache[e as usize].dev.is_none()) {
+            for &e in star {
+                cache[e as usize].get_or_insert_with(|| {
+                    let (p, n) = corner_points(nodes, &elements[e as usize]);
+                    State {
+                        dev: deviation(&p[..n]),
+                        bad: None,
+                    }
+                });
+            }
+            if star.iter().any(|&e| got(&cache, e).dev.is_none()) {
                 continue;
             }
-            let mut best = standing(star.iter().filter_map(|&e| cache[e as usize].dev));
+            let mut best = standing(star.iter().filter_map(|&e| got(&cache, e).dev));
             if best.worst <= touch {
                 continue;
             }
+            for &e in star {
+                if let Some(s) = &mut cache[e as usize] {
+                    s.bad.get_or_insert_with(|| {
+                        let (p, n) = corner_points(nodes, &elements[e as usize]);
+                        badness(&p[..n], eg)
+                    });
+                }
+            }
             let old = nodes[v];
+            // Only `v` moves while it is searched: its star's other corners are gathered
+            // once, not once per candidate (the same points, so the same measures).
+            local.clear();
+            local.extend(star.iter().map(|&e| Local::new(nodes, elements, e, v)));
             // The element furthest off now is judged first: a candidate that makes it worse
             // is out, and most do. Its deviation is the same wherever it is computed, so
             // the outcome is that of the plain star order.
             let worst_at_start = (0..star.len())
                 .max_by(|&a, &b| {
-                    let dev = |i: usize| cache[star[i] as usize].dev.map_or(0.0, |d| d.0);
+                    let dev = |i: usize| got(&cache, star[i]).dev.map_or(0.0, |d| d.0);
                     dev(a).total_cmp(&dev(b)).then(b.cmp(&a))
                 })
                 .unwrap_or(0);
@@ -383,16 +397,16 @@ pub(super) fn orthogonalize_from(
                         bound
                     }
                 };
-                let (q, n) = corner_points(nodes, &elements[star[first] as usize]);
+                let (q, n) = local[first].with(p);
                 let Some(d_first) = deviation_within(&q[..n], limit(0)) else {
                     return false;
                 };
                 let mut misses = (d_first.0 > near) as usize;
-                for (i, &e) in star.iter().enumerate() {
+                for (i, l) in local.iter().enumerate() {
                     let d = if i == first {
                         d_first
                     } else {
-                        let (q, n) = corner_points(nodes, &elements[e as usize]);
+                        let (q, n) = l.with(p);
                         match deviation_within(&q[..n], limit(misses)) {
                             Some(d) => d,
                             None => return false,
@@ -408,13 +422,17 @@ pub(super) fn orthogonalize_from(
                     return false;
                 }
                 fresh.clear();
-                for (&e, &d) in star.iter().zip(devs_new.iter()) {
-                    let (q, n) = corner_points(nodes, &elements[e as usize]);
+                for ((&e, &d), l) in star.iter().zip(devs_new.iter()).zip(&local) {
+                    let (q, n) = l.with(p);
                     let bad = badness(&q[..n], eg);
-                    if !no_worse(&bad, &cache[e as usize].bad) {
+                    let was = got(&cache, e).bad.expect("criteria made");
+                    if !no_worse(&bad, &was) {
                         return false;
                     }
-                    fresh.push(State { dev: Some(d), bad });
+                    fresh.push(State {
+                        dev: Some(d),
+                        bad: Some(bad),
+                    });
                 }
                 if !star_exactly_convex(nodes, elements, star) {
                     return false;
@@ -468,7 +486,7 @@ pub(super) fn orthogonalize_from(
             nodes[v] = at;
             if at != old {
                 for (&e, s) in star.iter().zip(&best_fresh) {
-                    cache[e as usize] = *s;
+                    cache[e as usize] = Some(*s);
                 }
                 moved += 1;
                 for &e in star {

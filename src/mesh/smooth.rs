@@ -98,7 +98,7 @@ pub fn on_short_fixed_side(
 /// search moves one node only, so its star's other corners are gathered once per search
 /// rather than once per candidate.
 #[derive(Clone, Copy)]
-struct Local {
+pub(super) struct Local {
     p: [DVec2; 4],
     n: usize,
     /// Which corner is the searched node.
@@ -106,7 +106,7 @@ struct Local {
 }
 
 impl Local {
-    fn new(nodes: &[DVec2], elements: &[Element], ei: u32, v: usize) -> Local {
+    pub(super) fn new(nodes: &[DVec2], elements: &[Element], ei: u32, v: usize) -> Local {
         let (p, n) = corner_points(nodes, &elements[ei as usize]);
         let c = corners(&elements[ei as usize]);
         let at = c
@@ -118,7 +118,7 @@ impl Local {
 
     /// The corner points with the searched node at `x`: the same points
     /// [`corner_points`] gives once the node is there.
-    fn with(&self, x: DVec2) -> ([DVec2; 4], usize) {
+    pub(super) fn with(&self, x: DVec2) -> ([DVec2; 4], usize) {
         let mut p = self.p;
         p[self.at] = x;
         (p, self.n)
