@@ -213,6 +213,8 @@ struct Topology<'a> {
     /// Rounds of the max-min compass per relaxation: [`RAISE_ROUNDS`], or
     /// [`RETRY_ROUNDS`] while a refused look-ahead sequence is tried again.
     raise_rounds: usize,
+    /// What the last [`Topology::relax_within`] did in its last round.
+    progress: Progress,
     /// Whether the look-ahead running may carry a sequence one irregular node behind
     /// ([`LookAhead::deficit`]).
     deficit: bool,
@@ -325,6 +327,12 @@ impl Topology<'_> {
     /// can go on from there ([`Topology::relax_wide`]): all but one whose limit depends on
     /// the refused element's shape alone (convexity, the angle limits) with no corner in
     /// `finish`. `done` moves of `vs` (and the sweeps, if any) are made already.
+    ///
+    /// With `resume`, the sweeps and the first `resume.raised` searches of the first round
+    /// are made already (`resume.moved`: whether one of them moved): a second try from the
+    /// same start is, up to there, the one-round try it follows ([`Topology::attempt`]).
+    /// [`Topology::progress`] is left with how far this call's last round got.
+    #[allow(clippy::too_many_arguments)]
     fn relax_within(
         &mut self,
         vs: &[u32],
@@ -333,13 +341,20 @@ impl Topology<'_> {
         limits: &Limits,
         done: usize,
         finish: Option<&[u32]>,
+        resume: Option<Progress>,
     ) -> Result<(), Refusal> {
-        if done == 0 {
+        if done == 0 && resume.is_none() {
             self.laplacian(&vs[..lap]);
         }
-        for _ in 1..self.raise_rounds {
+        debug_assert!(resume.is_none() || (done == 0 && self.raise_rounds > 1));
+        for round in 1..self.raise_rounds {
+            let (from, moved_before) = match resume {
+                Some(p) if round == 1 => (p.raised, p.moved),
+                _ => (0, false),
+            };
             // A round that moves no node leaves the next the same start.
-            if !self.raise(vs) {
+            let moved = self.raise(&vs[from..]);
+            if !(moved || moved_before) {
                 break;
             }
         }
@@ -357,12 +372,17 @@ impl Topology<'_> {
             .collect();
         let floor = Level::new(limits.floor);
         let (mut fails, mut by) = (0, [0; 3]);
+        self.progress = Progress {
+            raised: done,
+            moved: false,
+        };
         for step in done..=vs.len() {
             if step > done {
                 let v = vs[step - 1] as usize;
                 if v >= self.frozen {
-                    self.raise_worst(v);
+                    self.progress.moved |= self.raise_worst(v);
                 }
+                self.progress.raised = step;
             }
             for &(at, ei) in &last {
                 if at != step {
@@ -400,7 +420,8 @@ impl Topology<'_> {
                             .iter()
                             .any(|k| ring.contains(k));
                     if lifts {
-                        self.raise(&vs[step..]);
+                        self.progress.moved |= self.raise(&vs[step..]);
+                        self.progress.raised = vs.len();
                     }
                     lifts
                 });
@@ -587,6 +608,14 @@ struct Refusal {
     finished: bool,
 }
 
+/// How far the last round of a [`Topology::relax_within`] got: the first `raised` of its
+/// nodes searched in order, and whether one of them moved.
+#[derive(Clone, Copy, Debug, Default)]
+struct Progress {
+    raised: usize,
+    moved: bool,
+}
+
 /// The state an operation may have to restore.
 struct Undo {
     positions: Vec<(u32, DVec2)>,
@@ -691,7 +720,7 @@ impl Topology<'_> {
         let limits = Limits::before(&before, self.eg, &self.keep_level, strict);
         let ring = self.ring(&live);
         let start: SmallVec<[DVec2; 16]> = live.iter().map(|&v| self.nodes[v as usize]).collect();
-        let mut wide = self.relax_checked(
+        let (mut wide, first) = self.relax_checked(
             &live,
             &ring,
             &region,
@@ -699,16 +728,28 @@ impl Topology<'_> {
             &before,
             strict,
             keep_condition,
+            None,
         );
         if wide.is_none() && strict {
             // A look-ahead sequence the one-round relaxation refused: again from the same
             // start with more rounds of the max-min search, held to the condition counts
-            // (RETRY_ROUNDS).
-            for (&v, &p) in live.iter().zip(&start) {
-                self.nodes[v as usize] = p;
-            }
+            // (RETRY_ROUNDS). Its sweeps and first round begin as the one-round try did,
+            // from the same positions (the ring is back in place, nothing else moved):
+            // that try's sweeps and searches, in the same order, are where it left the
+            // live nodes, so the retry goes on from there rather than making them again
+            // (the same positions bit for bit; measured over the example faces, a fifth
+            // of the look-ahead's relaxation).
             self.raise_rounds = RETRY_ROUNDS;
-            wide = self.relax_checked(&live, &ring, &region, &limits, &before, strict, true);
+            (wide, _) = self.relax_checked(
+                &live,
+                &ring,
+                &region,
+                &limits,
+                &before,
+                strict,
+                true,
+                Some(first),
+            );
             self.raise_rounds = RAISE_ROUNDS;
         }
         if wide.is_none()
@@ -750,7 +791,8 @@ impl Topology<'_> {
     /// [`Topology::attempt`]'s relaxation and checks: the live nodes, then, if refused,
     /// the ring too ([`Topology::relax_wide`]). Some(whether the ring moved) if kept; None
     /// if refused, with the ring back in place and the live nodes where the search left
-    /// them.
+    /// them. With the [`Progress`] of the live nodes' relaxation (`resume` as in
+    /// [`Topology::relax_within`]).
     #[allow(clippy::too_many_arguments)]
     fn relax_checked(
         &mut self,
@@ -761,15 +803,19 @@ impl Topology<'_> {
         before: &[PointBuf],
         strict: bool,
         keep_condition: bool,
-    ) -> Option<bool> {
+        resume: Option<Progress>,
+    ) -> (Option<bool>, Progress) {
         let finish = (!ring.is_empty()).then_some(ring);
-        match self.relax_within(live, live.len(), region, limits, 0, finish) {
+        let relaxed = self.relax_within(live, live.len(), region, limits, 0, finish, resume);
+        let progress = self.progress;
+        let kept = match relaxed {
             Err(refused) => (refused.finished
                 && self.relax_wide(live, ring, before, limits, strict))
             .then_some(true),
             Ok(()) if keep_condition && !self.keeps_condition(before, region) => None,
             Ok(()) => Some(false),
-        }
+        };
+        (kept, progress)
     }
 
     /// Whether the elements `region` leave no fewer counting toward eq. 18's M_ang and M_s
@@ -925,7 +971,7 @@ impl Topology<'_> {
             (live.len(), live.len())
         };
         if self
-            .relax_within(&vs, lap, &region, &limits, done, None)
+            .relax_within(&vs, lap, &region, &limits, done, None, None)
             .is_ok()
             && self.keeps_condition(&all, &region)
         {
@@ -1588,6 +1634,7 @@ pub fn regularize(
         keep_level: Level::new(KEEP_SCORE),
         zero_level: Level::new(0.0),
         raise_rounds: RAISE_ROUNDS,
+        progress: Progress::default(),
         deficit: false,
     };
     t.valence_now = (0..t.nodes.len()).map(|v| t.valence(v) as u32).collect();
