@@ -20,7 +20,7 @@
 
 use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR};
 use super::orthogonal::fails_any;
-use super::shape::{angle_score, is_convex, max_edge, min_length, AngleLimits};
+use super::shape::{angle_score, area, is_convex, max_edge, min_length, AngleLimits};
 use super::smooth::{on_short_fixed_side, star_exactly_convex, Incidence};
 use super::{corner_points, corners, Element};
 use glam::DVec2;
@@ -288,6 +288,93 @@ impl Probe {
     }
 }
 
+/// How far element `e`'s eq. 17 length ([`min_length`]) can grow when the nodes `moving`
+/// (corners of it) are displaced together by any vector of a given length: its area is
+/// linear in the displacement, `2 dA = G x d` (G from the corners next to the moving ones),
+/// and each diagonal (quad) or side (triangle) with one end moving shortens by at most
+/// the displacement, those with both or no ends moving not at all. Most lift attempts are
+/// on elements that no step up to the first few can make pass (a short loop segment),
+/// and every position tried at such a step is refused on [`element_passes`] alone.
+struct Reach {
+    /// The area, `|G|`, the longest unchanged and the longest shortening length.
+    area: f64,
+    grad: f64,
+    fixed: f64,
+    shrinking: f64,
+    triangle: bool,
+    /// The largest coordinate magnitude and the largest corner distance, for the rounding
+    /// allowance.
+    coord: f64,
+    extent: f64,
+}
+
+impl Reach {
+    fn new(nodes: &[DVec2], e: &Element, moving: &[usize]) -> Reach {
+        let c = corners(e);
+        let n = c.len();
+        let (p, _) = corner_points(nodes, e);
+        let moves = |k: usize| moving.contains(&(c[k % n] as usize));
+        // Relative to the first corner: G does not depend on the origin.
+        let mut g = DVec2::ZERO;
+        for i in 0..n {
+            let (a, b) = (p[i] - p[0], p[(i + 1) % n] - p[0]);
+            if moves(i + 1) {
+                g += a;
+            }
+            if moves(i) {
+                g -= b;
+            }
+        }
+        let pairs: &[(usize, usize)] = if n == 4 {
+            &[(0, 2), (1, 3)]
+        } else {
+            &[(0, 1), (1, 2), (2, 0)]
+        };
+        let (mut fixed, mut shrinking) = (0.0f64, 0.0f64);
+        for &(i, j) in pairs {
+            let len = p[i].distance(p[j]);
+            if moves(i) == moves(j) {
+                fixed = fixed.max(len);
+            } else {
+                shrinking = shrinking.max(len);
+            }
+        }
+        let mut extent = 0.0f64;
+        let mut coord = 0.0f64;
+        for i in 0..n {
+            coord = coord.max(p[i].x.abs()).max(p[i].y.abs());
+            for j in 0..n {
+                extent = extent.max(p[i].distance(p[j]));
+            }
+        }
+        Reach {
+            area: area(&p[..n]),
+            grad: g.length(),
+            fixed,
+            shrinking,
+            triangle: n == 3,
+            coord,
+            extent,
+        }
+    }
+
+    /// Whether every displacement of length `s` leaves the element's [`min_length`], as
+    /// computed at the displaced corners, below [`MIN_LENGTH_FACTOR`] `eg`: the bound in
+    /// exact arithmetic, less an allowance far above the rounding of the displaced
+    /// corners (relative to the coordinates' magnitude) and of the length itself.
+    fn surely_short(&self, s: f64, eg: f64) -> bool {
+        let s = s * (1.0 + 1e-12);
+        let c = self.fixed.max(self.shrinking - s);
+        if !(c > 0.0) {
+            return false;
+        }
+        let k = if self.triangle { 2.0 } else { 1.0 };
+        let bound = k * (self.area + 0.5 * self.grad * s) / c;
+        let allowance = 1e-12 * (self.coord + s) * (self.extent + s + eg) / c + 1e-12 * eg;
+        bound + allowance < MIN_LENGTH_FACTOR * eg
+    }
+}
+
 /// The best common displacement of the nodes `moving` (one, or both ends of a side) for
 /// element `e` (module doc), applied; false and the nodes unmoved when there is none.
 /// `star` holds every element of any moving node.
@@ -309,7 +396,13 @@ fn lift_nodes(
     // (worst angle score, displacement): the first of equal scores wins, smallest step
     // first.
     let mut best: Option<(f64, DVec2)> = None;
+    let reach = Reach::new(nodes, e, moving);
     for &step in &STEPS {
+        // A step at which no direction can make the element pass tries none: each would
+        // be refused by the first test below.
+        if reach.surely_short(step * eg, eg) {
+            continue;
+        }
         for &dir in &probe.compass {
             let d = step * eg * dir;
             for (&v, &o) in moving.iter().zip(&old) {
@@ -341,6 +434,78 @@ fn lift_nodes(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_step_the_reach_rules_out_has_no_passing_position() {
+        // Random quads and triangles near the min_length limit, at scales 1e-3..1e3 and
+        // offsets up to 1e3 Eg: wherever the reach says a step cannot pass, no compass
+        // position of it (or of many other directions) passes, for one moving corner and
+        // for both ends of a side; and the reach rules steps out often enough to matter.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let probe = Probe::new();
+        let (mut ruled_out, mut near_miss) = (0, 0.0f64);
+        for case in 0..4000 {
+            let eg = 10f64.powf(6.0 * rnd() - 3.0);
+            let offset = DVec2::new(rnd() - 0.5, rnd() - 0.5) * 2e3 * eg * rnd().powi(3);
+            let n = if case % 3 == 0 { 3 } else { 4 };
+            let depth = (0.05 + 0.9 * rnd()) * eg;
+            let width = (0.3 + 1.5 * rnd()) * eg;
+            let mut nodes: Vec<DVec2> = if n == 4 {
+                vec![
+                    DVec2::new(0.0, 0.0),
+                    DVec2::new(width, 0.0),
+                    DVec2::new(width * (0.8 + 0.4 * rnd()), depth * (0.5 + rnd())),
+                    DVec2::new(width * (0.4 * rnd() - 0.2), depth * (0.5 + rnd())),
+                ]
+            } else {
+                vec![
+                    DVec2::new(0.0, 0.0),
+                    DVec2::new(width, 0.0),
+                    DVec2::new(width * rnd(), depth),
+                ]
+            };
+            for p in nodes.iter_mut() {
+                *p += offset;
+            }
+            let e: Element = if n == 4 { [0, 1, 2, 3] } else { [0, 1, 2, u32::MAX] };
+            let k = case % n;
+            let single = [k];
+            let side = [k, (k + 1) % n];
+            for moving in [&single[..], &side[..]] {
+                let reach = Reach::new(&nodes, &e, moving);
+                let old: Vec<DVec2> = moving.iter().map(|&v| nodes[v]).collect();
+                for &step in &STEPS {
+                    if !reach.surely_short(step * eg, eg) {
+                        continue;
+                    }
+                    ruled_out += 1;
+                    let dirs = (0..64).map(|j| {
+                        let a = std::f64::consts::TAU * j as f64 / 64.0;
+                        DVec2::new(a.cos(), a.sin())
+                    });
+                    for dir in probe.compass.iter().copied().chain(dirs) {
+                        let mut q = nodes.clone();
+                        for (&v, &o) in moving.iter().zip(&old) {
+                            q[v] = o + step * eg * dir;
+                        }
+                        let (p, m) = corner_points(&q, &e);
+                        let l = min_length(&p[..m]);
+                        assert!(!element_passes(&q, &e, eg), "case {case} step {step}");
+                        near_miss = near_miss.max(l / (MIN_LENGTH_FACTOR * eg));
+                    }
+                }
+            }
+        }
+        assert!(ruled_out > 2000, "{ruled_out}");
+        // The bound is not slack for nothing: some ruled-out steps come close.
+        assert!(near_miss > 0.9, "{near_miss}");
+    }
 
     #[test]
     fn a_quad_over_two_row_segments_is_lifted_to_pass() {

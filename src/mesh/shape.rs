@@ -153,6 +153,8 @@ pub fn area(pts: &[DVec2]) -> f64 {
 
 /// The characteristic length of eq. 17 (d_MEL): L = (1 + a) A / c, with a = 0 and c the
 /// longest diagonal for a quad, a = 1 and c the longest side for a triangle.
+// Inline: the lift's compass asks it of every position it tries (lift::element_passes).
+#[inline]
 pub fn min_length(pts: &[DVec2]) -> f64 {
     let a = area(pts);
     if pts.len() == 4 {
