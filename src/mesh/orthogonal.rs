@@ -402,6 +402,20 @@ pub(super) fn orthogonalize_from(
                     return false;
                 };
                 let mut misses = (d_first.0 > near) as usize;
+                // Once the misses reach the best's, only a smaller sum of squared deviations
+                // is better (`better`), and the sum only grows element by element: a
+                // partial sum already at the bound refuses the candidate. (Summed here in
+                // the order measured, the first element first: the star-order sum of these
+                // non-negative terms and more is within far less than the 1e-12 allowed of
+                // at least this one.)
+                let sq_floor = best.sq - 1e-6 * (1.0 + best.sq);
+                let spent = |misses: usize, partial: f64| {
+                    misses >= best.misses && partial * (1.0 - 1e-12) >= sq_floor
+                };
+                let mut partial = d_first.1;
+                if spent(misses, partial) {
+                    return false;
+                }
                 for (i, l) in local.iter().enumerate() {
                     let d = if i == first {
                         d_first
@@ -414,6 +428,10 @@ pub(super) fn orthogonalize_from(
                     };
                     if i != first {
                         misses += (d.0 > near) as usize;
+                        partial += d.1;
+                        if spent(misses, partial) {
+                            return false;
+                        }
                     }
                     devs_new.push(d);
                 }
