@@ -365,7 +365,8 @@ impl Reach {
     fn surely_short(&self, s: f64, eg: f64) -> bool {
         let s = s * (1.0 + 1e-12);
         let c = self.fixed.max(self.shrinking - s);
-        if !(c > 0.0) {
+        // No bound without a positive length to divide by (NaN included).
+        if c.is_nan() || c <= 0.0 {
             return false;
         }
         let k = if self.triangle { 2.0 } else { 1.0 };
@@ -473,7 +474,11 @@ mod tests {
             for p in nodes.iter_mut() {
                 *p += offset;
             }
-            let e: Element = if n == 4 { [0, 1, 2, 3] } else { [0, 1, 2, u32::MAX] };
+            let e: Element = if n == 4 {
+                [0, 1, 2, 3]
+            } else {
+                [0, 1, 2, u32::MAX]
+            };
             let k = case % n;
             let single = [k];
             let side = [k, (k + 1) % n];

@@ -1008,10 +1008,7 @@ fn quadrangulate(
 /// Whether no cost at or above `floor` in each term can be below `best` ([`quadrangulate`]'s
 /// lexicographic order): its integer terms already above `best`'s, or equal to them with
 /// the worst-score term not below. A NaN term proves nothing (the cost is then judged).
-fn cannot_beat(
-    floor: &(usize, usize, isize, f64),
-    best: &(usize, usize, isize, f64),
-) -> bool {
+fn cannot_beat(floor: &(usize, usize, isize, f64), best: &(usize, usize, isize, f64)) -> bool {
     let head = (floor.0, floor.1, floor.2);
     let best_head = (best.0, best.1, best.2);
     head > best_head || (head == best_head && floor.3 >= best.3)
