@@ -34,8 +34,9 @@ fn below_the_share_the_core_gains_condition_and_loses_elsewhere() {
         // 0.924 (the core's 0.970).
         ("sw_sheet_assy_face1589", 0.04, 0.965, 4, [5, 4, 2, 0]),
         // 0.03 when pinned; 0.01 since the shear relaxation (0.929 -> 0.949; the core's
-        // 0.963).
-        ("sw_sheet_assy_face1628", 0.01, 0.96, 4, [2, 1, 2, 0]),
+        // 0.963); 0.005 since its second relaxation round the failing elements pinned
+        // (0.947 -> 0.954 in the plain mesh, the core's still 0.963).
+        ("sw_sheet_assy_face1628", 0.005, 0.96, 4, [2, 1, 2, 0]),
     ] {
         let (plain, f0) = mesh_example(name);
         assert_eq!(

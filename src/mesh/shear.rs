@@ -17,9 +17,24 @@
 //! position only if its star is better there than at its old one (more elements within 10
 //! degrees of ideal, or as many and a smaller sum of squared deviations), and only if no
 //! element of the star is worse than before the pass in any Table I criterion it fails or
-//! M_s (orthogonal's `badness`). A last check takes back, corner by corner, whatever still
-//! leaves an element not strictly convex (exact predicate) or worse in a criterion, until
-//! none does; the mesh before the pass passes that check, so this ends.
+//! M_s (orthogonal's `badness`). An element the result still leaves not strictly convex
+//! (exact predicate) or worse in a criterion has its moved corners pinned at their old
+//! positions, and the relaxation runs once more from the start round the pins, so that the
+//! rest of a band bends round them; whatever the second relaxation still leaves so goes
+//! back, corner by corner, until none does (the mesh before the pass passes that check, so
+//! this ends).
+//!
+//! Why the pins: taking the corners of one failing element back leaves its neighbours'
+//! corners relaxed against old ones, which makes them fail in turn, and the take-back ran
+//! along a whole band. On sw_sheet_assy_face1628 the band along the left loop (rows out of
+//! step with the loop's nodes by about 0.6 Eg) was undone that way from a dozen elements
+//! near the hole that the relaxation took below min_length; pinned, the band stays spread.
+//! Measured over the example faces (mesh_faces, irregular_faces, pipeline_faces against
+//! the pass without pins): condition number face1628 0.947 -> 0.954, face1589 0.921 ->
+//! 0.925, exhaust_face5 0.784 -> 0.788 (through the pipeline face1628 and face1589 the
+//! same gains, exhaust_face5 0.778 unchanged), no triangle, failure or irregular count
+//! changed on any face (e_panel and caxif_as1_plate_face1 meshes differ with the same
+//! figures); +2.1 % mesher instructions (quick profile, 2 485 -> 2 538 M over the faces).
 //!
 //! [`relax_shear_and_square`] runs it after the orthogonality pass, squares the result
 //! again and keeps it only where the face gains. Measured over the example faces with the
@@ -35,8 +50,12 @@
 //! end, that pass having less to mend; nx_piattello_face36 0.304 -> 0.231), after it
 //! without squaring again (lower on 9 faces), squaring again without the face-level check
 //! (nx_piattello_face11 7 -> 9 triangles, lower on it and on sw_sheet_assy_face37).
-//! What is left: a band along a loop whose node spacing is out of step with the lattice's
-//! rows (face1628's left side) keeps its slant, the loop's nodes being fixed.
+//! Tried with the pins: the keep rule taking a tie in near-square count for the relaxed
+//! position (face1628 0.955, face1589 0.930, but a_flange 0.926 -> 0.919); pinning the
+//! nodes the choice takes back too (lower on face1589 0.925 -> 0.909, e_panel one failure
+//! more); the whole pass twice (face1628 0.962, higher on 9 faces, none lower, but +11 %
+//! instructions), twice without the second squaring (face1628 0.961 and nothing else,
+//! for a second relaxation's cost).
 
 use super::orthogonal::{badness, deviation, no_worse, worst_at, CRITERIA};
 use super::shape::exactly_convex;
@@ -48,6 +67,13 @@ use glam::DVec2;
 /// of the example faces as far as a hundred plain ones (M_ang within 0.001).
 const SWEEPS: usize = 15;
 const OMEGA: f64 = 1.7;
+
+/// Relaxations: after one, the moved corners of every element it leaves not convex or
+/// worse in a criterion are pinned at their old positions and the relaxation runs again
+/// round them; after the last, such elements go back corner by corner. Two: over the
+/// example faces a third relaxation never found an element to pin (every mesh the same
+/// with two, three, four or eight).
+const RELAX_ROUNDS: usize = 2;
 
 /// Rounds of the node-by-node choice between relaxed and old position: a node taken back
 /// changes its neighbours' stars, which a further round judges again.
@@ -220,20 +246,62 @@ pub fn relax_shear(
         })
         .collect();
 
+    // Nodes held at their old positions in the next relaxation.
+    let mut pinned = vec![false; nodes.len()];
+    for round in 0..RELAX_ROUNDS {
+        nodes.copy_from_slice(&old);
+        sweep(nodes, &regular, &pinned);
+        choose(nodes, elements, &inc, &regular, &old, &base, eg);
+        let failing = failing_corners(nodes, elements, &old, &base, eg);
+        if failing.is_empty() {
+            break;
+        }
+        if round + 1 == RELAX_ROUNDS {
+            take_back(nodes, elements, &inc, &old, &base, eg);
+            break;
+        }
+        for k in failing {
+            pinned[k] = true;
+        }
+    }
+    stats.moved = regular
+        .iter()
+        .filter(|&&(v, _)| nodes[v as usize] != old[v as usize])
+        .count();
+    stats
+}
+
+/// SOR sweeps over the regular nodes not pinned, from where they are.
+fn sweep(nodes: &mut [DVec2], regular: &[(u32, [u32; 4])], pinned: &[bool]) {
     for _ in 0..SWEEPS {
-        for &(v, nb) in &regular {
+        for &(v, nb) in regular {
+            if pinned[v as usize] {
+                continue;
+            }
             let mean = nb.iter().map(|&k| nodes[k as usize]).sum::<DVec2>() * 0.25;
             let p = nodes[v as usize];
             nodes[v as usize] = p + OMEGA * (mean - p);
         }
     }
+}
 
-    // A node is judged again only after a neighbour went back (its star changed).
+/// The node-by-node choice between relaxed and `old` position (the module doc's keep
+/// rule), in rounds: a node is judged again only after a neighbour went back (its star
+/// changed).
+fn choose(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    inc: &Incidence,
+    regular: &[(u32, [u32; 4])],
+    old: &[DVec2],
+    base: &[[f64; CRITERIA]],
+    eg: f64,
+) {
     let mut open = vec![true; nodes.len()];
     let mut open_next = vec![false; nodes.len()];
     for _ in 0..CHOICE_ROUNDS {
         let mut changed = false;
-        for &(v, nb) in &regular {
+        for &(v, nb) in regular {
             let v = v as usize;
             let relaxed = nodes[v];
             if relaxed == old[v] || !open[v] {
@@ -241,7 +309,7 @@ pub fn relax_shear(
             }
             let star = inc.of(v);
             // The criteria only for a position the angles would keep: taking a node back
-            // is always safe (the last check below mends what it leaves).
+            // is always safe (the caller's last check mends what it leaves).
             let here = standing(nodes, elements, star);
             nodes[v] = old[v];
             let before = standing(nodes, elements, star);
@@ -251,7 +319,7 @@ pub fn relax_shear(
                 (None, _) => false,
             } && {
                 nodes[v] = relaxed;
-                guarded(nodes, elements, star, &base, eg)
+                guarded(nodes, elements, star, base, eg)
             };
             if !keep {
                 nodes[v] = old[v];
@@ -267,21 +335,69 @@ pub fn relax_shear(
         std::mem::swap(&mut open, &mut open_next);
         open_next.iter_mut().for_each(|o| *o = false);
     }
+}
 
-    // Whatever is still not convex or worse in a criterion goes back, corner by corner;
-    // after the first round only elements next to a node taken back are judged again.
+/// Whether element `ei`, which has a moved corner, is strictly convex (exact predicate) and
+/// no worse than `base` in a criterion it fails.
+fn acceptable(
+    nodes: &[DVec2],
+    elements: &[Element],
+    ei: usize,
+    base: &[[f64; CRITERIA]],
+    eg: f64,
+) -> bool {
+    let c = corners(&elements[ei]);
+    let (buf, n) = corner_points(nodes, &elements[ei]);
+    exactly_convex(nodes, c) && no_worse(&badness(&buf[..n], eg), &base[ei])
+}
+
+/// The moved corners of the elements not [`acceptable`], each once, in node order.
+fn failing_corners(
+    nodes: &[DVec2],
+    elements: &[Element],
+    old: &[DVec2],
+    base: &[[f64; CRITERIA]],
+    eg: f64,
+) -> Vec<usize> {
+    let mut out = Vec::new();
+    for (ei, e) in elements.iter().enumerate() {
+        let c = corners(e);
+        if c.iter().all(|&k| nodes[k as usize] == old[k as usize])
+            || acceptable(nodes, elements, ei, base, eg)
+        {
+            continue;
+        }
+        out.extend(
+            c.iter()
+                .map(|&k| k as usize)
+                .filter(|&k| nodes[k] != old[k]),
+        );
+    }
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+/// Every element not [`acceptable`] goes back, corner by corner, until none is; after the
+/// first sweep only elements next to a node taken back are judged again. The mesh at `old`
+/// passes, so this ends.
+fn take_back(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    inc: &Incidence,
+    old: &[DVec2],
+    base: &[[f64; CRITERIA]],
+    eg: f64,
+) {
     let mut check: Vec<usize> = (0..elements.len()).collect();
     loop {
         let mut reverted = false;
         let mut again: Vec<usize> = Vec::new();
         for &ei in &check {
-            let e = &elements[ei];
-            let c = corners(e);
-            if c.iter().all(|&k| nodes[k as usize] == old[k as usize]) {
-                continue;
-            }
-            let (buf, n) = corner_points(nodes, e);
-            if exactly_convex(nodes, c) && no_worse(&badness(&buf[..n], eg), &base[ei]) {
+            let c = corners(&elements[ei]);
+            if c.iter().all(|&k| nodes[k as usize] == old[k as usize])
+                || acceptable(nodes, elements, ei, base, eg)
+            {
                 continue;
             }
             for &k in c {
@@ -297,11 +413,6 @@ pub fn relax_shear(
         again.dedup();
         check = again;
     }
-    stats.moved = regular
-        .iter()
-        .filter(|&&(v, _)| nodes[v as usize] != old[v as usize])
-        .count();
-    stats
 }
 
 #[cfg(test)]
@@ -353,5 +464,32 @@ mod tests {
         let st = relax_shear(&mut nodes, &el, frozen, 1.0);
         assert_eq!(st.moved, 0);
         assert_eq!(nodes, start);
+    }
+
+    #[test]
+    fn no_element_is_left_worse_in_a_criterion_it_fails() {
+        // The sheared band of the test above, with Eg such that an element whose mean edge
+        // the relaxation shortens below 0.9 Eg misses M_s: such elements must keep their
+        // old shape (pinned, or taken back by the last check), the others still gain.
+        let n = 10;
+        let (mut nodes, el, frozen, id) = grid(n);
+        for j in 1..n {
+            nodes[id[5][j] as usize].x += 0.35 * j as f64 / n as f64;
+        }
+        // At 1.11 one element of the band's fringe would miss M_s (a node fewer moves than
+        // at 1.0); at 1.2 every element misses it from the start and nothing may move.
+        let eg = 1.11;
+        let old = nodes.clone();
+        let before = near_count(&nodes, &el);
+        let st = relax_shear(&mut nodes, &el, frozen, eg);
+        assert_eq!(st.moved, 34);
+        assert!(near_count(&nodes, &el) > before);
+        for e in &el {
+            assert!(exactly_convex(&nodes, corners(e)));
+            let (b, k) = corner_points(&nodes, e);
+            let (o, _) = corner_points(&old, e);
+            assert!(no_worse(&badness(&b[..k], eg), &badness(&o[..k], eg)));
+        }
+        assert_eq!(nodes[..frozen], old[..frozen]);
     }
 }
