@@ -34,7 +34,8 @@
 //! 0.925, exhaust_face5 0.784 -> 0.788 (through the pipeline face1628 and face1589 the
 //! same gains, exhaust_face5 0.778 unchanged), no triangle, failure or irregular count
 //! changed on any face (e_panel and caxif_as1_plate_face1 meshes differ with the same
-//! figures); +2.1 % mesher instructions (quick profile, 2 485 -> 2 538 M over the faces).
+//! figures); +2.1 % mesher instructions (quick profile, 2 485 -> 2 538 M over the faces;
+//! release 2 381 -> 2 435 M, +2.3 %).
 //!
 //! [`relax_shear_and_square`] runs it after the orthogonality pass, squares the result
 //! again and keeps it only where the face gains. Measured over the example faces with the
@@ -51,7 +52,8 @@
 //! without squaring again (lower on 9 faces), squaring again without the face-level check
 //! (nx_piattello_face11 7 -> 9 triangles, lower on it and on sw_sheet_assy_face37).
 //! Tried with the pins: the keep rule taking a tie in near-square count for the relaxed
-//! position (face1628 0.955, face1589 0.930, but a_flange 0.926 -> 0.919); pinning the
+//! position (face1628 0.955, face1589 0.930, but a_flange 0.926 -> 0.919), or only when
+//! both stars are all within it (a_flange 0.922, exhaust_face5 0.787); pinning the
 //! nodes the choice takes back too (lower on face1589 0.925 -> 0.909, e_panel one failure
 //! more); the whole pass twice (face1628 0.962, higher on 9 faces, none lower, but +11 %
 //! instructions), twice without the second squaring (face1628 0.961 and nothing else,
