@@ -177,8 +177,10 @@ pub struct MeshParams<'a> {
     /// square it again, kept where the face gains near-square elements ([`super::shear`]).
     pub shear_relax: bool,
     /// Pair the triangles of a face left above the triangle target across longer paths,
-    /// last ([`super::requad::remove_far_triangle_pairs`]). Off for a Cartesian core's
-    /// zones and for patches, whose callers choose between meshings by their triangles.
+    /// last ([`super::requad::remove_far_triangle_pairs`]), and those of a meshing left
+    /// above 5 % round a new node ([`super::requad::remove_pairs_round_new_node`]). Off
+    /// for a Cartesian core's zones and for patches, whose callers choose between
+    /// meshings by their triangles.
     pub far_pairs: bool,
 }
 

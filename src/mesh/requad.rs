@@ -20,7 +20,11 @@
 //! faces (the mesher benchmark): 98 -> 88 triangles, rotor_face287 16 -> 12 of 212, for
 //! 0.4 % more of the mesher's instructions. The mesher's last pass
 //! ([`remove_far_triangle_pairs`]) takes paths of up to [`LATE_PATH_QUADS`] quads and
-//! splits with concave quads for the node search to mend.
+//! splits with concave quads for the node search to mend. On a face still above 5 %
+//! triangles a pair may also be re-split round one new node ([`steiner`]).
+
+mod steiner;
+pub use steiner::remove_pairs_round_new_node;
 
 use super::limits;
 use super::shape::{exactly_convex, score};
@@ -597,6 +601,7 @@ fn resplit(
     search: bool,
     pass: Pass,
     memo: &mut Judgements,
+    extra: Option<u32>,
 ) -> Option<Resplit> {
     // The node search only on short paths: on paths of 5 and 6 quads it cost 0.5 % of the
     // mesher's instructions over the example faces and won no pair there.
@@ -628,6 +633,7 @@ fn resplit(
         poly.iter()
             .copied()
             .filter(|&v| v as usize >= frozen)
+            .chain(extra)
             .collect()
     } else {
         Vec::new()
@@ -920,7 +926,7 @@ const CONCAVE_COST: usize = MAX_DP_CORNERS;
 /// the sub-polygons cut off by a diagonal: the quad on diagonal (i, j) is (i, a, b, j) with
 /// an odd number of sides between consecutive corners. Each candidate quad is judged
 /// through `memo` (at its Eg).
-fn quadrangulate(
+pub(crate) fn quadrangulate(
     nodes: &[DVec2],
     poly: &[u32],
     memo: &mut Judgements,
@@ -1101,11 +1107,16 @@ enum Pass {
     /// The mesher's last look at a face above the target ([`remove_far_triangle_pairs`]):
     /// as [`Pass::AboveTarget`], on longer paths from concave splits.
     Far,
+    /// A face still above the 5 % limit after the pass over the limit, pairs re-split
+    /// round a new node ([`remove_pairs_round_new_node`]): as [`Pass::OverLimit`], the
+    /// node search on every split with no [`MAX_BEHIND`] bound (the new node's first
+    /// place is only a start).
+    NewNode,
 }
 
 impl Pass {
     fn keeps_regular(self) -> bool {
-        self != Pass::OverLimit
+        self != Pass::OverLimit && self != Pass::NewNode
     }
 
     fn keeps_condition(self) -> bool {
@@ -1116,9 +1127,10 @@ impl Pass {
         self == Pass::OverLimit
     }
 
-    /// Longer paths, concave starting splits and no [`MAX_BEHIND`] bound.
+    /// Concave starting splits, longer searches and no [`MAX_BEHIND`] bound (and on the
+    /// far pass longer paths, [`Pass::path_quads`]).
     fn relaxed(self) -> bool {
-        self == Pass::Far
+        self == Pass::Far || self == Pass::NewNode
     }
 
     /// Fewest and most quads on a path. The last pass takes only the paths the pass
@@ -1126,7 +1138,7 @@ impl Pass {
     /// over the example faces, for 40 M instructions (callgrind on examples/mesh_faces,
     /// release, before the judgements' memo: 2 244 M -> 2 204 M).
     fn path_quads(self) -> (usize, usize) {
-        if self.relaxed() {
+        if self == Pass::Far {
             (MAX_PATH_QUADS + 1, LATE_PATH_QUADS)
         } else {
             (1, MAX_PATH_QUADS)
@@ -1237,6 +1249,7 @@ fn remove_pairs_with(
                     search,
                     ctx.pass,
                     ctx.memo,
+                    None,
                 ) else {
                     return false;
                 };
