@@ -21,8 +21,8 @@
 //! min_length ([1, 0, 0, 2] -> [4, 0, 0, 5] in min_length, max_edge, angle, any on
 //! face287's best tries), one fewer (the star of a free corner taken in, that node gone)
 //! fails max_edge, and the splits by diagonals fail the angles. Cost: callgrind on
-//! examples/mesh_faces, quick profile, 2 485.1 M -> 2 506.8 M instructions (+0.9 %), on
-//! the six meshings that end above the limit.
+//! examples/mesh_faces, quick profile, 2 485.1 M -> 2 506.8 M instructions (+0.9 %;
+//! release 2 380.7 M -> 2 401.9 M), on the six meshings that end above the limit.
 
 use super::{
     apply, compact, incidence, is_triangle, paths_from, quadrangulate, resplit, union_boundary,
