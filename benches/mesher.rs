@@ -3,7 +3,8 @@
 //!
 //!   cargo bench --bench mesher                    our mesher, every face, SVGs
 //!   BXI_GMSH=1 cargo bench --bench mesher         plus Gmsh 4.15 (Blossom, two variants)
-//!                                                 on each face, same columns, side by side
+//!                                                 on each face, same columns, side by side,
+//!                                                 then one `# target` line per issue 6 target
 //!   BXI_SCALING=1 cargo bench --bench mesher      plus growth from 100 to 1 000 000 elements
 //!
 //! All holes are plain frozen inner loops (no boxes yet). Pictures go to
@@ -27,6 +28,75 @@ use std::path::Path;
 use std::process::Command;
 
 const REPEAT: usize = 5;
+
+/// One face against issue 6's per-face targets, from the rows above it.
+struct Standing {
+    face: String,
+    /// The face's loops have an odd total node count: one triangle is forced.
+    odd: bool,
+    ours: Figures,
+    ours_s: f64,
+    /// Blossom-fdq's figures (the better Gmsh variant on every example face).
+    fdq: Figures,
+    /// The faster of the two Blossom variants' times.
+    fastest_s: f64,
+}
+
+impl Standing {
+    fn triangles_met(&self) -> bool {
+        let forced = self.odd && self.ours.triangles <= 1;
+        forced
+            || (self.ours.tria_percent <= 5.0
+                && self.ours.tria_percent <= self.fdq.tria_percent + 0.5)
+    }
+
+    fn irregular_met(&self) -> bool {
+        self.ours.irregular_percent <= 0.5 * self.fdq.irregular_percent
+    }
+
+    fn condition_met(&self) -> bool {
+        self.ours.condition_number >= 0.95
+    }
+
+    fn speed_met(&self) -> bool {
+        self.fastest_s >= 10.0 * self.ours_s
+    }
+}
+
+/// Issue 6's per-face targets as counts, each with the faces on the shorter side named, so
+/// that a run says at a glance where the mesher stands.
+fn print_targets(standings: &[Standing]) {
+    let n = standings.len();
+    let line = |what: &str, met: fn(&Standing) -> bool| {
+        let (hits, misses): (Vec<&Standing>, Vec<&Standing>) =
+            standings.iter().partition(|s| met(s));
+        let (tag, named) = if 2 * hits.len() >= n {
+            ("missed", &misses)
+        } else {
+            ("met", &hits)
+        };
+        let names: Vec<&str> = named.iter().map(|s| s.face.as_str()).collect();
+        println!(
+            "# target {what}: met on {} of {n} ({tag}: {})",
+            hits.len(),
+            if names.is_empty() {
+                "none".to_string()
+            } else {
+                names.join(", ")
+            }
+        );
+    };
+    line(
+        "triangles <= 5 % and <= Gmsh fdq + 0.5 point (or 1 where the loop count is odd)",
+        Standing::triangles_met,
+    );
+    line(
+        "irregular interior nodes <= half of Gmsh fdq's",
+        Standing::irregular_met,
+    );
+    line("condition number >= 0.95", Standing::condition_met);
+    line("10x the faster Blossom variant", Standing::speed_met);
+}
 
 fn header() {
     println!(
@@ -172,6 +242,7 @@ fn main() {
     let mut min_length: Vec<(String, usize, usize, usize)> = Vec::new();
     let mut terms: Vec<String> = Vec::new();
     let mut gmsh_s = 0.0;
+    let mut standings: Vec<Standing> = Vec::new();
     let limit = if full_run() { usize::MAX } else { 3 };
     for path in face_json::example_faces().into_iter().take(limit) {
         let face = face_json::read_face(&path).expect("bad face file");
@@ -213,6 +284,8 @@ fn main() {
         total.fail_angle += f.fail_angle;
         total.fail_any += f.fail_any;
         if with_gmsh {
+            let mut fdq = None;
+            let mut fastest_s = f64::INFINITY;
             for algo in ["blossom-fdq", "blossom-delaunay"] {
                 let tmp = std::env::temp_dir().join(format!("bxi-gmsh-{short}-{algo}.json"));
                 match gmsh(&path, algo, &tmp) {
@@ -227,11 +300,24 @@ fn main() {
                         if algo == "blossom-fdq" {
                             gmsh_s += secs;
                             ours_s += t[4];
+                            fdq = Some(g);
                         }
+                        fastest_s = fastest_s.min(secs);
                         println!("{:<30} speed-up vs this Gmsh: {:.1}x", "", secs / t[4]);
                     }
                     None => println!("  gmsh {algo}: not available"),
                 }
+            }
+            if let Some(fdq) = fdq.filter(|_| fastest_s.is_finite()) {
+                let nodes = face.outer.len() + face.holes.iter().map(Vec::len).sum::<usize>();
+                standings.push(Standing {
+                    face: short.clone(),
+                    odd: nodes % 2 == 1,
+                    ours: f,
+                    ours_s: t[4],
+                    fdq,
+                    fastest_s,
+                });
             }
         }
     }
@@ -276,6 +362,9 @@ fn main() {
         "# condition terms M_ang/M_s/M_dist/M_qd (eq. 18) per face: {}",
         terms.join(", ")
     );
+    if !standings.is_empty() {
+        print_targets(&standings);
+    }
     println!("# SVGs in {}", svg_dir.display());
 
     if std::env::var("BXI_SCALING").is_ok() {
