@@ -110,20 +110,6 @@ fn standing(nodes: &[DVec2], elements: &[Element], star: &[u32]) -> Option<(usiz
     Some((count, sum))
 }
 
-/// Whether no element of the star is worse than `base` in a criterion it fails.
-fn guarded(
-    nodes: &[DVec2],
-    elements: &[Element],
-    star: &[u32],
-    base: &[[f64; CRITERIA]],
-    eg: f64,
-) -> bool {
-    star.iter().all(|&ei| {
-        let (buf, n) = corner_points(nodes, &elements[ei as usize]);
-        no_worse(&badness(&buf[..n], eg), &base[ei as usize])
-    })
-}
-
 fn better(a: (usize, f64), b: (usize, f64)) -> bool {
     a.0 > b.0 || (a.0 == b.0 && a.1 < b.1)
 }
@@ -253,13 +239,24 @@ pub fn relax_shear(
     for round in 0..RELAX_ROUNDS {
         nodes.copy_from_slice(&old);
         sweep(nodes, &regular, &pinned);
-        choose(nodes, elements, &inc, &regular, &old, &base, eg);
-        let failing = failing_corners(nodes, elements, &old, &base, eg);
+        // What the choice measures at the positions it leaves, the check after it reuses.
+        let mut current = Current::new(elements.len());
+        choose(
+            nodes,
+            elements,
+            &inc,
+            &regular,
+            &old,
+            &base,
+            eg,
+            &mut current,
+        );
+        let failing = failing_corners(nodes, elements, &old, &base, eg, &mut current);
         if failing.is_empty() {
             break;
         }
         if round + 1 == RELAX_ROUNDS {
-            take_back(nodes, elements, &inc, &old, &base, eg);
+            take_back(nodes, elements, &inc, &old, &base, eg, &mut current);
             break;
         }
         for k in failing {
@@ -287,9 +284,117 @@ fn sweep(nodes: &mut [DVec2], regular: &[(u32, [u32; 4])], pinned: &[bool]) {
     }
 }
 
+/// What one relaxation's choice and checks ([`choose`], [`failing_corners`],
+/// [`take_back`]) measured of each element at the current positions: its deviation
+/// ([`deviation`]), criteria ([`badness`]) and whether it is acceptable. An element is in
+/// the stars of up to four regular nodes, and between two take-backs its corners stay where
+/// they are, so it is measured once rather than once per star and once more per check (the
+/// same function of the same points, so the same values bit for bit). A take-back forgets
+/// the elements of the node's star. Why: on sw_sheet_assy_face1628 the choice's star
+/// standings and guards were about 8 % of the mesher's instructions, most of it measuring
+/// elements again at unchanged positions; measured once, the mesher's instructions over the
+/// example faces fall 1.8 % (release callgrind of examples/mesh_faces, 2 295.6 -> 2 254.7 M;
+/// caxif_as1_plate_face1 -4.3 %, face1628 -4.1 %, face1589 -3.2 %), every mesh the same.
+struct Current {
+    dev: Vec<Option<Option<(f64, f64)>>>,
+    bad: Vec<Option<[f64; CRITERIA]>>,
+    /// [`Current::acceptable`]'s answer.
+    ok: Vec<Option<bool>>,
+}
+
+impl Current {
+    fn new(n_elements: usize) -> Current {
+        Current {
+            dev: vec![None; n_elements],
+            bad: vec![None; n_elements],
+            ok: vec![None; n_elements],
+        }
+    }
+
+    /// The corners of `star`'s elements moved: measure them again when asked.
+    fn forget(&mut self, star: &[u32]) {
+        for &ei in star {
+            self.dev[ei as usize] = None;
+            self.bad[ei as usize] = None;
+            self.ok[ei as usize] = None;
+        }
+    }
+
+    /// The criteria of element `ei` at the current positions.
+    fn badness(
+        &mut self,
+        nodes: &[DVec2],
+        elements: &[Element],
+        ei: usize,
+        eg: f64,
+    ) -> &[f64; CRITERIA] {
+        self.bad[ei].get_or_insert_with(|| {
+            let (buf, n) = corner_points(nodes, &elements[ei]);
+            badness(&buf[..n], eg)
+        })
+    }
+
+    /// Whether element `ei`, which has a moved corner, is strictly convex (exact predicate)
+    /// and no worse than `base` in a criterion it fails, at the current positions.
+    fn acceptable(
+        &mut self,
+        nodes: &[DVec2],
+        elements: &[Element],
+        ei: usize,
+        base: &[[f64; CRITERIA]],
+        eg: f64,
+    ) -> bool {
+        if let Some(ok) = self.ok[ei] {
+            return ok;
+        }
+        let ok = exactly_convex(nodes, corners(&elements[ei]))
+            && no_worse(self.badness(nodes, elements, ei, eg), &base[ei]);
+        self.ok[ei] = Some(ok);
+        ok
+    }
+
+    /// [`standing`] of `star` at the current positions.
+    fn standing(
+        &mut self,
+        nodes: &[DVec2],
+        elements: &[Element],
+        star: &[u32],
+    ) -> Option<(usize, f64)> {
+        let near = worst_at(NEAR_IDEAL_DEG);
+        let (mut count, mut sum) = (0, 0.0);
+        for &ei in star {
+            let d = *self.dev[ei as usize].get_or_insert_with(|| {
+                let (buf, n) = corner_points(nodes, &elements[ei as usize]);
+                deviation(&buf[..n])
+            });
+            let (worst, s) = d?;
+            count += (worst <= near) as usize;
+            sum += s;
+        }
+        Some((count, sum))
+    }
+
+    /// Whether no element of `star` is worse than `base` in a criterion it fails, at the
+    /// current positions.
+    fn guarded(
+        &mut self,
+        nodes: &[DVec2],
+        elements: &[Element],
+        star: &[u32],
+        base: &[[f64; CRITERIA]],
+        eg: f64,
+    ) -> bool {
+        star.iter().all(|&ei| {
+            let ei = ei as usize;
+            no_worse(self.badness(nodes, elements, ei, eg), &base[ei])
+        })
+    }
+}
+
 /// The node-by-node choice between relaxed and `old` position (the module doc's keep
 /// rule), in rounds: a node is judged again only after a neighbour went back (its star
 /// changed).
+#[allow(clippy::too_many_arguments)]
 fn choose(
     nodes: &mut [DVec2],
     elements: &[Element],
@@ -298,6 +403,7 @@ fn choose(
     old: &[DVec2],
     base: &[[f64; CRITERIA]],
     eg: f64,
+    current: &mut Current,
 ) {
     let mut open = vec![true; nodes.len()];
     let mut open_next = vec![false; nodes.len()];
@@ -312,19 +418,20 @@ fn choose(
             let star = inc.of(v);
             // The criteria only for a position the angles would keep: taking a node back
             // is always safe (the caller's last check mends what it leaves).
-            let here = standing(nodes, elements, star);
+            // A relaxed star that is not convex by a clear margin is refused whatever the
+            // old one's standing, so that is measured only for one that is.
+            let here = current.standing(nodes, elements, star);
             nodes[v] = old[v];
-            let before = standing(nodes, elements, star);
-            let keep = match (here, before) {
-                (Some(h), Some(b)) => !better(b, h),
-                (Some(_), None) => true,
-                (None, _) => false,
-            } && {
+            let keep = here.is_some_and(|h| match standing(nodes, elements, star) {
+                Some(b) => !better(b, h),
+                None => true,
+            }) && {
                 nodes[v] = relaxed;
-                guarded(nodes, elements, star, base, eg)
+                current.guarded(nodes, elements, star, base, eg)
             };
             if !keep {
                 nodes[v] = old[v];
+                current.forget(star);
                 changed = true;
                 for k in nb {
                     open_next[k as usize] = true;
@@ -339,33 +446,20 @@ fn choose(
     }
 }
 
-/// Whether element `ei`, which has a moved corner, is strictly convex (exact predicate) and
-/// no worse than `base` in a criterion it fails.
-fn acceptable(
-    nodes: &[DVec2],
-    elements: &[Element],
-    ei: usize,
-    base: &[[f64; CRITERIA]],
-    eg: f64,
-) -> bool {
-    let c = corners(&elements[ei]);
-    let (buf, n) = corner_points(nodes, &elements[ei]);
-    exactly_convex(nodes, c) && no_worse(&badness(&buf[..n], eg), &base[ei])
-}
-
-/// The moved corners of the elements not [`acceptable`], each once, in node order.
+/// The moved corners of the elements not [`Current::acceptable`], each once, in node order.
 fn failing_corners(
     nodes: &[DVec2],
     elements: &[Element],
     old: &[DVec2],
     base: &[[f64; CRITERIA]],
     eg: f64,
+    current: &mut Current,
 ) -> Vec<usize> {
     let mut out = Vec::new();
     for (ei, e) in elements.iter().enumerate() {
         let c = corners(e);
         if c.iter().all(|&k| nodes[k as usize] == old[k as usize])
-            || acceptable(nodes, elements, ei, base, eg)
+            || current.acceptable(nodes, elements, ei, base, eg)
         {
             continue;
         }
@@ -380,9 +474,9 @@ fn failing_corners(
     out
 }
 
-/// Every element not [`acceptable`] goes back, corner by corner, until none is; after the
-/// first sweep only elements next to a node taken back are judged again. The mesh at `old`
-/// passes, so this ends.
+/// Every element not [`Current::acceptable`] goes back, corner by corner, until none is;
+/// after the first sweep only elements next to a node taken back are judged again. The mesh
+/// at `old` passes, so this ends.
 fn take_back(
     nodes: &mut [DVec2],
     elements: &[Element],
@@ -390,6 +484,7 @@ fn take_back(
     old: &[DVec2],
     base: &[[f64; CRITERIA]],
     eg: f64,
+    current: &mut Current,
 ) {
     let mut check: Vec<usize> = (0..elements.len()).collect();
     loop {
@@ -398,12 +493,13 @@ fn take_back(
         for &ei in &check {
             let c = corners(&elements[ei]);
             if c.iter().all(|&k| nodes[k as usize] == old[k as usize])
-                || acceptable(nodes, elements, ei, base, eg)
+                || current.acceptable(nodes, elements, ei, base, eg)
             {
                 continue;
             }
             for &k in c {
                 nodes[k as usize] = old[k as usize];
+                current.forget(inc.of(k as usize));
                 again.extend(inc.of(k as usize).iter().map(|&x| x as usize));
             }
             reverted = true;
