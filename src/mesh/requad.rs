@@ -1185,17 +1185,9 @@ fn remove_pairs(
     pass: Pass,
     memo: &mut Judgements,
 ) -> usize {
-    if elements.iter().filter(|e| is_triangle(e)).take(2).count() < 2 {
+    let Some((mut inc, mut dead)) = start(nodes, elements, eg, memo) else {
         return 0;
-    }
-    // The judgements hold for the size they were made at.
-    assert_eq!(
-        memo.eg.to_bits(),
-        eg.to_bits(),
-        "judgements of another size"
-    );
-    memo.reserve();
-    let (mut inc, mut dead) = incidence(nodes, elements);
+    };
     let mut guard = Guard::new(pass.keeps_condition());
     let mut ctx = Ctx {
         guard: &mut guard,
@@ -1294,12 +1286,28 @@ fn remove_pairs_with(
     removed
 }
 
-/// An incidence of `elements` and its dead marks (none yet), with a [`Guard`].
-fn incidence(nodes: &[DVec2], elements: &[Element]) -> (Incidence, Vec<bool>) {
-    (
+/// What a pair pass starts from: an incidence of `elements` and its dead marks (none yet),
+/// `memo` made ready; none where fewer than two triangles leave nothing to pair.
+fn start(
+    nodes: &[DVec2],
+    elements: &[Element],
+    eg: f64,
+    memo: &mut Judgements,
+) -> Option<(Incidence, Vec<bool>)> {
+    if elements.iter().filter(|e| is_triangle(e)).take(2).count() < 2 {
+        return None;
+    }
+    // The judgements hold for the size they were made at.
+    assert_eq!(
+        memo.eg.to_bits(),
+        eg.to_bits(),
+        "judgements of another size"
+    );
+    memo.reserve();
+    Some((
         Incidence::new(nodes.len(), elements),
         vec![false; elements.len()],
-    )
+    ))
 }
 
 #[cfg(test)]

@@ -25,7 +25,7 @@
 //! release 2 380.7 M -> 2 401.9 M), on the six meshings that end above the limit.
 
 use super::{
-    apply, compact, incidence, is_triangle, paths_from, quadrangulate, resplit, union_boundary,
+    apply, compact, is_triangle, paths_from, quadrangulate, resplit, start, union_boundary,
     Judgements, Pass, Stamps,
 };
 use crate::mesh::shape::{exactly_convex, score};
@@ -147,12 +147,10 @@ pub fn remove_pairs_round_new_node(
     eg: f64,
     memo: &mut Judgements,
 ) -> usize {
-    if elements.iter().filter(|e| is_triangle(e)).take(2).count() < 2 {
+    let Some((mut inc, mut dead)) = start(nodes, elements, eg, memo) else {
         return 0;
-    }
-    memo.reserve();
+    };
     let pass = Pass::NewNode;
-    let (mut inc, mut dead) = incidence(nodes, elements);
     let tris: Vec<u32> = (0..elements.len() as u32)
         .filter(|&i| is_triangle(&elements[i as usize]))
         .collect();
