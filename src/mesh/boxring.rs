@@ -39,10 +39,8 @@
 //! 5.5 % fewer pipeline instructions. Tried and measured worse: rings kept one lattice
 //! line apart (plate_face1's clusters then get none); without the wide-side rule, the
 //! plate's outermost rings (2 Eg from the outer loop on their far side) left 8 max_edge
-//! failures between the loop's row and the ring; looser clearances to holes without a
-//! ring (1.5 Eg) also ring caxif_as1_lbracket_face2 (10.1 -> 7.0 %, 2 -> 0 triangles, but
-//! condition number 0.880 -> 0.873); hexagons (6 segments) took e_panel 5.0 -> 3.1 % but
-//! 0 -> 18 triangles and c_arcstrip 17.0 -> 21.2 %.
+//! failures between the loop's row and the ring; hexagons (6 segments) took e_panel
+//! 5.0 -> 3.1 % but 0 -> 18 triangles and c_arcstrip 17.0 -> 21.2 %.
 
 use super::placement::SegmentIndex;
 use glam::DVec2;
@@ -70,7 +68,14 @@ pub const WIDE_GAP: f64 = 1.5;
 pub const WIDE_GAP_FACTOR: f64 = 2.0;
 
 /// Least distance (Eg) from every rectangle node to every other hole without a ring.
-pub const OTHER_CLEARANCE: f64 = 2.0;
+/// 2.0 -> 1.5 (session 13, measured with examples/irregular_faces, mesh_faces and
+/// pipeline_faces): caxif_as1_lbracket_face2's middle hole, 1.5-2 Eg below two holes near
+/// the outer loop, gets a ring: irregular interior nodes 10.1 -> 7.0 % (14 of 138 -> 10 of
+/// 142; Gmsh fdq 17.2 %), condition number 0.873 -> 0.879, no triangle and the same
+/// failures (6 min_length, forced); no other line of the three drivers changed. (Session
+/// 10 had measured the same clearance at 0.880 -> 0.873, before the far-pair pass and the
+/// shear relaxation.)
+pub const OTHER_CLEARANCE: f64 = 1.5;
 
 /// The ring of one hole: its points (counter-clockwise) and the rectangle in lattice
 /// coordinates (node indices, lower-left and upper-right).
