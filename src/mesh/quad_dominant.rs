@@ -23,7 +23,8 @@
 //!    then triangle pairs a few quads apart re-split into quads ([`super::gate`],
 //!    [`super::requad`]); on a face still above 5 % triangles, once more with the
 //!    valence and condition-number guards off, then pairs re-split round one new node
-//!    ([`super::requad::remove_pairs_round_new_node`]).
+//!    ([`super::requad::remove_pairs_round_new_node`]); within 5 % but above the target,
+//!    with the condition-number guard off, and round one new node on longer paths.
 //! 8. after the row variants, on a face still above the triangle target but within 5 %:
 //!    pairs on longer paths, from splits the node search must make convex
 //!    ([`super::requad::remove_far_triangle_pairs`]).
@@ -408,17 +409,21 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         if let Some(pairing) = late_pairs {
             stats.requadded_pairs += pairing(&mut nodes, &mut elements, frozen, eg, &mut judged);
         }
-        // Still above the limit: pairs re-split round a new node, in each meshing, so the
-        // row variants compete with the result (nx_piattello_face36's 0.9 variant wins
-        // that way, 5 -> 3 triangles). Off where the far pass is (a core's zones).
-        if params.far_pairs && variants::over_limit(&elements) {
-            stats.requadded_pairs += requad::remove_pairs_round_new_node(
-                &mut nodes,
-                &mut elements,
-                frozen,
-                eg,
-                &mut judged,
-            );
+        // Still above the limit or the target: pairs re-split round a new node, in each
+        // meshing, so the row variants compete with the result (nx_piattello_face36's 0.9
+        // variant wins that way, 5 -> 3 triangles). Off where the far pass is (a core's
+        // zones).
+        let round_new_node = if !params.far_pairs {
+            None
+        } else if variants::over_limit(&elements) {
+            Some(requad::remove_pairs_round_new_node as requad::NewNodePairing)
+        } else if variants::above_target(&elements) {
+            Some(requad::remove_pairs_round_new_node_above_target as requad::NewNodePairing)
+        } else {
+            None
+        };
+        if let Some(pairing) = round_new_node {
+            stats.requadded_pairs += pairing(&mut nodes, &mut elements, frozen, eg, &mut judged);
         }
     }
     drop_unused_nodes(&mut nodes, &mut elements, frozen);

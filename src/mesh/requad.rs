@@ -21,10 +21,11 @@
 //! 0.4 % more of the mesher's instructions. The mesher's last pass
 //! ([`remove_far_triangle_pairs`]) takes paths of up to [`LATE_PATH_QUADS`] quads and
 //! splits with concave quads for the node search to mend. On a face still above 5 %
-//! triangles a pair may also be re-split round one new node ([`steiner`]).
+//! triangles, or above the target, a pair may also be re-split round one new node
+//! ([`steiner`]).
 
 mod steiner;
-pub use steiner::remove_pairs_round_new_node;
+pub use steiner::{remove_pairs_round_new_node, remove_pairs_round_new_node_above_target};
 
 use super::limits;
 use super::shape::{exactly_convex, score};
@@ -561,8 +562,25 @@ fn split_to_try(
     {
         return None;
     }
-    // No more irregular nodes (valence other than 4): a free node's valence is the size
-    // of its star, which the split changes only at the polygon's corners.
+    if pass.keeps_regular() && more_irregular(elements, dead, inc, slots, poly, &quads, frozen) {
+        return None;
+    }
+    Some(quads)
+}
+
+/// Whether replacing the elements in `slots` by `quads` (a split of their polygon `poly`)
+/// leaves more free nodes irregular (valence other than 4). A free node's valence is the
+/// size of its star, which the split changes only at the polygon's corners; a node the
+/// split adds inside (valence 4 by construction) is not counted.
+fn more_irregular(
+    elements: &[Element],
+    dead: &[bool],
+    inc: &Incidence,
+    slots: &[u32],
+    poly: &[u32],
+    quads: &[Element],
+    frozen: usize,
+) -> bool {
     let irregular = |count: &dyn Fn(u32) -> usize| {
         poly.iter()
             .filter(|&&v| v as usize >= frozen && count(v) != 4)
@@ -576,12 +594,7 @@ fn split_to_try(
             .count()
     };
     let in_quads = |v: u32| quads.iter().filter(|q| q.contains(&v)).count();
-    if pass.keeps_regular()
-        && irregular(&|v| star(v) - in_slots(v) + in_quads(v)) > irregular(&star)
-    {
-        return None;
-    }
-    Some(quads)
+    irregular(&|v| star(v) - in_slots(v) + in_quads(v)) > irregular(&star)
 }
 
 /// The split `quads` of `poly`, the polygon of the elements in `slots` ([`split_to_try`]);
@@ -1024,6 +1037,10 @@ fn cannot_beat(floor: &(usize, usize, isize, f64), best: &(usize, usize, isize, 
 /// judgements; returns the pairs removed.
 pub type Pairing = fn(&mut [DVec2], &mut Vec<Element>, usize, f64, &mut Judgements) -> usize;
 
+/// A pass of [`steiner`], which may add nodes.
+pub type NewNodePairing =
+    fn(&mut Vec<DVec2>, &mut Vec<Element>, usize, f64, &mut Judgements) -> usize;
+
 /// Removes triangle pairs: for each triangle in element order, the paths to triangles at
 /// most [`MAX_PATH_QUADS`] quads away, nearest first; the first whose polygon takes a
 /// no-worse re-split ([`resplit`]) is re-split. Nodes below `frozen` never move. Returns
@@ -1135,11 +1152,15 @@ enum Pass {
     /// node search on every split with no [`MAX_BEHIND`] bound (the new node's first
     /// place is only a start).
     NewNode,
+    /// [`Pass::NewNode`] on a face within the limit but above the target
+    /// ([`remove_pairs_round_new_node_above_target`]): free nodes stay as regular, as on
+    /// [`Pass::AboveTarget`].
+    NewNodeAboveTarget,
 }
 
 impl Pass {
     fn keeps_regular(self) -> bool {
-        self != Pass::OverLimit && self != Pass::NewNode
+        !matches!(self, Pass::OverLimit | Pass::NewNode)
     }
 
     fn keeps_condition(self) -> bool {
@@ -1153,7 +1174,7 @@ impl Pass {
     /// Concave starting splits, longer searches and no [`MAX_BEHIND`] bound (and on the
     /// far pass longer paths, [`Pass::path_quads`]).
     fn relaxed(self) -> bool {
-        self == Pass::Far || self == Pass::NewNode
+        matches!(self, Pass::Far | Pass::NewNode | Pass::NewNodeAboveTarget)
     }
 
     /// Fewest and most quads on a path. The last pass takes only the paths the pass

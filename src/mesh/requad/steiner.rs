@@ -23,19 +23,32 @@
 //! fails max_edge, and the splits by diagonals fail the angles. Cost: callgrind on
 //! examples/mesh_faces, quick profile, 2 485.1 M -> 2 506.8 M instructions (+0.9 %;
 //! release 2 380.7 M -> 2 401.9 M), on the six meshings that end above the limit.
+//!
+//! On a face within 5 % but above the triangle target (0.5 %) it runs too, on paths of up
+//! to five quads, free nodes kept as regular as on [`Pass::AboveTarget`] (session 13):
+//! caxif_pm2_rotor_face128 6 -> 4 triangles of 128 -> 127 (min_length 31 -> 30, irregular
+//! interior nodes 50.0 -> 48.7 %, condition number 0.359 -> 0.356), through the pipeline
+//! exhaust_face5 4 -> 2 of 630 -> 629 (condition number 0.778 -> 0.779); every other line
+//! of mesh_faces, irregular_faces and pipeline_faces the same. Paths of up to three or four
+//! quads pair nothing there. Quick-profile callgrind of examples/mesh_faces 2 365.8 M ->
+//! 2 375.5 M (+0.4 %: the pass costs 35 M on the 12 meshings it runs in, and the far pass
+//! after it has two triangles fewer to pair on face128).
 
 use super::{
-    apply, compact, is_triangle, paths_from, quadrangulate, resplit, start, union_boundary,
-    Judgements, Pass, Stamps,
+    apply, compact, is_triangle, more_irregular, paths_from, quadrangulate, resplit, start,
+    union_boundary, Judgements, Pass, Stamps,
 };
 use crate::mesh::shape::{exactly_convex, score};
 use crate::mesh::Element;
 use glam::DVec2;
 
-/// Most polygon corners tried (paths of up to three quads): the spoke sets grow with the
-/// fourth power. 12 paired nothing more over the example faces for 16 M more
-/// instructions.
+/// Most polygon corners tried over the limit (paths of up to three quads): 12 or 14
+/// paired nothing more there over the example faces, for 16 M and 73 M more instructions.
 const MAX_CORNERS: usize = 10;
+
+/// Most polygon corners tried on a face within the limit but above the target (paths of
+/// up to five quads): 10 and 12 pair nothing there over the example faces.
+const MAX_CORNERS_ABOVE_TARGET: usize = 14;
 
 /// Most polygon sides between two consecutive spokes: two make one quad with the new
 /// node, four a hexagon that [`quadrangulate`] splits.
@@ -147,10 +160,33 @@ pub fn remove_pairs_round_new_node(
     eg: f64,
     memo: &mut Judgements,
 ) -> usize {
+    round_new_node(nodes, elements, frozen, eg, memo, Pass::NewNode)
+}
+
+/// [`remove_pairs_round_new_node`] for a face within the 5 % limit but above the triangle
+/// target, on the guards of [`Pass::NewNodeAboveTarget`]: no free node becomes irregular
+/// (module doc for what it measured).
+pub fn remove_pairs_round_new_node_above_target(
+    nodes: &mut Vec<DVec2>,
+    elements: &mut Vec<Element>,
+    frozen: usize,
+    eg: f64,
+    memo: &mut Judgements,
+) -> usize {
+    round_new_node(nodes, elements, frozen, eg, memo, Pass::NewNodeAboveTarget)
+}
+
+fn round_new_node(
+    nodes: &mut Vec<DVec2>,
+    elements: &mut Vec<Element>,
+    frozen: usize,
+    eg: f64,
+    memo: &mut Judgements,
+    pass: Pass,
+) -> usize {
     let Some((mut inc, mut dead)) = start(nodes, elements, eg, memo) else {
         return 0;
     };
-    let pass = Pass::NewNode;
     let tris: Vec<u32> = (0..elements.len() as u32)
         .filter(|&i| is_triangle(&elements[i as usize]))
         .collect();
@@ -160,7 +196,12 @@ pub fn remove_pairs_round_new_node(
         if dead[t as usize] || !is_triangle(&elements[t as usize]) {
             continue;
         }
-        let most_quads = (MAX_CORNERS - 4) / 2;
+        let max_corners = if pass == Pass::NewNode {
+            MAX_CORNERS
+        } else {
+            MAX_CORNERS_ABOVE_TARGET
+        };
+        let most_quads = (max_corners - 4) / 2;
         'paths: for path in paths_from(
             t,
             elements,
@@ -186,6 +227,11 @@ pub fn remove_pairs_round_new_node(
                 .collect();
             tries.sort_by(|x, y| y.0.total_cmp(&x.0));
             for (_, at, quads) in tries.into_iter().take(MAX_TRIES) {
+                if pass.keeps_regular()
+                    && more_irregular(elements, &dead, &inc, &path, &poly, &quads, frozen)
+                {
+                    continue;
+                }
                 nodes[c as usize] = at;
                 let r = resplit(
                     nodes,
