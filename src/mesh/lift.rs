@@ -17,12 +17,35 @@
 //! step, then compass order), so the result depends on the input alone. Elements on short
 //! loop segments are tried too: a 0.6 Eg segment still carries a passing quad about 1 Eg
 //! deep. A few passes, since one lift can make room for the next.
+//!
+//! The same move for the angle limits ([`straighten_elements`], the mesher's last move in
+//! each meshing): a quad outside 30..150 degrees (a triangle outside 20..140) has its free
+//! corners tried on the same compass, a position a candidate when the element comes
+//! within the limits, the star has fewer elements outside them and no more failing
+//! min_length (nor avoidably), max_edge or any criterion, is convex and its worst angle
+//! score does not drop; the candidates are ranked by the star's count toward eq. 18's
+//! M_ang and M_s first (the orthogonality and shear passes squared those elements), then
+//! by worst angle score. The local max-min search of the smoothing stage can trade the
+//! other way: on caxif_pm2_rotor_face147 meshed with one mid row ([`super::paving`]) it
+//! took min_length failures 110 -> 32 for angle failures 0 -> 14, fan quads at the inner
+//! loop whose middle node it pulled into line. Measured over the example faces
+//! (examples/mesh_faces, irregular_faces, pipeline_faces, session 13): angle failures
+//! 85 -> 29 over the 32 faces (rotor_face152 12 -> 0, face142 10 -> 1, face136 5 -> 1,
+//! face143 6 -> 1, face335 7 -> 3, face147 5 -> 0, voron10 5 -> 3), no triangle or other
+//! failure more anywhere (avoidable min_length 100 -> 99); condition number up on 9 faces
+//! (rotor_face142 0.264 -> 0.287, face335 0.448 -> 0.463), down on rotor_face143 0.474 ->
+//! 0.468 (pipeline 0.366 -> 0.355) and in the pipeline on b_lbracket 0.629 -> 0.625 and
+//! c_arcstrip 0.615 -> 0.612, where no position within the
+//! angle limits keeps the star's near-square count: a Table I failure goes first.
 
 use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR};
 use super::orthogonal::fails_any;
-use super::shape::{angle_score, area, is_convex, max_edge, min_length, AngleLimits};
+use super::shape::{
+    angle_score, area, corner_angles_deg, is_convex, max_edge, min_length, AngleLimits,
+};
 use super::smooth::{on_short_fixed_side, star_exactly_convex, Incidence};
 use super::{corner_points, corners, Element};
+use crate::quality::{angles_count_toward_condition, size_counts_toward_condition};
 use glam::DVec2;
 
 /// Steps of the compass, in Eg: a row node must come up to about a third of Eg out of
@@ -46,6 +69,10 @@ struct Counts {
     max_edge: usize,
     angle: usize,
     any: usize,
+    /// Elements counting toward eq. 18's M_ang (every angle within 10 degrees of ideal)
+    /// plus those counting toward its M_s (mean side above 0.9 Eg): counted for
+    /// [`Target::Angle`] only, which ranks positions by it.
+    square: usize,
 }
 
 /// A star's standing: its failure counts and worst angle score; None when an element is
@@ -57,6 +84,7 @@ fn standing(
     forced: &[bool],
     eg: f64,
     limits: &(AngleLimits, AngleLimits),
+    target: Target,
 ) -> Option<(Counts, f64)> {
     let mut c = Counts::default();
     let mut worst = f64::INFINITY;
@@ -73,23 +101,51 @@ fn standing(
         let lim = if n == 4 { &limits.0 } else { &limits.1 };
         c.angle += usize::from(!lim.corners_within(p));
         c.any += usize::from(fails_any(p, eg));
+        if target == Target::Angle {
+            c.square += toward_condition(p, eg);
+        }
         worst = worst.min(angle_score(p));
     }
     Some((c, worst))
 }
 
+/// How many of eq. 18's M_ang and M_s count `p` toward them (0, 1 or 2): every angle within
+/// 10 degrees of ideal, the mean side above 0.9 Eg.
+fn toward_condition(p: &[DVec2], eg: f64) -> usize {
+    let mut a = [0.0; 4];
+    let n = corner_angles_deg(p, &mut a);
+    let (lo, hi) = a[..n]
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+            (l.min(x), h.max(x))
+        });
+    let mean = (0..n).map(|k| p[(k + 1) % n].distance(p[k])).sum::<f64>() / n as f64;
+    usize::from(angles_count_toward_condition(lo, hi, n == 4))
+        + usize::from(size_counts_toward_condition(mean, eg))
+}
+
 /// What a candidate position's star must clear in [`lift_nodes`]: fewer min_length
-/// failures than `counts` and no more of the others ([`fewer_short`]), a worst angle score
+/// failures than `counts` and no more of the others ([`fewer`]), a worst angle score
 /// of at least `worst`, and above `best`, the best candidate's so far.
 struct Bar<'a> {
     counts: &'a Counts,
     worst: f64,
-    best: Option<f64>,
+    best: Option<Rank>,
+}
+
+/// How a candidate position ranks: its star's count toward eq. 18's M_ang and M_s
+/// ([`Target::Angle`] only, 0 otherwise), then its worst angle score.
+type Rank = (usize, f64);
+
+/// Whether rank `a` is above rank `b`.
+fn above(a: Rank, b: Rank) -> bool {
+    a.0 > b.0 || (a.0 == b.0 && a.1 > b.1)
 }
 
 /// The star's worst angle score where its [`standing`] clears `bar`, else None: the same
 /// answer as comparing the full standing, but the counts only grow and the worst score
 /// only falls element by element, so most positions are refused after an element or two.
+#[allow(clippy::too_many_arguments)]
 fn clears(
     nodes: &[DVec2],
     elements: &[Element],
@@ -98,7 +154,8 @@ fn clears(
     eg: f64,
     limits: &(AngleLimits, AngleLimits),
     bar: &Bar,
-) -> Option<f64> {
+    target: Target,
+) -> Option<Rank> {
     let old = bar.counts;
     let mut c = Counts::default();
     // The size counts first, over the whole star: they refuse most positions, and cost no
@@ -113,10 +170,12 @@ fn clears(
         c.min_length += usize::from(short);
         c.avoidable += usize::from(short && !forced[ei as usize]);
         c.max_edge += usize::from(max_edge(p) > MAX_EDGE_FACTOR * eg);
-        if c.min_length >= old.min_length
-            || c.avoidable > old.avoidable
-            || c.max_edge > old.max_edge
-        {
+        // The target's count must fall, and counts only grow element by element.
+        let short_bar = match target {
+            Target::MinLength => c.min_length >= old.min_length,
+            Target::Angle => c.min_length > old.min_length,
+        };
+        if short_bar || c.avoidable > old.avoidable || c.max_edge > old.max_edge {
             return None;
         }
     }
@@ -125,26 +184,45 @@ fn clears(
         let (p, n) = corner_points(nodes, &elements[ei as usize]);
         let p = &p[..n];
         worst = worst.min(angle_score(p));
-        if worst < bar.worst || bar.best.is_some_and(|b| worst <= b) {
+        // The worst score only falls: below the best so far the rank cannot win (where
+        // the near-square count does not rank first).
+        if worst < bar.worst
+            || (target == Target::MinLength && bar.best.is_some_and(|b| worst <= b.1))
+        {
             return None;
         }
         let lim = if n == 4 { &limits.0 } else { &limits.1 };
         c.angle += usize::from(!lim.corners_within(p));
         c.any += usize::from(fails_any(p, eg));
-        if c.angle > old.angle || c.any > old.any {
+        let angle_bar = match target {
+            Target::MinLength => c.angle > old.angle,
+            Target::Angle => c.angle >= old.angle,
+        };
+        if angle_bar || c.any > old.any {
             return None;
         }
+        if target == Target::Angle {
+            c.square += toward_condition(p, eg);
+        }
     }
-    debug_assert!(fewer_short(&c, old));
-    Some(worst)
+    let rank = (c.square, worst);
+    if bar.best.is_some_and(|b| !above(rank, b)) {
+        return None;
+    }
+    debug_assert!(fewer(&c, old, target));
+    Some(rank)
 }
 
-/// Whether `new` is no worse than `old` on any count and has fewer min_length failures.
-fn fewer_short(new: &Counts, old: &Counts) -> bool {
-    new.min_length < old.min_length
+/// Whether `new` is no worse than `old` on any count and has fewer failures of `target`.
+fn fewer(new: &Counts, old: &Counts, target: Target) -> bool {
+    let (short, angle) = match target {
+        Target::MinLength => (new.min_length < old.min_length, new.angle <= old.angle),
+        Target::Angle => (new.min_length <= old.min_length, new.angle < old.angle),
+    };
+    short
+        && angle
         && new.avoidable <= old.avoidable
         && new.max_edge <= old.max_edge
-        && new.angle <= old.angle
         && new.any <= old.any
 }
 
@@ -156,10 +234,34 @@ pub fn lift_short_elements(
     frozen: usize,
     eg: f64,
 ) -> usize {
+    lift_elements(nodes, elements, frozen, eg, Target::MinLength)
+}
+
+/// [`lift_short_elements`] for the elements outside the angle limits: their free corners
+/// (one, or both ends of a side) moved where the element passes the angle limits, the star
+/// has fewer angle failures and no more of any other kind (min_length, its avoidable
+/// part, max_edge, any criterion), every element convex, the worst angle score no lower.
+/// Returns the nodes moved.
+pub fn straighten_elements(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    frozen: usize,
+    eg: f64,
+) -> usize {
+    lift_elements(nodes, elements, frozen, eg, Target::Angle)
+}
+
+fn lift_elements(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    frozen: usize,
+    eg: f64,
+    target: Target,
+) -> usize {
     let movable: Vec<bool> = (0..nodes.len()).map(|v| v >= frozen).collect();
     let forced = on_short_fixed_side(nodes, elements, &movable, eg);
     let inc = Incidence::new(nodes.len(), elements);
-    let probe = Probe::new();
+    let probe = Probe::new(target);
     let mut moved = 0;
     let mut star: Vec<u32> = Vec::new();
     let mut memo = Attempts::new(nodes.len(), elements.len());
@@ -167,13 +269,13 @@ pub fn lift_short_elements(
         let before = moved;
         for (ei, e) in elements.iter().enumerate() {
             // Nearly every element passes, and nothing of it moves while it does.
-            if element_passes(nodes, e, eg) {
+            if element_passes(nodes, e, eg, &probe) {
                 continue;
             }
             let c = corners(e);
             for (k, &v) in c.iter().enumerate() {
                 let v = v as usize;
-                if v < frozen || element_passes(nodes, e, eg) {
+                if v < frozen || element_passes(nodes, e, eg, &probe) {
                     continue;
                 }
                 let star = inc.of(v);
@@ -191,7 +293,7 @@ pub fn lift_short_elements(
             // lift the element's far side without folding the side's other element.
             for k in 0..c.len() {
                 let (u, w) = (c[k] as usize, c[(k + 1) % c.len()] as usize);
-                if u < frozen || w < frozen || element_passes(nodes, e, eg) {
+                if u < frozen || w < frozen || element_passes(nodes, e, eg, &probe) {
                     continue;
                 }
                 star.clear();
@@ -264,9 +366,20 @@ impl Attempts {
     }
 }
 
-fn element_passes(nodes: &[DVec2], e: &Element, eg: f64) -> bool {
+/// Whether `e` is clear of the failure `probe` targets.
+fn element_passes(nodes: &[DVec2], e: &Element, eg: f64, probe: &Probe) -> bool {
     let (p, n) = corner_points(nodes, e);
-    min_length(&p[..n]) >= MIN_LENGTH_FACTOR * eg
+    match probe.target {
+        Target::MinLength => min_length(&p[..n]) >= MIN_LENGTH_FACTOR * eg,
+        Target::Angle => {
+            let lim = if n == 4 {
+                &probe.limits.0
+            } else {
+                &probe.limits.1
+            };
+            lim.corners_within(&p[..n])
+        }
+    }
 }
 
 /// The angle limits and the compass's unit directions, worked out once per call of
@@ -274,11 +387,22 @@ fn element_passes(nodes: &[DVec2], e: &Element, eg: f64) -> bool {
 struct Probe {
     limits: (AngleLimits, AngleLimits),
     compass: [DVec2; DIRECTIONS],
+    target: Target,
+}
+
+/// The failure a pass of [`lift_elements`] takes away.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Target {
+    /// min_length (eq. 17): [`lift_short_elements`].
+    MinLength,
+    /// The angle limits: [`straighten_elements`].
+    Angle,
 }
 
 impl Probe {
-    fn new() -> Probe {
+    fn new(target: Target) -> Probe {
         Probe {
+            target,
             limits: (AngleLimits::quad(), AngleLimits::tria()),
             compass: std::array::from_fn(|k| {
                 let a = std::f64::consts::TAU * k as f64 / DIRECTIONS as f64;
@@ -391,17 +515,19 @@ fn lift_nodes(
 ) -> bool {
     let limits = &probe.limits;
     let old: Vec<DVec2> = moving.iter().map(|&v| nodes[v]).collect();
-    let Some((before, worst_before)) = standing(nodes, elements, star, forced, eg, limits) else {
+    let Some((before, worst_before)) =
+        standing(nodes, elements, star, forced, eg, limits, probe.target)
+    else {
         return false;
     };
     // (worst angle score, displacement): the first of equal scores wins, smallest step
     // first.
-    let mut best: Option<(f64, DVec2)> = None;
+    let mut best: Option<(Rank, DVec2)> = None;
     let reach = Reach::new(nodes, e, moving);
     for &step in &STEPS {
         // A step at which no direction can make the element pass tries none: each would
         // be refused by the first test below.
-        if reach.surely_short(step * eg, eg) {
+        if probe.target == Target::MinLength && reach.surely_short(step * eg, eg) {
             continue;
         }
         for &dir in &probe.compass {
@@ -409,7 +535,7 @@ fn lift_nodes(
             for (&v, &o) in moving.iter().zip(&old) {
                 nodes[v] = o + d;
             }
-            if !element_passes(nodes, e, eg) {
+            if !element_passes(nodes, e, eg, probe) {
                 continue;
             }
             let bar = Bar {
@@ -417,11 +543,20 @@ fn lift_nodes(
                 worst: worst_before,
                 best: best.map(|(w, _)| w),
             };
-            let Some(worst) = clears(nodes, elements, star, forced, eg, limits, &bar) else {
+            let Some(rank) = clears(
+                nodes,
+                elements,
+                star,
+                forced,
+                eg,
+                limits,
+                &bar,
+                probe.target,
+            ) else {
                 continue;
             };
             if star_exactly_convex(nodes, elements, star) {
-                best = Some((worst, d));
+                best = Some((rank, d));
             }
         }
     }
@@ -449,7 +584,7 @@ mod tests {
             seed ^= seed << 17;
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
-        let probe = Probe::new();
+        let probe = Probe::new(Target::MinLength);
         let (mut ruled_out, mut near_miss) = (0, 0.0f64);
         for case in 0..4000 {
             let eg = 10f64.powf(6.0 * rnd() - 3.0);
@@ -501,7 +636,10 @@ mod tests {
                         }
                         let (p, m) = corner_points(&q, &e);
                         let l = min_length(&p[..m]);
-                        assert!(!element_passes(&q, &e, eg), "case {case} step {step}");
+                        assert!(
+                            !element_passes(&q, &e, eg, &probe),
+                            "case {case} step {step}"
+                        );
                         near_miss = near_miss.max(l / (MIN_LENGTH_FACTOR * eg));
                     }
                 }
@@ -528,11 +666,29 @@ mod tests {
         let elements: Vec<Element> = vec![[0, 6, 5, 4], [4, 5, 2, 1], [5, 6, 3, 2]];
         let limits = (AngleLimits::quad(), AngleLimits::tria());
         let star = [0, 1, 2];
-        let before = standing(&nodes, &elements, &star, &[false; 3], 1.0, &limits).unwrap();
+        let before = standing(
+            &nodes,
+            &elements,
+            &star,
+            &[false; 3],
+            1.0,
+            &limits,
+            Target::MinLength,
+        )
+        .unwrap();
         assert_eq!(before.0.min_length, 1);
         let mut lifted = nodes.clone();
         assert!(lift_short_elements(&mut lifted, &elements, 4, 1.0) >= 1);
-        let after = standing(&lifted, &elements, &star, &[false; 3], 1.0, &limits).unwrap();
+        let after = standing(
+            &lifted,
+            &elements,
+            &star,
+            &[false; 3],
+            1.0,
+            &limits,
+            Target::MinLength,
+        )
+        .unwrap();
         assert_eq!(after.0.min_length, 0);
         assert!(after.0.any <= before.0.any && after.0.angle <= before.0.angle);
         assert!(after.1 >= before.1);
@@ -562,5 +718,35 @@ mod tests {
         let mut same = nodes.clone();
         let _ = lift_short_elements(&mut same, &elements, 5, 1.0);
         assert_eq!(same[5..], nodes[5..]);
+    }
+
+    /// A fan quad (tip on a loop node, its middle node nearly in line with the two beside
+    /// it) gets the middle node lifted within the angle limits; the quads above it keep
+    /// passing every criterion.
+    #[test]
+    fn a_fan_quad_nearly_in_line_is_straightened() {
+        let mut nodes = vec![
+            DVec2::new(0.0, 0.0),  // 0 tip, on the loop
+            DVec2::new(1.0, 2.0),  // 1 b
+            DVec2::new(-1.0, 2.0), // 2 a
+            DVec2::new(-1.0, 4.0), // 3
+            DVec2::new(0.0, 4.0),  // 4
+            DVec2::new(1.0, 4.0),  // 5
+            DVec2::new(0.0, 2.05), // 6 c, the only free node
+        ];
+        let elements: Vec<Element> = vec![[0, 1, 6, 2], [2, 6, 4, 3], [6, 1, 5, 4]];
+        let eg = 1.5;
+        let probe = Probe::new(Target::Angle);
+        assert!(!element_passes(&nodes, &elements[0], eg, &probe));
+        let moved = straighten_elements(&mut nodes, &elements, 6, eg);
+        assert_eq!(moved, 1);
+        assert!(nodes[6].y > 2.05 + 0.2, "c at {}", nodes[6]);
+        for e in &elements {
+            let (p, n) = corner_points(&nodes, e);
+            assert!(probe.limits.0.corners_within(&p[..n]), "{e:?}");
+            assert!(!fails_any(&p[..n], eg), "{e:?}");
+        }
+        // Loop nodes and the other fixed ones unmoved.
+        assert_eq!(nodes[2], DVec2::new(-1.0, 2.0));
     }
 }
