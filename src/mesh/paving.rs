@@ -21,6 +21,17 @@
 //! The mid row follows the finer side: points from the coarser side only fill its gaps.
 //! Measured on caxif_pm2_rotor_face287 (a band 1.3-2.4 Eg wide between a big hole and the
 //! outer loop): 16.95 % -> 8.6 % triangles.
+//!
+//! A ring a little wider than that rule reaches (a face of two loops, every node of both
+//! looking across 2.5 Eg up to the 2.9 Eg two rows need, [`ring_wide`]) gets the mid row
+//! too: two rows
+//! would leave a middle layer under a depth wide. Measured (session 13, with
+//! [`super::lift::straighten_elements`] taking the fan quads where the coarser loop meets
+//! the mid row into the angle limits): caxif_pm2_rotor_face147 (2.59 Eg wide, 118 and 90
+//! segments of 0.6 Eg) 312 -> 222 elements, min_length failures 107 -> 31 (avoidable 22
+//! -> 13), any criterion 112 -> 32, no angle failure either way, condition number 0.025 ->
+//! 0.830, irregular interior nodes 13.5 -> 11.9 % (14 valence-3 nodes, one per fan);
+//! no other example face changes.
 
 use super::placement::SegmentIndex;
 use glam::DVec2;
@@ -70,33 +81,24 @@ pub fn offset_rows(
     // Mid-row points from the coarser side of a strip: tried after every loop's own
     // points, in loop order, so they only fill gaps the finer side left.
     let mut deferred: Vec<(usize, usize, DVec2, f64)> = Vec::new();
+    // A ring (two loops) both of whose loops look across a width just too wide for the
+    // strip rule gets one mid row from both sides ([`ring_wide`]). Judged for the face,
+    // not per loop: a hole alone in such a width (a Cartesian core's zone round it) would
+    // meet its surroundings' own row with a mid row and leave triangles.
+    let ring = loops.len() == 2
+        && loops
+            .iter()
+            .enumerate()
+            .all(|(li, lp)| ring_wide(lp, domain_on_left(lp, li == 0), index, depth, strip));
+    let reach = if ring { f64::INFINITY } else { strip.1 };
     for (li, lp) in loops.iter().enumerate() {
         let n = lp.len();
         let left = domain_on_left(lp, li == 0);
         for i in 0..n {
-            let a = lp[(i + n - 1) % n];
-            let v = lp[i];
-            let b = lp[(i + 1) % n];
-            let t1 = (v - a).normalize_or_zero();
-            let t2 = (b - v).normalize_or_zero();
-            // Interior angle on the domain side.
-            let turn = t1.perp_dot(t2).atan2(t1.dot(t2)); // left turn positive
-            let interior = if left {
-                std::f64::consts::PI - turn
-            } else {
-                std::f64::consts::PI + turn
+            let Some((n_in, interior)) = bisector(lp, i, left) else {
+                continue;
             };
-            if interior.to_degrees() < MIN_CORNER_DEG {
-                continue;
-            }
-            let mut n_in = (t1 + t2).perp();
-            if n_in.length_squared() < 1e-24 {
-                continue;
-            }
-            n_in = n_in.normalize();
-            if !left {
-                n_in = -n_in;
-            }
+            let (a, v, b) = (lp[(i + n - 1) % n], lp[i], lp[(i + 1) % n]);
             let local = 0.5 * ((v - a).length() + (b - v).length());
             let mut dist = depth / (0.5 * interior).sin();
             // How far the point must stay from every segment: 0.9 depth for a row, 3/4
@@ -109,7 +111,8 @@ pub fn offset_rows(
             // sides carry different segment counts (one layer cannot absorb the
             // difference without triangles).
             let mut coarse_side = false;
-            if let Some((w, far)) = index.ray_hit(v, n_in, 1e-9 * depth, strip.1) {
+            let reach = reach.min(2.0 * dist + 0.9 * depth).max(strip.1);
+            if let Some((w, far)) = index.ray_hit(v, n_in, 1e-9 * depth, reach) {
                 if w < strip.0 {
                     continue;
                 }
@@ -205,6 +208,59 @@ pub fn offset_rows(
         }
     }
     rows
+}
+
+/// The inward bisector of loop node `i` and its interior angle (radians), or None for a
+/// corner sharper than [`MIN_CORNER_DEG`] or a degenerate one (no row point).
+fn bisector(lp: &[DVec2], i: usize, left: bool) -> Option<(DVec2, f64)> {
+    let n = lp.len();
+    let (a, v, b) = (lp[(i + n - 1) % n], lp[i], lp[(i + 1) % n]);
+    let t1 = (v - a).normalize_or_zero();
+    let t2 = (b - v).normalize_or_zero();
+    // Interior angle on the domain side.
+    let turn = t1.perp_dot(t2).atan2(t1.dot(t2)); // left turn positive
+    let interior = if left {
+        std::f64::consts::PI - turn
+    } else {
+        std::f64::consts::PI + turn
+    };
+    if interior.to_degrees() < MIN_CORNER_DEG {
+        return None;
+    }
+    let n_in = (t1 + t2).perp();
+    if n_in.length_squared() < 1e-24 {
+        return None;
+    }
+    let n_in = n_in.normalize();
+    Some((if left { n_in } else { -n_in }, interior))
+}
+
+/// Whether every row node of the loop looks across a strip wider than `strip.1` but
+/// narrower than two rows need (2 depth + 0.9 depth): one loop of a ring of nearly even
+/// width just too wide for the per-node rule. Two rows there leave a middle layer
+/// under a depth wide whose quads fail min_length wherever the loop segments are short
+/// (caxif_pm2_rotor_face147, a ring 2.59 Eg wide at 0.6 Eg segments); one mid row gives
+/// two layers of half the width. Judged per loop, not per node: a band whose width
+/// crosses `strip.1` here and there would switch layouts along it, each switch a fan
+/// (caxif_pm2_rotor_face97, 2.0-2.8 Eg wide: 2 -> 6 triangles when judged per node).
+fn ring_wide(
+    lp: &[DVec2],
+    left: bool,
+    index: &SegmentIndex,
+    depth: f64,
+    strip: (f64, f64),
+) -> bool {
+    for i in 0..lp.len() {
+        let Some((n_in, interior)) = bisector(lp, i, left) else {
+            continue;
+        };
+        let two_rows = 2.0 * depth / (0.5 * interior).sin() + 0.9 * depth;
+        match index.ray_hit(lp[i], n_in, 1e-9 * depth, two_rows) {
+            Some((w, _)) if w > strip.1 => {}
+            _ => return false,
+        }
+    }
+    true
 }
 
 /// Points binned on a uniform grid for "is any point closer than r" queries.
