@@ -37,6 +37,14 @@
 //! 0.468 (pipeline 0.366 -> 0.355) and in the pipeline on b_lbracket 0.629 -> 0.625 and
 //! c_arcstrip 0.615 -> 0.612, where no position within the
 //! angle limits keeps the star's near-square count: a Table I failure goes first.
+//!
+//! And for max_edge ([`shorten_elements`], right after): an element's free corners moved
+//! where its longest side comes within 1.5 Eg, on the same terms. Measured the same way:
+//! max_edge failures 29 -> 17 over the example faces (caxif_pm2_rotor_face97 8 -> 0,
+//! e_panel 2 -> 0, abc_0_13_face7 5 -> 3; pipeline 593 -> 575), nothing else failing
+//! more; condition number lower on rotor_face97 (0.336 -> 0.304) and, in the pipeline,
+//! abc_0_13_face15 (0.235 -> 0.216), the same or higher elsewhere: the shortened
+//! elements' corners open up less square (eq. 18's M_dist), which the rank does not see.
 
 use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR};
 use super::orthogonal::fails_any;
@@ -101,7 +109,7 @@ fn standing(
         let lim = if n == 4 { &limits.0 } else { &limits.1 };
         c.angle += usize::from(!lim.corners_within(p));
         c.any += usize::from(fails_any(p, eg));
-        if target == Target::Angle {
+        if target != Target::MinLength {
             c.square += toward_condition(p, eg);
         }
         worst = worst.min(angle_score(p));
@@ -171,11 +179,10 @@ fn clears(
         c.avoidable += usize::from(short && !forced[ei as usize]);
         c.max_edge += usize::from(max_edge(p) > MAX_EDGE_FACTOR * eg);
         // The target's count must fall, and counts only grow element by element.
-        let short_bar = match target {
-            Target::MinLength => c.min_length >= old.min_length,
-            Target::Angle => c.min_length > old.min_length,
-        };
-        if short_bar || c.avoidable > old.avoidable || c.max_edge > old.max_edge {
+        if c.min_length > cap(old.min_length, target == Target::MinLength)
+            || c.avoidable > old.avoidable
+            || c.max_edge > cap(old.max_edge, target == Target::MaxEdge)
+        {
             return None;
         }
     }
@@ -194,14 +201,10 @@ fn clears(
         let lim = if n == 4 { &limits.0 } else { &limits.1 };
         c.angle += usize::from(!lim.corners_within(p));
         c.any += usize::from(fails_any(p, eg));
-        let angle_bar = match target {
-            Target::MinLength => c.angle > old.angle,
-            Target::Angle => c.angle >= old.angle,
-        };
-        if angle_bar || c.any > old.any {
+        if c.angle > cap(old.angle, target == Target::Angle) || c.any > old.any {
             return None;
         }
-        if target == Target::Angle {
+        if target != Target::MinLength {
             c.square += toward_condition(p, eg);
         }
     }
@@ -213,16 +216,22 @@ fn clears(
     Some(rank)
 }
 
+/// The most failures of one kind a candidate's star may have: `old` less one for the kind
+/// the pass takes away (its element fails it, so `old` is at least 1).
+fn cap(old: usize, falls: bool) -> usize {
+    if falls {
+        old.saturating_sub(1)
+    } else {
+        old
+    }
+}
+
 /// Whether `new` is no worse than `old` on any count and has fewer failures of `target`.
 fn fewer(new: &Counts, old: &Counts, target: Target) -> bool {
-    let (short, angle) = match target {
-        Target::MinLength => (new.min_length < old.min_length, new.angle <= old.angle),
-        Target::Angle => (new.min_length <= old.min_length, new.angle < old.angle),
-    };
-    short
-        && angle
+    new.min_length <= cap(old.min_length, target == Target::MinLength)
+        && new.angle <= cap(old.angle, target == Target::Angle)
+        && new.max_edge <= cap(old.max_edge, target == Target::MaxEdge)
         && new.avoidable <= old.avoidable
-        && new.max_edge <= old.max_edge
         && new.any <= old.any
 }
 
@@ -249,6 +258,18 @@ pub fn straighten_elements(
     eg: f64,
 ) -> usize {
     lift_elements(nodes, elements, frozen, eg, Target::Angle)
+}
+
+/// [`straighten_elements`] for the elements failing max_edge: a free corner (or a free
+/// side's two ends) moved where the element's longest side comes within 1.5 Eg and the
+/// star fails nothing more. Returns the nodes moved.
+pub fn shorten_elements(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    frozen: usize,
+    eg: f64,
+) -> usize {
+    lift_elements(nodes, elements, frozen, eg, Target::MaxEdge)
 }
 
 fn lift_elements(
@@ -379,6 +400,7 @@ fn element_passes(nodes: &[DVec2], e: &Element, eg: f64, probe: &Probe) -> bool 
             };
             lim.corners_within(&p[..n])
         }
+        Target::MaxEdge => max_edge(&p[..n]) <= MAX_EDGE_FACTOR * eg,
     }
 }
 
@@ -397,6 +419,8 @@ enum Target {
     MinLength,
     /// The angle limits: [`straighten_elements`].
     Angle,
+    /// max_edge (longest side above 1.5 Eg): [`shorten_elements`].
+    MaxEdge,
 }
 
 impl Probe {
@@ -748,5 +772,33 @@ mod tests {
         }
         // Loop nodes and the other fixed ones unmoved.
         assert_eq!(nodes[2], DVec2::new(-1.0, 2.0));
+    }
+
+    /// A quad whose top side runs past 1.5 Eg has its free corner moved back, and the
+    /// quad beside it, squeezed by that corner, comes out no worse.
+    #[test]
+    fn a_long_side_is_shortened() {
+        let mut nodes = vec![
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(2.0, 0.0),
+            DVec2::new(2.0, 1.0),
+            DVec2::new(0.0, 1.0),
+            DVec2::new(1.7, 1.0), // 5, the only free node
+        ];
+        let elements: Vec<Element> = vec![[0, 1, 5, 4], [1, 2, 3, 5]];
+        let eg = 1.0;
+        let probe = Probe::new(Target::MaxEdge);
+        assert!(!element_passes(&nodes, &elements[0], eg, &probe));
+        assert_eq!(shorten_elements(&mut nodes, &elements, 5, eg), 1);
+        for e in &elements {
+            let (p, n) = corner_points(&nodes, e);
+            assert!(
+                max_edge(&p[..n]) <= MAX_EDGE_FACTOR * eg,
+                "{e:?} {:?}",
+                &p[..n]
+            );
+        }
+        assert!(nodes[5].x < 1.5, "{}", nodes[5]);
     }
 }

@@ -25,8 +25,9 @@
 //!    valence and condition-number guards off, then pairs re-split round one new node
 //!    ([`super::requad::remove_pairs_round_new_node`]); within 5 % but above the target,
 //!    with the condition-number guard off, and round one new node on longer paths.
-//!    Last, corners of quads outside the angle limits moved where the star fails nothing
-//!    more ([`super::lift::straighten_elements`]).
+//!    Last, corners of elements outside the angle limits, then of those failing max_edge,
+//!    moved where the star fails nothing more ([`super::lift::straighten_elements`],
+//!    [`super::lift::shorten_elements`]).
 //! 8. after the row variants, on a face still above the triangle target but within 5 %:
 //!    pairs on longer paths, from splits the node search must make convex
 //!    ([`super::requad::remove_far_triangle_pairs`]).
@@ -429,10 +430,12 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         }
     }
     if params.recombine {
-        // Last, so no pass after it trades its fixes back: corners of quads outside the
-        // angle limits moved where no other failure grows ([`super::lift`]).
+        // Last, so no pass after it trades its fixes back: corners of elements outside the
+        // angle limits, then of those failing max_edge, moved where no other failure
+        // grows ([`super::lift`]).
         stats.optimized_nodes +=
             super::lift::straighten_elements(&mut nodes, &elements, frozen, eg);
+        stats.optimized_nodes += super::lift::shorten_elements(&mut nodes, &elements, frozen, eg);
     }
     drop_unused_nodes(&mut nodes, &mut elements, frozen);
     let short = short_loop_segments(&nodes, &loop_sizes, eg);
