@@ -430,6 +430,41 @@ fn score_at_least_n<const N: usize>(pts: &[DVec2; N], eg: f64, level: &Level) ->
     Some(least_term(N, cmin, cmax, size_term, edge_term))
 }
 
+/// One corner of a quad as [`score_at_least`] judges it, for searches that move only the
+/// corner across from it: its two edges, and so what the test finds at it, stay the same
+/// bit for bit wherever that corner goes.
+#[derive(Clone, Copy, Debug)]
+pub struct FixedCorner {
+    /// Not convex by the clear margin (`score_at_least` gives -1).
+    flat: bool,
+    /// The squared cosine's numerator and the squared lengths' product, as compared
+    /// against [`Level`]'s quad threshold.
+    s: f64,
+    p: f64,
+}
+
+impl FixedCorner {
+    /// Corner `k` of the quad `pts`, with the same operations as `score_at_least_n`.
+    pub fn of_quad(pts: &[DVec2; 4], k: usize) -> FixedCorner {
+        let a = pts[k] - pts[(k + 3) % 4];
+        let b = pts[(k + 1) % 4] - pts[k];
+        let (la, lb) = (a.length_squared(), b.length_squared());
+        FixedCorner {
+            flat: a.perp_dot(b) <= 1e-12 * la.max(lb),
+            s: signed_square(-a.dot(b)).abs(),
+            p: la * lb,
+        }
+    }
+
+    /// Whether every quad with this corner (its two edges as given) has
+    /// [`score_at_least`] `None` or -1 at `level`, so a score not above `level.t()` for
+    /// `t > -1`, wherever the corner across from it is: the corner alone decides, by the
+    /// comparisons `score_at_least` makes there.
+    pub fn refuses(&self, level: &Level) -> bool {
+        self.flat || level.t > 1.0 || self.s > level.quad * self.p
+    }
+}
+
 /// What [`screen_score`] found about an element's [`score`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Screened {
@@ -768,6 +803,40 @@ mod tests {
             .map(|&b| b + 0.6 * DVec2::new(rnd() - 0.5, rnd() - 0.5))
             .collect();
         (pts, 0.5 + rnd())
+    }
+
+    #[test]
+    fn a_fixed_corner_refuses_only_quads_the_exact_score_refuses() {
+        // Random quads and levels: where one corner alone refuses, no place of the corner
+        // across from it gives a score above the level (by the exact score, and
+        // score_at_least agrees), and the refusal is not rare.
+        let mut rnd = lcg(11);
+        let (mut refused, mut kept) = (0, 0);
+        for i in 0..6000 {
+            let (pts, eg) = jittered_element(3 * i + 1, &mut rnd);
+            let q: [DVec2; 4] = pts[..].try_into().unwrap();
+            let k = i % 4;
+            let level = Level::new(-0.9 + 2.0 * rnd());
+            if !FixedCorner::of_quad(&q, k).refuses(&level) {
+                kept += 1;
+                continue;
+            }
+            refused += 1;
+            for _ in 0..40 {
+                let mut m = q;
+                m[(k + 2) % 4] += 1.2 * DVec2::new(rnd() - 0.5, rnd() - 0.5);
+                let s = score(&m, eg);
+                assert!(s <= level.t(), "{m:?} {k}: {s} above {}", level.t());
+                match score_at_least(&m, eg, &level) {
+                    None => {}
+                    Some(x) => assert!(x <= level.t() && x.to_bits() == s.to_bits()),
+                }
+            }
+        }
+        assert!(
+            refused > 500 && kept > 1000,
+            "{refused} refused, {kept} kept"
+        );
     }
 
     #[test]

@@ -41,7 +41,7 @@ use super::limits;
 use super::orthogonal::fails_any;
 use super::shape::{
     corner_angles_deg, frozen_corners_ok, max_edge, min_length, score, score_at_least,
-    screen_score, Level, Screened,
+    screen_score, FixedCorner, Level, Screened,
 };
 use super::smooth::COMPASS;
 use super::{corner_count, corner_points, corners, Element, NO_NODE};
@@ -49,7 +49,7 @@ use crate::geom::predicates::orient;
 use crate::quality::{angles_count_toward_condition, size_counts_toward_condition};
 use glam::DVec2;
 use smallvec::SmallVec;
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::hash::{Hash, Hasher};
 
 /// An element's corners on the stack, read as a slice.
@@ -218,6 +218,38 @@ struct Topology<'a> {
     /// Whether the look-ahead running may carry a sequence one irregular node behind
     /// ([`LookAhead::deficit`]).
     deficit: bool,
+    /// Where each max-min search made so far ended, by its star's corners
+    /// ([`Topology::raise_worst`]).
+    raised: RaiseMemo,
+}
+
+/// A star as [`Topology::raise_worst`] reads it: per element its corner count and the
+/// places of the moving node among its corners, then its corners' bits.
+type StarKey = SmallVec<[u64; 64]>;
+
+/// Where the max-min search of a star ended, by the star's corners bit for bit. The search
+/// reads nothing else (Eg is the face's), so one made from the same corners ends where it
+/// ended: about one search in seven the relaxations make meets a star it met before (a
+/// node that did not move, its neighbours where they were, in a later round or retry).
+/// Hashed by foldhash's fixed-seed hasher, as requad's judgements are (a few hundred keys
+/// per face).
+type RaiseMemo = HashMap<StarKey, DVec2, foldhash::fast::FixedState>;
+
+fn star_key(star: &[(PointBuf, u8)]) -> StarKey {
+    let mut key = StarKey::new();
+    for (q, at_v) in star {
+        key.push(q.1 as u64 | (*at_v as u64) << 8);
+        for c in q.iter() {
+            key.push(c.x.to_bits());
+            key.push(c.y.to_bits());
+        }
+    }
+    key
+}
+
+/// Whether `a` and `b` are the same point bit for bit (so every score at them is the same).
+fn same_bits(a: DVec2, b: DVec2) -> bool {
+    a.x.to_bits() == b.x.to_bits() && a.y.to_bits() == b.y.to_bits()
 }
 
 impl Topology<'_> {
@@ -463,67 +495,14 @@ impl Topology<'_> {
                 (self.points(e), at_v)
             })
             .collect();
-        let eg = self.eg;
-        let with = |i: usize, p: DVec2| -> PointBuf {
-            let (mut q, at_v) = star[i];
-            for k in 0..q.1 {
-                if at_v & 1 << k != 0 {
-                    q.0[k] = p;
-                }
-            }
-            q
-        };
-        // The star's worst (the first such element) where `v` is now.
-        let mut pos = self.nodes[v];
-        let (mut best, mut at) = (f64::INFINITY, 0);
-        for i in 0..star.len() {
-            let s = score(&with(i, pos), eg);
-            if s < best {
-                (best, at) = (s, i);
-            }
+        let key = star_key(&star);
+        if let Some(&p) = self.raised.get(&key) {
+            let moved = p != self.nodes[v];
+            self.nodes[v] = p;
+            return moved;
         }
-        // The star's worst score (and its place) with `v` at `p` if it is above `level`,
-        // else None: elements surely below it are found without the exact score
-        // ([`super::shape::score_at_least`]), so the decision is the one the exact worst
-        // gives, bit for bit. The element at place `first` is judged first: the star's
-        // worst before the move, which a move that does not raise it fails on (the answer
-        // does not depend on the order).
-        let above = |p: DVec2, level: &Level, first: usize| -> Option<(f64, usize)> {
-            let judge = |i: usize| -> Option<f64> {
-                let s = score_at_least(&with(i, p), eg, level)?;
-                (s > level.t()).then_some(s)
-            };
-            let mut worst = (judge(first)?, first);
-            for i in 0..star.len() {
-                if i == first {
-                    continue;
-                }
-                let s = judge(i)?;
-                if s < worst.0 || (s == worst.0 && i < worst.1) {
-                    worst = (s, i);
-                }
-            }
-            Some(worst)
-        };
-        let mut level = Level::new(best + 1e-9);
-        let mut step = 0.2 * eg;
-        while step >= 0.025 * eg {
-            let centre = pos;
-            let mut moved = false;
-            for d in COMPASS {
-                let p = centre + step * d;
-                if let Some((s, i)) = above(p, &level, at) {
-                    (best, at) = (s, i);
-                    level = Level::new(best + 1e-9);
-                    pos = p;
-                    moved = true;
-                    break;
-                }
-            }
-            if !moved {
-                step *= 0.5;
-            }
-        }
+        let pos = compass_raise(&star, self.nodes[v], self.eg);
+        self.raised.insert(key, pos);
         let moved = pos != self.nodes[v];
         self.nodes[v] = pos;
         moved
@@ -551,6 +530,100 @@ impl Topology<'_> {
             }
         }
     }
+}
+
+/// The max-min compass search of [`Topology::raise_worst`] for the node at `from` in the
+/// star `star` (each element's corners and the node's places among them): where it ends.
+/// A function of its own, so that the compass's scoring is compiled as it was before the
+/// memo around it (inlined into the search).
+#[inline(never)]
+fn compass_raise(star: &[(PointBuf, u8)], from: DVec2, eg: f64) -> DVec2 {
+    let with = |i: usize, p: DVec2| -> PointBuf {
+        let (mut q, at_v) = star[i];
+        for k in 0..q.1 {
+            if at_v & 1 << k != 0 {
+                q.0[k] = p;
+            }
+        }
+        q
+    };
+    // The star's worst (the first such element) where the node is now.
+    let mut pos = from;
+    let (mut best, mut at) = (f64::INFINITY, 0);
+    for i in 0..star.len() {
+        let s = score(&with(i, pos), eg);
+        if s < best {
+            (best, at) = (s, i);
+        }
+    }
+    // The star's worst score (and its place) with the node at `p` if it is above `level`,
+    // else None: elements surely below it are found without the exact score
+    // ([`super::shape::score_at_least`]), so the decision is the one the exact worst
+    // gives, bit for bit. The element at place `first` is judged first: the star's
+    // worst before the move, which a move that does not raise it fails on (the answer
+    // does not depend on the order).
+    let above = |p: DVec2, level: &Level, first: usize| -> Option<(f64, usize)> {
+        let judge = |i: usize| -> Option<f64> {
+            let s = score_at_least(&with(i, p), eg, level)?;
+            (s > level.t()).then_some(s)
+        };
+        let mut worst = (judge(first)?, first);
+        for i in 0..star.len() {
+            if i == first {
+                continue;
+            }
+            let s = judge(i)?;
+            if s < worst.0 || (s == worst.0 && i < worst.1) {
+                worst = (s, i);
+            }
+        }
+        Some(worst)
+    };
+    // The corner of each star quad across from the node keeps its two edges wherever it
+    // goes: once one of them alone puts its quad below the level
+    // ([`FixedCorner::refuses`]), every candidate is refused until the level changes,
+    // which only an accepted candidate does, so the search ends where it is (the
+    // star's worst is that quad's, at that corner's angle, beyond the node's reach).
+    let fixed: SmallVec<[FixedCorner; 16]> = star
+        .iter()
+        .filter(|(q, at_v)| q.1 == 4 && at_v.count_ones() == 1)
+        .map(|(q, at_v)| {
+            let far = (at_v.trailing_zeros() as usize + 2) % 4;
+            FixedCorner::of_quad(&[q.0[0], q.0[1], q.0[2], q.0[3]], far)
+        })
+        .collect();
+    let stuck = |level: &Level| fixed.iter().any(|f| f.refuses(level));
+    let mut level = Level::new(best + 1e-9);
+    let mut step = if stuck(&level) { 0.0 } else { 0.2 * eg };
+    // The positions the search has left: each move raised the star's worst above the
+    // level of the position before, so a candidate that lands on one of them again, bit
+    // for bit (most often the step back, (c + s d) - s d rounding to c), has its worst
+    // below the level now and is refused without judging it.
+    let mut left: SmallVec<[DVec2; 8]> = SmallVec::new();
+    while step >= 0.025 * eg {
+        let centre = pos;
+        let mut moved = false;
+        for d in COMPASS {
+            let p = centre + step * d;
+            if left.iter().any(|&q| same_bits(q, p)) {
+                continue;
+            }
+            if let Some((s, i)) = above(p, &level, at) {
+                (best, at) = (s, i);
+                level = Level::new(best + 1e-9);
+                left.push(centre);
+                pos = p;
+                moved = true;
+                break;
+            }
+        }
+        if !moved {
+            step *= 0.5;
+        } else if stuck(&level) {
+            break;
+        }
+    }
+    pos
 }
 
 /// What an operation's relaxed region may not exceed ([`Topology::attempt`]): failing
@@ -1636,6 +1709,7 @@ pub fn regularize(
         raise_rounds: RAISE_ROUNDS,
         progress: Progress::default(),
         deficit: false,
+        raised: RaiseMemo::default(),
     };
     t.valence_now = (0..t.nodes.len()).map(|v| t.valence(v) as u32).collect();
     let mut stats = ValenceStats::default();
@@ -1872,6 +1946,155 @@ mod tests {
         check(&nodes, &el, frozen);
         assert_eq!(irregular_count(&nodes, &el, frozen), 0);
         assert_eq!(nodes[..frozen], loops[..]);
+    }
+
+    /// The max-min compass search as it was before the positions left and the fixed
+    /// corners ended it early ([`compass_raise`]): every candidate judged.
+    fn compass_raise_plain(star: &[(PointBuf, u8)], from: DVec2, eg: f64) -> DVec2 {
+        let with = |i: usize, p: DVec2| {
+            let (mut q, at_v) = star[i];
+            for k in 0..q.1 {
+                if at_v & 1 << k != 0 {
+                    q.0[k] = p;
+                }
+            }
+            q
+        };
+        let worst = |p: DVec2| {
+            (0..star.len()).fold((f64::INFINITY, 0), |w, i| {
+                let s = score(&with(i, p), eg);
+                if s < w.0 {
+                    (s, i)
+                } else {
+                    w
+                }
+            })
+        };
+        let (mut pos, mut best) = (from, worst(from).0);
+        let mut step = 0.2 * eg;
+        while step >= 0.025 * eg {
+            let centre = pos;
+            let mut moved = false;
+            for d in COMPASS {
+                let p = centre + step * d;
+                let (s, _) = worst(p);
+                if s > best + 1e-9 {
+                    (best, pos, moved) = (s, p, true);
+                    break;
+                }
+            }
+            if !moved {
+                step *= 0.5;
+            }
+        }
+        pos
+    }
+
+    #[test]
+    fn the_compass_ends_where_judging_every_candidate_ends() {
+        // Stars of a jittered unit grid's middle node: its four quads, or a triangle for
+        // one of them (the quad split along a diagonal through the node), with the fixed
+        // corners often far off right angles so that the search often stops on one.
+        let mut seed = 7u64;
+        let mut rnd = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut stopped, mut moved) = (0, 0);
+        for case in 0..2000 {
+            let jitter = if case % 2 == 0 { 0.25 } else { 0.6 };
+            let mut g = [[DVec2::ZERO; 3]; 3];
+            for (x, col) in g.iter_mut().enumerate() {
+                for (y, c) in col.iter_mut().enumerate() {
+                    let r = DVec2::new(rnd() - 0.5, rnd() - 0.5);
+                    *c = DVec2::new(x as f64, y as f64) + jitter * r;
+                }
+            }
+            let v = g[1][1];
+            let quads = [
+                [g[1][1], g[2][1], g[2][2], g[1][2]],
+                [g[0][1], g[1][1], g[1][2], g[0][2]],
+                [g[0][0], g[1][0], g[1][1], g[0][1]],
+                [g[1][0], g[2][0], g[2][1], g[1][1]],
+            ];
+            let mut star: Vec<(PointBuf, u8)> = quads
+                .iter()
+                .map(|q| {
+                    let at = q.iter().position(|&c| c == v).unwrap();
+                    (PointBuf(*q, 4), 1u8 << at)
+                })
+                .collect();
+            if case % 5 == 0 {
+                // The first quad as two triangles at the node.
+                let q = quads[0];
+                star[0] = (PointBuf([q[0], q[1], q[2], DVec2::ZERO], 3), 1);
+                star.push((PointBuf([q[0], q[2], q[3], DVec2::ZERO], 3), 1));
+            }
+            let eg = 0.8 + 0.4 * rnd();
+            let plain = compass_raise_plain(&star, v, eg);
+            let fast = compass_raise(&star, v, eg);
+            assert!(same_bits(plain, fast), "case {case}: {plain} vs {fast}");
+            moved += (plain != v) as usize;
+            let fixed = star.iter().filter(|(q, _)| q.1 == 4).any(|(q, at_v)| {
+                let far = (at_v.trailing_zeros() as usize + 2) % 4;
+                let q = [q.0[0], q.0[1], q.0[2], q.0[3]];
+                let best = star
+                    .iter()
+                    .map(|(p, _)| score(p, eg))
+                    .fold(f64::INFINITY, f64::min);
+                FixedCorner::of_quad(&q, far).refuses(&Level::new(best + 1e-9))
+            });
+            stopped += fixed as usize;
+        }
+        // Neither shortcut idle: searches that move, and stars a fixed corner ends at once.
+        assert!(
+            moved > 500 && stopped > 10,
+            "moved {moved}, stopped {stopped}"
+        );
+    }
+
+    #[test]
+    fn a_search_met_again_ends_where_it_ended() {
+        // A node off its grid place: the relaxation's search from the same star, once
+        // searched and once from the memo, ends at the same place bit for bit.
+        let (mut nodes, el, frozen, id) = grid(4);
+        let v = id[2][2] as usize;
+        nodes[v] += DVec2::new(0.31, -0.17);
+        let start = nodes[v];
+        let n = el.len();
+        let mut uses: Vec<Uses> = vec![Uses::new(); nodes.len()];
+        for (ei, e) in el.iter().enumerate() {
+            for &k in corners(e) {
+                uses[k as usize].push(ei as u32);
+            }
+        }
+        let n_nodes = nodes.len();
+        let mut t = Topology {
+            nodes: &mut nodes,
+            elements: el,
+            alive: vec![true; n],
+            uses,
+            valence_now: Vec::new(),
+            dirty: vec![false; n_nodes],
+            dirty_next: vec![false; n_nodes],
+            frozen,
+            eg: 1.0,
+            keep_level: Level::new(KEEP_SCORE),
+            zero_level: Level::new(0.0),
+            raise_rounds: RAISE_ROUNDS,
+            progress: Progress::default(),
+            deficit: false,
+            raised: RaiseMemo::default(),
+        };
+        assert!(t.raise_worst(v));
+        let searched = t.nodes[v];
+        assert_eq!(t.raised.len(), 1);
+        t.nodes[v] = start;
+        assert!(t.raise_worst(v));
+        assert!(same_bits(t.nodes[v], searched));
+        assert_eq!(t.raised.len(), 1);
     }
 
     #[test]
