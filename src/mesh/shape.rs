@@ -142,6 +142,7 @@ pub fn is_convex(pts: &[DVec2]) -> bool {
 }
 
 /// Area of a counter-clockwise polygon of 3 or 4 corners.
+#[inline]
 pub fn area(pts: &[DVec2]) -> f64 {
     let o = pts[0];
     let mut twice = 0.0;
@@ -233,9 +234,17 @@ fn size_terms<const N: usize, R>(
     } else {
         2.0 * a / longest
     } / eg;
+    let (size_term, edge_term) = terms(l, longest, eg);
+    f(size_term, edge_term)
+}
+
+/// The size and edge terms of [`score`] from the eq. 17 length `l` (in Eg) and the longest
+/// edge: one definition for every scorer, so that they agree bit for bit.
+#[inline(always)]
+fn terms(l: f64, longest: f64, eg: f64) -> (f64, f64) {
     let size_term = (1.0 / 3.0 + (l - 0.5) / 0.2 * (2.0 / 3.0)).min(1.0);
     let edge_term = (1.0 / 3.0 + (1.5 - longest / eg) / 0.3 * (2.0 / 3.0)).min(1.0);
-    f(size_term, edge_term)
+    (size_term, edge_term)
 }
 
 /// A level `t` that [`score_at_least`] tests scores against, with the corner cosines at which the
@@ -462,6 +471,127 @@ impl FixedCorner {
     /// comparisons `score_at_least` makes there.
     pub fn refuses(&self, level: &Level) -> bool {
         self.flat || level.t > 1.0 || self.s > level.quad * self.p
+    }
+}
+
+/// A quad of which only corner `m` moves (a compass search's node), with what the other
+/// corners fix worked out once: the two edges away from `m`, their lengths, the corner
+/// across from `m` and the diagonal that misses it. [`MovingQuad::score_at_least`] is
+/// [`score_at_least`] of the quad with `m` at a given place, bit for bit, from the same
+/// operations on the same values; the search asks it of every candidate place.
+#[derive(Clone, Copy, Debug)]
+pub struct MovingQuad {
+    pts: [DVec2; 4],
+    m: usize,
+    /// Edges m+1 and m+2 (edge k runs from corner k to k+1), squared and plain lengths.
+    e: [DVec2; 2],
+    len2: [f64; 2],
+    len: [f64; 2],
+    /// Corner m+2: not convex by the clear margin, its dot product's signed square (as
+    /// magnitude), the squared lengths' product, its cosine.
+    far_flat: bool,
+    far_s: f64,
+    far_p: f64,
+    far_c: f64,
+    /// The length of the diagonal between corners m+1 and m+3.
+    diag: f64,
+}
+
+impl MovingQuad {
+    pub fn new(pts: &[DVec2; 4], m: usize) -> MovingQuad {
+        let (m1, m2, m3) = ((m + 1) % 4, (m + 2) % 4, (m + 3) % 4);
+        let e = [pts[m2] - pts[m1], pts[m3] - pts[m2]];
+        let len2 = [e[0].length_squared(), e[1].length_squared()];
+        let len = [len2[0].sqrt(), len2[1].sqrt()];
+        let (a, b) = (e[0], e[1]);
+        let dot = -a.dot(b);
+        MovingQuad {
+            pts: *pts,
+            m,
+            e,
+            len2,
+            len,
+            far_flat: a.perp_dot(b) <= 1e-12 * len2[0].max(len2[1]),
+            far_s: signed_square(dot).abs(),
+            far_p: len2[0] * len2[1],
+            far_c: dot / (len[0] * len[1]),
+            diag: if m % 2 == 0 {
+                pts[1].distance(pts[3])
+            } else {
+                pts[0].distance(pts[2])
+            },
+        }
+    }
+
+    /// [`score_at_least`] of the quad with corner `m` at `p`.
+    #[inline(always)]
+    pub fn score_at_least(&self, p: DVec2, eg: f64, level: &Level) -> Option<f64> {
+        // The moving corner a constant inside, so the corner indices need no arithmetic.
+        match self.m {
+            0 => self.score_at_least_at::<0>(p, eg, level),
+            1 => self.score_at_least_at::<1>(p, eg, level),
+            2 => self.score_at_least_at::<2>(p, eg, level),
+            _ => self.score_at_least_at::<3>(p, eg, level),
+        }
+    }
+
+    #[inline(always)]
+    fn score_at_least_at<const M: usize>(&self, p: DVec2, eg: f64, level: &Level) -> Option<f64> {
+        let (m1, m2, m3) = ((M + 1) % 4, (M + 2) % 4, (M + 3) % 4);
+        let mut q = self.pts;
+        q[M] = p;
+        // Edge k from corner k to k + 1: e[m3] and e[M] move, e[m1] and e[m2] are fixed.
+        let (in_e, out_e) = (p - q[m3], q[m1] - p);
+        let (in_l2, out_l2) = (in_e.length_squared(), out_e.length_squared());
+        let (fa, fb) = (self.e[0], self.e[1]);
+        let (fla, flb) = (self.len2[0], self.len2[1]);
+        // Corners M, M + 1 and M + 3 (= M - 1), each between its incoming and outgoing
+        // edge, as score_at_least_n judges them; corner M + 2 is fixed.
+        let flat = |a: DVec2, b: DVec2, la: f64, lb: f64| a.perp_dot(b) <= 1e-12 * la.max(lb);
+        // Some(-1) for any corner not convex by the margin, whatever the others; else None
+        // if any corner's cosine crosses the level's.
+        if flat(in_e, out_e, in_l2, out_l2)
+            || flat(out_e, fa, out_l2, fla)
+            || self.far_flat
+            || flat(fb, in_e, flb, in_l2)
+        {
+            return Some(-1.0);
+        }
+        let dot = [-in_e.dot(out_e), -out_e.dot(fa), -fb.dot(in_e)];
+        let crosses = |d: f64, pp: f64| signed_square(d).abs() > level.quad * pp;
+        if level.t > 1.0
+            || crosses(dot[0], in_l2 * out_l2)
+            || crosses(dot[1], out_l2 * fla)
+            || self.far_s > level.quad * self.far_p
+            || crosses(dot[2], flb * in_l2)
+        {
+            return None;
+        }
+        let (in_len, out_len) = (in_l2.sqrt(), out_l2.sqrt());
+        let mut len = [0.0; 4];
+        (len[m3], len[M], len[m1], len[m2]) = (in_len, out_len, self.len[0], self.len[1]);
+        let longest = len.iter().cloned().fold(0.0, f64::max);
+        let (d02, d13) = if M % 2 == 0 {
+            (q[0].distance(q[2]), self.diag)
+        } else {
+            (self.diag, q[1].distance(q[3]))
+        };
+        let l = area(&q) / d02.max(d13) / eg;
+        let (size_term, edge_term) = terms(l, longest, eg);
+        if size_term < level.t || edge_term < level.t {
+            return None;
+        }
+        let mut cmin = self.far_c;
+        let mut cmax = self.far_c;
+        for c in [
+            dot[0] / (in_len * out_len),
+            dot[1] / (out_len * self.len[0]),
+            dot[2] / (self.len[1] * in_len),
+        ] {
+            cmin = cmin.min(c);
+            cmax = cmax.max(c);
+        }
+        Some(least_term(4, cmin, cmax, size_term, edge_term))
     }
 }
 
@@ -803,6 +933,44 @@ mod tests {
             .map(|&b| b + 0.6 * DVec2::new(rnd() - 0.5, rnd() - 0.5))
             .collect();
         (pts, 0.5 + rnd())
+    }
+
+    #[test]
+    fn a_moving_quad_scores_as_score_at_least_bit_for_bit() {
+        // Random quads, moving corners, places (some far enough to fold the quad) and
+        // levels: the same answer, None or the same bits; every branch taken.
+        let mut rnd = lcg(5);
+        let (mut none, mut folded, mut exact) = (0, 0, 0);
+        for i in 0..20_000 {
+            let (pts, eg) = jittered_element(3 * i + 1, &mut rnd);
+            let q: [DVec2; 4] = pts[..].try_into().unwrap();
+            let m = i % 4;
+            let mq = MovingQuad::new(&q, m);
+            let level = Level::new(-0.9 + 2.0 * rnd());
+            for _ in 0..4 {
+                let reach = if rnd() < 0.2 { 1.5 } else { 0.3 };
+                let p = q[m] + reach * DVec2::new(rnd() - 0.5, rnd() - 0.5);
+                let mut moved = q;
+                moved[m] = p;
+                let want = score_at_least(&moved, eg, &level);
+                let got = mq.score_at_least(p, eg, &level);
+                assert_eq!(
+                    want.map(f64::to_bits),
+                    got.map(f64::to_bits),
+                    "{moved:?} corner {m} level {}",
+                    level.t()
+                );
+                match want {
+                    None => none += 1,
+                    Some(x) if x == -1.0 => folded += 1,
+                    Some(_) => exact += 1,
+                }
+            }
+        }
+        assert!(
+            none > 5000 && folded > 1000 && exact > 5000,
+            "{none} none, {folded} folded, {exact} exact"
+        );
     }
 
     #[test]

@@ -41,7 +41,7 @@ use super::limits;
 use super::orthogonal::fails_any;
 use super::shape::{
     corner_angles_deg, frozen_corners_ok, max_edge, min_length, score, score_at_least,
-    screen_score, FixedCorner, Level, Screened,
+    screen_score, FixedCorner, Level, MovingQuad, Screened,
 };
 use super::smooth::COMPASS;
 use super::{corner_count, corner_points, corners, Element, NO_NODE};
@@ -562,9 +562,26 @@ fn compass_raise(star: &[(PointBuf, u8)], from: DVec2, eg: f64) -> DVec2 {
     // gives, bit for bit. The element at place `first` is judged first: the star's
     // worst before the move, which a move that does not raise it fails on (the answer
     // does not depend on the order).
+    // A quad with the node at one corner has what its other corners fix worked out once
+    // (MovingQuad, the same answers as score_at_least bit for bit); other elements are
+    // scored whole.
+    let moving: SmallVec<[Option<MovingQuad>; 16]> = star
+        .iter()
+        .map(|(q, at_v)| {
+            (q.1 == 4 && at_v.count_ones() == 1).then(|| {
+                MovingQuad::new(
+                    &[q.0[0], q.0[1], q.0[2], q.0[3]],
+                    at_v.trailing_zeros() as usize,
+                )
+            })
+        })
+        .collect();
     let above = |p: DVec2, level: &Level, first: usize| -> Option<(f64, usize)> {
         let judge = |i: usize| -> Option<f64> {
-            let s = score_at_least(&with(i, p), eg, level)?;
+            let s = match &moving[i] {
+                Some(mq) => mq.score_at_least(p, eg, level),
+                None => score_at_least(&with(i, p), eg, level),
+            }?;
             (s > level.t()).then_some(s)
         };
         let mut worst = (judge(first)?, first);
