@@ -49,11 +49,10 @@
 use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR};
 use super::orthogonal::fails_any;
 use super::shape::{
-    angle_score, area, corner_angles_deg, is_convex, max_edge, min_length, AngleLimits,
+    angle_score, area, counts_toward_condition, is_convex, max_edge, min_length, AngleLimits,
 };
 use super::smooth::{on_short_fixed_side, star_exactly_convex, Incidence};
 use super::{corner_points, corners, Element};
-use crate::quality::{angles_count_toward_condition, size_counts_toward_condition};
 use glam::DVec2;
 
 /// Steps of the compass, in Eg: a row node must come up to about a third of Eg out of
@@ -117,19 +116,10 @@ fn standing(
     Some((c, worst))
 }
 
-/// How many of eq. 18's M_ang and M_s count `p` toward them (0, 1 or 2): every angle within
-/// 10 degrees of ideal, the mean side above 0.9 Eg.
+/// How many of eq. 18's M_ang and M_s count `p` toward them (0, 1 or 2).
 fn toward_condition(p: &[DVec2], eg: f64) -> usize {
-    let mut a = [0.0; 4];
-    let n = corner_angles_deg(p, &mut a);
-    let (lo, hi) = a[..n]
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
-            (l.min(x), h.max(x))
-        });
-    let mean = (0..n).map(|k| p[(k + 1) % n].distance(p[k])).sum::<f64>() / n as f64;
-    usize::from(angles_count_toward_condition(lo, hi, n == 4))
-        + usize::from(size_counts_toward_condition(mean, eg))
+    let (near, sized) = counts_toward_condition(p, eg);
+    usize::from(near) + usize::from(sized)
 }
 
 /// What a candidate position's star must clear in [`lift_nodes`]: fewer min_length

@@ -4,6 +4,7 @@
 //! judges the result.
 
 use crate::geom::predicates::orient;
+use crate::quality::{angles_count_toward_condition, size_counts_toward_condition};
 use glam::DVec2;
 
 /// Whether the polygon `c` (node indices, counter-clockwise) turns left at every corner by
@@ -31,6 +32,27 @@ pub(crate) fn exactly_convex(nodes: &[DVec2], c: &[u32]) -> bool {
 
 fn exactly_convex_n<const N: usize>(p: &[DVec2; N]) -> bool {
     (0..N).all(|k| orient(p[k], p[(k + 1) % N], p[(k + 2) % N]) > 0)
+}
+
+/// Whether `pts` counts toward eq. 18's M_ang (every angle within 10 degrees of ideal)
+/// and toward its M_s (mean side above 0.9 Eg), as the quality report counts them.
+pub fn counts_toward_condition(pts: &[DVec2], eg: f64) -> (bool, bool) {
+    let mut a = [0.0; 4];
+    let n = corner_angles_deg(pts, &mut a);
+    let (lo, hi) = a[..n]
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+            (lo.min(x), hi.max(x))
+        });
+    let m = pts.len();
+    let mean = (0..m)
+        .map(|k| pts[(k + 1) % m].distance(pts[k]))
+        .sum::<f64>()
+        / m as f64;
+    (
+        angles_count_toward_condition(lo, hi, n == 4),
+        size_counts_toward_condition(mean, eg),
+    )
 }
 
 /// Interior corner angles in degrees, corner k at `pts[k]`. Meaningful for a

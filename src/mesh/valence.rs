@@ -40,13 +40,12 @@
 use super::limits;
 use super::orthogonal::fails_any;
 use super::shape::{
-    corner_angles_deg, frozen_corners_ok, max_edge, min_length, score, score_at_least,
-    screen_score, FixedCorner, Level, MovingQuad, Screened,
+    corner_angles_deg, counts_toward_condition, frozen_corners_ok, max_edge, min_length, score,
+    score_at_least, screen_score, FixedCorner, Level, MovingQuad, Screened,
 };
 use super::smooth::COMPASS;
 use super::{corner_count, corner_points, corners, Element, NO_NODE};
 use crate::geom::predicates::orient;
-use crate::quality::{angles_count_toward_condition, size_counts_toward_condition};
 use glam::DVec2;
 use smallvec::SmallVec;
 use std::collections::{HashMap, HashSet};
@@ -84,17 +83,9 @@ fn by_criterion(p: &[DVec2], eg: f64) -> [usize; 3] {
 fn condition_counts(pts: &[PointBuf], eg: f64) -> (usize, usize) {
     let (mut near, mut sized) = (0, 0);
     for p in pts {
-        let mut a = [0.0; 4];
-        let n = corner_angles_deg(p, &mut a);
-        let (lo, hi) = a[..n]
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
-                (lo.min(x), hi.max(x))
-            });
-        near += angles_count_toward_condition(lo, hi, n == 4) as usize;
-        let m = p.len();
-        let mean = (0..m).map(|k| p[(k + 1) % m].distance(p[k])).sum::<f64>() / m as f64;
-        sized += size_counts_toward_condition(mean, eg) as usize;
+        let (n, s) = counts_toward_condition(p, eg);
+        near += n as usize;
+        sized += s as usize;
     }
     (near, sized)
 }
