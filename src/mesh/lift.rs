@@ -269,10 +269,18 @@ fn lift_elements(
     eg: f64,
     target: Target,
 ) -> usize {
+    let probe = Probe::new(target);
+    // Many meshings have no element failing the target (most none outside the angle
+    // limits or over max_edge): nothing to set up for them.
+    if elements
+        .iter()
+        .all(|e| element_passes(nodes, e, eg, &probe))
+    {
+        return 0;
+    }
     let movable: Vec<bool> = (0..nodes.len()).map(|v| v >= frozen).collect();
     let forced = on_short_fixed_side(nodes, elements, &movable, eg);
     let inc = Incidence::new(nodes.len(), elements);
-    let probe = Probe::new(target);
     let mut moved = 0;
     let mut star: Vec<u32> = Vec::new();
     let mut memo = Attempts::new(nodes.len(), elements.len());
