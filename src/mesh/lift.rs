@@ -18,7 +18,7 @@
 //! loop segments are tried too: a 0.6 Eg segment still carries a passing quad about 1 Eg
 //! deep. A few passes, since one lift can make room for the next.
 //!
-//! The same move for the angle limits ([`straighten_elements`], the mesher's last move in
+//! The same move for the angle limits ([`Target::Angle`], the mesher's last move in
 //! each meshing): a quad outside 30..150 degrees (a triangle outside 20..140) has its free
 //! corners tried on the same compass, a position a candidate when the element comes
 //! within the limits, the star has fewer elements outside them and no more failing
@@ -38,7 +38,7 @@
 //! c_arcstrip 0.615 -> 0.612, where no position within the
 //! angle limits keeps the star's near-square count: a Table I failure goes first.
 //!
-//! And for max_edge ([`shorten_elements`], right after): an element's free corners moved
+//! And for max_edge ([`Target::MaxEdge`], right after): an element's free corners moved
 //! where its longest side comes within 1.5 Eg, on the same terms. Measured the same way:
 //! max_edge failures 29 -> 17 over the example faces (caxif_pm2_rotor_face97 8 -> 0,
 //! e_panel 2 -> 0, abc_0_13_face7 5 -> 3; pipeline 593 -> 575), nothing else failing
@@ -225,44 +225,9 @@ fn fewer(new: &Counts, old: &Counts, target: Target) -> bool {
         && new.any <= old.any
 }
 
-/// Lifts free nodes (ids from `frozen` on) of avoidable min_length failures out of line
-/// (module doc). Returns the nodes moved.
-pub fn lift_short_elements(
-    nodes: &mut [DVec2],
-    elements: &[Element],
-    frozen: usize,
-    eg: f64,
-) -> usize {
-    lift_elements(nodes, elements, frozen, eg, Target::MinLength)
-}
-
-/// [`lift_short_elements`] for the elements outside the angle limits: their free corners
-/// (one, or both ends of a side) moved where the element passes the angle limits, the star
-/// has fewer angle failures and no more of any other kind (min_length, its avoidable
-/// part, max_edge, any criterion), every element convex, the worst angle score no lower.
-/// Returns the nodes moved.
-pub fn straighten_elements(
-    nodes: &mut [DVec2],
-    elements: &[Element],
-    frozen: usize,
-    eg: f64,
-) -> usize {
-    lift_elements(nodes, elements, frozen, eg, Target::Angle)
-}
-
-/// [`straighten_elements`] for the elements failing max_edge: a free corner (or a free
-/// side's two ends) moved where the element's longest side comes within 1.5 Eg and the
-/// star fails nothing more. Returns the nodes moved.
-pub fn shorten_elements(
-    nodes: &mut [DVec2],
-    elements: &[Element],
-    frozen: usize,
-    eg: f64,
-) -> usize {
-    lift_elements(nodes, elements, frozen, eg, Target::MaxEdge)
-}
-
-fn lift_elements(
+/// Moves free nodes (ids from `frozen` on) of elements failing `target` where the element
+/// passes it and its star fails nothing more (module doc). Returns the nodes moved.
+pub fn lift_elements(
     nodes: &mut [DVec2],
     elements: &[Element],
     frozen: usize,
@@ -403,7 +368,7 @@ fn element_passes(nodes: &[DVec2], e: &Element, eg: f64, probe: &Probe) -> bool 
 }
 
 /// The angle limits and the compass's unit directions, worked out once per call of
-/// [`lift_short_elements`] rather than per attempt (two trigonometric calls per position).
+/// [`lift_elements`] rather than per attempt (two trigonometric calls per position).
 struct Probe {
     limits: (AngleLimits, AngleLimits),
     compass: [DVec2; DIRECTIONS],
@@ -412,12 +377,14 @@ struct Probe {
 
 /// The failure a pass of [`lift_elements`] takes away.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
-enum Target {
-    /// min_length (eq. 17): [`lift_short_elements`].
+pub enum Target {
+    /// min_length (eq. 17): free corners lifted out of line, steps the element's reach
+    /// rules out skipped.
     MinLength,
-    /// The angle limits: [`straighten_elements`].
+    /// The angle limits: free corners (one, or both ends of a side) moved where the element
+    /// comes within them, ranked by the star's count toward eq. 18's M_ang and M_s.
     Angle,
-    /// max_edge (longest side above 1.5 Eg): [`shorten_elements`].
+    /// max_edge (longest side above 1.5 Eg), ranked as [`Target::Angle`].
     MaxEdge,
 }
 
@@ -700,7 +667,7 @@ mod tests {
         .unwrap();
         assert_eq!(before.0.min_length, 1);
         let mut lifted = nodes.clone();
-        assert!(lift_short_elements(&mut lifted, &elements, 4, 1.0) >= 1);
+        assert!(lift_elements(&mut lifted, &elements, 4, 1.0, Target::MinLength) >= 1);
         let after = standing(
             &lifted,
             &elements,
@@ -738,7 +705,7 @@ mod tests {
         ];
         let elements: Vec<Element> = vec![[0, 4, 6, 5], [5, 6, 2, 1], [6, 7, 3, 2]];
         let mut same = nodes.clone();
-        let _ = lift_short_elements(&mut same, &elements, 5, 1.0);
+        let _ = lift_elements(&mut same, &elements, 5, 1.0, Target::MinLength);
         assert_eq!(same[5..], nodes[5..]);
     }
 
@@ -760,7 +727,7 @@ mod tests {
         let eg = 1.5;
         let probe = Probe::new(Target::Angle);
         assert!(!element_passes(&nodes, &elements[0], eg, &probe));
-        let moved = straighten_elements(&mut nodes, &elements, 6, eg);
+        let moved = lift_elements(&mut nodes, &elements, 6, eg, Target::Angle);
         assert_eq!(moved, 1);
         assert!(nodes[6].y > 2.05 + 0.2, "c at {}", nodes[6]);
         for e in &elements {
@@ -788,7 +755,10 @@ mod tests {
         let eg = 1.0;
         let probe = Probe::new(Target::MaxEdge);
         assert!(!element_passes(&nodes, &elements[0], eg, &probe));
-        assert_eq!(shorten_elements(&mut nodes, &elements, 5, eg), 1);
+        assert_eq!(
+            lift_elements(&mut nodes, &elements, 5, eg, Target::MaxEdge),
+            1
+        );
         for e in &elements {
             let (p, n) = corner_points(&nodes, e);
             assert!(

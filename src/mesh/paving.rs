@@ -26,7 +26,7 @@
 //! looking across 2.5 Eg up to the 2.9 Eg two rows need, [`ring_wide`]) gets the mid row
 //! too: two rows
 //! would leave a middle layer under a depth wide. Measured (session 13, with
-//! [`super::lift::straighten_elements`] taking the fan quads where the coarser loop meets
+//! [`super::lift::Target::Angle`] taking the fan quads where the coarser loop meets
 //! the mid row into the angle limits): caxif_pm2_rotor_face147 (2.59 Eg wide, 118 and 90
 //! segments of 0.6 Eg) 312 -> 222 elements, min_length failures 107 -> 31 (avoidable 22
 //! -> 13), any criterion 112 -> 32, no angle failure either way, condition number 0.025 ->

@@ -26,8 +26,7 @@
 //!    ([`super::requad::remove_pairs_round_new_node`]); within 5 % but above the target,
 //!    with the condition-number guard off, and round one new node on longer paths.
 //!    Last, corners of elements outside the angle limits, then of those failing max_edge,
-//!    moved where the star fails nothing more ([`super::lift::straighten_elements`],
-//!    [`super::lift::shorten_elements`]).
+//!    moved where the star fails nothing more ([`super::lift::lift_elements`]).
 //! 8. after the row variants, on a face still above the triangle target but within 5 %:
 //!    pairs on longer paths, from splits the node search must make convex
 //!    ([`super::requad::remove_far_triangle_pairs`]).
@@ -42,6 +41,7 @@ use super::cleanup::{dissolve_doublets, drop_unused_nodes, migrate_triangles, re
 use super::domain::{Domain, MeshParams};
 use super::forced::{min_length_failures, short_loop_segments, MinLengthFailures};
 use super::gate::split_failing_quads;
+use super::lift::Target;
 use super::orthogonal::{orthogonalize, OrthoStats};
 use super::paving::{offset_rows, Rows};
 use super::placement::{lattice_points, SegmentIndex};
@@ -389,7 +389,7 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
             stats.shear = super::shear::relax_shear_and_square(&mut nodes, &elements, frozen, eg);
         }
         stats.optimized_nodes +=
-            super::lift::lift_short_elements(&mut nodes, &elements, frozen, eg);
+            super::lift::lift_elements(&mut nodes, &elements, frozen, eg, Target::MinLength);
         // One set of element judgements for the gate's pair pass and the one after it:
         // the second meets most of the first's polygons again ([`Judgements`]).
         let mut judged = Judgements::new(eg);
@@ -433,9 +433,10 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         // Last, so no pass after it trades its fixes back: corners of elements outside the
         // angle limits, then of those failing max_edge, moved where no other failure
         // grows ([`super::lift`]).
-        stats.optimized_nodes +=
-            super::lift::straighten_elements(&mut nodes, &elements, frozen, eg);
-        stats.optimized_nodes += super::lift::shorten_elements(&mut nodes, &elements, frozen, eg);
+        for target in [Target::Angle, Target::MaxEdge] {
+            stats.optimized_nodes +=
+                super::lift::lift_elements(&mut nodes, &elements, frozen, eg, target);
+        }
     }
     drop_unused_nodes(&mut nodes, &mut elements, frozen);
     let short = short_loop_segments(&nodes, &loop_sizes, eg);
