@@ -45,14 +45,31 @@
 //! more; condition number lower on rotor_face97 (0.336 -> 0.304) and, in the pipeline,
 //! abc_0_13_face15 (0.235 -> 0.216), the same or higher elsewhere: the shortened
 //! elements' corners open up less square (eq. 18's M_dist), which the rank does not see.
+//!
+//! And for eq. 18's M_ang ([`Target::NearSquare`], last): an element with a corner more
+//! than 10 degrees off ideal (but within [`SQUARE_REACH_DEG`]) has its free corners moved,
+//! one at a time (a quad's only where the corner opposite lies in the band), on eight of
+//! the compass's directions, the smallest step with a candidate winning, where it comes
+//! within 10 degrees, its star fails nothing more, the star's worst angle score does not
+//! drop and its worth toward the condition number rises ([`Worth::linearised`]: the
+//! first-order change of eq. 18 about the mesh's terms, M_dist's scaled Jacobians
+//! included, so a move that squares one element by shearing its neighbours is refused).
+//! Measured over the example faces (session 14): condition number up on every face, mean
+//! 0.6176 -> 0.6524 (caxif_pm2_rotor_face97 0.304 -> 0.500, rotor_face301 0 -> 0.226,
+//! abc_0_13_face15 0.492 -> 0.569, c_arcstrip 0.796 -> 0.809, e_panel 0.940 -> 0.942), no
+//! failure more (any criterion 789 -> 786; pipeline 2 733 -> 2 729), 8.4 % more
+//! quick-profile instructions. The wider search (both ends of a side too, sixteen
+//! directions, every step, three rounds, no reach bound) took the mean to 0.6651 for twice
+//! the whole mesher's instructions.
 
 use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR};
 use super::orthogonal::fails_any;
 use super::shape::{
-    angle_score, area, counts_toward_condition, is_convex, max_edge, min_length, AngleLimits,
+    angle_score, area, is_convex, max_edge, mean_side, min_length, scaled_jacobian, AngleLimits,
 };
 use super::smooth::{on_short_fixed_side, star_exactly_convex, Incidence};
 use super::{corner_points, corners, Element};
+use crate::quality::size_counts_toward_condition;
 use glam::DVec2;
 
 /// Steps of the compass, in Eg: a row node must come up to about a third of Eg out of
@@ -67,6 +84,12 @@ const DIRECTIONS: usize = 16;
 /// Passes over the failing elements: a lift can make room for a neighbour's.
 const ROUNDS: usize = 3;
 
+/// [`Target::NearSquare`] tries elements whose every corner lies within this many degrees
+/// of ideal (90 quad, 60 triangle): a corner further off does not come within 10 degrees
+/// at the compass's steps (over the example faces, 25 against no bound: mean condition
+/// number 0.6632 against 0.6651, for 58 % of the pass's instructions).
+const SQUARE_REACH_DEG: f64 = 25.0;
+
 /// Failure counts of a star, compared criterion by criterion.
 #[derive(Clone, Copy, Default, PartialEq, Eq, Debug)]
 struct Counts {
@@ -76,14 +99,10 @@ struct Counts {
     max_edge: usize,
     angle: usize,
     any: usize,
-    /// Elements counting toward eq. 18's M_ang (every angle within 10 degrees of ideal)
-    /// plus those counting toward its M_s (mean side above 0.9 Eg): counted for
-    /// [`Target::Angle`] only, which ranks positions by it.
-    square: usize,
 }
 
-/// A star's standing: its failure counts and worst angle score; None when an element is
-/// not convex by a clear margin.
+/// A star's standing: its failure counts, worst angle score and worth toward eq. 18
+/// ([`Worth`]); None when an element is not convex by a clear margin.
 fn standing(
     nodes: &[DVec2],
     elements: &[Element],
@@ -91,10 +110,11 @@ fn standing(
     forced: &[bool],
     eg: f64,
     limits: &(AngleLimits, AngleLimits),
-    target: Target,
-) -> Option<(Counts, f64)> {
+    worth: &Worth,
+) -> Option<(Counts, f64, f64)> {
     let mut c = Counts::default();
     let mut worst = f64::INFINITY;
+    let mut gain = 0.0;
     for &ei in star {
         let (p, n) = corner_points(nodes, &elements[ei as usize]);
         let p = &p[..n];
@@ -108,18 +128,81 @@ fn standing(
         let lim = if n == 4 { &limits.0 } else { &limits.1 };
         c.angle += usize::from(!lim.corners_within(p));
         c.any += usize::from(fails_any(p, eg));
-        if target != Target::MinLength {
-            c.square += toward_condition(p, eg);
-        }
+        gain += worth.of(p, eg);
         worst = worst.min(angle_score(p));
     }
-    Some((c, worst))
+    Some((c, worst, gain))
 }
 
-/// How many of eq. 18's M_ang and M_s count `p` toward them (0, 1 or 2).
-fn toward_condition(p: &[DVec2], eg: f64) -> usize {
-    let (near, sized) = counts_toward_condition(p, eg);
-    usize::from(near) + usize::from(sized)
+/// What an element is worth toward eq. 18's condition number, summed over a star to rank
+/// positions: [`Worth::counts`], 1 for each of M_ang and M_s that counts it;
+/// [`Worth::linearised`], the condition number's first-order change about the mesh's
+/// terms, up to a positive factor; or nothing ([`Worth::none`]).
+#[derive(Clone, Copy, Debug)]
+struct Worth {
+    near: f64,
+    sized: f64,
+    /// Weight of the inverse scaled Jacobian (M_dist's harmonic mean sums those).
+    distortion: f64,
+    /// M_ang's band, 80..100 degrees for a quad and 50..70 for a triangle, decided as
+    /// [`super::shape::counts_toward_condition`] does from the angles.
+    band: (AngleLimits, AngleLimits),
+}
+
+impl Worth {
+    fn weighted(near: f64, sized: f64, distortion: f64) -> Worth {
+        Worth {
+            near,
+            sized,
+            distortion,
+            band: near_square_band(),
+        }
+    }
+
+    /// Nothing ranks (min_length: the worst angle score does).
+    fn none() -> Worth {
+        Worth::weighted(0.0, 0.0, 0.0)
+    }
+
+    /// The count of M_ang and M_s an element counts toward.
+    fn counts() -> Worth {
+        Worth::weighted(1.0, 1.0, 0.0)
+    }
+
+    /// Eq. 18, sigma = 4 / (1/M_ang + 1/M_s + 1/M_dist + 1/M_qd) with M_ang = A / N,
+    /// M_s = B / N, M_dist = N / J (J the sum of inverse scaled Jacobians): a move changing
+    /// A, B and J by dA, dB and dJ (quads stay quads) raises sigma by
+    /// (dA / M_ang^2 + dB / M_s^2 - dJ) times a positive factor. A term at 0 is taken at
+    /// half an element, so a first element counting toward it ranks highest, not infinite.
+    fn linearised(nodes: &[DVec2], elements: &[Element], eg: f64) -> Worth {
+        let n = elements.len().max(1) as f64;
+        let band = near_square_band();
+        let (mut near, mut sized) = (0usize, 0usize);
+        for e in elements {
+            let (p, k) = corner_points(nodes, e);
+            near += usize::from(in_band(&band, &p[..k]));
+            sized += usize::from(size_counts_toward_condition(mean_side(&p[..k]), eg));
+        }
+        let weight = |count: usize| {
+            let m = (count as f64).max(0.5) / n;
+            1.0 / (m * m)
+        };
+        Worth::weighted(weight(near), weight(sized), 1.0)
+    }
+
+    fn of(&self, p: &[DVec2], eg: f64) -> f64 {
+        let mut w = 0.0;
+        if self.near != 0.0 && in_band(&self.band, p) {
+            w += self.near;
+        }
+        if self.sized != 0.0 && size_counts_toward_condition(mean_side(p), eg) {
+            w += self.sized;
+        }
+        if self.distortion != 0.0 {
+            w -= self.distortion / scaled_jacobian(p);
+        }
+        w
+    }
 }
 
 /// What a candidate position's star must clear in [`lift_nodes`]: fewer min_length
@@ -128,12 +211,24 @@ fn toward_condition(p: &[DVec2], eg: f64) -> usize {
 struct Bar<'a> {
     counts: &'a Counts,
     worst: f64,
+    /// The star's worth as it stands.
+    gain: f64,
     best: Option<Rank>,
 }
 
-/// How a candidate position ranks: its star's count toward eq. 18's M_ang and M_s
-/// ([`Target::Angle`] only, 0 otherwise), then its worst angle score.
-type Rank = (usize, f64);
+/// M_ang's band as [`AngleLimits`]: quads, triangles.
+fn near_square_band() -> (AngleLimits, AngleLimits) {
+    (AngleLimits::new(80.0, 100.0), AngleLimits::new(50.0, 70.0))
+}
+
+/// Whether every corner of `p` lies in `band` (quad limits first).
+fn in_band(band: &(AngleLimits, AngleLimits), p: &[DVec2]) -> bool {
+    let lim = if p.len() == 4 { &band.0 } else { &band.1 };
+    lim.corners_within(p)
+}
+
+/// How a candidate position ranks: its star's [`Worth`], then its worst angle score.
+type Rank = (f64, f64);
 
 /// Whether rank `a` is above rank `b`.
 fn above(a: Rank, b: Rank) -> bool {
@@ -152,8 +247,9 @@ fn clears(
     eg: f64,
     limits: &(AngleLimits, AngleLimits),
     bar: &Bar,
-    target: Target,
+    probe: &Probe,
 ) -> Option<Rank> {
+    let target = probe.target;
     let old = bar.counts;
     let mut c = Counts::default();
     // The size counts first, over the whole star: they refuse most positions, and cost no
@@ -177,6 +273,7 @@ fn clears(
         }
     }
     let mut worst = f64::INFINITY;
+    let mut gain = 0.0;
     for &ei in star {
         let (p, n) = corner_points(nodes, &elements[ei as usize]);
         let p = &p[..n];
@@ -194,11 +291,13 @@ fn clears(
         if c.angle > cap(old.angle, target == Target::Angle) || c.any > old.any {
             return None;
         }
-        if target != Target::MinLength {
-            c.square += toward_condition(p, eg);
-        }
+        gain += probe.worth.of(p, eg);
     }
-    let rank = (c.square, worst);
+    let rank = (gain, worst);
+    // The star's worth must rise, beyond the rounding of its sum.
+    if target == Target::NearSquare && gain <= bar.gain + 1e-9 * bar.gain.abs().max(1.0) {
+        return None;
+    }
     if bar.best.is_some_and(|b| !above(rank, b)) {
         return None;
     }
@@ -234,7 +333,7 @@ pub fn lift_elements(
     eg: f64,
     target: Target,
 ) -> usize {
-    let probe = Probe::new(target);
+    let mut probe = Probe::new(target);
     // Many meshings have no element failing the target (most none outside the angle
     // limits or over max_edge): nothing to set up for them.
     if elements
@@ -243,17 +342,33 @@ pub fn lift_elements(
     {
         return 0;
     }
+    // Ranked by the linearised condition number, the angle and max_edge passes gained
+    // little (mean condition number over the example faces +0.0008) and in the pipeline
+    // caxif_pm2_rotor_face128 came out with 2 max_edge failures more.
+    if target == Target::NearSquare {
+        probe.worth = Worth::linearised(nodes, elements, eg);
+    }
     let movable: Vec<bool> = (0..nodes.len()).map(|v| v >= frozen).collect();
     let forced = on_short_fixed_side(nodes, elements, &movable, eg);
     let inc = Incidence::new(nodes.len(), elements);
     let mut moved = 0;
     let mut star: Vec<u32> = Vec::new();
     let mut memo = Attempts::new(nodes.len(), elements.len());
-    for _ in 0..ROUNDS {
+    let square = target == Target::NearSquare;
+    let rounds = if square { 1 } else { ROUNDS };
+    let d = SQUARE_REACH_DEG;
+    let reach = (
+        AngleLimits::new(90.0 - d, 90.0 + d),
+        AngleLimits::new(60.0 - d, 60.0 + d),
+    );
+    for _ in 0..rounds {
         let before = moved;
         for (ei, e) in elements.iter().enumerate() {
             // Nearly every element passes, and nothing of it moves while it does.
             if element_passes(nodes, e, eg, &probe) {
+                continue;
+            }
+            if square && !in_band(&reach, &corner_points(nodes, e).0[..corners(e).len()]) {
                 continue;
             }
             let c = corners(e);
@@ -261,6 +376,13 @@ pub fn lift_elements(
                 let v = v as usize;
                 if v < frozen || element_passes(nodes, e, eg, &probe) {
                     continue;
+                }
+                // A quad's corner opposite the moving one keeps its angle.
+                if square && c.len() == 4 {
+                    let (p, _) = corner_points(nodes, e);
+                    if !probe.worth.band.0.corner_at(&p, (k + 2) % 4) {
+                        continue;
+                    }
                 }
                 let star = inc.of(v);
                 if memo.settled(ei, k, elements, star) {
@@ -276,6 +398,9 @@ pub fn lift_elements(
             // Where no single corner can, a free side moved as one: both its ends
             // lift the element's far side without folding the side's other element.
             for k in 0..c.len() {
+                if square {
+                    break;
+                }
                 let (u, w) = (c[k] as usize, c[(k + 1) % c.len()] as usize);
                 if u < frozen || w < frozen || element_passes(nodes, e, eg, &probe) {
                     continue;
@@ -364,6 +489,7 @@ fn element_passes(nodes: &[DVec2], e: &Element, eg: f64, probe: &Probe) -> bool 
             lim.corners_within(&p[..n])
         }
         Target::MaxEdge => max_edge(&p[..n]) <= MAX_EDGE_FACTOR * eg,
+        Target::NearSquare => in_band(&probe.worth.band, &p[..n]),
     }
 }
 
@@ -373,6 +499,7 @@ struct Probe {
     limits: (AngleLimits, AngleLimits),
     compass: [DVec2; DIRECTIONS],
     target: Target,
+    worth: Worth,
 }
 
 /// The failure a pass of [`lift_elements`] takes away.
@@ -386,12 +513,21 @@ pub enum Target {
     Angle,
     /// max_edge (longest side above 1.5 Eg), ranked as [`Target::Angle`].
     MaxEdge,
+    /// An element with a corner more than 10 degrees off ideal (outside eq. 18's M_ang):
+    /// free corners moved where it comes within, no failure more and the star's
+    /// linearised condition number higher ([`Worth::linearised`]), which ranks them.
+    NearSquare,
 }
 
 impl Probe {
     fn new(target: Target) -> Probe {
         Probe {
             target,
+            worth: if target == Target::MinLength {
+                Worth::none()
+            } else {
+                Worth::counts()
+            },
             limits: (AngleLimits::quad(), AngleLimits::tria()),
             compass: std::array::from_fn(|k| {
                 let a = std::f64::consts::TAU * k as f64 / DIRECTIONS as f64;
@@ -504,8 +640,8 @@ fn lift_nodes(
 ) -> bool {
     let limits = &probe.limits;
     let old: Vec<DVec2> = moving.iter().map(|&v| nodes[v]).collect();
-    let Some((before, worst_before)) =
-        standing(nodes, elements, star, forced, eg, limits, probe.target)
+    let Some((before, worst_before, gain_before)) =
+        standing(nodes, elements, star, forced, eg, limits, &probe.worth)
     else {
         return false;
     };
@@ -513,13 +649,15 @@ fn lift_nodes(
     // first.
     let mut best: Option<(Rank, DVec2)> = None;
     let reach = Reach::new(nodes, e, moving);
+    let square = probe.target == Target::NearSquare;
+    let stride = if square { 2 } else { 1 };
     for &step in &STEPS {
         // A step at which no direction can make the element pass tries none: each would
         // be refused by the first test below.
         if probe.target == Target::MinLength && reach.surely_short(step * eg, eg) {
             continue;
         }
-        for &dir in &probe.compass {
+        for &dir in probe.compass.iter().step_by(stride) {
             let d = step * eg * dir;
             for (&v, &o) in moving.iter().zip(&old) {
                 nodes[v] = o + d;
@@ -530,23 +668,21 @@ fn lift_nodes(
             let bar = Bar {
                 counts: &before,
                 worst: worst_before,
+                gain: gain_before,
                 best: best.map(|(w, _)| w),
             };
-            let Some(rank) = clears(
-                nodes,
-                elements,
-                star,
-                forced,
-                eg,
-                limits,
-                &bar,
-                probe.target,
-            ) else {
+            let Some(rank) = clears(nodes, elements, star, forced, eg, limits, &bar, probe) else {
                 continue;
             };
             if star_exactly_convex(nodes, elements, star) {
                 best = Some((rank, d));
             }
+        }
+        // The smallest step that brings the element in wins (with every step tried, the
+        // mean condition number over the example faces 0.6632 against 0.6630, for 2 %
+        // more instructions).
+        if square && best.is_some() {
+            break;
         }
     }
     let d = best.map_or(DVec2::ZERO, |(_, d)| d);
@@ -662,7 +798,7 @@ mod tests {
             &[false; 3],
             1.0,
             &limits,
-            Target::MinLength,
+            &Worth::none(),
         )
         .unwrap();
         assert_eq!(before.0.min_length, 1);
@@ -675,7 +811,7 @@ mod tests {
             &[false; 3],
             1.0,
             &limits,
-            Target::MinLength,
+            &Worth::none(),
         )
         .unwrap();
         assert_eq!(after.0.min_length, 0);
@@ -768,5 +904,50 @@ mod tests {
             );
         }
         assert!(nodes[5].x < 1.5, "{}", nodes[5]);
+    }
+
+    #[test]
+    #[rustfmt::skip]
+    fn an_element_off_square_is_brought_within_ten_degrees() {
+        // A 3 x 3 grid of unit quads, its 12 boundary nodes frozen (a loop), the free node
+        // at (1, 1) pushed to (1.25, 1.2): its four quads have corners 10-15 degrees off
+        // 90, none failing Table I. The pass squares them, moves no loop node and leaves
+        // every element convex, the grid's near-square count back at 9.
+        let mut nodes: Vec<DVec2> = [
+            (0, 0), (1, 0), (2, 0), (3, 0), (3, 1), (3, 2),
+            (3, 3), (2, 3), (1, 3), (0, 3), (0, 2), (0, 1),
+            (1, 1), (2, 1), (2, 2), (1, 2),
+        ]
+        .iter()
+        .map(|&(x, y)| DVec2::new(x as f64, y as f64))
+        .collect();
+        nodes[12] = DVec2::new(1.25, 1.2);
+        let elements: Vec<Element> = vec![
+            [0, 1, 12, 11], [1, 2, 13, 12], [2, 3, 4, 13],
+            [11, 12, 15, 10], [12, 13, 14, 15], [13, 4, 5, 14],
+            [10, 15, 8, 9], [15, 14, 7, 8], [14, 5, 6, 7],
+        ];
+        let near = |nodes: &[DVec2]| {
+            elements
+                .iter()
+                .filter(|e| {
+                    let (p, n) = corner_points(nodes, e);
+                    crate::mesh::shape::counts_toward_condition(&p[..n], 1.0).0
+                })
+                .count()
+        };
+        let before = near(&nodes);
+        assert!(before <= 6, "{before}");
+        let original = nodes.clone();
+        assert!(lift_elements(&mut nodes, &elements, 12, 1.0, Target::NearSquare) >= 1);
+        assert!(near(&nodes) > before, "{} <= {before}", near(&nodes));
+        assert_eq!(nodes[..12], original[..12]);
+        assert!(elements
+            .iter()
+            .all(|e| crate::mesh::shape::exactly_convex(&nodes, corners(e))));
+        // A square grid has nothing to gain: nothing moves.
+        let mut square = original.clone();
+        square[12] = DVec2::new(1.0, 1.0);
+        assert_eq!(lift_elements(&mut square, &elements, 12, 1.0, Target::NearSquare), 0);
     }
 }

@@ -433,7 +433,7 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         // Last, so no pass after it trades its fixes back: corners of elements outside the
         // angle limits, then of those failing max_edge, moved where no other failure
         // grows ([`super::lift`]).
-        for target in [Target::Angle, Target::MaxEdge] {
+        for target in [Target::Angle, Target::MaxEdge, Target::NearSquare] {
             stats.optimized_nodes +=
                 super::lift::lift_elements(&mut nodes, &elements, frozen, eg, target);
         }

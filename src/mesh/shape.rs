@@ -44,15 +44,19 @@ pub fn counts_toward_condition(pts: &[DVec2], eg: f64) -> (bool, bool) {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
             (lo.min(x), hi.max(x))
         });
-    let m = pts.len();
-    let mean = (0..m)
-        .map(|k| pts[(k + 1) % m].distance(pts[k]))
-        .sum::<f64>()
-        / m as f64;
     (
         angles_count_toward_condition(lo, hi, n == 4),
-        size_counts_toward_condition(mean, eg),
+        size_counts_toward_condition(mean_side(pts), eg),
     )
+}
+
+/// The mean side length, as eq. 18's M_s takes it.
+pub fn mean_side(pts: &[DVec2]) -> f64 {
+    let m = pts.len();
+    (0..m)
+        .map(|k| pts[(k + 1) % m].distance(pts[k]))
+        .sum::<f64>()
+        / m as f64
 }
 
 /// Interior corner angles in degrees, corner k at `pts[k]`. Meaningful for a
@@ -133,16 +137,20 @@ impl AngleLimits {
     /// Whether every corner of `pts` lies within the limits: the answer of testing every
     /// angle [`corner_angles_deg`] gives.
     pub(crate) fn corners_within(&self, pts: &[DVec2]) -> bool {
+        (0..pts.len()).all(|k| self.corner_at(pts, k))
+    }
+
+    /// Whether corner `k` of `pts` lies within the limits, as [`Self::corners_within`]
+    /// judges it.
+    pub(crate) fn corner_at(&self, pts: &[DVec2], k: usize) -> bool {
         let n = pts.len();
-        (0..n).all(|k| {
-            corner_within(
-                pts[(k + n - 1) % n],
-                pts[k],
-                pts[(k + 1) % n],
-                self.deg,
-                self.cos,
-            )
-        })
+        corner_within(
+            pts[(k + n - 1) % n],
+            pts[k],
+            pts[(k + 1) % n],
+            self.deg,
+            self.cos,
+        )
     }
 }
 
@@ -185,6 +193,26 @@ pub fn min_length(pts: &[DVec2]) -> f64 {
         a / c
     } else {
         2.0 * a / max_edge(pts)
+    }
+}
+
+/// The scaled Jacobian of a counter-clockwise element in the plane, as eq. 18's M_dist
+/// takes it ([`crate::quality`], Verdict's definition): a quad's smallest corner sine, a
+/// triangle's 2 / sqrt(3) times twice its area over its largest product of two sides.
+pub fn scaled_jacobian(pts: &[DVec2]) -> f64 {
+    let n = pts.len();
+    if n == 4 {
+        (0..4)
+            .map(|k| {
+                let a = pts[(k + 3) % 4] - pts[k];
+                let b = pts[(k + 1) % 4] - pts[k];
+                b.perp_dot(a) / (a.length() * b.length())
+            })
+            .fold(f64::INFINITY, f64::min)
+    } else {
+        let len = [0, 1, 2].map(|k| pts[(k + 1) % 3].distance(pts[k]));
+        let product = (len[0] * len[1]).max(len[1] * len[2]).max(len[2] * len[0]);
+        (2.0 / 3f64.sqrt()) * 2.0 * area(pts) / product
     }
 }
 
@@ -856,6 +884,42 @@ mod tests {
 
     fn p(x: f64, y: f64) -> DVec2 {
         DVec2::new(x, y)
+    }
+
+    #[test]
+    fn scaled_jacobian_is_the_quality_reports() {
+        // Random convex quads and triangles, flat in 3D: the plane formula gives what
+        // crate::quality measures (Verdict's scaled Jacobian, which eq. 18's M_dist takes).
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut tried = 0;
+        while tried < 2000 {
+            let n = if tried % 3 == 0 { 3 } else { 4 };
+            let scale = 10f64.powf(4.0 * rnd() - 2.0);
+            let pts: Vec<DVec2> = (0..n)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * (k as f64 + 0.8 * rnd()) / n as f64;
+                    let r = scale * (0.5 + rnd());
+                    p(r * a.cos() + scale * rnd(), r * a.sin())
+                })
+                .collect();
+            if !is_convex(&pts) {
+                continue;
+            }
+            tried += 1;
+            let flat: Vec<glam::DVec3> = pts.iter().map(|q| q.extend(0.0)).collect();
+            let reference = crate::quality::element_metrics(&flat).scaled_jacobian;
+            let ours = scaled_jacobian(&pts);
+            assert!(
+                (ours - reference).abs() < 1e-12,
+                "{pts:?}: {ours} vs {reference}"
+            );
+        }
     }
 
     #[test]
