@@ -241,6 +241,7 @@ fn main() {
     // from the mesher's stats.
     let mut min_length: Vec<(String, usize, usize, usize)> = Vec::new();
     let mut terms: Vec<String> = Vec::new();
+    let mut outer_triangles: Vec<String> = Vec::new();
     let mut gmsh_s = 0.0;
     let mut standings: Vec<Standing> = Vec::new();
     let limit = if full_run() { usize::MAX } else { 3 };
@@ -283,6 +284,10 @@ fn main() {
         total.fail_max_edge += f.fail_max_edge;
         total.fail_angle += f.fail_angle;
         total.fail_any += f.fail_any;
+        total.outer_triangles += f.outer_triangles;
+        if f.outer_triangles > 0 {
+            outer_triangles.push(format!("{short} {}", f.outer_triangles));
+        }
         if with_gmsh {
             let mut fdq = None;
             let mut fastest_s = f64::INFINITY;
@@ -361,6 +366,16 @@ fn main() {
     println!(
         "# condition terms M_ang/M_s/M_dist/M_qd (eq. 18) per face: {}",
         terms.join(", ")
+    );
+    println!(
+        "# triangles with an edge on the outer loop: {} of {} ({})",
+        total.outer_triangles,
+        total.triangles,
+        if outer_triangles.is_empty() {
+            "none".to_string()
+        } else {
+            outer_triangles.join(", ")
+        }
     );
     if !standings.is_empty() {
         print_targets(&standings);

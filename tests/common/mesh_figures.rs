@@ -26,6 +26,8 @@ pub struct Figures {
     pub condition_terms: [f64; 4],
     /// Triangles sharing an edge with another triangle.
     pub touching_triangles: usize,
+    /// Triangles with an edge on the outer loop (issue 6: none where avoidable).
+    pub outer_triangles: usize,
 }
 
 /// Bit mask of the angle criteria in `element_failures` masks.
@@ -95,6 +97,25 @@ pub fn figures(mesh: &Mesh, cross: &dyn Fn(DVec2) -> f64) -> Figures {
     }
     tri_edges.sort_unstable();
     f.touching_triangles = tri_edges.windows(2).filter(|w| w[0] == w[1]).count();
+    let on = &mesh.outer_nodes;
+    let mut outer_edges: Vec<(u32, u32)> = (0..on.len())
+        .map(|k| {
+            let (a, b) = (on[k], on[(k + 1) % on.len()]);
+            (a.min(b), a.max(b))
+        })
+        .collect();
+    outer_edges.sort_unstable();
+    f.outer_triangles = mesh
+        .elements
+        .iter()
+        .filter(|e| e[3] == boximprint::mesh::NO_NODE)
+        .filter(|e| {
+            (0..3).any(|k| {
+                let (a, b) = (e[k], e[(k + 1) % 3]);
+                outer_edges.binary_search(&(a.min(b), a.max(b))).is_ok()
+            })
+        })
+        .count();
     let interior: Vec<usize> = (0..nn)
         .filter(|&k| !boundary[k] && valence[k] > 0)
         .collect();
