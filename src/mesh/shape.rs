@@ -887,42 +887,6 @@ mod tests {
     }
 
     #[test]
-    fn scaled_jacobian_is_the_quality_reports() {
-        // Random convex quads and triangles, flat in 3D: the plane formula gives what
-        // crate::quality measures (Verdict's scaled Jacobian, which eq. 18's M_dist takes).
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut rnd = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let mut tried = 0;
-        while tried < 2000 {
-            let n = if tried % 3 == 0 { 3 } else { 4 };
-            let scale = 10f64.powf(4.0 * rnd() - 2.0);
-            let pts: Vec<DVec2> = (0..n)
-                .map(|k| {
-                    let a = std::f64::consts::TAU * (k as f64 + 0.8 * rnd()) / n as f64;
-                    let r = scale * (0.5 + rnd());
-                    p(r * a.cos() + scale * rnd(), r * a.sin())
-                })
-                .collect();
-            if !is_convex(&pts) {
-                continue;
-            }
-            tried += 1;
-            let flat: Vec<glam::DVec3> = pts.iter().map(|q| q.extend(0.0)).collect();
-            let reference = crate::quality::element_metrics(&flat).scaled_jacobian;
-            let ours = scaled_jacobian(&pts);
-            assert!(
-                (ours - reference).abs() < 1e-12,
-                "{pts:?}: {ours} vs {reference}"
-            );
-        }
-    }
-
-    #[test]
     fn unit_square_measures() {
         let q = [p(0., 0.), p(1., 0.), p(1., 1.), p(0., 1.)];
         let mut a = [0.0; 4];
@@ -1266,5 +1230,36 @@ mod tests {
         assert!(cross_deviation_deg(p(0., -1.), 0.0) < 1e-12);
         assert!((cross_deviation_deg(p(1., 1.), 0.0) - 45.0).abs() < 1e-12);
         assert!((cross_deviation_deg(p(1., 0.), 100f64.to_radians()) - 10.0).abs() < 1e-9);
+    }
+
+    mod scaled_jacobian {
+        use super::super::{is_convex, scaled_jacobian};
+        use glam::DVec2;
+        use proptest::prelude::*;
+
+        proptest! {
+            #[test]
+            fn is_the_quality_reports(
+                turns in prop::collection::vec(0.0..0.8f64, 3..=4),
+                radii in prop::collection::vec(0.5..1.5f64, 4),
+                scale in 1e-2..1e2f64,
+            ) {
+                // A convex quad or triangle, corners in turn round the origin: the plane
+                // formula gives what crate::quality measures (Verdict's scaled Jacobian,
+                // which eq. 18's M_dist takes).
+                let n = turns.len();
+                let pts: Vec<DVec2> = (0..n)
+                    .map(|k| {
+                        let a = std::f64::consts::TAU * (k as f64 + turns[k]) / n as f64;
+                        scale * radii[k] * DVec2::new(a.cos(), a.sin())
+                    })
+                    .collect();
+                prop_assume!(is_convex(&pts));
+                let flat: Vec<glam::DVec3> = pts.iter().map(|q| q.extend(0.0)).collect();
+                let reference = crate::quality::element_metrics(&flat).scaled_jacobian;
+                let ours = scaled_jacobian(&pts);
+                prop_assert!((ours - reference).abs() < 1e-12, "{:?}: {} vs {}", pts, ours, reference);
+            }
+        }
     }
 }
