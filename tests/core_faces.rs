@@ -22,8 +22,10 @@ fn below_the_share_the_core_gains_condition_and_loses_elsewhere() {
         // 18 triangles when pinned; 22 (0.23 %) since the merges of valence's second
         // look-ahead and the lift (not told apart), with fewer failures (40 / 4 / 9 / 12).
         // Gain 0.02 when pinned; 0.01 since the shear relaxation (mesh::shear) raised the
-        // plain mesh 0.929 -> 0.941 (the core's 0.954).
-        ("e_panel", 0.01, 0.95, 22, [54, 26, 11, 19]),
+        // plain mesh 0.929 -> 0.941 (the core's 0.954); none since the hexagons' explicit
+        // box rings (mesh::boxring) raised it 0.942 -> 0.953 (the core's 0.955): the core
+        // now only has to be no worse.
+        ("e_panel", 0.0, 0.95, 22, [54, 26, 11, 19]),
         // 0.01 when pinned; 0.007 since valence's last try for sequences onto a loop
         // raised the plain mesh 0.940 -> 0.945 (the core's the same, 0.952); none since
         // the box rings raised the plain mesh 0.945 -> 0.952 (mesh::boxring): the core

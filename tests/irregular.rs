@@ -20,8 +20,9 @@ const FACES: [(&str, f64, f64, [usize; 5]); 11] = [
     ("c_arcstrip", 23.1, 17.3, [1, 0, 0, 0, 1]),
     // 18.9 -> 15.1 -> 14.2 -> 13.46 (Gmsh blossom-fdq 27.0: within half of it)
     ("d_irregular", 18.9, 13.5, [1, 5, 8, 0, 9]),
-    // 6.4 -> 5.4 -> 5.3 -> 5.1 -> 5.0
-    ("e_panel", 6.4, 5.1, [0, 18, 4, 2, 31]),
+    // 6.4 -> 5.4 -> 5.3 -> 5.1 -> 5.0 -> 3.8 (the hexagons' explicit box rings,
+    // mesh::boxring, which leave 4 triangles where the look-ahead left none)
+    ("e_panel", 6.4, 3.9, [4, 18, 4, 2, 31]),
     // 16.3 -> 13.6 -> 12.2 -> 10.1
     ("caxif_as1_lbracket_face2", 16.3, 10.5, [2, 6, 0, 0, 6]),
     // 7.5 -> 6.1 -> 5.9 -> 5.7 (Gmsh blossom-fdq 14.6: within half of it)

@@ -49,6 +49,28 @@ use glam::DVec2;
 pub const MIN_SEGMENTS: usize = 8;
 pub const MAX_SEGMENTS: usize = 16;
 
+/// A hexagon gets an explicit ring ([`BoxRing::explicit`]): its ten quads are emitted as
+/// they are, not left to recombination, and only where they fit (session 14, measured with
+/// examples/mesh_faces, irregular_faces and pipeline_faces): recombination made rings of
+/// n + 8 = 14 points round e_panel's hexagons only now and then (condition number 0.942
+/// -> 0.949 but 12 triangles, 8 max_edge failures), as it makes them round larger holes.
+pub const EXPLICIT_SEGMENTS: usize = 6;
+
+/// An explicit ring's inner block (the rectangle less a cell each side, whose nodes the
+/// hexagon's take the place of) may differ from the hexagon's extent by at most this many
+/// Eg along either axis: a hexagon much smaller than its block leaves the ring's corner
+/// quads long (e_panel's hexagons of radius 0.3 Eg in a 2 x 1 block: max_edge and angle
+/// failures). Over the example faces 0.7 against 0.6: condition number of e_panel 0.953
+/// against 0.950, against 1.0: 0.956 but 4 angle failures and 11 more failing elements.
+pub const EXPLICIT_FIT: f64 = 0.7;
+
+/// Least distance (Eg) from an explicit ring's points to the outer loop. At the common
+/// [`OUTER_CLEARANCE`], c_arcstrip's hexagons between its curved loops took rings and the
+/// face lost (condition number 0.809 -> 0.760, irregular nodes 17.0 -> 19.8 %, 2 triangles
+/// more); at 2.5 (or 3.0) no face but e_panel changes, at 3.5 e_panel keeps fewer rings
+/// (0.952).
+pub const EXPLICIT_OUTER_CLEARANCE: f64 = 2.5;
+
 /// Least distance (Eg) from every hole node to the rectangle's sides.
 pub const MIN_CLEARANCE: f64 = 0.5;
 
@@ -86,6 +108,9 @@ pub struct BoxRing {
     pub points: Vec<DVec2>,
     lo: (i64, i64),
     hi: (i64, i64),
+    /// Whether the mesher emits the ring's quads itself ([`BoxRing::quads`]) instead of
+    /// leaving the ring to recombination ([`EXPLICIT_SEGMENTS`]).
+    pub explicit: bool,
 }
 
 /// The lattice frame: anchor, axes and spacing.
@@ -190,7 +215,8 @@ fn crowds(b: &BoxRing, frame: &Frame, l: &[DVec2], bounds: (DVec2, DVec2), r: f6
 /// The rectangles a hole could take, best first: every one with n + 8 edges that keeps
 /// [`MIN_CLEARANCE`] from the hole and, for each `(r, counts)` of `clear`, `r` from every
 /// segment `counts` holds (by index), ranked by how far its centre and aspect are from
-/// the hole's.
+/// the hole's (`clear[0]` the outer loop's, which a hexagon's explicit ring keeps
+/// [`EXPLICIT_OUTER_CLEARANCE`] from; its quads must fit, [`EXPLICIT_FIT`]).
 fn candidates(
     li: usize,
     l: &[DVec2],
@@ -230,11 +256,7 @@ fn candidates(
                     continue;
                 }
                 let off = off.x + off.y;
-                let mut ij = Vec::with_capacity(2 * (a + b) as usize);
-                ij.extend((i0..i1).map(|i| (i, j0)));
-                ij.extend((j0..j1).map(|j| (i1, j)));
-                ij.extend((i0 + 1..=i1).rev().map(|i| (i, j1)));
-                ij.extend((j0 + 1..=j1).rev().map(|j| (i0, j)));
+                let ij = perimeter((i0, j0), (i1, j1));
                 let points: Vec<DVec2> = ij.iter().map(|&(i, j)| frame.node(i, j)).collect();
                 let middle = frame.node(i0, j0).lerp(frame.node(i1, j1), 0.5);
                 let half_diag = 0.5 * frame.h * ((a * a + b * b) as f64).sqrt();
@@ -272,12 +294,30 @@ fn candidates(
                 if crowded {
                     continue;
                 }
+                let explicit = n == EXPLICIT_SEGMENTS;
                 let ring = BoxRing {
                     loop_index: li,
                     points,
                     lo: (i0, j0),
                     hi: (i1, j1),
+                    explicit,
                 };
+                if explicit {
+                    let fit = ((a - 2) as f64 - ext.x)
+                        .abs()
+                        .max(((b - 2) as f64 - ext.y).abs());
+                    let (_, outer) = clear[0];
+                    let r = EXPLICIT_OUTER_CLEARANCE * frame.h;
+                    if fit > EXPLICIT_FIT
+                        || !ring.quads_convex(frame, l)
+                        || ring
+                            .points
+                            .iter()
+                            .any(|&p| index.any_within_where(p, r, outer))
+                    {
+                        continue;
+                    }
+                }
                 ranked.push((aspect + off, ring));
             }
         }
@@ -301,7 +341,10 @@ pub fn box_rings(loops: &[&[DVec2]], frame: &Frame, index: &SegmentIndex) -> Vec
         .enumerate()
         .map(|(li, l)| {
             let n = l.len();
-            li > 0 && (MIN_SEGMENTS..=MAX_SEGMENTS).contains(&n) && n % 2 == 0 && is_convex(l)
+            li > 0
+                && (n == EXPLICIT_SEGMENTS || (MIN_SEGMENTS..=MAX_SEGMENTS).contains(&n))
+                && n % 2 == 0
+                && is_convex(l)
         })
         .collect();
     if !qualifies.iter().any(|&q| q) {
@@ -450,6 +493,64 @@ mod tests {
     }
 
     #[test]
+    fn a_hexagon_gets_its_ring_quads_as_they_are() {
+        // A hexagon 1.6 Eg across, vertices along x: a 3 x 4 rectangle whose inner block
+        // (1 x 2) has a node where each vertex points. Its ten quads: four hexagon nodes
+        // carry three of them (the corner quads), two carry two; every quad convex.
+        let hex = circle(DVec2::new(20.6, 15.4), 1.6, 6);
+        let domain = plate(vec![hex.clone()]);
+        let frame = Frame::new(domain.outer[0], 0.0, 2.0);
+        let rings = rings_of(&domain, 2.0);
+        assert_eq!(rings.len(), 1);
+        assert!(rings[0].explicit);
+        assert_eq!(rings[0].points.len(), 14);
+        let quads = rings[0].quads(&frame, &hex).unwrap();
+        assert_eq!(quads.len(), 10);
+        let mut uses = [0; 6];
+        for q in &quads {
+            for c in q {
+                if let RingCorner::Hole(k) = c {
+                    uses[*k] += 1;
+                }
+            }
+        }
+        let mut sorted = uses;
+        sorted.sort_unstable();
+        assert_eq!(sorted, [2, 2, 3, 3, 3, 3], "{uses:?}");
+        assert!(rings[0].quads_convex(&frame, &hex));
+        // Meshed: the ring's quads are in the mesh, and the mesh is valid with no
+        // triangle and fewer irregular nodes than the paved row leaves.
+        let frozen = domain.loop_point_count();
+        let hole_nodes = domain.outer.len()..frozen;
+        let mut p = MeshParams::new(2.0);
+        p.cartesian_core = false;
+        let ringed = mesh_domain(&domain, &p).unwrap();
+        check_mesh(&domain.to_face(2.0), &ringed.mesh).unwrap();
+        assert_eq!(ringed.mesh.triangle_count(), 0);
+        let hole_quads = ringed
+            .mesh
+            .elements
+            .iter()
+            .filter(|e| e.iter().any(|&v| hole_nodes.contains(&(v as usize))))
+            .count();
+        assert_eq!(hole_quads, 10);
+        p.box_rings = false;
+        let paved = mesh_domain(&domain, &p).unwrap();
+        let (a, b) = (
+            irregular(&ringed.mesh, frozen),
+            irregular(&paved.mesh, frozen),
+        );
+        assert!(a < b, "ring {a}, paved row {b} irregular nodes");
+    }
+
+    #[test]
+    fn a_small_hexagon_keeps_its_paved_row() {
+        // 0.6 Eg across: its 1 x 2 block is far larger than it, the corner quads long.
+        let domain = plate(vec![circle(DVec2::new(20.6, 15.4), 0.6, 6)]);
+        assert!(rings_of(&domain, 2.0).is_empty());
+    }
+
+    #[test]
     fn crowded_holes_keep_their_paved_rows() {
         // Near the outer loop, and two holes too close for rectangles that do not
         // overlap.
@@ -466,4 +567,167 @@ mod tests {
         odd.push(DVec2::new(20.3, 15.2));
         assert!(rings_of(&plate(vec![odd]), 2.0).is_empty());
     }
+}
+
+/// Where a corner of a ring quad lies: hole node k (in the hole loop's own order), or
+/// ring point k ([`BoxRing::points`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RingCorner {
+    Hole(usize),
+    Point(usize),
+}
+
+impl BoxRing {
+    /// The ring's quads, counter-clockwise: every lattice cell of the rectangle outside its
+    /// inner block (the rectangle less a cell each side, whose perimeter has as many nodes
+    /// as the hole), each block node replaced by the hole node matched to it, in order round
+    /// both at the cyclic shift whose angles about the two centres differ least. None where
+    /// the inner block is not at least a cell each way or its perimeter count is not the
+    /// hole's.
+    pub fn quads(&self, frame: &Frame, hole: &[DVec2]) -> Option<Vec<[RingCorner; 4]>> {
+        let (i0, j0, i1, j1) = (self.lo.0 + 1, self.lo.1 + 1, self.hi.0 - 1, self.hi.1 - 1);
+        if i1 <= i0 || j1 <= j0 {
+            return None;
+        }
+        let block = perimeter((i0, j0), (i1, j1));
+        let n = hole.len();
+        if block.len() != n {
+            return None;
+        }
+        let ring = perimeter(self.lo, self.hi);
+        // The hole counter-clockwise, by its indices (inner loops come either way round).
+        let q: Vec<DVec2> = hole.iter().map(|&p| frame.coords(p)).collect();
+        let twice_area: f64 = (0..n).map(|k| q[k].perp_dot(q[(k + 1) % n])).sum();
+        let order: Vec<usize> = if twice_area > 0.0 {
+            (0..n).collect()
+        } else {
+            (0..n).rev().collect()
+        };
+        let hc = q.iter().copied().sum::<DVec2>() / n as f64;
+        let bc = 0.5 * DVec2::new((i0 + i1) as f64, (j0 + j1) as f64);
+        let ha: Vec<f64> = order.iter().map(|&k| (q[k] - hc).to_angle()).collect();
+        let ba: Vec<f64> = block
+            .iter()
+            .map(|&(i, j)| (DVec2::new(i as f64, j as f64) - bc).to_angle())
+            .collect();
+        let tau = std::f64::consts::TAU;
+        let wrap = |d: f64| d - tau * (d / tau).round();
+        let cost = |s: usize| {
+            (0..n)
+                .map(|k| wrap(ha[k] - ba[(k + s) % n]).powi(2))
+                .sum::<f64>()
+        };
+        let shift = (0..n)
+            .min_by(|&a, &b| cost(a).total_cmp(&cost(b)))
+            .unwrap_or(0);
+        let corner = |i: i64, j: i64| -> Option<RingCorner> {
+            if let Some(k) = ring.iter().position(|&c| c == (i, j)) {
+                return Some(RingCorner::Point(k));
+            }
+            let b = block.iter().position(|&c| c == (i, j))?;
+            Some(RingCorner::Hole(order[(b + n - shift) % n]))
+        };
+        let mut quads = Vec::with_capacity(n + 4);
+        for j in self.lo.1..self.hi.1 {
+            for i in self.lo.0..self.hi.0 {
+                if (i0..i1).contains(&i) && (j0..j1).contains(&j) {
+                    continue;
+                }
+                quads.push([
+                    corner(i, j)?,
+                    corner(i + 1, j)?,
+                    corner(i + 1, j + 1)?,
+                    corner(i, j + 1)?,
+                ]);
+            }
+        }
+        Some(quads)
+    }
+
+    /// Whether the ring's quads ([`BoxRing::quads`]) are all convex by a clear margin with
+    /// the ring's points where they are placed.
+    fn quads_convex(&self, frame: &Frame, hole: &[DVec2]) -> bool {
+        let Some(quads) = self.quads(frame, hole) else {
+            return false;
+        };
+        quads.iter().all(|q| {
+            let p = q.map(|c| match c {
+                RingCorner::Hole(k) => hole[k],
+                RingCorner::Point(k) => self.points[k],
+            });
+            super::shape::is_convex(&p)
+        })
+    }
+}
+
+/// The lattice nodes round the rectangle `lo`..`hi`, counter-clockwise from `lo`: the
+/// order of [`BoxRing::points`].
+fn perimeter(lo: (i64, i64), hi: (i64, i64)) -> Vec<(i64, i64)> {
+    let (i0, j0, i1, j1) = (lo.0, lo.1, hi.0, hi.1);
+    let mut v = Vec::with_capacity(2 * (i1 - i0 + j1 - j0).max(0) as usize);
+    v.extend((i0..i1).map(|i| (i, j0)));
+    v.extend((j0..j1).map(|j| (i1, j)));
+    v.extend((i0 + 1..=i1).rev().map(|i| (i, j1)));
+    v.extend((j0 + 1..=j1).rev().map(|j| (i0, j)));
+    v
+}
+
+/// Takes out, for each explicit ring, the triangles between its hole and its rectangle
+/// (the rectangle's sides are edges of the triangulation, so those are the triangles whose
+/// every corner is a hole node or a ring point) and returns the ring's quads
+/// ([`BoxRing::quads`]) to put in their place, where they are all strictly convex and
+/// cover the same area. `ring_ids` are the node ids of each ring's points, `loops` the
+/// face's loops in node order (their nodes the first of `nodes`).
+pub fn take_ring_regions(
+    rings: &[BoxRing],
+    ring_ids: &[Vec<u32>],
+    frame: &Frame,
+    loops: &[&[DVec2]],
+    nodes: &[DVec2],
+    tris: &mut Vec<[u32; 3]>,
+) -> Vec<super::Element> {
+    use super::{shape, Element};
+    let mut offsets = Vec::with_capacity(loops.len());
+    let mut at = 0;
+    for l in loops {
+        offsets.push(at);
+        at += l.len();
+    }
+    let area_of = |c: &[u32]| {
+        let p: Vec<DVec2> = c.iter().map(|&v| nodes[v as usize]).collect();
+        shape::area(&p)
+    };
+    let mut out = Vec::new();
+    let mut in_ring = vec![false; nodes.len()];
+    for (r, ids) in rings.iter().zip(ring_ids).filter(|(r, _)| r.explicit) {
+        let hole = loops[r.loop_index];
+        let Some(quads) = r.quads(frame, hole) else {
+            continue;
+        };
+        let id = |c: RingCorner| match c {
+            RingCorner::Hole(k) => Some((offsets[r.loop_index] + k) as u32),
+            RingCorner::Point(k) => ids.get(k).copied(),
+        };
+        let new: Option<Vec<Element>> = quads
+            .iter()
+            .map(|q| Some([id(q[0])?, id(q[1])?, id(q[2])?, id(q[3])?]))
+            .collect();
+        let Some(new) = new else { continue };
+        if !new.iter().all(|e| shape::exactly_convex(nodes, e)) {
+            continue;
+        }
+        in_ring.iter_mut().for_each(|x| *x = false);
+        for &v in new.iter().flatten() {
+            in_ring[v as usize] = true;
+        }
+        let inside = |t: &[u32; 3]| t.iter().all(|&v| in_ring[v as usize]);
+        let old_area: f64 = tris.iter().filter(|t| inside(t)).map(|t| area_of(t)).sum();
+        let new_area: f64 = new.iter().map(|e| area_of(e)).sum();
+        if (old_area - new_area).abs() > 1e-9 * new_area {
+            continue;
+        }
+        tris.retain(|t| !inside(t));
+        out.extend(new);
+    }
+    out
 }

@@ -50,9 +50,9 @@ use super::requad::{
     self, remove_far_triangle_pairs, remove_triangle_pairs_above_target,
     remove_triangle_pairs_over_limit, Judgements,
 };
-use super::smooth::{open_degenerate, optimize_failing, smooth, SmoothStats};
+use super::smooth::{open_degenerate, optimize_failing, smooth, smooth_nodes, SmoothStats};
 use super::transfinite::transfinite_mesh;
-use super::triangulate::triangulate;
+use super::triangulate::triangulate_with;
 use super::valence::{regularize, ValenceStats};
 use super::variants;
 use super::{Mesh, NO_NODE};
@@ -255,7 +255,9 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         }
     }
     let frame = super::boxring::Frame::new(loops[0][0], theta, eg);
-    let mut rings = Vec::new();
+    let mut rings: Vec<super::boxring::BoxRing> = Vec::new();
+    // Node ids of each ring's points: the rows' points come first among the free nodes.
+    let mut ring_ids: Vec<Vec<u32>> = Vec::new();
     let rows = if params.paved_row {
         let index = SegmentIndex::new(loop_segs, eg);
         if params.box_rings {
@@ -276,14 +278,23 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
             1.3 * eg,
             (STRIP_MIN * eg, STRIP_MAX * eg),
         );
-        // Rings sharing a side list its nodes each (bit for bit the same positions).
-        let mut seen = std::collections::HashSet::new();
+        // Rings sharing a side list its nodes each (bit for bit the same positions): one
+        // node, whose id every ring sharing it keeps.
+        let mut seen = std::collections::HashMap::new();
         for r in &rings {
-            for p in &r.points {
-                if seen.insert([p.x.to_bits(), p.y.to_bits()]) {
-                    rows.points.push(*p);
-                }
-            }
+            let ids = r
+                .points
+                .iter()
+                .map(|p| {
+                    *seen
+                        .entry([p.x.to_bits(), p.y.to_bits()])
+                        .or_insert_with(|| {
+                            rows.points.push(*p);
+                            (frozen + rows.points.len() - 1) as u32
+                        })
+                })
+                .collect();
+            ring_ids.push(ids);
             rows.segments.extend(r.segments());
         }
         rows
@@ -315,7 +326,18 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
     let t = Instant::now();
     let mut points = samples;
     points.extend(interior);
-    let tm = triangulate(points, &loop_sizes)?;
+    // An explicit ring's rectangle divides the triangulation, so the triangles inside it
+    // are the ring's alone ([`super::boxring::take_ring_regions`]).
+    let internal: Vec<[usize; 2]> = rings
+        .iter()
+        .zip(&ring_ids)
+        .filter(|(r, _)| r.explicit)
+        .flat_map(|(_, ids)| {
+            (0..ids.len()).map(move |k| [ids[k] as usize, ids[(k + 1) % ids.len()] as usize])
+        })
+        .collect();
+    let n_points = points.len();
+    let tm = triangulate_with(points, &loop_sizes, &internal)?;
     times.triangulation_s = t.elapsed().as_secs_f64();
     stats.cdt_triangles = tm.tris.len();
 
@@ -332,10 +354,32 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
             .iter()
             .map(|t| [t[0], t[1], t[2], NO_NODE])
             .collect();
-        let all = frozen..tm.points.len();
-        smooth(&mut tm.points, &tris, all, eg, params.presmooth_sweeps);
+        // Explicit rings' points stay on the lattice, where their quads were judged.
+        let mut fixed = vec![false; tm.points.len()];
+        for (r, ids) in rings.iter().zip(&ring_ids) {
+            if r.explicit {
+                ids.iter().for_each(|&v| fixed[v as usize] = true);
+            }
+        }
+        let free: Vec<u32> = (frozen as u32..tm.points.len() as u32)
+            .filter(|&v| !fixed[v as usize])
+            .collect();
+        smooth_nodes(&mut tm.points, &tris, &free, eg, params.presmooth_sweeps);
     }
     let presmooth_s = t_pre.elapsed().as_secs_f64();
+    // The triangulation keeps every point here, so the ring ids hold.
+    let ring_quads = if params.recombine && tm.points.len() == n_points {
+        super::boxring::take_ring_regions(
+            &rings,
+            &ring_ids,
+            &frame,
+            &loops,
+            &tm.points,
+            &mut tm.tris,
+        )
+    } else {
+        Vec::new()
+    };
     let elements = if params.recombine {
         let (el, rs) = recombine(&mut tm, frozen, eg, &params.direction);
         stats.recombine = rs;
@@ -351,6 +395,7 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
     let t = Instant::now();
     let mut nodes = tm.points;
     let mut elements = elements;
+    elements.extend(ring_quads);
     if params.recombine {
         stats.merged_triangle_pairs =
             migrate_triangles(&nodes, &mut elements, frozen, EARLY_MERGE_SCORE, false);
@@ -400,11 +445,15 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         }
         // Still above 5 % triangles (issue 6's hard limit): pairs worth an irregular node or
         // a lower condition number, never a failing element ([`super::requad`]). Within the
-        // limit but above Gmsh's share plus 0.5 point: pairs worth a lower condition
-        // number, not an irregular node.
+        // limit: pairs worth a lower condition number, not an irregular node; within the
+        // triangle target too, since crash analysts take a quad over a triangle pair
+        // wherever it costs no failure (session 14: e_panel's explicit box rings left 22
+        // triangles within the target, 2 after both passes; exhaust_face5 2 -> 0; no
+        // other face changed).
+        let any_triangle = elements.iter().any(|e| e[3] == NO_NODE);
         let late_pairs = if variants::over_limit(&elements) {
             Some(remove_triangle_pairs_over_limit as requad::Pairing)
-        } else if variants::above_target(&elements) {
+        } else if any_triangle {
             Some(remove_triangle_pairs_above_target as requad::Pairing)
         } else {
             None
@@ -412,15 +461,14 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         if let Some(pairing) = late_pairs {
             stats.requadded_pairs += pairing(&mut nodes, &mut elements, frozen, eg, &mut judged);
         }
-        // Still above the limit or the target: pairs re-split round a new node, in each
-        // meshing, so the row variants compete with the result (nx_piattello_face36's 0.9
-        // variant wins that way, 5 -> 3 triangles). Off where the far pass is (a core's
-        // zones).
+        // Pairs left: re-split round a new node, in each meshing, so the row variants
+        // compete with the result (nx_piattello_face36's 0.9 variant wins that way, 5 -> 3
+        // triangles). Off where the far pass is (a core's zones).
         let round_new_node = if !params.far_pairs {
             None
         } else if variants::over_limit(&elements) {
             Some(requad::remove_pairs_round_new_node as requad::NewNodePairing)
-        } else if variants::above_target(&elements) {
+        } else if elements.iter().any(|e| e[3] == NO_NODE) {
             Some(requad::remove_pairs_round_new_node_above_target as requad::NewNodePairing)
         } else {
             None

@@ -23,6 +23,16 @@ pub struct TriMesh {
 /// Triangulates `points`, whose first `loop_sizes.iter().sum()` entries are the loops in
 /// order (each closed implicitly), the rest interior points. Keeps the triangles inside.
 pub fn triangulate(points: Vec<DVec2>, loop_sizes: &[usize]) -> Result<TriMesh> {
+    triangulate_with(points, loop_sizes, &[])
+}
+
+/// [`triangulate`] with `internal` segments (point index pairs) kept as edges too: they
+/// divide the domain without bounding it.
+pub fn triangulate_with(
+    points: Vec<DVec2>,
+    loop_sizes: &[usize],
+    internal: &[[usize; 2]],
+) -> Result<TriMesh> {
     let mut constraints: Vec<[usize; 2]> = Vec::new();
     let mut base = 0;
     for &n in loop_sizes {
@@ -33,12 +43,17 @@ pub fn triangulate(points: Vec<DVec2>, loop_sizes: &[usize]) -> Result<TriMesh> 
     }
     let verts: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p.x, p.y)).collect();
     let mut conflicts = 0usize;
-    let cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::try_bulk_load_cdt(
-        verts,
-        constraints.clone(),
-        |_| conflicts += 1,
-    )
-    .map_err(|e| Error::MeshingFailed(format!("triangulation refused a point: {e:?}")))?;
+    let mut all = constraints.clone();
+    all.extend_from_slice(internal);
+    let divides: std::collections::HashSet<(usize, usize)> = internal
+        .iter()
+        .map(|c| (c[0].min(c[1]), c[0].max(c[1])))
+        .collect();
+    let cdt =
+        ConstrainedDelaunayTriangulation::<Point2<f64>>::try_bulk_load_cdt(verts, all, |_| {
+            conflicts += 1
+        })
+        .map_err(|e| Error::MeshingFailed(format!("triangulation refused a point: {e:?}")))?;
     if cdt.num_vertices() != points.len() {
         return Err(Error::Internal(format!(
             "triangulation merged points: {} in, {} vertices",
@@ -51,7 +66,7 @@ pub fn triangulate(points: Vec<DVec2>, loop_sizes: &[usize]) -> Result<TriMesh> 
             "{conflicts} loop segment(s) conflict in the triangulation"
         )));
     }
-    let inside = classify(&cdt)?;
+    let inside = classify(&cdt, &divides)?;
     let mut tris: Vec<[u32; 3]> = cdt
         .inner_faces()
         .filter(|f| inside[f.fix().index()])
@@ -121,7 +136,18 @@ pub fn triangulate(points: Vec<DVec2>, loop_sizes: &[usize]) -> Result<TriMesh> 
 /// face is index 0), whether it is inside the domain: odd number of loop segments crossed
 /// from the hull's outside. The flood fill walks spade's own adjacency, so it needs no edge
 /// list of its own (the parity does not depend on the order of the walk).
-fn classify(cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>) -> Result<Vec<bool>> {
+fn classify(
+    cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>,
+    divides: &std::collections::HashSet<(usize, usize)>,
+) -> Result<Vec<bool>> {
+    let bounds =
+        |e: &spade::handles::DirectedEdgeHandle<'_, Point2<f64>, (), spade::CdtEdge<()>, ()>| {
+            if !e.is_constraint_edge() {
+                return false;
+            }
+            let [a, b] = e.vertices().map(|v| v.fix().index());
+            !divides.contains(&(a.min(b), a.max(b)))
+        };
     // 0 unknown, 1 outside, 2 inside.
     let mut state = vec![0u8; cdt.num_all_faces()];
     let mut queue = VecDeque::new();
@@ -130,7 +156,7 @@ fn classify(cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>) -> Result<Vec<b
             if !e.rev().face().is_outer() {
                 continue;
             }
-            let s = if e.is_constraint_edge() { 2 } else { 1 };
+            let s = if bounds(&e) { 2 } else { 1 };
             let t = f.fix().index();
             if state[t] == 0 {
                 state[t] = s;
@@ -148,7 +174,7 @@ fn classify(cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>) -> Result<Vec<b
             let Some(u) = e.rev().face().as_inner() else {
                 continue;
             };
-            let su = if e.is_constraint_edge() { 3 - s } else { s };
+            let su = if bounds(&e) { 3 - s } else { s };
             let ui = u.fix().index();
             if state[ui] == 0 {
                 state[ui] = su;
@@ -166,6 +192,29 @@ fn classify(cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>) -> Result<Vec<b
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_internal_square_divides_without_bounding() {
+        // The same square, the inner square as internal edges instead of a hole: the whole
+        // square is meshed, every internal edge is an edge of it and no triangle crosses it.
+        let p = |x: f64, y: f64| DVec2::new(x, y);
+        let mut pts = vec![p(0., 0.), p(3., 0.), p(3., 3.), p(0., 3.)];
+        pts.extend([p(1., 1.), p(2., 1.), p(2., 2.), p(1., 2.)]);
+        let internal = [[4, 5], [5, 6], [6, 7], [7, 4]];
+        let tm = triangulate_with(pts, &[4], &internal).unwrap();
+        let area = |t: &[u32; 3]| {
+            let [a, b, c] = t.map(|k| tm.points[k as usize]);
+            0.5 * (b - a).perp_dot(c - a)
+        };
+        assert!((tm.tris.iter().map(area).sum::<f64>() - 9.0).abs() < 1e-12);
+        let inside: f64 = tm
+            .tris
+            .iter()
+            .filter(|t| t.iter().all(|&k| k >= 4))
+            .map(area)
+            .sum();
+        assert!((inside - 1.0).abs() < 1e-12, "{inside}");
+    }
 
     #[test]
     fn square_with_square_hole() {
