@@ -24,7 +24,7 @@
 
 use super::limits;
 use super::shape::min_length;
-use super::smooth::{next_sweep, opposite, star_exactly_convex, Incidence, Local, COMPASS};
+use super::smooth::{next_sweep, opposite, star_exactly_convex, Incidence, COMPASS};
 use super::{corner_points, corners, Element};
 use glam::DVec2;
 
@@ -118,6 +118,146 @@ fn deviation_n<const N: usize>(p: &[DVec2; N], limit: f64) -> Option<(f64, f64)>
         sum += 2.0 * (1.0 - cos_dev);
     }
     Some((1.0 - worst_cos, sum))
+}
+
+/// One star element as the search sees it while only its corner `at` moves: the corner
+/// points, and what does not depend on that corner, measured once per searched node (the
+/// same operations on the same points as [`deviation_n`]'s, so the same bits). A quad's
+/// corner opposite `at` and its two far sides stay; a triangle's far side does.
+#[derive(Clone, Copy)]
+struct Moving {
+    p: [DVec2; 4],
+    n: usize,
+    at: usize,
+    /// The far sides `e[at + 1]`, `e[at + 2]` (quads; a triangle has only the first).
+    far: [Side; 2],
+    /// A quad's opposite corner: its cosine of deviation, `None` when it is not convex
+    /// by a clear margin (then every position is refused, as [`deviation_n`] refuses it).
+    opposite: Option<f64>,
+    /// At most the element's sum of squared corner deviations wherever `at` is: a quad's
+    /// opposite corner's term, less an allowance for the other terms (each 2 (1 - c)
+    /// with c within a few ulps of at most 1, so not below -1e-14) and their rounded sum.
+    sq_floor: f64,
+}
+
+impl Moving {
+    fn new(nodes: &[DVec2], elements: &[Element], ei: u32, v: usize) -> Moving {
+        let (p, n) = corner_points(nodes, &elements[ei as usize]);
+        let at = corners(&elements[ei as usize])
+            .iter()
+            .position(|&k| k as usize == v)
+            .expect("star element without its node");
+        let side = |k: usize| p[(k + 1) % n] - p[k % n];
+        let far = [Side::new(side(at + 1)), Side::new(side(at + 2))];
+        let mut m = Moving {
+            p,
+            n,
+            at,
+            far,
+            opposite: None,
+            sq_floor: -1e-12,
+        };
+        if n == 4 {
+            m.opposite = corner_cos::<4>(&far[0], &far[1]);
+            if let Some(c) = m.opposite {
+                m.sq_floor = 2.0 * (1.0 - c) - 1e-12;
+            }
+        }
+        m
+    }
+
+    /// The corner points with the searched node at `x`.
+    fn with(&self, x: DVec2) -> ([DVec2; 4], usize) {
+        let mut p = self.p;
+        p[self.at] = x;
+        (p, self.n)
+    }
+
+    /// [`deviation_within`] of the element with the searched node at `x`, bit for bit
+    /// (tested): the corners at and next to `x` measured first (a candidate is refused
+    /// there most often), the stored far ones after, the sum in corner order.
+    #[inline(always)]
+    fn deviation_within(&self, x: DVec2, limit: f64) -> Option<(f64, f64)> {
+        if self.n == 4 {
+            self.deviation_n::<4>(x, limit)
+        } else {
+            self.deviation_n::<3>(x, limit)
+        }
+    }
+
+    #[inline(always)]
+    fn deviation_n<const N: usize>(&self, x: DVec2, limit: f64) -> Option<(f64, f64)> {
+        let a = self.at % N;
+        // e[a - 1] (into x) and e[a] (out of x).
+        let e_in = Side::new(x - self.p[(a + N - 1) % N]);
+        let e_out = Side::new(self.p[(a + 1) % N] - x);
+        // As `1.0 - cos_dev > limit` refuses (a NaN passes, as there).
+        let ok = |c: Option<f64>| c.filter(|&c| !(1.0 - c > limit));
+        let mut cd = [0.0; N];
+        cd[a] = ok(corner_cos::<N>(&e_in, &e_out))?;
+        let f = &self.far[0];
+        cd[(a + 1) % N] = ok(corner_cos::<N>(&e_out, f))?;
+        // The corner before x follows the last far side: e[a + 2] for a quad, e[a + 1]
+        // for a triangle.
+        let g = if N == 4 { &self.far[1] } else { f };
+        cd[(a + N - 1) % N] = ok(corner_cos::<N>(g, &e_in))?;
+        if N == 4 {
+            cd[(a + 2) % N] = ok(self.opposite)?;
+        }
+        let mut sum = 0.0;
+        let mut worst_cos = f64::INFINITY;
+        for c in cd {
+            // `f64::min` without its NaN case: a NaN `c` leaves the minimum as it is,
+            // as there (and it never becomes NaN).
+            if c < worst_cos {
+                worst_cos = c;
+            }
+            sum += 2.0 * (1.0 - c);
+        }
+        Some((1.0 - worst_cos, sum))
+    }
+}
+
+/// One side of an element: the vector, its squared length (`length_squared`), its length
+/// (`length`: the square root of the same dot product) and 1e-12 times the squared length,
+/// [`deviation_n`]'s convexity margin.
+#[derive(Clone, Copy)]
+struct Side {
+    e: DVec2,
+    len: f64,
+    margin: f64,
+}
+
+impl Side {
+    #[inline(always)]
+    fn new(e: DVec2) -> Side {
+        let l2 = e.dot(e);
+        Side {
+            e,
+            len: l2.sqrt(),
+            margin: 1e-12 * l2,
+        }
+    }
+}
+
+/// The cosine of a corner's deviation from ideal, between sides `a` (into the corner) and
+/// `b` (out of it), as [`deviation_n`] computes it; `None` if not convex by a clear margin.
+/// Its test `cross <= 1e-12 * max(|a|^2, |b|^2)` is taken as either side's margin at least
+/// `cross`: rounding is monotone, so 1e-12 times the larger is the larger of the products,
+/// and `f64::max` ignores a NaN as the `||` does.
+#[inline(always)]
+fn corner_cos<const N: usize>(a: &Side, b: &Side) -> Option<f64> {
+    let cross = a.e.perp_dot(b.e);
+    if cross <= a.margin || cross <= b.margin {
+        return None;
+    }
+    let ll = a.len * b.len;
+    let s = cross / ll;
+    Some(if N == 4 {
+        s
+    } else {
+        0.5 * (-a.e.dot(b.e) / ll) + 0.5 * 3f64.sqrt() * s
+    })
 }
 
 /// [`deviation`]'s worst-corner measure at a deviation of `deg` degrees.
@@ -327,7 +467,17 @@ pub(super) fn orthogonalize_from(
     let mut fresh: Vec<State> = Vec::new();
     let mut best_fresh: Vec<State> = Vec::new();
     let mut devs_new: Vec<(f64, f64)> = Vec::new();
-    let mut local: Vec<Local> = Vec::new();
+    let mut local: Vec<Moving> = Vec::new();
+    let mut order: Vec<usize> = Vec::new();
+    let mut rest: Vec<f64> = Vec::new();
+    // Whether a node's search can be skipped: its outcome is a function of the positions
+    // of its star's corners alone (the cached states are functions of them too), so a node
+    // searched and left where it was stays so until a corner of its star moves. `clock`
+    // counts the moves, `changed[e]` is the count at the last move of a corner of element
+    // e, and `left[v]` the count when v's search last left it in place.
+    let mut clock: u64 = 0;
+    let mut changed: Vec<u64> = vec![0; elements.len()];
+    let mut left: Vec<Option<u64>> = vec![None; nodes.len()];
     for _ in 0..SWEEPS {
         let mut moved = 0;
         for v in movable.clone() {
@@ -336,6 +486,9 @@ pub(super) fn orthogonalize_from(
             }
             let star = inc.of(v);
             if star.is_empty() {
+                continue;
+            }
+            if left[v].is_some_and(|t| star.iter().all(|&e| changed[e as usize] <= t)) {
                 continue;
             }
             // A star with an element that is not convex by a clear margin is left to the
@@ -368,24 +521,32 @@ pub(super) fn orthogonalize_from(
             // Only `v` moves while it is searched: its star's other corners are gathered
             // once, not once per candidate (the same points, so the same measures).
             local.clear();
-            local.extend(star.iter().map(|&e| Local::new(nodes, elements, e, v)));
-            // The element furthest off now is judged first: a candidate that makes it worse
-            // is out, and most do. Its deviation is the same wherever it is computed, so
-            // the outcome is that of the plain star order.
-            let worst_at_start = (0..star.len())
-                .max_by(|&a, &b| {
-                    let dev = |i: usize| got(&cache, star[i]).dev.map_or(0.0, |d| d.0);
-                    dev(a).total_cmp(&dev(b)).then(b.cmp(&a))
-                })
-                .unwrap_or(0);
+            local.extend(star.iter().map(|&e| Moving::new(nodes, elements, e, v)));
+            // The elements are judged furthest off (now) first: a candidate that makes the
+            // worst one worse is out, and most do. A refusal at any element is a refusal
+            // of the whole star (below), so the order changes what is measured, not the
+            // outcome; the states are kept in star order. `rest[j]` is at most what the
+            // elements after the j-th in that order add to the sum of squared deviations.
+            order.clear();
+            order.extend(0..star.len());
+            order.sort_by(|&a, &b| {
+                let dev = |i: usize| got(&cache, star[i]).dev.map_or(0.0, |d| d.0);
+                dev(b).total_cmp(&dev(a)).then(a.cmp(&b))
+            });
+            devs_new.clear();
+            devs_new.resize(star.len(), (0.0, 0.0));
+            rest.clear();
+            rest.resize(star.len(), 0.0);
+            for j in (0..star.len().saturating_sub(1)).rev() {
+                rest[j] = rest[j + 1] + local[order[j + 1]].sq_floor;
+            }
             // Tries `p`: keeps it in `best`/`best_fresh` when it is better and guarded.
             // The angles first (most candidates fail there), the criteria only for a
             // candidate that would be kept, the exact convexity test last.
+            let mut bad_first = 0;
             let mut try_at = |nodes: &mut [DVec2], p: DVec2, best: &mut Standing| -> bool {
                 nodes[v] = p;
-                devs_new.clear();
                 let bound = best.worst.max(near) + 1e-12;
-                let first = worst_at_start;
                 // A candidate is out if an element is not convex by a clear margin, further
                 // off than `bound`, or off by more than 10 degrees once the misses it may
                 // have are spent: each element is measured against the limit that is left
@@ -397,60 +558,57 @@ pub(super) fn orthogonalize_from(
                         bound
                     }
                 };
-                let (q, n) = local[first].with(p);
-                let Some(d_first) = deviation_within(&q[..n], limit(0)) else {
-                    return false;
-                };
-                let mut misses = (d_first.0 > near) as usize;
                 // Once the misses reach the best's, only a smaller sum of squared deviations
                 // is better (`better`), and the sum only grows element by element: a
-                // partial sum already at the bound refuses the candidate. (Summed here in
-                // the order measured, the first element first: the star-order sum of these
-                // non-negative terms and more is within far less than the 1e-12 allowed of
-                // at least this one.)
+                // partial sum already at the bound, with at least what the elements left
+                // add (`rest`), refuses the candidate. (Summed here in the order measured:
+                // the star-order sum of these non-negative terms and more is within far
+                // less than the 1e-12 allowed of at least this one.)
                 let sq_floor = best.sq - 1e-6 * (1.0 + best.sq);
                 let spent = |misses: usize, partial: f64| {
                     misses >= best.misses && partial * (1.0 - 1e-12) >= sq_floor
                 };
-                let mut partial = d_first.1;
-                if spent(misses, partial) {
-                    return false;
-                }
-                for (i, l) in local.iter().enumerate() {
-                    let d = if i == first {
-                        d_first
-                    } else {
-                        let (q, n) = l.with(p);
-                        match deviation_within(&q[..n], limit(misses)) {
-                            Some(d) => d,
-                            None => return false,
-                        }
+                let mut misses = 0;
+                let mut partial = 0.0;
+                for (j, &i) in order.iter().enumerate() {
+                    let Some(d) = local[i].deviation_within(p, limit(misses)) else {
+                        return false;
                     };
-                    if i != first {
-                        misses += (d.0 > near) as usize;
-                        partial += d.1;
-                        if spent(misses, partial) {
-                            return false;
-                        }
+                    misses += (d.0 > near) as usize;
+                    partial += d.1;
+                    if spent(misses, partial + rest[j]) {
+                        return false;
                     }
-                    devs_new.push(d);
+                    devs_new[i] = d;
                 }
                 let st = standing(devs_new.iter().copied());
                 if !better(&st, best) {
                     return false;
                 }
+                // The element that refused the last candidate here is judged first: the
+                // next ones are its neighbours, and a move that makes an element fail a
+                // criterion tends to make it fail there too. The states go in star order.
                 fresh.clear();
-                for ((&e, &d), l) in star.iter().zip(devs_new.iter()).zip(&local) {
-                    let (q, n) = l.with(p);
+                fresh.resize(
+                    star.len(),
+                    State {
+                        dev: None,
+                        bad: None,
+                    },
+                );
+                let n_star = star.len();
+                for i in (0..n_star).map(|j| (j + bad_first) % n_star) {
+                    let (q, n) = local[i].with(p);
                     let bad = badness(&q[..n], eg);
-                    let was = got(&cache, e).bad.expect("criteria made");
+                    let was = got(&cache, star[i]).bad.expect("criteria made");
                     if !no_worse(&bad, &was) {
+                        bad_first = i;
                         return false;
                     }
-                    fresh.push(State {
-                        dev: Some(d),
+                    fresh[i] = State {
+                        dev: Some(devs_new[i]),
                         bad: Some(bad),
-                    });
+                    };
                 }
                 if !star_exactly_convex(nodes, elements, star) {
                     return false;
@@ -502,9 +660,15 @@ pub(super) fn orthogonalize_from(
                 }
             }
             nodes[v] = at;
-            if at != old {
+            if at == old {
+                left[v] = Some(clock);
+            } else {
                 for (&e, s) in star.iter().zip(&best_fresh) {
                     cache[e as usize] = Some(*s);
+                }
+                clock += 1;
+                for &e in star {
+                    changed[e as usize] = clock;
                 }
                 moved += 1;
                 for &e in star {
@@ -670,6 +834,99 @@ mod tests {
             }
         }
         assert!(refused > 10_000, "{refused}");
+    }
+
+    #[test]
+    fn a_moving_element_measures_as_the_element_does() {
+        // Random quads and triangles (some not convex) at scales 1e-3..1e3, one corner
+        // moved to random positions round it: Moving's deviation, at each limit of the
+        // test above, is deviation_within's of the element with the corner there, bit for
+        // bit (refusing exactly where it refuses), and its `sq_floor` is at most the sum
+        // it gives. A quarter of the elements are rotated rectangles and equilateral
+        // triangles with the corner moved by 1e-9 of their size at most, where rounding
+        // puts corner terms just below zero.
+        let mut next = crate::test_random::uniform(0x9e37_79b9_7f4a_7c15);
+        let (mut refused, mut kept) = (0, 0);
+        let mut min_sq = f64::INFINITY;
+        for case in 0..20_000 {
+            let n = 3 + case % 2;
+            let scale = 10f64.powf(6.0 * next() - 3.0);
+            let mut nodes = vec![DVec2::ZERO; n];
+            let exact_shape = case % 8 < 2;
+            let turn = std::f64::consts::TAU * next();
+            let (w, h) = (scale * (0.5 + next()), scale * (0.5 + next()));
+            for (k, q) in nodes.iter_mut().enumerate() {
+                *q = if exact_shape {
+                    let local = if n == 4 {
+                        [
+                            DVec2::ZERO,
+                            DVec2::new(w, 0.0),
+                            DVec2::new(w, h),
+                            DVec2::new(0.0, h),
+                        ][k]
+                    } else {
+                        let a = std::f64::consts::TAU * k as f64 / 3.0;
+                        w * DVec2::new(a.cos(), a.sin())
+                    };
+                    DVec2::from_angle(turn).rotate(local)
+                } else {
+                    let a = std::f64::consts::TAU * (k as f64 + 0.8 * next() - 0.4) / n as f64;
+                    let r = scale * (0.3 + next());
+                    DVec2::new(r * a.cos(), r * a.sin())
+                };
+            }
+            let element: Element = if n == 4 {
+                [0, 1, 2, 3]
+            } else {
+                [0, 1, 2, crate::mesh::NO_NODE]
+            };
+            let v = (next() * n as f64) as usize % n;
+            let m = Moving::new(&nodes, &[element], 0, v);
+            for _ in 0..4 {
+                let reach = if exact_shape { 1e-9 } else { 0.6 };
+                let x = nodes[v] + scale * reach * DVec2::new(next() - 0.5, next() - 0.5);
+                let mut p = nodes.clone();
+                p[v] = x;
+                let exact = deviation_within(&p, f64::INFINITY);
+                let bits = |d: Option<(f64, f64)>| d.map(|(w, s)| (w.to_bits(), s.to_bits()));
+                assert_eq!(
+                    bits(m.deviation_within(x, f64::INFINITY)),
+                    bits(exact),
+                    "{p:?}"
+                );
+                let (q, k) = m.with(x);
+                assert_eq!(q[..k], p[..]);
+                let Some((w, sq)) = exact else {
+                    continue;
+                };
+                assert!(m.sq_floor <= sq, "{p:?} {} {sq}", m.sq_floor);
+                min_sq = min_sq.min(sq);
+                for limit in [
+                    w,
+                    w + 1e-15,
+                    w - 1e-15,
+                    f64::from_bits(w.to_bits().wrapping_sub(1)),
+                    0.5 * w,
+                    2.0 * w + 1e-3,
+                    0.0,
+                ] {
+                    let got = m.deviation_within(x, limit);
+                    assert_eq!(
+                        bits(got),
+                        bits(deviation_within(&p, limit)),
+                        "{p:?} {limit}"
+                    );
+                    if got.is_none() {
+                        refused += 1;
+                    } else {
+                        kept += 1;
+                    }
+                }
+            }
+        }
+        assert!(refused > 50_000 && kept > 50_000, "{refused} {kept}");
+        // The near-exact shapes reach sums at (or, by rounding, below) zero.
+        assert!(min_sq < 1e-15, "{min_sq}");
     }
 
     #[test]
