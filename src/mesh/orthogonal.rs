@@ -89,35 +89,47 @@ fn deviation_within(p: &[DVec2], limit: f64) -> Option<(f64, f64)> {
 }
 
 fn deviation_n<const N: usize>(p: &[DVec2; N], limit: f64) -> Option<(f64, f64)> {
-    let mut e = [DVec2::ZERO; N];
-    let mut len = [0.0; N];
-    for k in 0..N {
-        e[k] = p[(k + 1) % N] - p[k];
-        len[k] = e[k].length();
-    }
+    // Each side measured once for the two corners it bounds (the same operations, so the
+    // same bits, as measuring it at each).
+    let side: [Side; N] = std::array::from_fn(|k| Side::new(p[(k + 1) % N] - p[k]));
     let mut sum = 0.0;
     let mut worst_cos = f64::INFINITY;
     for k in 0..N {
-        let prev = (k + N - 1) % N;
-        let (a, b) = (e[prev], e[k]);
-        let cross = a.perp_dot(b);
-        if cross <= 1e-12 * a.length_squared().max(b.length_squared()) {
-            return None;
-        }
-        let ll = len[prev] * len[k];
-        let s = cross / ll;
-        let cos_dev = if N == 4 {
-            s
-        } else {
-            0.5 * (-a.dot(b) / ll) + 0.5 * 3f64.sqrt() * s
-        };
+        let cos_dev = corner_cos::<N>(&side[(k + N - 1) % N], &side[k])?;
         if 1.0 - cos_dev > limit {
             return None;
         }
-        worst_cos = worst_cos.min(cos_dev);
+        // `f64::min` without its NaN case: a NaN leaves the minimum as it is, as there.
+        if cos_dev < worst_cos {
+            worst_cos = cos_dev;
+        }
         sum += 2.0 * (1.0 - cos_dev);
     }
     Some((1.0 - worst_cos, sum))
+}
+
+/// Whether [`deviation`] is `None`, from its convexity margins alone (its limit is
+/// infinite there, so only they refuse): no square root or division.
+fn not_convex_by_margin(p: &[DVec2]) -> bool {
+    fn n<const N: usize>(p: &[DVec2; N]) -> bool {
+        let side: [(DVec2, f64); N] = std::array::from_fn(|k| {
+            let e = p[(k + 1) % N] - p[k];
+            (e, 1e-12 * e.dot(e))
+        });
+        (0..N).any(|k| {
+            let (a, a_margin) = side[(k + N - 1) % N];
+            let (b, b_margin) = side[k];
+            let cross = a.perp_dot(b);
+            cross <= a_margin || cross <= b_margin
+        })
+    }
+    if let Ok(q) = <&[DVec2; 4]>::try_from(p) {
+        n(q)
+    } else if let Ok(t) = <&[DVec2; 3]>::try_from(p) {
+        n(t)
+    } else {
+        true
+    }
 }
 
 /// One star element as the search sees it while only its corner `at` moves: the corner
@@ -356,7 +368,7 @@ fn badness_n<const N: usize>(p: &[DVec2; N], eg: f64) -> [f64; CRITERIA] {
 /// Whether the element with corners `p` fails a Table I criterion (defaults, in (u, v)) or
 /// is not convex by a clear margin.
 pub(crate) fn fails_any(p: &[DVec2], eg: f64) -> bool {
-    if deviation(p).is_none() {
+    if not_convex_by_margin(p) {
         return true;
     }
     badness(p, eg)[..CRITERIA - 1].iter().any(|&b| b > 0.0)
@@ -795,9 +807,10 @@ mod tests {
     #[test]
     fn deviation_within_refuses_exactly_beyond_the_limit() {
         // Random quads and triangles (some not convex) at scales 1e-3..1e3, each against
-        // limits at, just above and just below its worst-corner measure and far off.
+        // limits at, just above and just below its worst-corner measure and far off; the
+        // margin-only convexity test refuses exactly the elements deviation refuses.
         let mut next = crate::test_random::uniform(0x2545_f491_4f6c_dd1d);
-        let mut refused = 0;
+        let (mut refused, mut not_convex) = (0, 0);
         for case in 0..20_000 {
             let n = 3 + case % 2;
             let scale = 10f64.powf(6.0 * next() - 3.0);
@@ -811,6 +824,8 @@ mod tests {
             let exact = deviation_reference(p);
             let bits = |d: Option<(f64, f64)>| d.map(|(w, s)| (w.to_bits(), s.to_bits()));
             assert_eq!(bits(deviation(p)), bits(exact), "{p:?}");
+            assert_eq!(not_convex_by_margin(p), exact.is_none(), "{p:?}");
+            not_convex += exact.is_none() as usize;
             let Some((w, _)) = exact else {
                 assert!(deviation_within(p, f64::INFINITY).is_none());
                 continue;
@@ -834,6 +849,7 @@ mod tests {
             }
         }
         assert!(refused > 10_000, "{refused}");
+        assert!(not_convex > 200, "{not_convex}");
     }
 
     #[test]
