@@ -11,13 +11,14 @@
 //! its far side), full, half and quarter step, then a compass search (steps 0.05 and 0.025
 //! Eg); a few Gauss-Seidel sweeps, each after the first only around nodes that moved.
 //! Deviations are measured through corner cosines and sines, with no inverse trigonometric
-//! call: the pass tries some forty positions per node, so this is its cost. A move is kept only
-//! when the star's corners come nearer ideal (fewer elements off by more than 10 degrees,
-//! or as many and a smaller sum of squared corner deviations, and the worst element no
-//! further off unless all are within 10 degrees) and the star gets no worse in any Table I
-//! criterion: no element starts failing one, no failing element gets worse in it, none
-//! loses M_s (mean edge above 0.9 Eg), and every element stays strictly convex by the
-//! exact predicate. Loop nodes (and whatever the caller does not list) never move.
+//! call: the pass tries some forty positions per node, so this is its cost, and what does not
+//! depend on the searched node (a quad's far sides and opposite corner) is measured once per
+//! search, not once per position (`Moving`). A move is kept only when the star's corners
+//! come nearer ideal (fewer elements off by more than 10 degrees, or as many and a smaller
+//! sum of squared corner deviations, and the worst element no further off unless all are
+//! within 10 degrees) and the star gets no worse in any Table I criterion: no element starts
+//! failing one, no failing element gets worse in it, none loses M_s (mean edge above 0.9
+//! Eg), and every element stays strictly convex by the exact predicate. Loop nodes (and whatever the caller does not list) never move.
 //!
 //! The Table I measures are the mesher's own (u, v) copies with the default thresholds,
 //! like [`super::shape`]'s: the mesh module sits below the quality module.
