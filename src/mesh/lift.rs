@@ -65,7 +65,8 @@
 use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR};
 use super::orthogonal::fails_any;
 use super::shape::{
-    angle_score, area, is_convex, max_edge, mean_side, min_length, scaled_jacobian, AngleLimits,
+    angle_score_quick, area, is_convex, max_edge, mean_side, min_length, scaled_jacobian,
+    AngleLimits,
 };
 use super::smooth::{on_short_fixed_side, star_exactly_convex, Incidence};
 use super::{corner_points, corners, Element};
@@ -129,7 +130,7 @@ fn standing(
         c.angle += usize::from(!lim.corners_within(p));
         c.any += usize::from(fails_any(p, eg));
         gain += worth.of(p, eg);
-        worst = worst.min(angle_score(p));
+        worst = worst.min(angle_score_quick(p));
     }
     Some((c, worst, gain))
 }
@@ -277,7 +278,7 @@ fn clears(
     for &ei in star {
         let (p, n) = corner_points(nodes, &elements[ei as usize]);
         let p = &p[..n];
-        worst = worst.min(angle_score(p));
+        worst = worst.min(angle_score_quick(p));
         // The worst score only falls: below the best so far the rank cannot win (where
         // the near-square count does not rank first).
         if worst < bar.worst
@@ -480,16 +481,19 @@ fn element_passes(nodes: &[DVec2], e: &Element, eg: f64, probe: &Probe) -> bool 
     let (p, n) = corner_points(nodes, e);
     match probe.target {
         Target::MinLength => min_length(&p[..n]) >= MIN_LENGTH_FACTOR * eg,
-        Target::Angle => {
-            let lim = if n == 4 {
-                &probe.limits.0
-            } else {
-                &probe.limits.1
-            };
-            lim.corners_within(&p[..n])
-        }
+        Target::Angle => within_n(&probe.limits, &p, n),
         Target::MaxEdge => max_edge(&p[..n]) <= MAX_EDGE_FACTOR * eg,
-        Target::NearSquare => in_band(&probe.worth.band, &p[..n]),
+        Target::NearSquare => within_n(&probe.worth.band, &p, n),
+    }
+}
+
+/// Whether the first `n` of `p` lie within `limits` (quad limits first): [`in_band`]'s
+/// answer, the corner count a constant inside.
+fn within_n(limits: &(AngleLimits, AngleLimits), p: &[DVec2; 4], n: usize) -> bool {
+    if n == 4 {
+        limits.0.corners_within_n(p)
+    } else {
+        limits.1.corners_within_n(&[p[0], p[1], p[2]])
     }
 }
 
@@ -639,32 +643,57 @@ fn lift_nodes(
     probe: &Probe,
 ) -> bool {
     let limits = &probe.limits;
-    let old: Vec<DVec2> = moving.iter().map(|&v| nodes[v]).collect();
-    let Some((before, worst_before, gain_before)) =
-        standing(nodes, elements, star, forced, eg, limits, &probe.worth)
-    else {
-        return false;
-    };
+    let mut old = [DVec2::ZERO; 2];
+    for (o, &v) in old.iter_mut().zip(moving) {
+        *o = nodes[v];
+    }
+    let old = &old[..moving.len()];
+    // The star's standing as it is, made when a first position passes the element's
+    // test (most attempts have none at some steps, many at every step); None inside: the
+    // star is not convex by a clear margin, and the attempt fails as it would have.
+    let mut standing_before: Option<Option<(Counts, f64, f64)>> = None;
     // (worst angle score, displacement): the first of equal scores wins, smallest step
     // first.
     let mut best: Option<(Rank, DVec2)> = None;
-    let reach = Reach::new(nodes, e, moving);
     let square = probe.target == Target::NearSquare;
+    let reach = (probe.target == Target::MinLength).then(|| Reach::new(nodes, e, moving));
+    let turn = match probe.target {
+        Target::NearSquare => Some(Turn::new(nodes, e, moving, &probe.worth.band)),
+        Target::Angle => Some(Turn::new(nodes, e, moving, limits)),
+        _ => None,
+    };
     let stride = if square { 2 } else { 1 };
     for &step in &STEPS {
         // A step at which no direction can make the element pass tries none: each would
         // be refused by the first test below.
-        if probe.target == Target::MinLength && reach.surely_short(step * eg, eg) {
+        if reach
+            .as_ref()
+            .is_some_and(|r| r.surely_short(step * eg, eg))
+            || turn.as_ref().is_some_and(|t| t.surely_outside(step * eg))
+        {
             continue;
         }
         for &dir in probe.compass.iter().step_by(stride) {
             let d = step * eg * dir;
-            for (&v, &o) in moving.iter().zip(&old) {
+            for (&v, &o) in moving.iter().zip(old) {
                 nodes[v] = o + d;
             }
             if !element_passes(nodes, e, eg, probe) {
                 continue;
             }
+            let standing_now = *standing_before.get_or_insert_with(|| {
+                for (&v, &o) in moving.iter().zip(old) {
+                    nodes[v] = o;
+                }
+                let s = standing(nodes, elements, star, forced, eg, limits, &probe.worth);
+                for (&v, &o) in moving.iter().zip(old) {
+                    nodes[v] = o + d;
+                }
+                s
+            });
+            let Some((before, worst_before, gain_before)) = standing_now else {
+                break;
+            };
             let bar = Bar {
                 counts: &before,
                 worst: worst_before,
@@ -681,15 +710,123 @@ fn lift_nodes(
         // The smallest step that brings the element in wins (with every step tried, the
         // mean condition number over the example faces 0.6632 against 0.6630, for 2 %
         // more instructions).
-        if square && best.is_some() {
+        if (square && best.is_some()) || matches!(standing_before, Some(None)) {
             break;
         }
     }
     let d = best.map_or(DVec2::ZERO, |(_, d)| d);
-    for (&v, &o) in moving.iter().zip(&old) {
-        nodes[v] = o + d;
+    // Made up front, a standing of None returned with the nodes untouched, any other put
+    // them back at `o + d`, which differs from `o` bit for bit only for a -0.0 coordinate
+    // (it comes back +0.0): that case asks whether the standing would have been None.
+    let negative_zero = |o: &DVec2| {
+        (o.x == 0.0 && o.x.is_sign_negative()) || (o.y == 0.0 && o.y.is_sign_negative())
+    };
+    let untouched = best.is_none()
+        && old.iter().any(negative_zero)
+        && match standing_before {
+            Some(s) => s.is_none(),
+            None => {
+                for (&v, &o) in moving.iter().zip(old) {
+                    nodes[v] = o;
+                }
+                standing(nodes, elements, star, forced, eg, limits, &probe.worth).is_none()
+            }
+        };
+    for (&v, &o) in moving.iter().zip(old) {
+        nodes[v] = if untouched { o } else { o + d };
     }
     best.is_some()
+}
+
+/// How far element `e`'s corner angles can turn when the nodes `moving` (corners of it)
+/// are displaced together by any vector of a given length s: a side with exactly one end
+/// moving turns by at most asin(s / its length) (the angle a circle of radius s subtends
+/// from its far end), and the angle between two sides, as [`super::shape::corner_angles_deg`]
+/// measures it, by at most the sum of its sides' turns (the angle between directions is a
+/// metric). A corner further outside the limits than that cannot come within them: for
+/// [`Target::NearSquare`] (corners 10 to 25 degrees off, steps from 0.05 Eg) and
+/// [`Target::Angle`] most attempts have their first steps ruled out, every position of
+/// which [`element_passes`] would refuse.
+struct Turn {
+    /// Per corner, degrees outside the limits (0 within) and the lengths of its two sides
+    /// (to the corner before, after), infinite where the side does not turn.
+    off: [f64; 4],
+    sides: [[f64; 2]; 4],
+    n: usize,
+    /// The largest coordinate magnitude and the shortest side, for the rounding allowance.
+    coord: f64,
+    shortest: f64,
+}
+
+impl Turn {
+    fn new(
+        nodes: &[DVec2],
+        e: &Element,
+        moving: &[usize],
+        limits: &(AngleLimits, AngleLimits),
+    ) -> Turn {
+        let c = corners(e);
+        let n = c.len();
+        let (p, _) = corner_points(nodes, e);
+        let (lo, hi) = if n == 4 {
+            limits.0.degrees()
+        } else {
+            limits.1.degrees()
+        };
+        let moves = |k: usize| moving.contains(&(c[k % n] as usize));
+        let mut t = Turn {
+            off: [0.0; 4],
+            sides: [[f64::INFINITY; 2]; 4],
+            n,
+            coord: 0.0,
+            shortest: f64::INFINITY,
+        };
+        for k in 0..n {
+            let (before, after) = ((k + n - 1) % n, (k + 1) % n);
+            let a = p[before] - p[k];
+            let b = p[after] - p[k];
+            let deg = a.perp_dot(b).abs().atan2(a.dot(b)).to_degrees();
+            t.off[k] = (lo - deg).max(deg - hi).max(0.0);
+            if moves(before) != moves(k) {
+                t.sides[k][0] = a.length();
+            }
+            if moves(after) != moves(k) {
+                t.sides[k][1] = b.length();
+            }
+            t.coord = t.coord.max(p[k].x.abs()).max(p[k].y.abs());
+            t.shortest = t.shortest.min(a.length());
+        }
+        t
+    }
+
+    /// Whether every displacement of length `s` leaves some corner outside the limits
+    /// the allowance apart: no position at that step passes [`element_passes`].
+    fn surely_outside(&self, s: f64) -> bool {
+        let s = s * (1.0 + 1e-9);
+        (0..self.n).any(|k| {
+            let off = self.off[k];
+            if off <= 0.0 {
+                return false;
+            }
+            let mut turn = 0.0;
+            for &len in &self.sides[k] {
+                if len.is_infinite() {
+                    continue;
+                }
+                // The far end can come round the corner: no bound (NaN lengths too).
+                if !(s < len) {
+                    return false;
+                }
+                turn += (s / len).asin().to_degrees();
+            }
+            // The allowance, in degrees: far above the rounding of the angles measured
+            // (relative 1e-16) and of the displaced corners (relative 1e-16 to the
+            // coordinates, turning a side by that over its length); a degenerate side
+            // leaves no bound (a NaN or infinite allowance refuses nothing).
+            let allowance = 1e-9 + 1e-9 * (self.coord + s) / self.shortest;
+            off > turn + allowance
+        })
+    }
 }
 
 #[cfg(test)]
@@ -773,6 +910,95 @@ mod tests {
         assert!(ruled_out > 2000, "{ruled_out}");
         // The bound is not slack for nothing: some ruled-out steps come close.
         assert!(near_miss > 0.9, "{near_miss}");
+    }
+
+    #[test]
+    fn a_step_the_turn_rules_out_has_no_position_within_the_limits() {
+        // Random quads and triangles with corners up to ~35 degrees off ideal, at scales
+        // 1e-3..1e3 and offsets up to 1e3 Eg: wherever the turn bound says a step cannot
+        // bring the element within M_ang's band (or the Table I angle limits), no compass
+        // position of it (nor of 64 other directions) does, for one moving corner and for
+        // both ends of a side; the bound rules out many steps and some narrowly.
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut ruled_out, mut closest) = (0, f64::INFINITY);
+        for case in 0..3000 {
+            let target = if case % 2 == 0 {
+                Target::NearSquare
+            } else {
+                Target::Angle
+            };
+            let mut probe = Probe::new(target);
+            probe.worth.band = near_square_band();
+            let limits = match target {
+                Target::NearSquare => probe.worth.band,
+                _ => probe.limits,
+            };
+            let eg = 10f64.powf(6.0 * rnd() - 3.0);
+            let offset = DVec2::new(rnd() - 0.5, rnd() - 0.5) * 2e3 * eg * rnd().powi(3);
+            let n = if case % 3 == 0 { 3 } else { 4 };
+            let spread = if target == Target::Angle { 0.9 } else { 0.35 };
+            let mut nodes: Vec<DVec2> = (0..n)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * (k as f64 + spread * (rnd() - 0.5)) / n as f64;
+                    let r = eg * (0.7 + 0.5 * rnd());
+                    DVec2::new(a.cos(), a.sin()) * r
+                })
+                .collect();
+            for p in nodes.iter_mut() {
+                *p += offset;
+            }
+            let e: Element = if n == 4 {
+                [0, 1, 2, 3]
+            } else {
+                [0, 1, 2, u32::MAX]
+            };
+            let k = case % n;
+            let single = [k];
+            let side = [k, (k + 1) % n];
+            for moving in [&single[..], &side[..]] {
+                let turn = Turn::new(&nodes, &e, moving, &limits);
+                let old: Vec<DVec2> = moving.iter().map(|&v| nodes[v]).collect();
+                for &step in &STEPS {
+                    if !turn.surely_outside(step * eg) {
+                        continue;
+                    }
+                    ruled_out += 1;
+                    let dirs = (0..64).map(|j| {
+                        let a = std::f64::consts::TAU * j as f64 / 64.0;
+                        DVec2::new(a.cos(), a.sin())
+                    });
+                    for dir in probe.compass.iter().copied().chain(dirs) {
+                        let mut q = nodes.clone();
+                        for (&v, &o) in moving.iter().zip(&old) {
+                            q[v] = o + step * eg * dir;
+                        }
+                        assert!(
+                            !element_passes(&q, &e, eg, &probe),
+                            "case {case} step {step} {moving:?}"
+                        );
+                        // How far the corner furthest out lies outside the limits.
+                        let (p, m) = corner_points(&q, &e);
+                        let mut a = [0.0; 4];
+                        crate::mesh::shape::corner_angles_deg(&p[..m], &mut a);
+                        let (lo, hi) = if m == 4 { limits.0 } else { limits.1 }.degrees();
+                        let out = a[..m]
+                            .iter()
+                            .map(|&x| (lo - x).max(x - hi))
+                            .fold(f64::NEG_INFINITY, f64::max);
+                        closest = closest.min(out);
+                    }
+                }
+            }
+        }
+        assert!(ruled_out > 3000, "{ruled_out}");
+        // Not slack for nothing: some ruled-out step comes within a degree of the limits.
+        assert!(closest < 1.0, "{closest}");
     }
 
     #[test]

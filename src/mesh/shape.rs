@@ -140,6 +140,27 @@ impl AngleLimits {
         (0..pts.len()).all(|k| self.corner_at(pts, k))
     }
 
+    /// The limits in degrees, low and high.
+    pub(crate) fn degrees(&self) -> (f64, f64) {
+        self.deg
+    }
+
+    /// [`Self::corners_within`] for a corner count known at compile time: the same tests
+    /// on the same corners without the runtime corner count's integer divisions (the lift
+    /// asks it of every compass position it tries).
+    #[inline]
+    pub(crate) fn corners_within_n<const N: usize>(&self, pts: &[DVec2; N]) -> bool {
+        (0..N).all(|k| {
+            corner_within(
+                pts[(k + N - 1) % N],
+                pts[k],
+                pts[(k + 1) % N],
+                self.deg,
+                self.cos,
+            )
+        })
+    }
+
     /// Whether corner `k` of `pts` lies within the limits, as [`Self::corners_within`]
     /// judges it.
     pub(crate) fn corner_at(&self, pts: &[DVec2], k: usize) -> bool {
@@ -842,6 +863,43 @@ pub fn angle_score(pts: &[DVec2]) -> f64 {
     }
 }
 
+/// [`angle_score`], bit for bit, with one inverse trigonometric call per quad where its
+/// corners' cosines single out the worst one: a quad's score is that of its corner with
+/// the largest |cos| (furthest from 90 degrees), so only corners within [`CORNER_COS_SLACK`]
+/// of the largest |cos| are measured. The slack is far above the rounding of the cosine
+/// and of the angle, so every corner left out scores clearly above the minimum taken.
+/// Triangles (and quads with a side too short or too long for the cosine to carry its
+/// usual rounding) take [`angle_score`].
+pub fn angle_score_quick(pts: &[DVec2]) -> f64 {
+    let [p0, p1, p2, p3] = match *pts {
+        [a, b, c, d] => [a, b, c, d],
+        _ => return angle_score(pts),
+    };
+    let q = [p0, p1, p2, p3];
+    let mut cos = [0.0f64; 4];
+    for k in 0..4 {
+        let a = q[(k + 3) % 4] - q[k];
+        let b = q[(k + 1) % 4] - q[k];
+        let ll = a.length_squared() * b.length_squared();
+        if !ll.is_normal() {
+            return angle_score(pts);
+        }
+        cos[k] = (a.dot(b) / ll.sqrt()).abs();
+    }
+    let m = cos.iter().fold(0.0f64, |m, &c| m.max(c));
+    let mut score = 1.0f64;
+    for k in 0..4 {
+        if cos[k] >= m - CORNER_COS_SLACK {
+            // The angle exactly as corner_angles_deg computes it, the score as angle_score.
+            let a = q[(k + 3) % 4] - q[k];
+            let b = q[(k + 1) % 4] - q[k];
+            let deg = a.perp_dot(b).abs().atan2(a.dot(b)).to_degrees();
+            score = score.min(1.0 - (deg - 90.0).abs() / 90.0);
+        }
+    }
+    score
+}
+
 /// Deviation in degrees, in [0, 45], of a direction from a cross at `cross_angle` (radians):
 /// the angle between the line and the nearest arm of the cross.
 pub fn cross_deviation_deg(dir: DVec2, cross_angle: f64) -> f64 {
@@ -884,6 +942,75 @@ mod tests {
 
     fn p(x: f64, y: f64) -> DVec2 {
         DVec2::new(x, y)
+    }
+
+    #[test]
+    fn angle_score_quick_is_angle_score_bit_for_bit() {
+        // Random quads (convex or not, at scales 1e-3..1e3 and offsets up to 1e3), shapes
+        // with exactly tied corners (rectangles, rhombi, kites, trapezoids), nearly tied
+        // ones, degenerate ones and triangles: the same bits as angle_score.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut checked = 0;
+        for case in 0..20000 {
+            let scale = 10f64.powf(6.0 * rnd() - 3.0);
+            let off = p(rnd() - 0.5, rnd() - 0.5) * 2e3 * rnd().powi(3);
+            let (w, h, t) = (0.2 + rnd(), 0.2 + rnd(), rnd() - 0.5);
+            let mut q = match case % 6 {
+                0 => [p(0.0, 0.0), p(w, 0.0), p(w, h), p(0.0, h)],
+                1 => [p(0.0, 0.0), p(w, 0.0), p(w + t, h), p(t, h)],
+                2 => [p(0.0, -h), p(w, 0.0), p(0.0, h), p(-w, 0.0)],
+                3 => [
+                    p(0.0, 0.0),
+                    p(w, 0.0),
+                    p(w - t.abs() * w, h),
+                    p(t.abs() * w, h),
+                ],
+                4 => [p(0.0, 0.0), p(w, 0.0), p(w, h), p(w, h + 1e-9 * rnd())],
+                _ => [
+                    p(rnd(), rnd() - 1.0),
+                    p(1.0 + rnd(), rnd()),
+                    p(rnd(), 1.0 + rnd()),
+                    p(rnd() - 1.0, rnd()),
+                ],
+            };
+            for c in q.iter_mut() {
+                // A perturbation at the rounding's scale breaks ties by an ulp or two.
+                let jitter = if case % 5 == 0 {
+                    1e-15 * (rnd() - 0.5)
+                } else {
+                    0.0
+                };
+                *c = (*c * (1.0 + jitter)) * scale + off;
+            }
+            assert_eq!(
+                angle_score_quick(&q).to_bits(),
+                angle_score(&q).to_bits(),
+                "case {case} {q:?}"
+            );
+            let t = [q[0], q[1], q[2]];
+            assert_eq!(angle_score_quick(&t).to_bits(), angle_score(&t).to_bits());
+            checked += 1;
+        }
+        // Degenerate: a repeated corner, a zero quad.
+        for q in [
+            [p(0.0, 0.0), p(0.0, 0.0), p(1.0, 1.0), p(0.0, 1.0)],
+            [p(0.0, 0.0); 4],
+            [
+                p(0.0, 0.0),
+                p(1e-170, 0.0),
+                p(1e-170, 1e-170),
+                p(0.0, 1e-170),
+            ],
+        ] {
+            assert_eq!(angle_score_quick(&q).to_bits(), angle_score(&q).to_bits());
+        }
+        assert_eq!(checked, 20000);
     }
 
     #[test]
