@@ -65,8 +65,8 @@
 use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR};
 use super::orthogonal::fails_any;
 use super::shape::{
-    angle_score_quick, area, is_convex, max_edge, mean_side, min_length, scaled_jacobian,
-    AngleLimits,
+    angle_score_quick, area, is_convex_n, max_edge, max_edge_n, mean_side, min_length,
+    scaled_jacobian, AngleLimits,
 };
 use super::smooth::{on_short_fixed_side, star_exactly_convex, Incidence};
 use super::{corner_points, corners, Element};
@@ -113,26 +113,105 @@ fn standing(
     limits: &(AngleLimits, AngleLimits),
     worth: &Worth,
 ) -> Option<(Counts, f64, f64)> {
+    standing_of(star, |ei| {
+        Share::of(nodes, elements, ei, forced, eg, limits, worth)
+    })
+}
+
+/// [`standing`] from each star element's [`Share`] (None: not convex by a clear margin),
+/// summed in star order: the same counts, worst score and worth bit for bit whether the
+/// shares are made afresh or kept from an earlier attempt.
+fn standing_of(
+    star: &[u32],
+    mut share: impl FnMut(usize) -> Option<Share>,
+) -> Option<(Counts, f64, f64)> {
     let mut c = Counts::default();
     let mut worst = f64::INFINITY;
     let mut gain = 0.0;
     for &ei in star {
-        let (p, n) = corner_points(nodes, &elements[ei as usize]);
-        let p = &p[..n];
-        if !is_convex(p) {
-            return None;
-        }
-        let short = min_length(p) < MIN_LENGTH_FACTOR * eg;
-        c.min_length += usize::from(short);
-        c.avoidable += usize::from(short && !forced[ei as usize]);
-        c.max_edge += usize::from(max_edge(p) > MAX_EDGE_FACTOR * eg);
-        let lim = if n == 4 { &limits.0 } else { &limits.1 };
-        c.angle += usize::from(!lim.corners_within(p));
-        c.any += usize::from(fails_any(p, eg));
-        gain += worth.of(p, eg);
-        worst = worst.min(angle_score_quick(p));
+        let s = share(ei as usize)?;
+        c.min_length += usize::from(s.short);
+        c.avoidable += usize::from(s.short && !s.forced);
+        c.max_edge += usize::from(s.long);
+        c.angle += usize::from(s.outside);
+        c.any += usize::from(s.fails);
+        gain += s.worth;
+        worst = worst.min(s.score);
     }
     Some((c, worst, gain))
+}
+
+/// One element's part of a star's [`standing`], a function of its corners alone (and of
+/// the pass's constants): an attempt's stars share most elements with the attempts at
+/// the element's other corners and at its neighbours', so [`lift_nodes`] keeps them
+/// ([`Shares`]) until a corner moves.
+#[derive(Clone, Copy, Debug)]
+struct Share {
+    short: bool,
+    forced: bool,
+    long: bool,
+    outside: bool,
+    fails: bool,
+    worth: f64,
+    score: f64,
+}
+
+impl Share {
+    /// None when the element is not convex by a clear margin.
+    fn of(
+        nodes: &[DVec2],
+        elements: &[Element],
+        ei: usize,
+        forced: &[bool],
+        eg: f64,
+        limits: &(AngleLimits, AngleLimits),
+        worth: &Worth,
+    ) -> Option<Share> {
+        let (p, n) = corner_points(nodes, &elements[ei]);
+        let p = &p[..n];
+        if !convex(p) {
+            return None;
+        }
+        let lim = if n == 4 { &limits.0 } else { &limits.1 };
+        Some(Share {
+            short: min_length(p) < MIN_LENGTH_FACTOR * eg,
+            forced: forced[ei],
+            long: longest(p) > MAX_EDGE_FACTOR * eg,
+            outside: !lim.corners_within(p),
+            fails: fails_any(p, eg),
+            worth: worth.of(p, eg),
+            score: angle_score_quick(p),
+        })
+    }
+}
+
+/// What one call of [`lift_elements`] keeps per element until a corner moves (None: not
+/// made yet, or made stale by a move): its [`Share`] and whether it passes the target
+/// ([`element_passes`], asked of every element each round and again per corner tried).
+struct Kept {
+    shares: Vec<Option<Option<Share>>>,
+    passes: Vec<Option<bool>>,
+}
+
+impl Kept {
+    fn new(n_elements: usize) -> Kept {
+        Kept {
+            shares: vec![None; n_elements],
+            passes: vec![None; n_elements],
+        }
+    }
+
+    fn passes(&mut self, ei: usize, judge: impl FnOnce() -> bool) -> bool {
+        *self.passes[ei].get_or_insert_with(judge)
+    }
+
+    /// The elements of `star` have a corner moved.
+    fn forget(&mut self, star: &[u32]) {
+        for &ei in star {
+            self.shares[ei as usize] = None;
+            self.passes[ei as usize] = None;
+        }
+    }
 }
 
 /// What an element is worth toward eq. 18's condition number, summed over a star to rank
@@ -258,13 +337,13 @@ fn clears(
     for &ei in star {
         let (p, n) = corner_points(nodes, &elements[ei as usize]);
         let p = &p[..n];
-        if !is_convex(p) {
+        if !convex(p) {
             return None;
         }
         let short = min_length(p) < MIN_LENGTH_FACTOR * eg;
         c.min_length += usize::from(short);
         c.avoidable += usize::from(short && !forced[ei as usize]);
-        c.max_edge += usize::from(max_edge(p) > MAX_EDGE_FACTOR * eg);
+        c.max_edge += usize::from(longest(p) > MAX_EDGE_FACTOR * eg);
         // The target's count must fall, and counts only grow element by element.
         if c.min_length > cap(old.min_length, target == Target::MinLength)
             || c.avoidable > old.avoidable
@@ -337,12 +416,12 @@ pub fn lift_elements(
     let mut probe = Probe::new(target);
     // Many meshings have no element failing the target (most none outside the angle
     // limits or over max_edge): nothing to set up for them.
-    if elements
+    let Some(first) = elements
         .iter()
-        .all(|e| element_passes(nodes, e, eg, &probe))
-    {
+        .position(|e| !element_passes(nodes, e, eg, &probe))
+    else {
         return 0;
-    }
+    };
     // Ranked by the linearised condition number, the angle and max_edge passes gained
     // little (mean condition number over the example faces +0.0008) and in the pipeline
     // caxif_pm2_rotor_face128 came out with 2 max_edge failures more.
@@ -355,6 +434,10 @@ pub fn lift_elements(
     let mut moved = 0;
     let mut star: Vec<u32> = Vec::new();
     let mut memo = Attempts::new(nodes.len(), elements.len());
+    let mut kept = Kept::new(elements.len());
+    for ei in 0..=first {
+        kept.passes[ei] = Some(ei < first);
+    }
     let square = target == Target::NearSquare;
     let rounds = if square { 1 } else { ROUNDS };
     let d = SQUARE_REACH_DEG;
@@ -362,11 +445,14 @@ pub fn lift_elements(
         AngleLimits::new(90.0 - d, 90.0 + d),
         AngleLimits::new(60.0 - d, 60.0 + d),
     );
-    for _ in 0..rounds {
+    for round in 0..rounds {
         let before = moved;
-        for (ei, e) in elements.iter().enumerate() {
+        // The first round starts at the first failing element: those before it pass,
+        // and nothing has moved yet.
+        let start = if round == 0 { first } else { 0 };
+        for (ei, e) in elements.iter().enumerate().skip(start) {
             // Nearly every element passes, and nothing of it moves while it does.
-            if element_passes(nodes, e, eg, &probe) {
+            if kept.passes(ei, || element_passes(nodes, e, eg, &probe)) {
                 continue;
             }
             if square && !in_band(&reach, &corner_points(nodes, e).0[..corners(e).len()]) {
@@ -375,7 +461,7 @@ pub fn lift_elements(
             let c = corners(e);
             for (k, &v) in c.iter().enumerate() {
                 let v = v as usize;
-                if v < frozen || element_passes(nodes, e, eg, &probe) {
+                if v < frozen || kept.passes(ei, || element_passes(nodes, e, eg, &probe)) {
                     continue;
                 }
                 // A quad's corner opposite the moving one keeps its angle.
@@ -389,7 +475,17 @@ pub fn lift_elements(
                 if memo.settled(ei, k, elements, star) {
                     continue;
                 }
-                if lift_nodes(nodes, elements, star, &forced, e, &[v], eg, &probe) {
+                if lift_nodes(
+                    nodes,
+                    elements,
+                    star,
+                    &forced,
+                    e,
+                    &[v],
+                    eg,
+                    &probe,
+                    &mut kept,
+                ) {
                     memo.moved(&[v]);
                     moved += 1;
                 } else {
@@ -403,7 +499,10 @@ pub fn lift_elements(
                     break;
                 }
                 let (u, w) = (c[k] as usize, c[(k + 1) % c.len()] as usize);
-                if u < frozen || w < frozen || element_passes(nodes, e, eg, &probe) {
+                if u < frozen
+                    || w < frozen
+                    || kept.passes(ei, || element_passes(nodes, e, eg, &probe))
+                {
                     continue;
                 }
                 star.clear();
@@ -414,7 +513,17 @@ pub fn lift_elements(
                 if memo.settled(ei, 4 + k, elements, &star) {
                     continue;
                 }
-                if lift_nodes(nodes, elements, &star, &forced, e, &[u, w], eg, &probe) {
+                if lift_nodes(
+                    nodes,
+                    elements,
+                    &star,
+                    &forced,
+                    e,
+                    &[u, w],
+                    eg,
+                    &probe,
+                    &mut kept,
+                ) {
                     memo.moved(&[u, w]);
                     moved += 2;
                 } else {
@@ -482,8 +591,28 @@ fn element_passes(nodes: &[DVec2], e: &Element, eg: f64, probe: &Probe) -> bool 
     match probe.target {
         Target::MinLength => min_length(&p[..n]) >= MIN_LENGTH_FACTOR * eg,
         Target::Angle => within_n(&probe.limits, &p, n),
-        Target::MaxEdge => max_edge(&p[..n]) <= MAX_EDGE_FACTOR * eg,
+        Target::MaxEdge => longest(&p[..n]) <= MAX_EDGE_FACTOR * eg,
         Target::NearSquare => within_n(&probe.worth.band, &p, n),
+    }
+}
+
+/// [`super::shape::is_convex`] of a quad's or triangle's corners, the corner count a
+/// constant inside ([`is_convex_n`]).
+fn convex(p: &[DVec2]) -> bool {
+    match *p {
+        [a, b, c, d] => is_convex_n(&[a, b, c, d]),
+        [a, b, c] => is_convex_n(&[a, b, c]),
+        _ => super::shape::is_convex(p),
+    }
+}
+
+/// [`max_edge`] of a quad's or triangle's corners, the corner count a constant inside
+/// ([`max_edge_n`]).
+fn longest(p: &[DVec2]) -> f64 {
+    match *p {
+        [a, b, c, d] => max_edge_n(&[a, b, c, d]),
+        [a, b, c] => max_edge_n(&[a, b, c]),
+        _ => max_edge(p),
     }
 }
 
@@ -552,6 +681,8 @@ struct Reach {
     /// The area, `|G|`, the longest unchanged and the longest shortening length.
     area: f64,
     grad: f64,
+    /// G itself: `2 dA = G x d` ([`Self::surely_short_towards`]).
+    g: DVec2,
     fixed: f64,
     shrinking: f64,
     triangle: bool,
@@ -603,6 +734,7 @@ impl Reach {
         Reach {
             area: area(&p[..n]),
             grad: g.length(),
+            g,
             fixed,
             shrinking,
             triangle: n == 3,
@@ -627,6 +759,25 @@ impl Reach {
         let allowance = 1e-12 * (self.coord + s) * (self.extent + s + eg) / c + 1e-12 * eg;
         bound + allowance < MIN_LENGTH_FACTOR * eg
     }
+
+    /// [`Self::surely_short`] for the one displacement `s` times the unit vector `dir`: the
+    /// area is linear in it, `A + (G x dir) s / 2`, where the step's bound takes the
+    /// largest `|G| s / 2`. Most positions the compass tries at a step the bound keeps
+    /// lower the area or raise it too little, and [`element_passes`] would refuse them.
+    fn surely_short_towards(&self, s: f64, dir: DVec2, eg: f64) -> bool {
+        let s = s * (1.0 + 1e-12);
+        let c = self.fixed.max(self.shrinking - s);
+        if c.is_nan() || c <= 0.0 {
+            return false;
+        }
+        let k = if self.triangle { 2.0 } else { 1.0 };
+        // The direction's share of |G| s, plus the rounding of G x dir and of the unit
+        // direction (relative 1e-16 of |G|) at the allowance's margin.
+        let rise = 0.5 * s * (self.g.perp_dot(dir) + 1e-12 * self.grad);
+        let bound = k * (self.area + rise) / c;
+        let allowance = 1e-12 * (self.coord + s) * (self.extent + s + eg) / c + 1e-12 * eg;
+        bound + allowance < MIN_LENGTH_FACTOR * eg
+    }
 }
 
 /// The best common displacement of the nodes `moving` (one, or both ends of a side) for
@@ -641,6 +792,7 @@ fn lift_nodes(
     moving: &[usize],
     eg: f64,
     probe: &Probe,
+    kept: &mut Kept,
 ) -> bool {
     let limits = &probe.limits;
     let mut old = [DVec2::ZERO; 2];
@@ -674,6 +826,12 @@ fn lift_nodes(
             continue;
         }
         for &dir in probe.compass.iter().step_by(stride) {
+            if reach
+                .as_ref()
+                .is_some_and(|r| r.surely_short_towards(step * eg, dir, eg))
+            {
+                continue;
+            }
             let d = step * eg * dir;
             for (&v, &o) in moving.iter().zip(old) {
                 nodes[v] = o + d;
@@ -685,7 +843,11 @@ fn lift_nodes(
                 for (&v, &o) in moving.iter().zip(old) {
                     nodes[v] = o;
                 }
-                let s = standing(nodes, elements, star, forced, eg, limits, &probe.worth);
+                let s = standing_of(star, |ei| {
+                    *kept.shares[ei].get_or_insert_with(|| {
+                        Share::of(nodes, elements, ei, forced, eg, limits, &probe.worth)
+                    })
+                });
                 for (&v, &o) in moving.iter().zip(old) {
                     nodes[v] = o + d;
                 }
@@ -732,8 +894,15 @@ fn lift_nodes(
                 standing(nodes, elements, star, forced, eg, limits, &probe.worth).is_none()
             }
         };
+    let mut changed = false;
     for (&v, &o) in moving.iter().zip(old) {
         nodes[v] = if untouched { o } else { o + d };
+        changed |= nodes[v].to_array().map(f64::to_bits) != o.to_array().map(f64::to_bits);
+    }
+    // The star holds every element of a moving node: the shares a move (or a -0.0 put
+    // back as +0.0) leaves stale.
+    if changed {
+        kept.forget(star);
     }
     best.is_some()
 }
@@ -848,6 +1017,7 @@ mod tests {
         };
         let probe = Probe::new(Target::MinLength);
         let (mut ruled_out, mut near_miss) = (0, 0.0f64);
+        let (mut towards, mut towards_near) = (0, 0.0f64);
         for case in 0..4000 {
             let eg = 10f64.powf(6.0 * rnd() - 3.0);
             let offset = DVec2::new(rnd() - 0.5, rnd() - 0.5) * 2e3 * eg * rnd().powi(3);
@@ -883,6 +1053,23 @@ mod tests {
                 let reach = Reach::new(&nodes, &e, moving);
                 let old: Vec<DVec2> = moving.iter().map(|&v| nodes[v]).collect();
                 for &step in &STEPS {
+                    // Per direction: never a position that passes.
+                    for &dir in &probe.compass {
+                        let mut q = nodes.clone();
+                        for (&v, &o) in moving.iter().zip(&old) {
+                            q[v] = o + step * eg * dir;
+                        }
+                        if reach.surely_short_towards(step * eg, dir, eg) {
+                            towards += 1;
+                            assert!(
+                                !element_passes(&q, &e, eg, &probe),
+                                "case {case} step {step} dir {dir}"
+                            );
+                            let (p, m) = corner_points(&q, &e);
+                            towards_near =
+                                towards_near.max(min_length(&p[..m]) / (MIN_LENGTH_FACTOR * eg));
+                        }
+                    }
                     if !reach.surely_short(step * eg, eg) {
                         continue;
                     }
@@ -908,6 +1095,9 @@ mod tests {
             }
         }
         assert!(ruled_out > 2000, "{ruled_out}");
+        // The direction's bound rules out more, some narrowly.
+        assert!(towards > 16 * ruled_out, "{towards} {ruled_out}");
+        assert!(towards_near > 0.95, "{towards_near}");
         // The bound is not slack for nothing: some ruled-out steps come close.
         assert!(near_miss > 0.9, "{near_miss}");
     }

@@ -192,6 +192,27 @@ pub fn is_convex(pts: &[DVec2]) -> bool {
     })
 }
 
+/// [`is_convex`] for a corner count known at compile time, bit for bit (no runtime
+/// modulo; the lift asks it of every star element at every position it tries).
+#[inline]
+pub fn is_convex_n<const N: usize>(pts: &[DVec2; N]) -> bool {
+    (0..N).all(|k| {
+        let a = pts[k];
+        let b = pts[(k + 1) % N];
+        let c = pts[(k + 2) % N];
+        let cross = (b - a).perp_dot(c - b);
+        cross > 1e-12 * (b - a).length_squared().max((c - b).length_squared())
+    })
+}
+
+/// [`max_edge`] for a corner count known at compile time, bit for bit.
+#[inline]
+pub fn max_edge_n<const N: usize>(pts: &[DVec2; N]) -> f64 {
+    (0..N)
+        .map(|k| pts[k].distance(pts[(k + 1) % N]))
+        .fold(0.0, f64::max)
+}
+
 /// Area of a counter-clockwise polygon of 3 or 4 corners.
 #[inline]
 pub fn area(pts: &[DVec2]) -> f64 {
@@ -942,6 +963,48 @@ mod tests {
 
     fn p(x: f64, y: f64) -> DVec2 {
         DVec2::new(x, y)
+    }
+
+    #[test]
+    fn fixed_count_measures_are_the_slices_bit_for_bit() {
+        // is_convex_n and max_edge_n against is_convex and max_edge on random quads and
+        // triangles, convex or not, degenerate ones included.
+        let mut seed = 0x1234_5678_9abc_def1u64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut convex, mut total) = (0, 0);
+        for case in 0..20000 {
+            let scale = 10f64.powf(6.0 * rnd() - 3.0);
+            let mut q = [
+                p(rnd(), rnd() - 1.0),
+                p(1.0 + rnd(), rnd()),
+                p(rnd(), 1.0 + rnd()),
+                p(rnd() - 1.0, rnd()),
+            ];
+            if case % 7 == 0 {
+                q[2] = q[1];
+            }
+            if case % 11 == 0 {
+                q.swap(0, 1);
+            }
+            let q = q.map(|c| c * scale);
+            let t = [q[0], q[1], q[2]];
+            assert_eq!(is_convex_n(&q), is_convex(&q));
+            assert_eq!(is_convex_n(&t), is_convex(&t));
+            assert_eq!(max_edge_n(&q).to_bits(), max_edge(&q).to_bits());
+            assert_eq!(max_edge_n(&t).to_bits(), max_edge(&t).to_bits());
+            convex += usize::from(is_convex(&q));
+            total += 1;
+        }
+        // Both answers of the convexity test met often.
+        assert!(
+            convex > total / 4 && convex < total * 3 / 4,
+            "{convex}/{total}"
+        );
     }
 
     #[test]
