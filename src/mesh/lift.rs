@@ -836,7 +836,11 @@ fn lift_nodes(
             for (&v, &o) in moving.iter().zip(old) {
                 nodes[v] = o + d;
             }
-            if !element_passes(nodes, e, eg, probe) {
+            let passes = match &turn {
+                Some(t) => t.passes(nodes),
+                None => element_passes(nodes, e, eg, probe),
+            };
+            if !passes {
                 continue;
             }
             let standing_now = *standing_before.get_or_insert_with(|| {
@@ -925,6 +929,15 @@ struct Turn {
     /// The largest coordinate magnitude and the shortest side, for the rounding allowance.
     coord: f64,
     shortest: f64,
+    /// The element's limits, and per corner the node ids before, at and after it.
+    lim: AngleLimits,
+    ids: [[usize; 3]; 4],
+    /// The corners with a moving node among those three, the ones outside the limits
+    /// first (the likeliest to refuse a position): the corners [`Self::passes`] tests.
+    order: [usize; 4],
+    moved: usize,
+    /// A corner with no moving node lies outside the limits: no position passes.
+    never: bool,
 }
 
 impl Turn {
@@ -949,6 +962,11 @@ impl Turn {
             n,
             coord: 0.0,
             shortest: f64::INFINITY,
+            lim: if n == 4 { limits.0 } else { limits.1 },
+            ids: [[0; 3]; 4],
+            order: [0; 4],
+            moved: 0,
+            never: false,
         };
         for k in 0..n {
             let (before, after) = ((k + n - 1) % n, (k + 1) % n);
@@ -964,13 +982,44 @@ impl Turn {
             }
             t.coord = t.coord.max(p[k].x.abs()).max(p[k].y.abs());
             t.shortest = t.shortest.min(a.length());
+            t.ids[k] = [c[before] as usize, c[k] as usize, c[after] as usize];
+        }
+        for outside in [true, false] {
+            for k in 0..n {
+                if (t.off[k] > 0.0) != outside {
+                    continue;
+                }
+                if moves(k + n - 1) || moves(k) || moves(k + 1) {
+                    t.order[t.moved] = k;
+                    t.moved += 1;
+                } else if outside {
+                    // Its corners never move, so its verdict is the same at every
+                    // position: the one it has now.
+                    let [u, v, w] = t.ids[k];
+                    t.never |= !t.lim.corner_between(nodes[u], nodes[v], nodes[w]);
+                }
+            }
         }
         t
+    }
+
+    /// [`element_passes`] for the target whose limits the turn holds (corners within
+    /// them), the nodes at a tried position: the corners with no moving node keep the
+    /// verdict they have, the others are tested, the likeliest to fail first.
+    fn passes(&self, nodes: &[DVec2]) -> bool {
+        !self.never
+            && self.order[..self.moved].iter().all(|&k| {
+                let [u, v, w] = self.ids[k];
+                self.lim.corner_between(nodes[u], nodes[v], nodes[w])
+            })
     }
 
     /// Whether every displacement of length `s` leaves some corner outside the limits
     /// the allowance apart: no position at that step passes [`element_passes`].
     fn surely_outside(&self, s: f64) -> bool {
+        if self.never {
+            return true;
+        }
         let s = s * (1.0 + 1e-9);
         (0..self.n).any(|k| {
             let off = self.off[k];
@@ -1002,19 +1051,24 @@ impl Turn {
 mod tests {
     use super::*;
 
+    /// Uniform numbers in [0, 1) from a xorshift generator: the bound tests' elements, the
+    /// same on every run.
+    fn xorshift(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     #[test]
     fn a_step_the_reach_rules_out_has_no_passing_position() {
         // Random quads and triangles near the min_length limit, at scales 1e-3..1e3 and
         // offsets up to 1e3 Eg: wherever the reach says a step cannot pass, no compass
         // position of it (or of many other directions) passes, for one moving corner and
         // for both ends of a side; and the reach rules steps out often enough to matter.
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = xorshift(0x2545_f491_4f6c_dd1du64);
         let probe = Probe::new(Target::MinLength);
         let (mut ruled_out, mut near_miss) = (0, 0.0f64);
         let (mut towards, mut towards_near) = (0, 0.0f64);
@@ -1109,14 +1163,8 @@ mod tests {
         // bring the element within M_ang's band (or the Table I angle limits), no compass
         // position of it (nor of 64 other directions) does, for one moving corner and for
         // both ends of a side; the bound rules out many steps and some narrowly.
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut rnd = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let (mut ruled_out, mut closest) = (0, f64::INFINITY);
+        let mut rnd = xorshift(0x9e37_79b9_7f4a_7c15u64);
+        let (mut ruled_out, mut closest, mut passing) = (0, f64::INFINITY, 0);
         for case in 0..3000 {
             let target = if case % 2 == 0 {
                 Target::NearSquare
@@ -1155,6 +1203,16 @@ mod tests {
                 let turn = Turn::new(&nodes, &e, moving, &limits);
                 let old: Vec<DVec2> = moving.iter().map(|&v| nodes[v]).collect();
                 for &step in &STEPS {
+                    // The turn's verdict is element_passes', at every position.
+                    for &dir in &probe.compass {
+                        let mut q = nodes.clone();
+                        for (&v, &o) in moving.iter().zip(&old) {
+                            q[v] = o + step * eg * dir;
+                        }
+                        let pass = element_passes(&q, &e, eg, &probe);
+                        assert_eq!(turn.passes(&q), pass, "case {case} step {step}");
+                        passing += usize::from(pass);
+                    }
                     if !turn.surely_outside(step * eg) {
                         continue;
                     }
@@ -1187,6 +1245,7 @@ mod tests {
             }
         }
         assert!(ruled_out > 3000, "{ruled_out}");
+        assert!(passing > 1000, "{passing}");
         // Not slack for nothing: some ruled-out step comes within a degree of the limits.
         assert!(closest < 1.0, "{closest}");
     }

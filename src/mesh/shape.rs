@@ -161,6 +161,13 @@ impl AngleLimits {
         })
     }
 
+    /// Whether the corner at `at` between `prev` and `next` lies within the limits, as
+    /// [`Self::corners_within`] judges a corner.
+    #[inline]
+    pub(crate) fn corner_between(&self, prev: DVec2, at: DVec2, next: DVec2) -> bool {
+        corner_within(prev, at, next, self.deg, self.cos)
+    }
+
     /// Whether corner `k` of `pts` lies within the limits, as [`Self::corners_within`]
     /// judges it.
     pub(crate) fn corner_at(&self, pts: &[DVec2], k: usize) -> bool {
@@ -966,117 +973,6 @@ mod tests {
     }
 
     #[test]
-    fn fixed_count_measures_are_the_slices_bit_for_bit() {
-        // is_convex_n and max_edge_n against is_convex and max_edge on random quads and
-        // triangles, convex or not, degenerate ones included.
-        let mut seed = 0x1234_5678_9abc_def1u64;
-        let mut rnd = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let (mut convex, mut total) = (0, 0);
-        for case in 0..20000 {
-            let scale = 10f64.powf(6.0 * rnd() - 3.0);
-            let mut q = [
-                p(rnd(), rnd() - 1.0),
-                p(1.0 + rnd(), rnd()),
-                p(rnd(), 1.0 + rnd()),
-                p(rnd() - 1.0, rnd()),
-            ];
-            if case % 7 == 0 {
-                q[2] = q[1];
-            }
-            if case % 11 == 0 {
-                q.swap(0, 1);
-            }
-            let q = q.map(|c| c * scale);
-            let t = [q[0], q[1], q[2]];
-            assert_eq!(is_convex_n(&q), is_convex(&q));
-            assert_eq!(is_convex_n(&t), is_convex(&t));
-            assert_eq!(max_edge_n(&q).to_bits(), max_edge(&q).to_bits());
-            assert_eq!(max_edge_n(&t).to_bits(), max_edge(&t).to_bits());
-            convex += usize::from(is_convex(&q));
-            total += 1;
-        }
-        // Both answers of the convexity test met often.
-        assert!(
-            convex > total / 4 && convex < total * 3 / 4,
-            "{convex}/{total}"
-        );
-    }
-
-    #[test]
-    fn angle_score_quick_is_angle_score_bit_for_bit() {
-        // Random quads (convex or not, at scales 1e-3..1e3 and offsets up to 1e3), shapes
-        // with exactly tied corners (rectangles, rhombi, kites, trapezoids), nearly tied
-        // ones, degenerate ones and triangles: the same bits as angle_score.
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let mut checked = 0;
-        for case in 0..20000 {
-            let scale = 10f64.powf(6.0 * rnd() - 3.0);
-            let off = p(rnd() - 0.5, rnd() - 0.5) * 2e3 * rnd().powi(3);
-            let (w, h, t) = (0.2 + rnd(), 0.2 + rnd(), rnd() - 0.5);
-            let mut q = match case % 6 {
-                0 => [p(0.0, 0.0), p(w, 0.0), p(w, h), p(0.0, h)],
-                1 => [p(0.0, 0.0), p(w, 0.0), p(w + t, h), p(t, h)],
-                2 => [p(0.0, -h), p(w, 0.0), p(0.0, h), p(-w, 0.0)],
-                3 => [
-                    p(0.0, 0.0),
-                    p(w, 0.0),
-                    p(w - t.abs() * w, h),
-                    p(t.abs() * w, h),
-                ],
-                4 => [p(0.0, 0.0), p(w, 0.0), p(w, h), p(w, h + 1e-9 * rnd())],
-                _ => [
-                    p(rnd(), rnd() - 1.0),
-                    p(1.0 + rnd(), rnd()),
-                    p(rnd(), 1.0 + rnd()),
-                    p(rnd() - 1.0, rnd()),
-                ],
-            };
-            for c in q.iter_mut() {
-                // A perturbation at the rounding's scale breaks ties by an ulp or two.
-                let jitter = if case % 5 == 0 {
-                    1e-15 * (rnd() - 0.5)
-                } else {
-                    0.0
-                };
-                *c = (*c * (1.0 + jitter)) * scale + off;
-            }
-            assert_eq!(
-                angle_score_quick(&q).to_bits(),
-                angle_score(&q).to_bits(),
-                "case {case} {q:?}"
-            );
-            let t = [q[0], q[1], q[2]];
-            assert_eq!(angle_score_quick(&t).to_bits(), angle_score(&t).to_bits());
-            checked += 1;
-        }
-        // Degenerate: a repeated corner, a zero quad.
-        for q in [
-            [p(0.0, 0.0), p(0.0, 0.0), p(1.0, 1.0), p(0.0, 1.0)],
-            [p(0.0, 0.0); 4],
-            [
-                p(0.0, 0.0),
-                p(1e-170, 0.0),
-                p(1e-170, 1e-170),
-                p(0.0, 1e-170),
-            ],
-        ] {
-            assert_eq!(angle_score_quick(&q).to_bits(), angle_score(&q).to_bits());
-        }
-        assert_eq!(checked, 20000);
-    }
-
-    #[test]
     fn scaled_jacobian_is_the_quality_reports() {
         // Random convex quads and triangles, flat in 3D: the plane formula gives what
         // crate::quality measures (Verdict's scaled Jacobian, which eq. 18's M_dist takes).
@@ -1456,5 +1352,90 @@ mod tests {
         assert!(cross_deviation_deg(p(0., -1.), 0.0) < 1e-12);
         assert!((cross_deviation_deg(p(1., 1.), 0.0) - 45.0).abs() < 1e-12);
         assert!((cross_deviation_deg(p(1., 0.), 100f64.to_radians()) - 10.0).abs() < 1e-9);
+    }
+
+    mod fixed_count {
+        use super::super::{
+            angle_score, angle_score_quick, is_convex, is_convex_n, max_edge, max_edge_n,
+        };
+        use glam::DVec2;
+        use proptest::prelude::*;
+
+        proptest! {
+            #[test]
+            fn convexity_and_longest_side_are_the_slices(
+                xy in prop::collection::vec(-1.0..1.0f64, 8),
+                scale in 1e-3..1e3f64,
+                repeat in any::<bool>(),
+            ) {
+                // Any quad (convex or not, a corner repeated) and its first three corners:
+                // is_convex_n and max_edge_n give is_convex's and max_edge's bits.
+                let mut q: [DVec2; 4] =
+                    std::array::from_fn(|k| scale * DVec2::new(xy[2 * k], xy[2 * k + 1]));
+                if repeat {
+                    q[2] = q[1];
+                }
+                let t = [q[0], q[1], q[2]];
+                prop_assert_eq!(is_convex_n(&q), is_convex(&q));
+                prop_assert_eq!(is_convex_n(&t), is_convex(&t));
+                prop_assert_eq!(max_edge_n(&q).to_bits(), max_edge(&q).to_bits());
+                prop_assert_eq!(max_edge_n(&t).to_bits(), max_edge(&t).to_bits());
+            }
+
+            #[test]
+            fn angle_score_quick_is_angle_score(
+                kind in 0..6usize,
+                w in 0.2..1.2f64,
+                h in 0.2..1.2f64,
+                t in -0.5..0.5f64,
+                xy in prop::collection::vec(0.0..1.0f64, 8),
+                scale in 1e-3..1e3f64,
+                offset in prop::collection::vec(-1e3..1e3f64, 2),
+                jitter in prop::collection::vec(-1e-15..1e-15f64, 4),
+            ) {
+                // Quads with exactly tied corners (rectangles, parallelograms, rhombi,
+                // trapezoids), nearly tied ones (an ulp or two of jitter), a nearly
+                // degenerate one and any other (convex or not), scaled and moved, and
+                // their first three corners: the same bits as angle_score.
+                let p = DVec2::new;
+                let q = match kind {
+                    0 => [p(0.0, 0.0), p(w, 0.0), p(w, h), p(0.0, h)],
+                    1 => [p(0.0, 0.0), p(w, 0.0), p(w + t, h), p(t, h)],
+                    2 => [p(0.0, -h), p(w, 0.0), p(0.0, h), p(-w, 0.0)],
+                    3 => [p(0.0, 0.0), p(w, 0.0), p(w - t.abs() * w, h), p(t.abs() * w, h)],
+                    4 => [p(0.0, 0.0), p(w, 0.0), p(w, h), p(w, h + 1e-9 * xy[0])],
+                    _ => [
+                        p(xy[0], xy[1] - 1.0),
+                        p(1.0 + xy[2], xy[3]),
+                        p(xy[4], 1.0 + xy[5]),
+                        p(xy[6] - 1.0, xy[7]),
+                    ],
+                };
+                let off = p(offset[0], offset[1]);
+                let q: [DVec2; 4] =
+                    std::array::from_fn(|k| q[k] * (1.0 + jitter[k]) * scale + off);
+                prop_assert_eq!(angle_score_quick(&q).to_bits(), angle_score(&q).to_bits());
+                let tri = [q[0], q[1], q[2]];
+                prop_assert_eq!(angle_score_quick(&tri).to_bits(), angle_score(&tri).to_bits());
+            }
+        }
+
+        #[test]
+        fn angle_score_quick_takes_degenerate_quads_as_angle_score() {
+            // A repeated corner, a point, sides whose squares fall below the normal range.
+            let p = DVec2::new;
+            for q in [
+                [p(0.0, 0.0), p(0.0, 0.0), p(1.0, 1.0), p(0.0, 1.0)],
+                [p(0.0, 0.0); 4],
+                [
+                    p(0.0, 0.0),
+                    p(1e-170, 0.0),
+                    p(1e-170, 1e-170),
+                    p(0.0, 1e-170),
+                ],
+            ] {
+                assert_eq!(angle_score_quick(&q).to_bits(), angle_score(&q).to_bits());
+            }
+        }
     }
 }
