@@ -783,6 +783,7 @@ impl Reach {
 /// The best common displacement of the nodes `moving` (one, or both ends of a side) for
 /// element `e` (module doc), applied; false and the nodes unmoved when there is none.
 /// `star` holds every element of any moving node.
+#[allow(clippy::too_many_arguments)]
 fn lift_nodes(
     nodes: &mut [DVec2],
     elements: &[Element],
@@ -1032,7 +1033,7 @@ impl Turn {
                     continue;
                 }
                 // The far end can come round the corner: no bound (NaN lengths too).
-                if !(s < len) {
+                if len.is_nan() || s >= len {
                     return false;
                 }
                 turn += (s / len).asin().to_degrees();
