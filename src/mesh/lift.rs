@@ -65,7 +65,8 @@
 use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR};
 use super::orthogonal::fails_any;
 use super::shape::{
-    angle_score, area, is_convex, max_edge, mean_side, min_length, scaled_jacobian, AngleLimits,
+    angle_score_quick, area, is_convex_n, max_edge, max_edge_n, mean_side, min_length,
+    scaled_jacobian, AngleLimits,
 };
 use super::smooth::{on_short_fixed_side, star_exactly_convex, Incidence};
 use super::{corner_points, corners, Element};
@@ -112,26 +113,105 @@ fn standing(
     limits: &(AngleLimits, AngleLimits),
     worth: &Worth,
 ) -> Option<(Counts, f64, f64)> {
+    standing_of(star, |ei| {
+        Share::of(nodes, elements, ei, forced, eg, limits, worth)
+    })
+}
+
+/// [`standing`] from each star element's [`Share`] (None: not convex by a clear margin),
+/// summed in star order: the same counts, worst score and worth bit for bit whether the
+/// shares are made afresh or kept from an earlier attempt.
+fn standing_of(
+    star: &[u32],
+    mut share: impl FnMut(usize) -> Option<Share>,
+) -> Option<(Counts, f64, f64)> {
     let mut c = Counts::default();
     let mut worst = f64::INFINITY;
     let mut gain = 0.0;
     for &ei in star {
-        let (p, n) = corner_points(nodes, &elements[ei as usize]);
-        let p = &p[..n];
-        if !is_convex(p) {
-            return None;
-        }
-        let short = min_length(p) < MIN_LENGTH_FACTOR * eg;
-        c.min_length += usize::from(short);
-        c.avoidable += usize::from(short && !forced[ei as usize]);
-        c.max_edge += usize::from(max_edge(p) > MAX_EDGE_FACTOR * eg);
-        let lim = if n == 4 { &limits.0 } else { &limits.1 };
-        c.angle += usize::from(!lim.corners_within(p));
-        c.any += usize::from(fails_any(p, eg));
-        gain += worth.of(p, eg);
-        worst = worst.min(angle_score(p));
+        let s = share(ei as usize)?;
+        c.min_length += usize::from(s.short);
+        c.avoidable += usize::from(s.short && !s.forced);
+        c.max_edge += usize::from(s.long);
+        c.angle += usize::from(s.outside);
+        c.any += usize::from(s.fails);
+        gain += s.worth;
+        worst = worst.min(s.score);
     }
     Some((c, worst, gain))
+}
+
+/// One element's part of a star's [`standing`], a function of its corners alone (and of
+/// the pass's constants): an attempt's stars share most elements with the attempts at
+/// the element's other corners and at its neighbours', so [`lift_nodes`] keeps them
+/// ([`Shares`]) until a corner moves.
+#[derive(Clone, Copy, Debug)]
+struct Share {
+    short: bool,
+    forced: bool,
+    long: bool,
+    outside: bool,
+    fails: bool,
+    worth: f64,
+    score: f64,
+}
+
+impl Share {
+    /// None when the element is not convex by a clear margin.
+    fn of(
+        nodes: &[DVec2],
+        elements: &[Element],
+        ei: usize,
+        forced: &[bool],
+        eg: f64,
+        limits: &(AngleLimits, AngleLimits),
+        worth: &Worth,
+    ) -> Option<Share> {
+        let (p, n) = corner_points(nodes, &elements[ei]);
+        let p = &p[..n];
+        if !convex(p) {
+            return None;
+        }
+        let lim = if n == 4 { &limits.0 } else { &limits.1 };
+        Some(Share {
+            short: min_length(p) < MIN_LENGTH_FACTOR * eg,
+            forced: forced[ei],
+            long: longest(p) > MAX_EDGE_FACTOR * eg,
+            outside: !lim.corners_within(p),
+            fails: fails_any(p, eg),
+            worth: worth.of(p, eg),
+            score: angle_score_quick(p),
+        })
+    }
+}
+
+/// What one call of [`lift_elements`] keeps per element until a corner moves (None: not
+/// made yet, or made stale by a move): its [`Share`] and whether it passes the target
+/// ([`element_passes`], asked of every element each round and again per corner tried).
+struct Kept {
+    shares: Vec<Option<Option<Share>>>,
+    passes: Vec<Option<bool>>,
+}
+
+impl Kept {
+    fn new(n_elements: usize) -> Kept {
+        Kept {
+            shares: vec![None; n_elements],
+            passes: vec![None; n_elements],
+        }
+    }
+
+    fn passes(&mut self, ei: usize, judge: impl FnOnce() -> bool) -> bool {
+        *self.passes[ei].get_or_insert_with(judge)
+    }
+
+    /// The elements of `star` have a corner moved.
+    fn forget(&mut self, star: &[u32]) {
+        for &ei in star {
+            self.shares[ei as usize] = None;
+            self.passes[ei as usize] = None;
+        }
+    }
 }
 
 /// What an element is worth toward eq. 18's condition number, summed over a star to rank
@@ -257,13 +337,13 @@ fn clears(
     for &ei in star {
         let (p, n) = corner_points(nodes, &elements[ei as usize]);
         let p = &p[..n];
-        if !is_convex(p) {
+        if !convex(p) {
             return None;
         }
         let short = min_length(p) < MIN_LENGTH_FACTOR * eg;
         c.min_length += usize::from(short);
         c.avoidable += usize::from(short && !forced[ei as usize]);
-        c.max_edge += usize::from(max_edge(p) > MAX_EDGE_FACTOR * eg);
+        c.max_edge += usize::from(longest(p) > MAX_EDGE_FACTOR * eg);
         // The target's count must fall, and counts only grow element by element.
         if c.min_length > cap(old.min_length, target == Target::MinLength)
             || c.avoidable > old.avoidable
@@ -277,7 +357,7 @@ fn clears(
     for &ei in star {
         let (p, n) = corner_points(nodes, &elements[ei as usize]);
         let p = &p[..n];
-        worst = worst.min(angle_score(p));
+        worst = worst.min(angle_score_quick(p));
         // The worst score only falls: below the best so far the rank cannot win (where
         // the near-square count does not rank first).
         if worst < bar.worst
@@ -336,12 +416,12 @@ pub fn lift_elements(
     let mut probe = Probe::new(target);
     // Many meshings have no element failing the target (most none outside the angle
     // limits or over max_edge): nothing to set up for them.
-    if elements
+    let Some(first) = elements
         .iter()
-        .all(|e| element_passes(nodes, e, eg, &probe))
-    {
+        .position(|e| !element_passes(nodes, e, eg, &probe))
+    else {
         return 0;
-    }
+    };
     // Ranked by the linearised condition number, the angle and max_edge passes gained
     // little (mean condition number over the example faces +0.0008) and in the pipeline
     // caxif_pm2_rotor_face128 came out with 2 max_edge failures more.
@@ -354,6 +434,10 @@ pub fn lift_elements(
     let mut moved = 0;
     let mut star: Vec<u32> = Vec::new();
     let mut memo = Attempts::new(nodes.len(), elements.len());
+    let mut kept = Kept::new(elements.len());
+    for ei in 0..=first {
+        kept.passes[ei] = Some(ei < first);
+    }
     let square = target == Target::NearSquare;
     let rounds = if square { 1 } else { ROUNDS };
     let d = SQUARE_REACH_DEG;
@@ -361,11 +445,14 @@ pub fn lift_elements(
         AngleLimits::new(90.0 - d, 90.0 + d),
         AngleLimits::new(60.0 - d, 60.0 + d),
     );
-    for _ in 0..rounds {
+    for round in 0..rounds {
         let before = moved;
-        for (ei, e) in elements.iter().enumerate() {
+        // The first round starts at the first failing element: those before it pass,
+        // and nothing has moved yet.
+        let start = if round == 0 { first } else { 0 };
+        for (ei, e) in elements.iter().enumerate().skip(start) {
             // Nearly every element passes, and nothing of it moves while it does.
-            if element_passes(nodes, e, eg, &probe) {
+            if kept.passes(ei, || element_passes(nodes, e, eg, &probe)) {
                 continue;
             }
             if square && !in_band(&reach, &corner_points(nodes, e).0[..corners(e).len()]) {
@@ -374,7 +461,7 @@ pub fn lift_elements(
             let c = corners(e);
             for (k, &v) in c.iter().enumerate() {
                 let v = v as usize;
-                if v < frozen || element_passes(nodes, e, eg, &probe) {
+                if v < frozen || kept.passes(ei, || element_passes(nodes, e, eg, &probe)) {
                     continue;
                 }
                 // A quad's corner opposite the moving one keeps its angle.
@@ -388,7 +475,17 @@ pub fn lift_elements(
                 if memo.settled(ei, k, elements, star) {
                     continue;
                 }
-                if lift_nodes(nodes, elements, star, &forced, e, &[v], eg, &probe) {
+                if lift_nodes(
+                    nodes,
+                    elements,
+                    star,
+                    &forced,
+                    e,
+                    &[v],
+                    eg,
+                    &probe,
+                    &mut kept,
+                ) {
                     memo.moved(&[v]);
                     moved += 1;
                 } else {
@@ -402,7 +499,10 @@ pub fn lift_elements(
                     break;
                 }
                 let (u, w) = (c[k] as usize, c[(k + 1) % c.len()] as usize);
-                if u < frozen || w < frozen || element_passes(nodes, e, eg, &probe) {
+                if u < frozen
+                    || w < frozen
+                    || kept.passes(ei, || element_passes(nodes, e, eg, &probe))
+                {
                     continue;
                 }
                 star.clear();
@@ -413,7 +513,17 @@ pub fn lift_elements(
                 if memo.settled(ei, 4 + k, elements, &star) {
                     continue;
                 }
-                if lift_nodes(nodes, elements, &star, &forced, e, &[u, w], eg, &probe) {
+                if lift_nodes(
+                    nodes,
+                    elements,
+                    &star,
+                    &forced,
+                    e,
+                    &[u, w],
+                    eg,
+                    &probe,
+                    &mut kept,
+                ) {
                     memo.moved(&[u, w]);
                     moved += 2;
                 } else {
@@ -480,16 +590,39 @@ fn element_passes(nodes: &[DVec2], e: &Element, eg: f64, probe: &Probe) -> bool 
     let (p, n) = corner_points(nodes, e);
     match probe.target {
         Target::MinLength => min_length(&p[..n]) >= MIN_LENGTH_FACTOR * eg,
-        Target::Angle => {
-            let lim = if n == 4 {
-                &probe.limits.0
-            } else {
-                &probe.limits.1
-            };
-            lim.corners_within(&p[..n])
-        }
-        Target::MaxEdge => max_edge(&p[..n]) <= MAX_EDGE_FACTOR * eg,
-        Target::NearSquare => in_band(&probe.worth.band, &p[..n]),
+        Target::Angle => within_n(&probe.limits, &p, n),
+        Target::MaxEdge => longest(&p[..n]) <= MAX_EDGE_FACTOR * eg,
+        Target::NearSquare => within_n(&probe.worth.band, &p, n),
+    }
+}
+
+/// [`super::shape::is_convex`] of a quad's or triangle's corners, the corner count a
+/// constant inside ([`is_convex_n`]).
+fn convex(p: &[DVec2]) -> bool {
+    match *p {
+        [a, b, c, d] => is_convex_n(&[a, b, c, d]),
+        [a, b, c] => is_convex_n(&[a, b, c]),
+        _ => super::shape::is_convex(p),
+    }
+}
+
+/// [`max_edge`] of a quad's or triangle's corners, the corner count a constant inside
+/// ([`max_edge_n`]).
+fn longest(p: &[DVec2]) -> f64 {
+    match *p {
+        [a, b, c, d] => max_edge_n(&[a, b, c, d]),
+        [a, b, c] => max_edge_n(&[a, b, c]),
+        _ => max_edge(p),
+    }
+}
+
+/// Whether the first `n` of `p` lie within `limits` (quad limits first): [`in_band`]'s
+/// answer, the corner count a constant inside.
+fn within_n(limits: &(AngleLimits, AngleLimits), p: &[DVec2; 4], n: usize) -> bool {
+    if n == 4 {
+        limits.0.corners_within_n(p)
+    } else {
+        limits.1.corners_within_n(&[p[0], p[1], p[2]])
     }
 }
 
@@ -548,6 +681,8 @@ struct Reach {
     /// The area, `|G|`, the longest unchanged and the longest shortening length.
     area: f64,
     grad: f64,
+    /// G itself: `2 dA = G x d` ([`Self::surely_short_towards`]).
+    g: DVec2,
     fixed: f64,
     shrinking: f64,
     triangle: bool,
@@ -599,6 +734,7 @@ impl Reach {
         Reach {
             area: area(&p[..n]),
             grad: g.length(),
+            g,
             fixed,
             shrinking,
             triangle: n == 3,
@@ -623,11 +759,31 @@ impl Reach {
         let allowance = 1e-12 * (self.coord + s) * (self.extent + s + eg) / c + 1e-12 * eg;
         bound + allowance < MIN_LENGTH_FACTOR * eg
     }
+
+    /// [`Self::surely_short`] for the one displacement `s` times the unit vector `dir`: the
+    /// area is linear in it, `A + (G x dir) s / 2`, where the step's bound takes the
+    /// largest `|G| s / 2`. Most positions the compass tries at a step the bound keeps
+    /// lower the area or raise it too little, and [`element_passes`] would refuse them.
+    fn surely_short_towards(&self, s: f64, dir: DVec2, eg: f64) -> bool {
+        let s = s * (1.0 + 1e-12);
+        let c = self.fixed.max(self.shrinking - s);
+        if c.is_nan() || c <= 0.0 {
+            return false;
+        }
+        let k = if self.triangle { 2.0 } else { 1.0 };
+        // The direction's share of |G| s, plus the rounding of G x dir and of the unit
+        // direction (relative 1e-16 of |G|) at the allowance's margin.
+        let rise = 0.5 * s * (self.g.perp_dot(dir) + 1e-12 * self.grad);
+        let bound = k * (self.area + rise) / c;
+        let allowance = 1e-12 * (self.coord + s) * (self.extent + s + eg) / c + 1e-12 * eg;
+        bound + allowance < MIN_LENGTH_FACTOR * eg
+    }
 }
 
 /// The best common displacement of the nodes `moving` (one, or both ends of a side) for
 /// element `e` (module doc), applied; false and the nodes unmoved when there is none.
 /// `star` holds every element of any moving node.
+#[allow(clippy::too_many_arguments)]
 fn lift_nodes(
     nodes: &mut [DVec2],
     elements: &[Element],
@@ -637,34 +793,74 @@ fn lift_nodes(
     moving: &[usize],
     eg: f64,
     probe: &Probe,
+    kept: &mut Kept,
 ) -> bool {
     let limits = &probe.limits;
-    let old: Vec<DVec2> = moving.iter().map(|&v| nodes[v]).collect();
-    let Some((before, worst_before, gain_before)) =
-        standing(nodes, elements, star, forced, eg, limits, &probe.worth)
-    else {
-        return false;
-    };
+    let mut old = [DVec2::ZERO; 2];
+    for (o, &v) in old.iter_mut().zip(moving) {
+        *o = nodes[v];
+    }
+    let old = &old[..moving.len()];
+    // The star's standing as it is, made when a first position passes the element's
+    // test (most attempts have none at some steps, many at every step); None inside: the
+    // star is not convex by a clear margin, and the attempt fails as it would have.
+    let mut standing_before: Option<Option<(Counts, f64, f64)>> = None;
     // (worst angle score, displacement): the first of equal scores wins, smallest step
     // first.
     let mut best: Option<(Rank, DVec2)> = None;
-    let reach = Reach::new(nodes, e, moving);
     let square = probe.target == Target::NearSquare;
+    let reach = (probe.target == Target::MinLength).then(|| Reach::new(nodes, e, moving));
+    let turn = match probe.target {
+        Target::NearSquare => Some(Turn::new(nodes, e, moving, &probe.worth.band)),
+        Target::Angle => Some(Turn::new(nodes, e, moving, limits)),
+        _ => None,
+    };
     let stride = if square { 2 } else { 1 };
     for &step in &STEPS {
         // A step at which no direction can make the element pass tries none: each would
         // be refused by the first test below.
-        if probe.target == Target::MinLength && reach.surely_short(step * eg, eg) {
+        if reach
+            .as_ref()
+            .is_some_and(|r| r.surely_short(step * eg, eg))
+            || turn.as_ref().is_some_and(|t| t.surely_outside(step * eg))
+        {
             continue;
         }
         for &dir in probe.compass.iter().step_by(stride) {
-            let d = step * eg * dir;
-            for (&v, &o) in moving.iter().zip(&old) {
-                nodes[v] = o + d;
-            }
-            if !element_passes(nodes, e, eg, probe) {
+            if reach
+                .as_ref()
+                .is_some_and(|r| r.surely_short_towards(step * eg, dir, eg))
+            {
                 continue;
             }
+            let d = step * eg * dir;
+            for (&v, &o) in moving.iter().zip(old) {
+                nodes[v] = o + d;
+            }
+            let passes = match &turn {
+                Some(t) => t.passes(nodes),
+                None => element_passes(nodes, e, eg, probe),
+            };
+            if !passes {
+                continue;
+            }
+            let standing_now = *standing_before.get_or_insert_with(|| {
+                for (&v, &o) in moving.iter().zip(old) {
+                    nodes[v] = o;
+                }
+                let s = standing_of(star, |ei| {
+                    *kept.shares[ei].get_or_insert_with(|| {
+                        Share::of(nodes, elements, ei, forced, eg, limits, &probe.worth)
+                    })
+                });
+                for (&v, &o) in moving.iter().zip(old) {
+                    nodes[v] = o + d;
+                }
+                s
+            });
+            let Some((before, worst_before, gain_before)) = standing_now else {
+                break;
+            };
             let bar = Bar {
                 counts: &before,
                 worst: worst_before,
@@ -681,20 +877,191 @@ fn lift_nodes(
         // The smallest step that brings the element in wins (with every step tried, the
         // mean condition number over the example faces 0.6632 against 0.6630, for 2 %
         // more instructions).
-        if square && best.is_some() {
+        if (square && best.is_some()) || matches!(standing_before, Some(None)) {
             break;
         }
     }
     let d = best.map_or(DVec2::ZERO, |(_, d)| d);
-    for (&v, &o) in moving.iter().zip(&old) {
-        nodes[v] = o + d;
+    // Made up front, a standing of None returned with the nodes untouched, any other put
+    // them back at `o + d`, which differs from `o` bit for bit only for a -0.0 coordinate
+    // (it comes back +0.0): that case asks whether the standing would have been None.
+    let negative_zero = |o: &DVec2| {
+        (o.x == 0.0 && o.x.is_sign_negative()) || (o.y == 0.0 && o.y.is_sign_negative())
+    };
+    let untouched = best.is_none()
+        && old.iter().any(negative_zero)
+        && match standing_before {
+            Some(s) => s.is_none(),
+            None => {
+                for (&v, &o) in moving.iter().zip(old) {
+                    nodes[v] = o;
+                }
+                standing(nodes, elements, star, forced, eg, limits, &probe.worth).is_none()
+            }
+        };
+    let mut changed = false;
+    for (&v, &o) in moving.iter().zip(old) {
+        nodes[v] = if untouched { o } else { o + d };
+        changed |= nodes[v].to_array().map(f64::to_bits) != o.to_array().map(f64::to_bits);
+    }
+    // The star holds every element of a moving node: the shares a move (or a -0.0 put
+    // back as +0.0) leaves stale.
+    if changed {
+        kept.forget(star);
     }
     best.is_some()
+}
+
+/// How far element `e`'s corner angles can turn when the nodes `moving` (corners of it)
+/// are displaced together by any vector of a given length s: a side with exactly one end
+/// moving turns by at most asin(s / its length) (the angle a circle of radius s subtends
+/// from its far end), and the angle between two sides, as [`super::shape::corner_angles_deg`]
+/// measures it, by at most the sum of its sides' turns (the angle between directions is a
+/// metric). A corner further outside the limits than that cannot come within them: for
+/// [`Target::NearSquare`] (corners 10 to 25 degrees off, steps from 0.05 Eg) and
+/// [`Target::Angle`] most attempts have their first steps ruled out, every position of
+/// which [`element_passes`] would refuse.
+struct Turn {
+    /// Per corner, degrees outside the limits (0 within) and the lengths of its two sides
+    /// (to the corner before, after), infinite where the side does not turn.
+    off: [f64; 4],
+    sides: [[f64; 2]; 4],
+    n: usize,
+    /// The largest coordinate magnitude and the shortest side, for the rounding allowance.
+    coord: f64,
+    shortest: f64,
+    /// The element's limits, and per corner the node ids before, at and after it.
+    lim: AngleLimits,
+    ids: [[usize; 3]; 4],
+    /// The corners with a moving node among those three, the ones outside the limits
+    /// first (the likeliest to refuse a position): the corners [`Self::passes`] tests.
+    order: [usize; 4],
+    moved: usize,
+    /// A corner with no moving node lies outside the limits: no position passes.
+    never: bool,
+}
+
+impl Turn {
+    fn new(
+        nodes: &[DVec2],
+        e: &Element,
+        moving: &[usize],
+        limits: &(AngleLimits, AngleLimits),
+    ) -> Turn {
+        let c = corners(e);
+        let n = c.len();
+        let (p, _) = corner_points(nodes, e);
+        let (lo, hi) = if n == 4 {
+            limits.0.degrees()
+        } else {
+            limits.1.degrees()
+        };
+        let moves = |k: usize| moving.contains(&(c[k % n] as usize));
+        let mut t = Turn {
+            off: [0.0; 4],
+            sides: [[f64::INFINITY; 2]; 4],
+            n,
+            coord: 0.0,
+            shortest: f64::INFINITY,
+            lim: if n == 4 { limits.0 } else { limits.1 },
+            ids: [[0; 3]; 4],
+            order: [0; 4],
+            moved: 0,
+            never: false,
+        };
+        for k in 0..n {
+            let (before, after) = ((k + n - 1) % n, (k + 1) % n);
+            let a = p[before] - p[k];
+            let b = p[after] - p[k];
+            let deg = a.perp_dot(b).abs().atan2(a.dot(b)).to_degrees();
+            t.off[k] = (lo - deg).max(deg - hi).max(0.0);
+            if moves(before) != moves(k) {
+                t.sides[k][0] = a.length();
+            }
+            if moves(after) != moves(k) {
+                t.sides[k][1] = b.length();
+            }
+            t.coord = t.coord.max(p[k].x.abs()).max(p[k].y.abs());
+            t.shortest = t.shortest.min(a.length());
+            t.ids[k] = [c[before] as usize, c[k] as usize, c[after] as usize];
+        }
+        for outside in [true, false] {
+            for k in 0..n {
+                if (t.off[k] > 0.0) != outside {
+                    continue;
+                }
+                if moves(k + n - 1) || moves(k) || moves(k + 1) {
+                    t.order[t.moved] = k;
+                    t.moved += 1;
+                } else if outside {
+                    // Its corners never move, so its verdict is the same at every
+                    // position: the one it has now.
+                    let [u, v, w] = t.ids[k];
+                    t.never |= !t.lim.corner_between(nodes[u], nodes[v], nodes[w]);
+                }
+            }
+        }
+        t
+    }
+
+    /// [`element_passes`] for the target whose limits the turn holds (corners within
+    /// them), the nodes at a tried position: the corners with no moving node keep the
+    /// verdict they have, the others are tested, the likeliest to fail first.
+    fn passes(&self, nodes: &[DVec2]) -> bool {
+        !self.never
+            && self.order[..self.moved].iter().all(|&k| {
+                let [u, v, w] = self.ids[k];
+                self.lim.corner_between(nodes[u], nodes[v], nodes[w])
+            })
+    }
+
+    /// Whether every displacement of length `s` leaves some corner outside the limits
+    /// the allowance apart: no position at that step passes [`element_passes`].
+    fn surely_outside(&self, s: f64) -> bool {
+        if self.never {
+            return true;
+        }
+        let s = s * (1.0 + 1e-9);
+        (0..self.n).any(|k| {
+            let off = self.off[k];
+            if off <= 0.0 {
+                return false;
+            }
+            let mut turn = 0.0;
+            for &len in &self.sides[k] {
+                if len.is_infinite() {
+                    continue;
+                }
+                // The far end can come round the corner: no bound (NaN lengths too).
+                if len.is_nan() || s >= len {
+                    return false;
+                }
+                turn += (s / len).asin().to_degrees();
+            }
+            // The allowance, in degrees: far above the rounding of the angles measured
+            // (relative 1e-16) and of the displaced corners (relative 1e-16 to the
+            // coordinates, turning a side by that over its length); a degenerate side
+            // leaves no bound (a NaN or infinite allowance refuses nothing).
+            let allowance = 1e-9 + 1e-9 * (self.coord + s) / self.shortest;
+            off > turn + allowance
+        })
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Uniform numbers in [0, 1) from a xorshift generator: the bound tests' elements, the
+    /// same on every run.
+    fn xorshift(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
 
     #[test]
     fn a_step_the_reach_rules_out_has_no_passing_position() {
@@ -702,15 +1069,10 @@ mod tests {
         // offsets up to 1e3 Eg: wherever the reach says a step cannot pass, no compass
         // position of it (or of many other directions) passes, for one moving corner and
         // for both ends of a side; and the reach rules steps out often enough to matter.
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = xorshift(0x2545_f491_4f6c_dd1du64);
         let probe = Probe::new(Target::MinLength);
         let (mut ruled_out, mut near_miss) = (0, 0.0f64);
+        let (mut towards, mut towards_near) = (0, 0.0f64);
         for case in 0..4000 {
             let eg = 10f64.powf(6.0 * rnd() - 3.0);
             let offset = DVec2::new(rnd() - 0.5, rnd() - 0.5) * 2e3 * eg * rnd().powi(3);
@@ -746,6 +1108,23 @@ mod tests {
                 let reach = Reach::new(&nodes, &e, moving);
                 let old: Vec<DVec2> = moving.iter().map(|&v| nodes[v]).collect();
                 for &step in &STEPS {
+                    // Per direction: never a position that passes.
+                    for &dir in &probe.compass {
+                        let mut q = nodes.clone();
+                        for (&v, &o) in moving.iter().zip(&old) {
+                            q[v] = o + step * eg * dir;
+                        }
+                        if reach.surely_short_towards(step * eg, dir, eg) {
+                            towards += 1;
+                            assert!(
+                                !element_passes(&q, &e, eg, &probe),
+                                "case {case} step {step} dir {dir}"
+                            );
+                            let (p, m) = corner_points(&q, &e);
+                            towards_near =
+                                towards_near.max(min_length(&p[..m]) / (MIN_LENGTH_FACTOR * eg));
+                        }
+                    }
                     if !reach.surely_short(step * eg, eg) {
                         continue;
                     }
@@ -771,8 +1150,105 @@ mod tests {
             }
         }
         assert!(ruled_out > 2000, "{ruled_out}");
+        // The direction's bound rules out more, some narrowly.
+        assert!(towards > 16 * ruled_out, "{towards} {ruled_out}");
+        assert!(towards_near > 0.95, "{towards_near}");
         // The bound is not slack for nothing: some ruled-out steps come close.
         assert!(near_miss > 0.9, "{near_miss}");
+    }
+
+    #[test]
+    fn a_step_the_turn_rules_out_has_no_position_within_the_limits() {
+        // Random quads and triangles with corners up to ~35 degrees off ideal, at scales
+        // 1e-3..1e3 and offsets up to 1e3 Eg: wherever the turn bound says a step cannot
+        // bring the element within M_ang's band (or the Table I angle limits), no compass
+        // position of it (nor of 64 other directions) does, for one moving corner and for
+        // both ends of a side; the bound rules out many steps and some narrowly.
+        let mut rnd = xorshift(0x9e37_79b9_7f4a_7c15u64);
+        let (mut ruled_out, mut closest, mut passing) = (0, f64::INFINITY, 0);
+        for case in 0..3000 {
+            let target = if case % 2 == 0 {
+                Target::NearSquare
+            } else {
+                Target::Angle
+            };
+            let mut probe = Probe::new(target);
+            probe.worth.band = near_square_band();
+            let limits = match target {
+                Target::NearSquare => probe.worth.band,
+                _ => probe.limits,
+            };
+            let eg = 10f64.powf(6.0 * rnd() - 3.0);
+            let offset = DVec2::new(rnd() - 0.5, rnd() - 0.5) * 2e3 * eg * rnd().powi(3);
+            let n = if case % 3 == 0 { 3 } else { 4 };
+            let spread = if target == Target::Angle { 0.9 } else { 0.35 };
+            let mut nodes: Vec<DVec2> = (0..n)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * (k as f64 + spread * (rnd() - 0.5)) / n as f64;
+                    let r = eg * (0.7 + 0.5 * rnd());
+                    DVec2::new(a.cos(), a.sin()) * r
+                })
+                .collect();
+            for p in nodes.iter_mut() {
+                *p += offset;
+            }
+            let e: Element = if n == 4 {
+                [0, 1, 2, 3]
+            } else {
+                [0, 1, 2, u32::MAX]
+            };
+            let k = case % n;
+            let single = [k];
+            let side = [k, (k + 1) % n];
+            for moving in [&single[..], &side[..]] {
+                let turn = Turn::new(&nodes, &e, moving, &limits);
+                let old: Vec<DVec2> = moving.iter().map(|&v| nodes[v]).collect();
+                for &step in &STEPS {
+                    // The turn's verdict is element_passes', at every position.
+                    for &dir in &probe.compass {
+                        let mut q = nodes.clone();
+                        for (&v, &o) in moving.iter().zip(&old) {
+                            q[v] = o + step * eg * dir;
+                        }
+                        let pass = element_passes(&q, &e, eg, &probe);
+                        assert_eq!(turn.passes(&q), pass, "case {case} step {step}");
+                        passing += usize::from(pass);
+                    }
+                    if !turn.surely_outside(step * eg) {
+                        continue;
+                    }
+                    ruled_out += 1;
+                    let dirs = (0..64).map(|j| {
+                        let a = std::f64::consts::TAU * j as f64 / 64.0;
+                        DVec2::new(a.cos(), a.sin())
+                    });
+                    for dir in probe.compass.iter().copied().chain(dirs) {
+                        let mut q = nodes.clone();
+                        for (&v, &o) in moving.iter().zip(&old) {
+                            q[v] = o + step * eg * dir;
+                        }
+                        assert!(
+                            !element_passes(&q, &e, eg, &probe),
+                            "case {case} step {step} {moving:?}"
+                        );
+                        // How far the corner furthest out lies outside the limits.
+                        let (p, m) = corner_points(&q, &e);
+                        let mut a = [0.0; 4];
+                        crate::mesh::shape::corner_angles_deg(&p[..m], &mut a);
+                        let (lo, hi) = if m == 4 { limits.0 } else { limits.1 }.degrees();
+                        let out = a[..m]
+                            .iter()
+                            .map(|&x| (lo - x).max(x - hi))
+                            .fold(f64::NEG_INFINITY, f64::max);
+                        closest = closest.min(out);
+                    }
+                }
+            }
+        }
+        assert!(ruled_out > 3000, "{ruled_out}");
+        assert!(passing > 1000, "{passing}");
+        // Not slack for nothing: some ruled-out step comes within a degree of the limits.
+        assert!(closest < 1.0, "{closest}");
     }
 
     #[test]

@@ -140,6 +140,34 @@ impl AngleLimits {
         (0..pts.len()).all(|k| self.corner_at(pts, k))
     }
 
+    /// The limits in degrees, low and high.
+    pub(crate) fn degrees(&self) -> (f64, f64) {
+        self.deg
+    }
+
+    /// [`Self::corners_within`] for a corner count known at compile time: the same tests
+    /// on the same corners without the runtime corner count's integer divisions (the lift
+    /// asks it of every compass position it tries).
+    #[inline]
+    pub(crate) fn corners_within_n<const N: usize>(&self, pts: &[DVec2; N]) -> bool {
+        (0..N).all(|k| {
+            corner_within(
+                pts[(k + N - 1) % N],
+                pts[k],
+                pts[(k + 1) % N],
+                self.deg,
+                self.cos,
+            )
+        })
+    }
+
+    /// Whether the corner at `at` between `prev` and `next` lies within the limits, as
+    /// [`Self::corners_within`] judges a corner.
+    #[inline]
+    pub(crate) fn corner_between(&self, prev: DVec2, at: DVec2, next: DVec2) -> bool {
+        corner_within(prev, at, next, self.deg, self.cos)
+    }
+
     /// Whether corner `k` of `pts` lies within the limits, as [`Self::corners_within`]
     /// judges it.
     pub(crate) fn corner_at(&self, pts: &[DVec2], k: usize) -> bool {
@@ -169,6 +197,27 @@ pub fn is_convex(pts: &[DVec2]) -> bool {
         let cross = (b - a).perp_dot(c - b);
         cross > 1e-12 * (b - a).length_squared().max((c - b).length_squared())
     })
+}
+
+/// [`is_convex`] for a corner count known at compile time, bit for bit (no runtime
+/// modulo; the lift asks it of every star element at every position it tries).
+#[inline]
+pub fn is_convex_n<const N: usize>(pts: &[DVec2; N]) -> bool {
+    (0..N).all(|k| {
+        let a = pts[k];
+        let b = pts[(k + 1) % N];
+        let c = pts[(k + 2) % N];
+        let cross = (b - a).perp_dot(c - b);
+        cross > 1e-12 * (b - a).length_squared().max((c - b).length_squared())
+    })
+}
+
+/// [`max_edge`] for a corner count known at compile time, bit for bit.
+#[inline]
+pub fn max_edge_n<const N: usize>(pts: &[DVec2; N]) -> f64 {
+    (0..N)
+        .map(|k| pts[k].distance(pts[(k + 1) % N]))
+        .fold(0.0, f64::max)
 }
 
 /// Area of a counter-clockwise polygon of 3 or 4 corners.
@@ -842,6 +891,43 @@ pub fn angle_score(pts: &[DVec2]) -> f64 {
     }
 }
 
+/// [`angle_score`], bit for bit, with one inverse trigonometric call per quad where its
+/// corners' cosines single out the worst one: a quad's score is that of its corner with
+/// the largest |cos| (furthest from 90 degrees), so only corners within [`CORNER_COS_SLACK`]
+/// of the largest |cos| are measured. The slack is far above the rounding of the cosine
+/// and of the angle, so every corner left out scores clearly above the minimum taken.
+/// Triangles (and quads with a side too short or too long for the cosine to carry its
+/// usual rounding) take [`angle_score`].
+pub fn angle_score_quick(pts: &[DVec2]) -> f64 {
+    let [p0, p1, p2, p3] = match *pts {
+        [a, b, c, d] => [a, b, c, d],
+        _ => return angle_score(pts),
+    };
+    let q = [p0, p1, p2, p3];
+    let mut cos = [0.0f64; 4];
+    for k in 0..4 {
+        let a = q[(k + 3) % 4] - q[k];
+        let b = q[(k + 1) % 4] - q[k];
+        let ll = a.length_squared() * b.length_squared();
+        if !ll.is_normal() {
+            return angle_score(pts);
+        }
+        cos[k] = (a.dot(b) / ll.sqrt()).abs();
+    }
+    let m = cos.iter().fold(0.0f64, |m, &c| m.max(c));
+    let mut score = 1.0f64;
+    for k in 0..4 {
+        if cos[k] >= m - CORNER_COS_SLACK {
+            // The angle exactly as corner_angles_deg computes it, the score as angle_score.
+            let a = q[(k + 3) % 4] - q[k];
+            let b = q[(k + 1) % 4] - q[k];
+            let deg = a.perp_dot(b).abs().atan2(a.dot(b)).to_degrees();
+            score = score.min(1.0 - (deg - 90.0).abs() / 90.0);
+        }
+    }
+    score
+}
+
 /// Deviation in degrees, in [0, 45], of a direction from a cross at `cross_angle` (radians):
 /// the angle between the line and the nearest arm of the cross.
 pub fn cross_deviation_deg(dir: DVec2, cross_angle: f64) -> f64 {
@@ -1259,6 +1345,91 @@ mod tests {
                 let reference = crate::quality::element_metrics(&flat).scaled_jacobian;
                 let ours = scaled_jacobian(&pts);
                 prop_assert!((ours - reference).abs() < 1e-12, "{:?}: {} vs {}", pts, ours, reference);
+            }
+        }
+    }
+
+    mod fixed_count {
+        use super::super::{
+            angle_score, angle_score_quick, is_convex, is_convex_n, max_edge, max_edge_n,
+        };
+        use glam::DVec2;
+        use proptest::prelude::*;
+
+        proptest! {
+            #[test]
+            fn convexity_and_longest_side_are_the_slices(
+                xy in prop::collection::vec(-1.0..1.0f64, 8),
+                scale in 1e-3..1e3f64,
+                repeat in any::<bool>(),
+            ) {
+                // Any quad (convex or not, a corner repeated) and its first three corners:
+                // is_convex_n and max_edge_n give is_convex's and max_edge's bits.
+                let mut q: [DVec2; 4] =
+                    std::array::from_fn(|k| scale * DVec2::new(xy[2 * k], xy[2 * k + 1]));
+                if repeat {
+                    q[2] = q[1];
+                }
+                let t = [q[0], q[1], q[2]];
+                prop_assert_eq!(is_convex_n(&q), is_convex(&q));
+                prop_assert_eq!(is_convex_n(&t), is_convex(&t));
+                prop_assert_eq!(max_edge_n(&q).to_bits(), max_edge(&q).to_bits());
+                prop_assert_eq!(max_edge_n(&t).to_bits(), max_edge(&t).to_bits());
+            }
+
+            #[test]
+            fn angle_score_quick_is_angle_score(
+                kind in 0..6usize,
+                w in 0.2..1.2f64,
+                h in 0.2..1.2f64,
+                t in -0.5..0.5f64,
+                xy in prop::collection::vec(0.0..1.0f64, 8),
+                scale in 1e-3..1e3f64,
+                offset in prop::collection::vec(-1e3..1e3f64, 2),
+                jitter in prop::collection::vec(-1e-15..1e-15f64, 4),
+            ) {
+                // Quads with exactly tied corners (rectangles, parallelograms, rhombi,
+                // trapezoids), nearly tied ones (an ulp or two of jitter), a nearly
+                // degenerate one and any other (convex or not), scaled and moved, and
+                // their first three corners: the same bits as angle_score.
+                let p = DVec2::new;
+                let q = match kind {
+                    0 => [p(0.0, 0.0), p(w, 0.0), p(w, h), p(0.0, h)],
+                    1 => [p(0.0, 0.0), p(w, 0.0), p(w + t, h), p(t, h)],
+                    2 => [p(0.0, -h), p(w, 0.0), p(0.0, h), p(-w, 0.0)],
+                    3 => [p(0.0, 0.0), p(w, 0.0), p(w - t.abs() * w, h), p(t.abs() * w, h)],
+                    4 => [p(0.0, 0.0), p(w, 0.0), p(w, h), p(w, h + 1e-9 * xy[0])],
+                    _ => [
+                        p(xy[0], xy[1] - 1.0),
+                        p(1.0 + xy[2], xy[3]),
+                        p(xy[4], 1.0 + xy[5]),
+                        p(xy[6] - 1.0, xy[7]),
+                    ],
+                };
+                let off = p(offset[0], offset[1]);
+                let q: [DVec2; 4] =
+                    std::array::from_fn(|k| q[k] * (1.0 + jitter[k]) * scale + off);
+                prop_assert_eq!(angle_score_quick(&q).to_bits(), angle_score(&q).to_bits());
+                let tri = [q[0], q[1], q[2]];
+                prop_assert_eq!(angle_score_quick(&tri).to_bits(), angle_score(&tri).to_bits());
+            }
+        }
+
+        #[test]
+        fn angle_score_quick_takes_degenerate_quads_as_angle_score() {
+            // A repeated corner, a point, sides whose squares fall below the normal range.
+            let p = DVec2::new;
+            for q in [
+                [p(0.0, 0.0), p(0.0, 0.0), p(1.0, 1.0), p(0.0, 1.0)],
+                [p(0.0, 0.0); 4],
+                [
+                    p(0.0, 0.0),
+                    p(1e-170, 0.0),
+                    p(1e-170, 1e-170),
+                    p(0.0, 1e-170),
+                ],
+            ] {
+                assert_eq!(angle_score_quick(&q).to_bits(), angle_score(&q).to_bits());
             }
         }
     }
