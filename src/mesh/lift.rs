@@ -48,8 +48,8 @@
 //!
 //! And for eq. 18's M_ang ([`Target::NearSquare`], last): an element with a corner more
 //! than 10 degrees off ideal (but within [`SQUARE_REACH_DEG`]) has its free corners moved,
-//! one at a time (a quad's only where the corner opposite lies in the band), on eight of
-//! the compass's directions, the smallest step with a candidate winning, where it comes
+//! one at a time (a quad's only where the corner opposite lies in the band), the smallest
+//! step with a candidate winning, where it comes
 //! within 10 degrees, its star fails nothing more, the star's worst angle score does not
 //! drop and its worth toward the condition number rises ([`Worth::linearised`]: the
 //! first-order change of eq. 18 about the mesh's terms, M_dist's scaled Jacobians
@@ -58,9 +58,16 @@
 //! 0.6176 -> 0.6524 (caxif_pm2_rotor_face97 0.304 -> 0.500, rotor_face301 0 -> 0.226,
 //! abc_0_13_face15 0.492 -> 0.569, c_arcstrip 0.796 -> 0.809, e_panel 0.940 -> 0.942), no
 //! failure more (any criterion 789 -> 786; pipeline 2 733 -> 2 729), 8.4 % more
-//! quick-profile instructions. The wider search (both ends of a side too, sixteen
-//! directions, every step, three rounds, no reach bound) took the mean to 0.6651 for twice
-//! the whole mesher's instructions.
+//! quick-profile instructions, on eight of the compass's directions and in one round.
+//! Once the pass was cheaper (branch lspeed14), sixteen directions and three rounds: mean
+//! 0.6527 -> 0.6602 (rotor_face97 0.478 -> 0.535, rotor_face152 0.194 -> 0.246, face143
+//! 0.517 -> 0.536; a_flange 0.927 -> 0.926 the one lower), min_length 630 -> 629, any
+//! 787 -> 784, for 4.6 % more instructions (2 412 -> 2 522 M; three rounds alone 0.6554
+//! for 1.3 %, sixteen directions alone 0.6580 for 2.6 %). The wider search still (both
+//! ends of a side too, every step, no reach bound) took the mean to 0.6651 before, for
+//! twice the whole mesher's instructions. A second target for elements within the band
+//! whose mean side is not above 0.9 Eg (eq. 18's M_s) gained on the rotor faces only
+//! (mean +0.0043, rotor_face152 0.194 -> 0.244) for 4 % more.
 
 use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR};
 use super::orthogonal::fails_any;
@@ -439,13 +446,12 @@ pub fn lift_elements(
         kept.passes[ei] = Some(ei < first);
     }
     let square = target == Target::NearSquare;
-    let rounds = if square { 1 } else { ROUNDS };
     let d = SQUARE_REACH_DEG;
     let reach = (
         AngleLimits::new(90.0 - d, 90.0 + d),
         AngleLimits::new(60.0 - d, 60.0 + d),
     );
-    for round in 0..rounds {
+    for round in 0..ROUNDS {
         let before = moved;
         // The first round starts at the first failing element: those before it pass,
         // and nothing has moved yet.
@@ -815,7 +821,6 @@ fn lift_nodes(
         Target::Angle => Some(Turn::new(nodes, e, moving, limits)),
         _ => None,
     };
-    let stride = if square { 2 } else { 1 };
     for &step in &STEPS {
         // A step at which no direction can make the element pass tries none: each would
         // be refused by the first test below.
@@ -826,7 +831,7 @@ fn lift_nodes(
         {
             continue;
         }
-        for &dir in probe.compass.iter().step_by(stride) {
+        for &dir in &probe.compass {
             if reach
                 .as_ref()
                 .is_some_and(|r| r.surely_short_towards(step * eg, dir, eg))
