@@ -709,8 +709,9 @@ mod tests {
         // smoothing bends round the holes. It used to leave a higher condition number
         // (eq. 18: 0.9965 against 0.9961) and as many right-angled elements (M_ang 0.9890
         // against 0.9892); since the shear relaxation (mesh::shear) the lattice's are a
-        // little higher (0.9968, M_ang 0.9910 against the core's 0.9900): the core is
-        // pinned within 0.0005 and 0.0015 of them.
+        // little higher (0.9968, M_ang 0.9910 against the core's 0.9900), and since the
+        // near-square lift (mesh::lift, session 14) M_ang 0.9921: the core is pinned
+        // within 0.0005 and 0.0025 of them.
         let domain = plate();
         let mut p = MeshParams::new(5.0);
         p.direction = Direction::Axis(0.0);
@@ -733,7 +734,7 @@ mod tests {
         let m_ang = |r: &crate::quality::report::QualityReport| r.condition_terms.unwrap().angle;
         let (ma, mb) = (m_ang(&a), m_ang(&b));
         assert!(
-            mb > ma - 0.0015,
+            mb > ma - 0.0025,
             "M_ang without the core {ma:.4}, with {mb:.4}"
         );
     }
