@@ -15,7 +15,15 @@
 //! n + 8 edges for a hole of n segments, every node of it valence 4 once the lattice
 //! outside meets it. The points are only placed: triangulation, recombination, smoothing
 //! and the cleanups make the quads, and do (the rectangle's nodes are free like row
-//! points, so smoothing rounds the ring off).
+//! points, so smoothing rounds the ring off). Round a hexagon they did only now and then,
+//! so a hexagon's ring is explicit ([`EXPLICIT_SEGMENTS`], session 14): its rectangle's
+//! sides are internal edges of the triangulation, its points stay on the lattice through
+//! presmoothing, and its ten quads ([`BoxRing::quads`]: each cell round the inner block,
+//! the block's nodes replaced by the hexagon's) take the place of the triangles inside;
+//! e_panel (60 hexagons, frozen): condition number 0.942 -> 0.953, irregular interior
+//! nodes 5.0 -> 3.8 %, min_length 11 -> 10, angle 1 -> 0, any 16 -> 17, 4 triangles (22
+//! before the triangle-pair passes ran within the target too), no other example face
+//! changed.
 //!
 //! The rectangle's nodes are lattice positions (same anchor, axes and spacing as
 //! [`super::placement::lattice_points`]), so the lattice outside continues it. A hole
@@ -455,20 +463,24 @@ mod tests {
     #[test]
     fn the_ring_takes_the_holes_turn_off_the_interior_nodes() {
         let domain = plate(vec![circle(DVec2::new(20.3, 15.2), 2.0, 10)]);
+        let (ringed, a) = ring_beats_paved_row(&domain);
+        assert!(a <= 2, "ring {a} irregular nodes");
+        assert_eq!(ringed.triangle_count(), 0);
+    }
+
+    /// The domain meshed with box rings (checked) and its irregular interior nodes, which
+    /// must be fewer than with paved rows instead.
+    fn ring_beats_paved_row(domain: &Domain) -> (Mesh, usize) {
         let frozen = domain.loop_point_count();
         let mut p = MeshParams::new(2.0);
         p.cartesian_core = false;
-        let ringed = mesh_domain(&domain, &p).unwrap();
-        check_mesh(&domain.to_face(2.0), &ringed.mesh).unwrap();
+        let ringed = mesh_domain(domain, &p).unwrap().mesh;
+        check_mesh(&domain.to_face(2.0), &ringed).unwrap();
         p.box_rings = false;
-        let paved = mesh_domain(&domain, &p).unwrap();
-        let (a, b) = (
-            irregular(&ringed.mesh, frozen),
-            irregular(&paved.mesh, frozen),
-        );
+        let paved = mesh_domain(domain, &p).unwrap().mesh;
+        let (a, b) = (irregular(&ringed, frozen), irregular(&paved, frozen));
         assert!(a < b, "ring {a}, paved row {b} irregular nodes");
-        assert!(a <= 2, "ring {a} irregular nodes");
-        assert_eq!(ringed.mesh.triangle_count(), 0);
+        (ringed, a)
     }
 
     #[test]
@@ -520,27 +532,15 @@ mod tests {
         assert!(rings[0].quads_convex(&frame, &hex));
         // Meshed: the ring's quads are in the mesh, and the mesh is valid with no
         // triangle and fewer irregular nodes than the paved row leaves.
-        let frozen = domain.loop_point_count();
-        let hole_nodes = domain.outer.len()..frozen;
-        let mut p = MeshParams::new(2.0);
-        p.cartesian_core = false;
-        let ringed = mesh_domain(&domain, &p).unwrap();
-        check_mesh(&domain.to_face(2.0), &ringed.mesh).unwrap();
-        assert_eq!(ringed.mesh.triangle_count(), 0);
+        let hole_nodes = domain.outer.len()..domain.loop_point_count();
+        let (ringed, _) = ring_beats_paved_row(&domain);
+        assert_eq!(ringed.triangle_count(), 0);
         let hole_quads = ringed
-            .mesh
             .elements
             .iter()
             .filter(|e| e.iter().any(|&v| hole_nodes.contains(&(v as usize))))
             .count();
         assert_eq!(hole_quads, 10);
-        p.box_rings = false;
-        let paved = mesh_domain(&domain, &p).unwrap();
-        let (a, b) = (
-            irregular(&ringed.mesh, frozen),
-            irregular(&paved.mesh, frozen),
-        );
-        assert!(a < b, "ring {a}, paved row {b} irregular nodes");
     }
 
     #[test]
