@@ -448,7 +448,7 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         // limit: pairs worth a lower condition number, not an irregular node; within the
         // triangle target too, since crash analysts take a quad over a triangle pair
         // wherever it costs no failure (session 14: e_panel's explicit box rings left 22
-        // triangles within the target, 2 after both passes; exhaust_face5 2 -> 0; no
+        // triangles within the target, 4 after both passes; exhaust_face5 2 -> 0; no
         // other face changed).
         let any_triangle = elements.iter().any(|e| e[3] == NO_NODE);
         let late_pairs = if variants::over_limit(&elements) {
