@@ -716,18 +716,23 @@ pub fn take_ring_regions(
         if !new.iter().all(|e| shape::exactly_convex(nodes, e)) {
             continue;
         }
-        in_ring.iter_mut().for_each(|x| *x = false);
         for &v in new.iter().flatten() {
             in_ring[v as usize] = true;
         }
         let inside = |t: &[u32; 3]| t.iter().all(|&v| in_ring[v as usize]);
         let old_area: f64 = tris.iter().filter(|t| inside(t)).map(|t| area_of(t)).sum();
         let new_area: f64 = new.iter().map(|e| area_of(e)).sum();
-        if (old_area - new_area).abs() > 1e-9 * new_area {
-            continue;
+        let fits = (old_area - new_area).abs() <= 1e-9 * new_area;
+        if fits {
+            tris.retain(|t| !inside(t));
         }
-        tris.retain(|t| !inside(t));
-        out.extend(new);
+        // Cleared ring by ring: a face may have many rings and many nodes.
+        for &v in new.iter().flatten() {
+            in_ring[v as usize] = false;
+        }
+        if fits {
+            out.extend(new);
+        }
     }
     out
 }

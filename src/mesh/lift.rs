@@ -1068,6 +1068,35 @@ mod tests {
         }
     }
 
+    /// The element of corners 0..n (a quad or a triangle) and what a bound test moves in
+    /// case `case`: one corner, then both ends of the side after it.
+    fn element_and_moves(n: usize, case: usize) -> (Element, [Vec<usize>; 2]) {
+        let e: Element = if n == 4 {
+            [0, 1, 2, 3]
+        } else {
+            [0, 1, 2, u32::MAX]
+        };
+        let k = case % n;
+        (e, [vec![k], vec![k, (k + 1) % n]])
+    }
+
+    /// `nodes` with the `moving` ones displaced by `d` from `old`.
+    fn displaced(nodes: &[DVec2], moving: &[usize], old: &[DVec2], d: DVec2) -> Vec<DVec2> {
+        let mut q = nodes.to_vec();
+        for (&v, &o) in moving.iter().zip(old) {
+            q[v] = o + d;
+        }
+        q
+    }
+
+    /// Directions beyond the compass's, for a bound's refusals: 64 evenly spaced.
+    fn fine_directions() -> impl Iterator<Item = DVec2> {
+        (0..64).map(|j| {
+            let a = std::f64::consts::TAU * j as f64 / 64.0;
+            DVec2::new(a.cos(), a.sin())
+        })
+    }
+
     #[test]
     fn a_step_the_reach_rules_out_has_no_passing_position() {
         // Random quads and triangles near the min_length limit, at scales 1e-3..1e3 and
@@ -1101,24 +1130,14 @@ mod tests {
             for p in nodes.iter_mut() {
                 *p += offset;
             }
-            let e: Element = if n == 4 {
-                [0, 1, 2, 3]
-            } else {
-                [0, 1, 2, u32::MAX]
-            };
-            let k = case % n;
-            let single = [k];
-            let side = [k, (k + 1) % n];
-            for moving in [&single[..], &side[..]] {
+            let (e, moves) = element_and_moves(n, case);
+            for moving in moves.iter().map(|m| &m[..]) {
                 let reach = Reach::new(&nodes, &e, moving);
                 let old: Vec<DVec2> = moving.iter().map(|&v| nodes[v]).collect();
                 for &step in &STEPS {
                     // Per direction: never a position that passes.
                     for &dir in &probe.compass {
-                        let mut q = nodes.clone();
-                        for (&v, &o) in moving.iter().zip(&old) {
-                            q[v] = o + step * eg * dir;
-                        }
+                        let q = displaced(&nodes, moving, &old, step * eg * dir);
                         if reach.surely_short_towards(step * eg, dir, eg) {
                             towards += 1;
                             assert!(
@@ -1134,15 +1153,8 @@ mod tests {
                         continue;
                     }
                     ruled_out += 1;
-                    let dirs = (0..64).map(|j| {
-                        let a = std::f64::consts::TAU * j as f64 / 64.0;
-                        DVec2::new(a.cos(), a.sin())
-                    });
-                    for dir in probe.compass.iter().copied().chain(dirs) {
-                        let mut q = nodes.clone();
-                        for (&v, &o) in moving.iter().zip(&old) {
-                            q[v] = o + step * eg * dir;
-                        }
+                    for dir in probe.compass.iter().copied().chain(fine_directions()) {
+                        let q = displaced(&nodes, moving, &old, step * eg * dir);
                         let (p, m) = corner_points(&q, &e);
                         let l = min_length(&p[..m]);
                         assert!(
@@ -1197,24 +1209,14 @@ mod tests {
             for p in nodes.iter_mut() {
                 *p += offset;
             }
-            let e: Element = if n == 4 {
-                [0, 1, 2, 3]
-            } else {
-                [0, 1, 2, u32::MAX]
-            };
-            let k = case % n;
-            let single = [k];
-            let side = [k, (k + 1) % n];
-            for moving in [&single[..], &side[..]] {
+            let (e, moves) = element_and_moves(n, case);
+            for moving in moves.iter().map(|m| &m[..]) {
                 let turn = Turn::new(&nodes, &e, moving, &limits);
                 let old: Vec<DVec2> = moving.iter().map(|&v| nodes[v]).collect();
                 for &step in &STEPS {
                     // The turn's verdict is element_passes', at every position.
                     for &dir in &probe.compass {
-                        let mut q = nodes.clone();
-                        for (&v, &o) in moving.iter().zip(&old) {
-                            q[v] = o + step * eg * dir;
-                        }
+                        let q = displaced(&nodes, moving, &old, step * eg * dir);
                         let pass = element_passes(&q, &e, eg, &probe);
                         assert_eq!(turn.passes(&q), pass, "case {case} step {step}");
                         passing += usize::from(pass);
@@ -1223,15 +1225,8 @@ mod tests {
                         continue;
                     }
                     ruled_out += 1;
-                    let dirs = (0..64).map(|j| {
-                        let a = std::f64::consts::TAU * j as f64 / 64.0;
-                        DVec2::new(a.cos(), a.sin())
-                    });
-                    for dir in probe.compass.iter().copied().chain(dirs) {
-                        let mut q = nodes.clone();
-                        for (&v, &o) in moving.iter().zip(&old) {
-                            q[v] = o + step * eg * dir;
-                        }
+                    for dir in probe.compass.iter().copied().chain(fine_directions()) {
+                        let q = displaced(&nodes, moving, &old, step * eg * dir);
                         assert!(
                             !element_passes(&q, &e, eg, &probe),
                             "case {case} step {step} {moving:?}"

@@ -704,6 +704,20 @@ pub(super) fn orthogonalize_from(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Worst-deviation limits round `w` for the bounded measures: at it, a rounding either
+    /// side, one bit below, well inside and outside, and zero.
+    fn limits_round(w: f64) -> [f64; 7] {
+        [
+            w,
+            w + 1e-15,
+            w - 1e-15,
+            f64::from_bits(w.to_bits().wrapping_sub(1)),
+            0.5 * w,
+            2.0 * w + 1e-3,
+            0.0,
+        ]
+    }
     use crate::mesh::shape::corner_angles_deg;
 
     /// An n x n grid of unit quads; the interior nodes come last (loop nodes first, as the
@@ -831,15 +845,7 @@ mod tests {
                 assert!(deviation_within(p, f64::INFINITY).is_none());
                 continue;
             };
-            for limit in [
-                w,
-                w + 1e-15,
-                w - 1e-15,
-                f64::from_bits(w.to_bits().wrapping_sub(1)),
-                0.5 * w,
-                2.0 * w + 1e-3,
-                0.0,
-            ] {
+            for limit in limits_round(w) {
                 let got = deviation_within(p, limit);
                 if w > limit {
                     assert!(got.is_none(), "{p:?} {limit} {w}");
@@ -918,15 +924,7 @@ mod tests {
                 };
                 assert!(m.sq_floor <= sq, "{p:?} {} {sq}", m.sq_floor);
                 min_sq = min_sq.min(sq);
-                for limit in [
-                    w,
-                    w + 1e-15,
-                    w - 1e-15,
-                    f64::from_bits(w.to_bits().wrapping_sub(1)),
-                    0.5 * w,
-                    2.0 * w + 1e-3,
-                    0.0,
-                ] {
+                for limit in limits_round(w) {
                     let got = m.deviation_within(x, limit);
                     assert_eq!(
                         bits(got),

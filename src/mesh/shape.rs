@@ -190,26 +190,21 @@ const QUAD_LIMIT_COS: (f64, f64) = (0.866_025_403_784_438_6, -0.866_025_403_784_
 /// decides exactly; this is the fast test the mesher uses while it searches.
 pub fn is_convex(pts: &[DVec2]) -> bool {
     let n = pts.len();
-    (0..n).all(|k| {
-        let a = pts[k];
-        let b = pts[(k + 1) % n];
-        let c = pts[(k + 2) % n];
-        let cross = (b - a).perp_dot(c - b);
-        cross > 1e-12 * (b - a).length_squared().max((c - b).length_squared())
-    })
+    (0..n).all(|k| turns_left(pts[k], pts[(k + 1) % n], pts[(k + 2) % n]))
+}
+
+/// Whether the path a -> b -> c turns left by [`is_convex`]'s clear margin.
+#[inline]
+fn turns_left(a: DVec2, b: DVec2, c: DVec2) -> bool {
+    let cross = (b - a).perp_dot(c - b);
+    cross > 1e-12 * (b - a).length_squared().max((c - b).length_squared())
 }
 
 /// [`is_convex`] for a corner count known at compile time, bit for bit (no runtime
 /// modulo; the lift asks it of every star element at every position it tries).
 #[inline]
 pub fn is_convex_n<const N: usize>(pts: &[DVec2; N]) -> bool {
-    (0..N).all(|k| {
-        let a = pts[k];
-        let b = pts[(k + 1) % N];
-        let c = pts[(k + 2) % N];
-        let cross = (b - a).perp_dot(c - b);
-        cross > 1e-12 * (b - a).length_squared().max((c - b).length_squared())
-    })
+    (0..N).all(|k| turns_left(pts[k], pts[(k + 1) % N], pts[(k + 2) % N]))
 }
 
 /// [`max_edge`] for a corner count known at compile time, bit for bit.
