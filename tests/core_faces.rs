@@ -40,7 +40,9 @@ fn below_the_share_the_core_gains_condition_and_loses_elsewhere() {
         // (0.947 -> 0.954 in the plain mesh, the core's still 0.963).
         ("sw_sheet_assy_face1628", 0.005, 0.96, 4, [2, 1, 2, 0]),
     ] {
-        let (plain, f0) = mesh_example(name);
+        // Without the retry of mesh::core_variant, which takes sw_sheet_assy_face1589's core
+        // (a test of its own below).
+        let (plain, f0) = mesh_example_with(name, |p| p.core_retry = false);
         assert_eq!(
             plain.stats.core_quads, 0,
             "{name}: a core at the default share"
@@ -55,4 +57,43 @@ fn below_the_share_the_core_gains_condition_and_loses_elsewhere() {
         );
         assert_at_most(name, &f, triangles, failing);
     }
+}
+
+/// mesh::core_variant: at the default share, a face left below the condition-number target
+/// is meshed again with a core of a lower share, and the core mesh kept only where no
+/// figure is worse. sw_sheet_assy_face1589 keeps it (0.931 -> 0.972, irregular free nodes
+/// 3.2 -> 2.1 %, the same 4 triangles and failures when this came in); exhaust_face5's
+/// core mesh has triangles its plain mesh has not, so the plain mesh stays.
+#[test]
+fn the_retry_keeps_the_core_only_where_nothing_is_worse() {
+    let name = "sw_sheet_assy_face1589";
+    let (plain, f0) = mesh_example_with(name, |p| p.core_retry = false);
+    let (out, f) = mesh_example(name);
+    assert_eq!(plain.stats.core_quads, 0);
+    assert!(out.stats.core_quads > 300, "{:?}", out.stats);
+    assert!(
+        f0.condition_number < 0.95 && f.condition_number > 0.965,
+        "condition number {:.3} -> {:.3}",
+        f0.condition_number,
+        f.condition_number
+    );
+    assert!(f.irregular_percent < f0.irregular_percent - 0.5);
+    let counts = |f: &common::mesh_figures::Figures| {
+        [
+            f.triangles,
+            f.fail_min_length,
+            f.fail_max_edge,
+            f.fail_angle,
+            f.fail_any,
+            f.touching_triangles,
+        ]
+    };
+    assert!(
+        counts(&f).iter().zip(counts(&f0)).all(|(&a, b)| a <= b),
+        "with the core {:?}, without {:?}",
+        counts(&f),
+        counts(&f0)
+    );
+    let (exhaust, _) = mesh_example("exhaust_face5");
+    assert_eq!(exhaust.stats.core_quads, 0, "exhaust_face5 took a core");
 }

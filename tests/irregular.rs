@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::example_mesh::mesh_example;
+use common::example_mesh::mesh_example_with;
 
 /// Per face: irregular % before the look-ahead and the bound now (measured after it and,
 /// where it moved, after the wider second relaxation of refused operations and after the
@@ -42,7 +42,9 @@ const FACES: [(&str, f64, f64, [usize; 5]); 11] = [
 #[test]
 fn the_look_ahead_removes_irregular_nodes_and_fails_no_more() {
     for (name, before, bound, [tri, min_length, max_edge, angle, any]) in FACES {
-        let (out, f) = mesh_example(name);
+        // Without the retry of mesh::core_variant: sw_sheet_assy_face1589 takes a core
+        // there (tests/core_faces.rs), whose zones have no 3-5 pair to take.
+        let (out, f) = mesh_example_with(name, |p| p.core_retry = false);
         assert!(bound < before);
         assert!(
             f.irregular_percent < bound,

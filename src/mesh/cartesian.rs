@@ -320,6 +320,21 @@ pub fn mesh_with_core(
     theta: f64,
     mesh_zone: fn(&Domain, &MeshParams) -> Result<MeshOutcome>,
 ) -> Result<Option<MeshOutcome>> {
+    mesh_with_core_within(domain, params, theta, mesh_zone, None)
+}
+
+/// [`mesh_with_core`], with `max_triangles` for a try whose mesh is only wanted with at
+/// most that many triangles ([`super::core_variant`]): each zone is meshed once (no
+/// [`ZONE_VARIANTS`]: on the example faces they cost three more meshings of a strip nearly
+/// as costly as the face and changed no outcome of the try), and the meshing stops with
+/// `Ok(None)` once the zones have more triangles than that.
+pub fn mesh_with_core_within(
+    domain: &Domain,
+    params: &MeshParams,
+    theta: f64,
+    mesh_zone: fn(&Domain, &MeshParams) -> Result<MeshOutcome>,
+    max_triangles: Option<usize>,
+) -> Result<Option<MeshOutcome>> {
     let t_start = Instant::now();
     let eg = params.element_size;
     let loops: Vec<&[DVec2]> = domain.loops().collect();
@@ -455,11 +470,20 @@ pub fn mesh_with_core(
         placement_s: core_s,
         ..PhaseTimes::default()
     };
+    let mut triangles = 0;
     for z in &zones {
-        let Some(out) = mesh_zone_best(&z.domain, &zone_params, mesh_zone) else {
+        let out = match max_triangles {
+            None => mesh_zone_best(&z.domain, &zone_params, mesh_zone),
+            Some(_) => mesh_zone(&z.domain, &zone_params).ok(),
+        };
+        let Some(out) = out else {
             return Ok(None);
         };
         let m = &out.mesh;
+        triangles += m.triangle_count();
+        if max_triangles.is_some_and(|most| triangles > most) {
+            return Ok(None);
+        }
         // Every zone keeps its loop nodes first and bit for bit; anything else and the
         // stitching would not be conformal.
         let same = m.nodes.len() >= z.ids.len()

@@ -161,6 +161,9 @@ pub struct MeshParams<'a> {
     /// The least share of the face's area the core must cover to be used
     /// ([`super::cartesian::MIN_CORE_SHARE`] by default).
     pub core_min_share: f64,
+    /// On a face meshed without a core and left below the condition-number target, mesh
+    /// it again with a core of a lower share and keep the better ([`super::core_variant`]).
+    pub core_retry: bool,
     /// After meshing, re-mesh the elements round a short path between two triangles as a
     /// patch with its boundary frozen, kept only where it has fewer triangles and nothing
     /// worse ([`super::patch`]). Off by default: over the example faces it took 82 -> 74
@@ -204,6 +207,7 @@ impl<'a> MeshParams<'a> {
             box_rings: true,
             shear_relax: true,
             far_pairs: true,
+            core_retry: true,
         }
     }
 

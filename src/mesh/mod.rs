@@ -4,6 +4,7 @@ pub mod boxring;
 pub mod cartesian;
 pub mod check;
 pub mod cleanup;
+pub mod core_variant;
 pub mod domain;
 pub mod forced;
 pub mod gate;

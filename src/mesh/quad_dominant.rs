@@ -38,6 +38,7 @@
 //! exactly as given; interior nodes follow.
 
 use super::cleanup::{dissolve_doublets, drop_unused_nodes, migrate_triangles, relocate_triangles};
+use super::core_variant;
 use super::domain::{Domain, MeshParams};
 use super::forced::{min_length_failures, short_loop_segments, MinLengthFailures};
 use super::gate::split_failing_quads;
@@ -183,6 +184,10 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
         out.stats.requadded_pairs +=
             super::patch::remesh_triangle_pairs(domain, params, &mut out, mesh_domain);
     }
+    if core_variant::wants_retry(&out, params) {
+        let theta = face_angle(domain, params)?;
+        out = core_variant::retry(domain, params, theta, out, mesh_domain)?;
+    }
     Ok(out)
 }
 
@@ -203,6 +208,18 @@ fn remove_far_pairs(domain: &Domain, params: &MeshParams, out: &mut MeshOutcome)
     }
     out.after_late_pass(domain, pairs > 0, started);
     pairs
+}
+
+/// The lattice's angle for `domain`: the direction's mean over the loop nodes.
+fn face_angle(domain: &Domain, params: &MeshParams) -> Result<f64> {
+    let samples: Vec<glam::DVec2> = domain.loops().flat_map(|l| l.iter().copied()).collect();
+    let theta = params.direction.mean_angle(&samples);
+    if !theta.is_finite() {
+        return Err(Error::MeshingFailed(
+            "the direction field gave a non-finite angle".to_string(),
+        ));
+    }
+    Ok(theta)
 }
 
 /// One meshing of `domain` with `params` as given, both validated
@@ -234,13 +251,7 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
             return Ok(MeshOutcome { mesh, stats, times });
         }
     }
-    let samples: Vec<glam::DVec2> = loops.iter().flat_map(|l| l.iter().copied()).collect();
-    let theta = params.direction.mean_angle(&samples);
-    if !theta.is_finite() {
-        return Err(Error::MeshingFailed(
-            "the direction field gave a non-finite angle".to_string(),
-        ));
-    }
+    let theta = face_angle(domain, params)?;
     if params.cartesian_core && !matches!(params.direction, super::Direction::Field(_)) {
         if let Some(out) = super::cartesian::mesh_with_core(domain, params, theta, mesh_domain)? {
             return Ok(out);
@@ -324,7 +335,7 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
     stats.interior_points = interior.len();
 
     let t = Instant::now();
-    let mut points = samples;
+    let mut points: Vec<glam::DVec2> = loops.iter().flat_map(|l| l.iter().copied()).collect();
     points.extend(interior);
     // An explicit ring's rectangle divides the triangulation, so the triangles inside it
     // are the ring's alone ([`super::boxring::take_ring_regions`]).

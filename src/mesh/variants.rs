@@ -67,7 +67,7 @@ fn triangles_above(elements: &[super::Element], percent: f64) -> bool {
 /// (Single secondary criteria such as taper or aspect ratio count through "any": a variant
 /// with fewer failing elements overall may trade one of them for another.)
 #[derive(Debug, Clone, PartialEq)]
-struct Failures {
+pub(super) struct Failures {
     min_length: usize,
     max_edge: usize,
     angle: usize,
@@ -76,7 +76,7 @@ struct Failures {
 }
 
 impl Failures {
-    fn of(mesh: &Mesh) -> Failures {
+    pub(super) fn of(mesh: &Mesh) -> Failures {
         let bit = |name: &str| {
             CRITERION_NAMES
                 .iter()
@@ -106,7 +106,7 @@ impl Failures {
     }
 
     /// No count above `other`'s.
-    fn no_worse_than(&self, other: &Failures) -> bool {
+    pub(super) fn no_worse_than(&self, other: &Failures) -> bool {
         self.min_length <= other.min_length
             && self.max_edge <= other.max_edge
             && self.angle <= other.angle

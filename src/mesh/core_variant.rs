@@ -1,0 +1,204 @@
+//! The Cartesian core tried once more, at a lower share, on a face meshed without one that
+//! falls short of issue 6's condition-number target (eq. 18, 0.95).
+//!
+//! The core ([`super::cartesian`]) is taken outright only where it covers most of the face
+//! ([`super::cartesian::MIN_CORE_SHARE`]): below that share some figure lost on most faces
+//! (the strips where the core meets boundaries whose spacing is not Eg take the count
+//! difference in triangles or short elements). Some faces with less core still gain on every
+//! figure, so a face left below the target whose core would cover at least [`RETRY_SHARE`]
+//! is meshed again with it, and the core mesh is kept only where it has no more triangles,
+//! fails no Table I group more often (min_length, max_edge, the angles, any criterion), has
+//! no more touching triangles and no larger share of irregular free nodes, and its
+//! condition number is higher: a figure is never traded for another.
+//!
+//! Measured over the example faces (examples/mesh_faces, irregular_faces, pipeline_faces):
+//! sw_sheet_assy_face1589 (core share 0.62) condition number 0.931 -> 0.972, irregular free
+//! nodes 3.2 -> 2.1 %, the same triangles and failures, in the bench setup and in the
+//! pipeline alike. The other faces the retry meshes again lose a figure with the core and
+//! keep their mesh (exhaust_face5, share 0.47: 0 -> 16 triangles; sw_sheet_assy_face1599,
+//! 0.44: 5 -> 9; sw_sheet_assy_face39, 0.61: condition number 0.932 -> 0.915); they pay for
+//! the second meshing, faces at the target or with less core pay nothing.
+
+use super::domain::{Direction, Domain, MeshParams};
+use super::quad_dominant::MeshOutcome;
+use super::variants::Failures;
+use super::{corners, Mesh};
+use crate::error::Result;
+use crate::quality::{evaluate, Thresholds};
+
+/// Least share of the face's area the retried core must cover. The example faces below the
+/// target with a core of 0.44 to 0.62 were retried; the next below (lbracket_face2, 0.23;
+/// d_irregular, 0.20; a_flange, 0.15) lose with a core (on narrow faces its corners cost
+/// irregular nodes), so the second meshing would be spent for nothing.
+pub const RETRY_SHARE: f64 = 0.4;
+
+/// Issue 6's per-face target for eq. 18's condition number.
+pub const CONDITION_TARGET: f64 = 0.95;
+
+/// Whether the face of `out`, meshed with `params`, gets the retry: the retry and the core
+/// are on, the face has no core and its share threshold is above [`RETRY_SHARE`], the
+/// direction is one axis (a field has no lattice for a core), and the condition number is
+/// below the target.
+pub fn wants_retry(out: &MeshOutcome, params: &MeshParams) -> bool {
+    params.core_retry
+        && params.cartesian_core
+        && params.core_min_share > RETRY_SHARE
+        && out.stats.core_quads == 0
+        && !out.stats.transfinite
+        && !matches!(params.direction, Direction::Field(_))
+        && condition_number(&out.mesh) < CONDITION_TARGET
+}
+
+/// `out`, or the face meshed with a core of at least [`RETRY_SHARE`] where that is better in
+/// the module doc's terms; the second meshing's time counts in the total either way.
+pub fn retry(
+    domain: &Domain,
+    params: &MeshParams,
+    theta: f64,
+    out: MeshOutcome,
+    mesh_zone: fn(&Domain, &MeshParams) -> Result<MeshOutcome>,
+) -> Result<MeshOutcome> {
+    let mut p = *params;
+    p.core_min_share = RETRY_SHARE;
+    let most = Some(out.mesh.triangle_count());
+    let Some(mut alt) =
+        super::cartesian::mesh_with_core_within(domain, &p, theta, mesh_zone, most)?
+    else {
+        return Ok(out);
+    };
+    let frozen = domain.loop_point_count();
+    let total_s = out.times.total_s + alt.times.total_s;
+    let mut kept = if better(&alt.mesh, &out.mesh, frozen) {
+        alt.times = out.times;
+        alt
+    } else {
+        out
+    };
+    kept.times.total_s = total_s;
+    Ok(kept)
+}
+
+/// Whether `alt` beats `base` (both meshes of one face, `frozen` loop nodes first): no more
+/// triangles, no failure count above, no larger irregular share, a higher condition number.
+fn better(alt: &Mesh, base: &Mesh, frozen: usize) -> bool {
+    alt.triangle_count() <= base.triangle_count()
+        && Failures::of(alt).no_worse_than(&Failures::of(base))
+        && irregular_share(alt, frozen) <= irregular_share(base, frozen)
+        && condition_number(alt) > condition_number(base)
+}
+
+/// Eq. 18 with the default weights (0 where a term is 0).
+fn condition_number(mesh: &Mesh) -> f64 {
+    evaluate(mesh, &Thresholds::default())
+        .condition_number
+        .unwrap_or(0.0)
+}
+
+/// The share of free nodes (every node from `frozen` on, none of them on a loop) whose edge
+/// valence is not 4, as the mesher bench counts interior nodes.
+fn irregular_share(mesh: &Mesh, frozen: usize) -> f64 {
+    let mut edges: Vec<(u32, u32)> = Vec::with_capacity(4 * mesh.elements.len());
+    for e in &mesh.elements {
+        let c = corners(e);
+        for k in 0..c.len() {
+            let (a, b) = (c[k], c[(k + 1) % c.len()]);
+            edges.push((a.min(b), a.max(b)));
+        }
+    }
+    edges.sort_unstable();
+    edges.dedup();
+    let mut valence = vec![0u32; mesh.nodes.len()];
+    for &(a, b) in &edges {
+        valence[a as usize] += 1;
+        valence[b as usize] += 1;
+    }
+    let free = &valence[frozen.min(valence.len())..];
+    let used = free.iter().filter(|&&v| v > 0).count();
+    let irregular = free.iter().filter(|&&v| v > 0 && v != 4).count();
+    irregular as f64 / used.max(1) as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::NO_NODE;
+    use glam::DVec2;
+
+    /// A 3 x 3 grid of unit squares (16 nodes, the 12 on the rim first as loop nodes), then
+    /// `centre` moved to `at`.
+    fn grid() -> Mesh {
+        let mut nodes = Vec::new();
+        let rim = [
+            (0, 0),
+            (1, 0),
+            (2, 0),
+            (3, 0),
+            (3, 1),
+            (3, 2),
+            (3, 3),
+            (2, 3),
+            (1, 3),
+            (0, 3),
+            (0, 2),
+            (0, 1),
+        ];
+        let inner = [(1, 1), (2, 1), (2, 2), (1, 2)];
+        let mut id = std::collections::HashMap::new();
+        for &(i, j) in rim.iter().chain(&inner) {
+            id.insert((i, j), nodes.len() as u32);
+            nodes.push(DVec2::new(i as f64, j as f64));
+        }
+        let mut elements = Vec::new();
+        for j in 0..3 {
+            for i in 0..3 {
+                elements.push([
+                    id[&(i, j)],
+                    id[&(i + 1, j)],
+                    id[&(i + 1, j + 1)],
+                    id[&(i, j + 1)],
+                ]);
+            }
+        }
+        Mesh {
+            name: "grid".into(),
+            element_size: 1.0,
+            nodes,
+            xyz: None,
+            elements,
+            element_zone: Vec::new(),
+            outer_nodes: (0..12).collect(),
+        }
+    }
+
+    #[test]
+    fn a_grid_is_regular_and_a_split_quad_is_not() {
+        let g = grid();
+        assert_eq!(irregular_share(&g, 12), 0.0);
+        // The centre quad split on its diagonal: two of the four free nodes get a fifth
+        // edge.
+        let mut split = g.clone();
+        let c = split.elements[4];
+        split.elements[4] = [c[0], c[1], c[2], NO_NODE];
+        split.elements.push([c[0], c[2], c[3], NO_NODE]);
+        assert_eq!(irregular_share(&split, 12), 0.5);
+        // The split has more triangles and a lower condition number: never better; the
+        // grid is better than the split only if it is strictly better in condition number,
+        // which it is (M_qd 1 against 8/10).
+        assert!(!better(&split, &g, 12));
+        assert!(better(&g, &split, 12));
+        // A mesh is not better than itself: the condition number must rise.
+        assert!(!better(&g, &g, 12));
+    }
+
+    #[test]
+    fn a_sheared_interior_loses_to_the_square_one() {
+        let g = grid();
+        let mut sheared = g.clone();
+        for p in &mut sheared.nodes[12..] {
+            p.x += 0.3 * (p.y - 1.5);
+        }
+        assert!(condition_number(&sheared) < condition_number(&g));
+        assert!(better(&g, &sheared, 12));
+        assert!(!better(&sheared, &g, 12));
+    }
+}
