@@ -35,31 +35,33 @@ pub const RETRY_SHARE: f64 = 0.4;
 /// Issue 6's per-face target for eq. 18's condition number.
 pub const CONDITION_TARGET: f64 = 0.95;
 
-/// Whether the face of `out`, meshed with `params`, gets the retry: the retry and the core
-/// are on, the face has no core and its share threshold is above [`RETRY_SHARE`], the
-/// direction is one axis (a field has no lattice for a core), and the condition number is
-/// below the target.
-pub fn wants_retry(out: &MeshOutcome, params: &MeshParams) -> bool {
-    params.core_retry
+/// `out`, or the face meshed with a core of at least [`RETRY_SHARE`] where that is better in
+/// the module doc's terms. Only where the retry and the core are on, the face has no core
+/// and its share threshold is above [`RETRY_SHARE`], the direction is one axis (a field
+/// has no lattice for a core), and the condition number is below the target; the second
+/// meshing's time counts in the total either way.
+pub fn retry(
+    domain: &Domain,
+    params: &MeshParams,
+    out: MeshOutcome,
+    mesh_zone: fn(&Domain, &MeshParams) -> Result<MeshOutcome>,
+) -> Result<MeshOutcome> {
+    let wanted = params.core_retry
         && params.cartesian_core
         && params.core_min_share > RETRY_SHARE
         && out.stats.core_quads == 0
         && !out.stats.transfinite
-        && !matches!(params.direction, Direction::Field(_))
-        && condition_number(&out.mesh) < CONDITION_TARGET
-}
-
-/// `out`, or the face meshed with a core of at least [`RETRY_SHARE`] where that is better in
-/// the module doc's terms; the second meshing's time counts in the total either way.
-pub fn retry(
-    domain: &Domain,
-    params: &MeshParams,
-    theta: f64,
-    out: MeshOutcome,
-    mesh_zone: fn(&Domain, &MeshParams) -> Result<MeshOutcome>,
-) -> Result<MeshOutcome> {
+        && !matches!(params.direction, Direction::Field(_));
+    if !wanted {
+        return Ok(out);
+    }
+    let base_condition = condition_number(&out.mesh);
+    if base_condition >= CONDITION_TARGET {
+        return Ok(out);
+    }
     let mut p = *params;
     p.core_min_share = RETRY_SHARE;
+    let theta = super::quad_dominant::face_angle(domain, params)?;
     let most = Some(out.mesh.triangle_count());
     let Some(mut alt) =
         super::cartesian::mesh_with_core_within(domain, &p, theta, mesh_zone, most)?
@@ -68,7 +70,7 @@ pub fn retry(
     };
     let frozen = domain.loop_point_count();
     let total_s = out.times.total_s + alt.times.total_s;
-    let mut kept = if better(&alt.mesh, &out.mesh, frozen) {
+    let mut kept = if better(&alt.mesh, &out.mesh, base_condition, frozen) {
         alt.times = out.times;
         alt
     } else {
@@ -78,13 +80,14 @@ pub fn retry(
     Ok(kept)
 }
 
-/// Whether `alt` beats `base` (both meshes of one face, `frozen` loop nodes first): no more
-/// triangles, no failure count above, no larger irregular share, a higher condition number.
-fn better(alt: &Mesh, base: &Mesh, frozen: usize) -> bool {
+/// Whether `alt` beats `base` (both meshes of one face, `frozen` loop nodes first; the
+/// condition number of `base` given): no more triangles, no failure count above, no larger
+/// irregular share, a higher condition number.
+fn better(alt: &Mesh, base: &Mesh, base_condition: f64, frozen: usize) -> bool {
     alt.triangle_count() <= base.triangle_count()
+        && condition_number(alt) > base_condition
         && Failures::of(alt).no_worse_than(&Failures::of(base))
         && irregular_share(alt, frozen) <= irregular_share(base, frozen)
-        && condition_number(alt) > condition_number(base)
 }
 
 /// Eq. 18 with the default weights (0 where a term is 0).
@@ -184,10 +187,11 @@ mod tests {
         // The split has more triangles and a lower condition number: never better; the
         // grid is better than the split only if it is strictly better in condition number,
         // which it is (M_qd 1 against 8/10).
-        assert!(!better(&split, &g, 12));
-        assert!(better(&g, &split, 12));
+        let c = |m: &Mesh| condition_number(m);
+        assert!(!better(&split, &g, c(&g), 12));
+        assert!(better(&g, &split, c(&split), 12));
         // A mesh is not better than itself: the condition number must rise.
-        assert!(!better(&g, &g, 12));
+        assert!(!better(&g, &g, c(&g), 12));
     }
 
     #[test]
@@ -197,8 +201,9 @@ mod tests {
         for p in &mut sheared.nodes[12..] {
             p.x += 0.3 * (p.y - 1.5);
         }
-        assert!(condition_number(&sheared) < condition_number(&g));
-        assert!(better(&g, &sheared, 12));
-        assert!(!better(&sheared, &g, 12));
+        let (cs, cg) = (condition_number(&sheared), condition_number(&g));
+        assert!(cs < cg);
+        assert!(better(&g, &sheared, cs, 12));
+        assert!(!better(&sheared, &g, cg, 12));
     }
 }

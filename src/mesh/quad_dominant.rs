@@ -184,11 +184,7 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
         out.stats.requadded_pairs +=
             super::patch::remesh_triangle_pairs(domain, params, &mut out, mesh_domain);
     }
-    if core_variant::wants_retry(&out, params) {
-        let theta = face_angle(domain, params)?;
-        out = core_variant::retry(domain, params, theta, out, mesh_domain)?;
-    }
-    Ok(out)
+    core_variant::retry(domain, params, out, mesh_domain)
 }
 
 /// The last pass over a face still above the triangle target, after the variants
@@ -211,7 +207,7 @@ fn remove_far_pairs(domain: &Domain, params: &MeshParams, out: &mut MeshOutcome)
 }
 
 /// The lattice's angle for `domain`: the direction's mean over the loop nodes.
-fn face_angle(domain: &Domain, params: &MeshParams) -> Result<f64> {
+pub(super) fn face_angle(domain: &Domain, params: &MeshParams) -> Result<f64> {
     let samples: Vec<glam::DVec2> = domain.loops().flat_map(|l| l.iter().copied()).collect();
     let theta = params.direction.mean_angle(&samples);
     if !theta.is_finite() {
