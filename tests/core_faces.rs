@@ -62,8 +62,9 @@ fn below_the_share_the_core_gains_condition_and_loses_elsewhere() {
 /// mesh::core_variant: at the default share, a face left below the condition-number target
 /// is meshed again with a core of a lower share, and the core mesh kept only where no
 /// figure is worse. sw_sheet_assy_face1589 keeps it (0.931 -> 0.972, irregular free nodes
-/// 3.2 -> 2.1 %, the same 4 triangles and failures when this came in); exhaust_face5's
-/// core mesh has triangles its plain mesh has not, so the plain mesh stays.
+/// 3.2 -> 2.1 %, the same 4 triangles and failures when this came in). exhaust_face5, whose
+/// core mesh has 16 triangles its plain mesh has not, keeps the plain mesh: its outer loop
+/// turns (mesh::core_variant::ALIGNED_SHARE), so no retry.
 #[test]
 fn the_retry_keeps_the_core_only_where_nothing_is_worse() {
     let name = "sw_sheet_assy_face1589";

@@ -11,13 +11,17 @@
 //! no more touching triangles and no larger share of irregular free nodes, and its
 //! condition number is higher: a figure is never traded for another.
 //!
+//! Only where most of the outer loop runs along the lattice's axes ([`ALIGNED_SHARE`]): the
+//! strip between a curved or slanted loop and the core takes the turn in triangles.
+//!
 //! Measured over the example faces (examples/mesh_faces, irregular_faces, pipeline_faces):
 //! sw_sheet_assy_face1589 (core share 0.62) condition number 0.931 -> 0.972, irregular free
 //! nodes 3.2 -> 2.1 %, the same triangles and failures, in the bench setup and in the
-//! pipeline alike. The other faces the retry meshes again lose a figure with the core and
-//! keep their mesh (exhaust_face5, share 0.47: 0 -> 16 triangles; sw_sheet_assy_face1599,
-//! 0.44: 5 -> 9; sw_sheet_assy_face39, 0.61: condition number 0.932 -> 0.915); they pay for
-//! the second meshing, faces at the target or with less core pay nothing.
+//! pipeline alike. Without the axis rule three more faces were meshed again and each lost a
+//! figure with the core (exhaust_face5, share 0.47: 0 -> 16 triangles;
+//! sw_sheet_assy_face1599, 0.44: 5 -> 9; sw_sheet_assy_face39, 0.61: condition number
+//! 0.932 -> 0.915). Faces at the target, with less core or a turning outer loop pay
+//! nothing.
 
 use super::domain::{Direction, Domain, MeshParams};
 use super::quad_dominant::MeshOutcome;
@@ -25,12 +29,24 @@ use super::variants::Failures;
 use super::{corners, Mesh};
 use crate::error::Result;
 use crate::quality::{evaluate, Thresholds};
+use glam::DVec2;
 
 /// Least share of the face's area the retried core must cover. The example faces below the
 /// target with a core of 0.44 to 0.62 were retried; the next below (lbracket_face2, 0.23;
 /// d_irregular, 0.20; a_flange, 0.15) lose with a core (on narrow faces its corners cost
 /// irregular nodes), so the second meshing would be spent for nothing.
 pub const RETRY_SHARE: f64 = 0.4;
+
+/// Least share of the outer loop's length that must run along the lattice's axes (within
+/// [`AXIS_TOLERANCE_DEG`]) for the retry: where the outer loop is curved or slanted the
+/// strip between it and the core takes the turn in triangles and short elements, and the
+/// three example faces the retry meshed for nothing have 0.15 (exhaust_face5), 0.58
+/// (sw_sheet_assy_face1599) and 0.74 (face39), against face1589's 1.0: they paid 267 M of
+/// the 2 781 M quick-profile instructions over the faces for the second meshing.
+pub const ALIGNED_SHARE: f64 = 0.9;
+
+/// How far (degrees) a segment may turn from the nearer lattice axis and still run along it.
+pub const AXIS_TOLERANCE_DEG: f64 = 5.0;
 
 /// Issue 6's per-face target for eq. 18's condition number.
 pub const CONDITION_TARGET: f64 = 0.95;
@@ -55,13 +71,16 @@ pub fn retry(
     if !wanted {
         return Ok(out);
     }
+    let theta = super::quad_dominant::face_angle(domain, params)?;
+    if along_axes(&domain.outer, theta) < ALIGNED_SHARE {
+        return Ok(out);
+    }
     let base_condition = condition_number(&out.mesh);
     if base_condition >= CONDITION_TARGET {
         return Ok(out);
     }
     let mut p = *params;
     p.core_min_share = RETRY_SHARE;
-    let theta = super::quad_dominant::face_angle(domain, params)?;
     let most = Some(out.mesh.triangle_count());
     let Some(mut alt) =
         super::cartesian::mesh_with_core_within(domain, &p, theta, mesh_zone, most)?
@@ -88,6 +107,26 @@ fn better(alt: &Mesh, base: &Mesh, base_condition: f64, frozen: usize) -> bool {
         && condition_number(alt) > base_condition
         && Failures::of(alt).no_worse_than(&Failures::of(base))
         && irregular_share(alt, frozen) <= irregular_share(base, frozen)
+}
+
+/// The share of the length of loop `l` whose segments lie within [`AXIS_TOLERANCE_DEG`] of
+/// an axis of the lattice at angle `theta` (radians).
+fn along_axes(l: &[DVec2], theta: f64) -> f64 {
+    let (mut along, mut total) = (0.0, 0.0);
+    for (k, &a) in l.iter().enumerate() {
+        let d = l[(k + 1) % l.len()] - a;
+        let len = d.length();
+        let turn = (d.y.atan2(d.x) - theta).to_degrees().rem_euclid(90.0);
+        if turn.min(90.0 - turn) <= AXIS_TOLERANCE_DEG {
+            along += len;
+        }
+        total += len;
+    }
+    if total > 0.0 {
+        along / total
+    } else {
+        0.0
+    }
 }
 
 /// Eq. 18 with the default weights (0 where a term is 0).
@@ -125,7 +164,6 @@ fn irregular_share(mesh: &Mesh, frozen: usize) -> f64 {
 mod tests {
     use super::*;
     use crate::mesh::NO_NODE;
-    use glam::DVec2;
 
     /// A 3 x 3 grid of unit squares (16 nodes, the 12 on the rim first as loop nodes), then
     /// `centre` moved to `at`.
@@ -192,6 +230,29 @@ mod tests {
         assert!(better(&g, &split, c(&split), 12));
         // A mesh is not better than itself: the condition number must rise.
         assert!(!better(&g, &g, c(&g), 12));
+    }
+
+    #[test]
+    fn a_rectangle_runs_along_its_axes_and_a_rhombus_does_not() {
+        let rect = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(4.0, 0.0),
+            DVec2::new(4.0, 1.0),
+            DVec2::new(0.0, 1.0),
+        ];
+        assert_eq!(along_axes(&rect, 0.0), 1.0);
+        // Turned 30 degrees against the lattice: no side within 5 degrees of an axis.
+        assert_eq!(along_axes(&rect, 30f64.to_radians()), 0.0);
+        // Turned a whole quarter: the same axes.
+        assert_eq!(along_axes(&rect, 90f64.to_radians()), 1.0);
+        // Two of four unit sides slanted 45 degrees (a parallelogram on the x axis).
+        let slanted = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(1.0 + 0.5f64.sqrt(), 0.5f64.sqrt()),
+            DVec2::new(0.5f64.sqrt(), 0.5f64.sqrt()),
+        ];
+        assert!((along_axes(&slanted, 0.0) - 0.5).abs() < 1e-12);
     }
 
     #[test]
