@@ -196,6 +196,9 @@ struct Topology<'a> {
     /// this one.
     dirty: Vec<bool>,
     dirty_next: Vec<bool>,
+    /// The nodes a relaxation may move, marked while [`Topology::refused_for_good`] asks
+    /// (false otherwise).
+    moving: Vec<bool>,
     frozen: usize,
     eg: f64,
     /// The levels of [`KEEP_SCORE`] and of 0, worked out once.
@@ -438,10 +441,11 @@ impl Topology<'_> {
                     continue;
                 };
                 let finished = finish.is_some_and(|ring| {
-                    let lifts = !hard
+                    let lifts = (!hard
                         || corners(&self.elements[ei as usize])
                             .iter()
-                            .any(|k| ring.contains(k));
+                            .any(|k| ring.contains(k)))
+                        && !self.ring_refused_for_good(vs, step, ring, limits.floor);
                     if lifts {
                         self.progress.moved |= self.raise(&vs[step..]);
                         self.progress.raised = vs.len();
@@ -452,6 +456,101 @@ impl Topology<'_> {
             }
         }
         Ok(())
+    }
+
+    /// Whether the second try ([`Topology::relax_wide`]) that a refusal at `step` of the
+    /// touched nodes' relaxation (`live`, [`Topology::relax_within`] with `finish`) would
+    /// make after moving the rest of them must refuse too, whatever its max-min searches
+    /// do ([`Topology::refused_for_good`]): it moves the ring and, in this round, the
+    /// touched nodes from `step` on (with more rounds, every touched node), and judges
+    /// every element around both against the limits of [`Topology::with_ring`], whose
+    /// floor is `floor` or lower. The refusal is then returned as one the second try cannot
+    /// lift, without the searches that would finish the round: the decision is the same,
+    /// and a retry ([`Topology::attempt`]) goes on from where the round stopped.
+    fn ring_refused_for_good(
+        &mut self,
+        live: &[u32],
+        step: usize,
+        ring: &[u32],
+        floor: f64,
+    ) -> bool {
+        let from = if self.raise_rounds > 1 { 0 } else { step };
+        let mut both: SmallVec<[u32; 32]> = SmallVec::from_slice(live);
+        both.extend_from_slice(ring);
+        let region = self.around(&both);
+        self.refused_for_good(&region, [&live[from..], ring], live, ring, floor)
+    }
+
+    /// Whether some element of `region` fails [`Topology::relax_within`]'s checks wherever
+    /// the free nodes of `movers` go, at a floor of `floor` or of [`Topology::wide_floor`]
+    /// of `live` and `ring` (at most `floor`, worked out only where it can decide): one of
+    /// its corners whose node and two neighbours all stay decides. Not convex there (the exact predicate, as
+    /// [`Topology::element_valid`] asks it), a corner of frozen nodes outside the angle
+    /// limits ([`frozen_corners_ok`]), or a quad corner that alone puts the score below
+    /// the floor ([`FixedCorner::refuses`]: below it for any place of the other corners,
+    /// and so for [`below`]). Every element of the region is judged unless another is
+    /// refused first, so the relaxation is refused either way.
+    fn refused_for_good(
+        &mut self,
+        region: &[u32],
+        movers: [&[u32]; 2],
+        live: &[u32],
+        ring: &[u32],
+        floor: f64,
+    ) -> bool {
+        let mark = |t: &mut Self, on: bool| {
+            for &v in movers.iter().flat_map(|m| m.iter()) {
+                if (v as usize) >= t.frozen {
+                    t.moving[v as usize] = on;
+                }
+            }
+        };
+        mark(self, true);
+        let refused = self.fixed_corner_refuses(region, live, ring, floor);
+        mark(self, false);
+        refused
+    }
+
+    /// [`Topology::refused_for_good`] with the moving nodes marked.
+    fn fixed_corner_refuses(&self, region: &[u32], live: &[u32], ring: &[u32], floor: f64) -> bool {
+        let moving = |k: u32| self.moving[k as usize];
+        let narrow = Level::new(floor);
+        let mut wide_level: Option<Level> = None;
+        for &ei in region {
+            let e = self.elements[ei as usize];
+            let c = corners(&e);
+            let m = c.len();
+            let p = self.points(&e);
+            let quad = (m == 4).then(|| [p[0], p[1], p[2], p[3]]);
+            if let Some(q) = &quad {
+                if !frozen_corners_ok(&[c[0], c[1], c[2], c[3]], q, self.frozen) {
+                    return true;
+                }
+            }
+            for k in 0..m {
+                let (a, b, d) = (c[(k + m - 1) % m], c[k], c[(k + 1) % m]);
+                if moving(a) || moving(b) || moving(d) {
+                    continue;
+                }
+                let [pa, pb, pd] = [a, b, d].map(|n| self.nodes[n as usize]);
+                if orient(pa, pb, pd) <= 0 {
+                    return true;
+                }
+                let Some(q) = &quad else {
+                    continue;
+                };
+                let corner = FixedCorner::of_quad(q, k);
+                if !corner.refuses(&narrow) {
+                    continue;
+                }
+                let level = wide_level
+                    .get_or_insert_with(|| Level::new(self.wide_floor(live, ring, floor)));
+                if level.t() > -1.0 && corner.refuses(level) {
+                    return true;
+                }
+            }
+        }
+        false
     }
 
     /// The max-min compass search of [`Topology::relax_within`], one round; returns
@@ -800,6 +899,13 @@ impl Topology<'_> {
         let region = self.around(&live);
         let limits = Limits::before(&before, self.eg, &self.keep_level, strict);
         let ring = self.ring(&live);
+        // Every try below moves only the free nodes of `live` and `ring`, and judges at
+        // least the elements `region` at a floor no lower than with_ring's: what refuses
+        // one of them wherever those nodes go refuses them all.
+        if self.refused_for_good(&region, [&live, &ring], &live, &ring, limits.floor) {
+            self.restore(undo);
+            return false;
+        }
         let start: SmallVec<[DVec2; 16]> = live.iter().map(|&v| self.nodes[v as usize]).collect();
         let (mut wide, first) = self.relax_checked(
             &live,
@@ -983,8 +1089,16 @@ impl Topology<'_> {
         before_limits: &Limits,
         strict: bool,
     ) -> (SmallVec<[PointBuf; 64]>, Limits) {
-        let extra: SmallVec<[PointBuf; 32]> = self
-            .around(ring)
+        let extra = self.ring_extra(live, ring);
+        let all = before.iter().chain(extra.iter()).copied().collect();
+        let limits = before_limits.and(&Limits::before(&extra, self.eg, &self.keep_level, strict));
+        (all, limits)
+    }
+
+    /// The elements around `ring` with no corner in `live`, as [`Topology::with_ring`] adds
+    /// them.
+    fn ring_extra(&self, live: &[u32], ring: &[u32]) -> SmallVec<[PointBuf; 32]> {
+        self.around(ring)
             .iter()
             .filter(|&&ei| {
                 !corners(&self.elements[ei as usize])
@@ -992,10 +1106,14 @@ impl Topology<'_> {
                     .any(|k| live.contains(k))
             })
             .map(|&ei| self.points(&self.elements[ei as usize]))
-            .collect();
-        let all = before.iter().chain(extra.iter()).copied().collect();
-        let limits = before_limits.and(&Limits::before(&extra, self.eg, &self.keep_level, strict));
-        (all, limits)
+            .collect()
+    }
+
+    /// The floor of [`Topology::with_ring`]'s limits, from `floor` (that of the shapes
+    /// before): the same minimum, without the failure counts.
+    fn wide_floor(&self, live: &[u32], ring: &[u32], floor: f64) -> f64 {
+        let extra = self.ring_extra(live, ring);
+        floor.min(worst_below(&extra, self.eg, KEEP_SCORE, &self.keep_level))
     }
 
     /// The second try of [`Topology::attempt`] once relaxing only the touched nodes
@@ -1710,6 +1828,7 @@ pub fn regularize(
         valence_now: Vec::new(),
         dirty: vec![false; n_nodes],
         dirty_next: vec![false; n_nodes],
+        moving: vec![false; n_nodes],
         frozen,
         eg,
         keep_level: Level::new(KEEP_SCORE),
@@ -2087,6 +2206,7 @@ mod tests {
             valence_now: Vec::new(),
             dirty: vec![false; n_nodes],
             dirty_next: vec![false; n_nodes],
+            moving: vec![false; n_nodes],
             frozen,
             eg: 1.0,
             keep_level: Level::new(KEEP_SCORE),
