@@ -39,9 +39,11 @@
 
 use super::limits;
 use super::orthogonal::fails_any;
+#[cfg(doc)]
+use super::shape::corner_angles_deg;
 use super::shape::{
-    corner_angles_deg, counts_toward_condition, frozen_corners_ok, max_edge, min_length, score,
-    score_at_least, screen_score, FixedCorner, Level, MovingQuad, Screened,
+    counts_toward_condition, frozen_corners_ok, max_edge, min_length, score, score_at_least,
+    screen_score, AngleLimits, FixedCorner, Level, MovingQuad, Screened,
 };
 use super::smooth::COMPASS;
 use super::{corner_count, corner_points, corners, Element, NO_NODE};
@@ -50,6 +52,7 @@ use glam::DVec2;
 use smallvec::SmallVec;
 use std::collections::{HashMap, HashSet};
 use std::hash::{Hash, Hasher};
+use std::sync::OnceLock;
 
 /// An element's corners on the stack, read as a slice.
 #[derive(Clone, Copy)]
@@ -67,14 +70,22 @@ impl std::ops::Deref for PointBuf {
 /// outside the angle limits (the quality gate would split such a quad into two triangles:
 /// on d_irregular a sequence that cleared two failing quads left one the gate split, two
 /// triangles more).
+///
+/// The angles are judged by [`AngleLimits::corners_within`], the answer of testing the
+/// angles [`corner_angles_deg`] gives against [`limits::angles_deg`] (for finite corners),
+/// from the cosines where a corner is clearly inside or outside: four inverse
+/// trigonometric calls per element were most of this test's cost.
 fn by_criterion(p: &[DVec2], eg: f64) -> [usize; 3] {
-    let mut a = [0.0; 4];
-    let n = corner_angles_deg(p, &mut a);
-    let (lo, hi) = limits::angles_deg(n);
+    static ANGLES: OnceLock<[AngleLimits; 2]> = OnceLock::new();
+    let [quad, tria] = ANGLES.get_or_init(|| {
+        let [q, t] = [4, 3].map(limits::angles_deg);
+        [AngleLimits::new(q.0, q.1), AngleLimits::new(t.0, t.1)]
+    });
+    let angles = if p.len() == 4 { quad } else { tria };
     [
         (min_length(p) < limits::MIN_LENGTH_FACTOR * eg) as usize,
         (max_edge(p) > limits::MAX_EDGE_FACTOR * eg) as usize,
-        a[..n].iter().any(|&x| x < lo || x > hi) as usize,
+        !angles.corners_within(p) as usize,
     ]
 }
 
@@ -272,6 +283,14 @@ impl Topology<'_> {
             }
         }
         out
+    }
+
+    /// Whether `w` is an edge neighbour of `v` ([`Topology::neighbours`] has it), without
+    /// the sorted list: the rotations ask it of every new diagonal.
+    fn joined(&self, v: usize, w: u32) -> bool {
+        self.uses[v].iter().any(|&ei| {
+            edge_ends(corners(&self.elements[ei as usize]), v).is_some_and(|ends| ends.contains(&w))
+        })
     }
 
     /// The number of edge neighbours of `v` ([`Topology::neighbours`]'s length), counted
@@ -1299,7 +1318,7 @@ fn try_rotation(t: &mut Topology, u: u32, w: u32, q1: usize, q2: usize, option: 
     let [n1, n2] = options[option];
     // The new diagonal's ends are n1[0] and n1[3]; they must not be joined already.
     let (p, q) = (n1[0], n1[3]);
-    if t.neighbours(p as usize).contains(&q) {
+    if t.joined(p as usize, q) {
         return false;
     }
     let mut touched: Vec<u32> = n1.iter().chain(n2.iter()).copied().collect();
@@ -1538,7 +1557,7 @@ impl Topology<'_> {
             Move::Rotate {
                 q, new, diag, hex, ..
             } => {
-                if self.neighbours(diag[0] as usize).contains(&diag[1]) {
+                if self.joined(diag[0] as usize, diag[1]) {
                     return false;
                 }
                 plan.changes.push((q[0], new[0], true));
