@@ -76,17 +76,26 @@ impl std::ops::Deref for PointBuf {
 /// from the cosines where a corner is clearly inside or outside: four inverse
 /// trigonometric calls per element were most of this test's cost.
 fn by_criterion(p: &[DVec2], eg: f64) -> [usize; 3] {
+    [
+        (min_length(p) < limits::MIN_LENGTH_FACTOR * eg) as usize,
+        (max_edge(p) > limits::MAX_EDGE_FACTOR * eg) as usize,
+        !angle_limits(p.len()).corners_within(p) as usize,
+    ]
+}
+
+/// Table I's angle limits for an element of `corners` corners ([`limits::angles_deg`]),
+/// with their cosines worked out once.
+fn angle_limits(corners: usize) -> &'static AngleLimits {
     static ANGLES: OnceLock<[AngleLimits; 2]> = OnceLock::new();
     let [quad, tria] = ANGLES.get_or_init(|| {
         let [q, t] = [4, 3].map(limits::angles_deg);
         [AngleLimits::new(q.0, q.1), AngleLimits::new(t.0, t.1)]
     });
-    let angles = if p.len() == 4 { quad } else { tria };
-    [
-        (min_length(p) < limits::MIN_LENGTH_FACTOR * eg) as usize,
-        (max_edge(p) > limits::MAX_EDGE_FACTOR * eg) as usize,
-        !angles.corners_within(p) as usize,
-    ]
+    if corners == 4 {
+        quad
+    } else {
+        tria
+    }
 }
 
 /// How many of the elements eq. 18's M_ang and M_s count ([`crate::quality`]'s tests, on
@@ -464,7 +473,13 @@ impl Topology<'_> {
                         || corners(&self.elements[ei as usize])
                             .iter()
                             .any(|k| ring.contains(k)))
-                        && !self.ring_refused_for_good(vs, step, ring, limits.floor);
+                        && !self.ring_refused_for_good(
+                            vs,
+                            step,
+                            ring,
+                            limits.floor,
+                            limits.by_criterion.is_some(),
+                        );
                     if lifts {
                         self.progress.moved |= self.raise(&vs[step..]);
                         self.progress.raised = vs.len();
@@ -492,12 +507,13 @@ impl Topology<'_> {
         step: usize,
         ring: &[u32],
         floor: f64,
+        strict: bool,
     ) -> bool {
         let from = if self.raise_rounds > 1 { 0 } else { step };
         let mut both: SmallVec<[u32; 32]> = SmallVec::from_slice(live);
         both.extend_from_slice(ring);
         let region = self.around(&both);
-        self.refused_for_good(&region, [&live[from..], ring], live, ring, floor)
+        self.refused_for_good(&region, [&live[from..], ring], live, ring, floor, strict)
     }
 
     /// Whether some element of `region` fails [`Topology::relax_within`]'s checks wherever
@@ -516,6 +532,7 @@ impl Topology<'_> {
         live: &[u32],
         ring: &[u32],
         floor: f64,
+        strict: bool,
     ) -> bool {
         let mark = |t: &mut Self, on: bool| {
             for &v in movers.iter().flat_map(|m| m.iter()) {
@@ -525,13 +542,20 @@ impl Topology<'_> {
             }
         };
         mark(self, true);
-        let refused = self.fixed_corner_refuses(region, live, ring, floor);
+        let refused = self.fixed_corner_refuses(region, live, ring, floor, strict);
         mark(self, false);
         refused
     }
 
     /// [`Topology::refused_for_good`] with the moving nodes marked.
-    fn fixed_corner_refuses(&self, region: &[u32], live: &[u32], ring: &[u32], floor: f64) -> bool {
+    fn fixed_corner_refuses(
+        &self,
+        region: &[u32],
+        live: &[u32],
+        ring: &[u32],
+        floor: f64,
+        strict: bool,
+    ) -> bool {
         let moving = |k: u32| self.moving[k as usize];
         let narrow = Level::new(floor);
         let mut wide_level: Option<Level> = None;
@@ -553,6 +577,11 @@ impl Topology<'_> {
                 }
                 let [pa, pb, pd] = [a, b, d].map(|n| self.nodes[n as usize]);
                 if orient(pa, pb, pd) <= 0 {
+                    return true;
+                }
+                // With the strict checks, an element outside the angle limits is refused
+                // (by_criterion's third count) once it passes the others.
+                if strict && !angle_limits(m).corner_between(pa, pb, pd) {
                     return true;
                 }
                 let Some(q) = &quad else {
@@ -921,7 +950,7 @@ impl Topology<'_> {
         // Every try below moves only the free nodes of `live` and `ring`, and judges at
         // least the elements `region` at a floor no lower than with_ring's: what refuses
         // one of them wherever those nodes go refuses them all.
-        if self.refused_for_good(&region, [&live, &ring], &live, &ring, limits.floor) {
+        if self.refused_for_good(&region, [&live, &ring], &live, &ring, limits.floor, strict) {
             self.restore(undo);
             return false;
         }
