@@ -332,6 +332,16 @@ fn size_terms<const N: usize, R>(
     f(size_term, edge_term)
 }
 
+/// The longest-edge term of [`score`] for a longest edge of length `longest`: a bound on
+/// the score of every element with an edge of that length (as [`score`] measures it,
+/// `(b - a).length()`), whatever its other corners, as the term falls while the longest
+/// edge grows (each operation is monotone, so in floating point too) and the score is at
+/// most it. The valence cleanup refuses a relaxation with it where an edge no node of it
+/// moves is too long for the floor.
+pub fn edge_term_bound(longest: f64, eg: f64) -> f64 {
+    terms(0.0, longest, eg).1
+}
+
 /// The size and edge terms of [`score`] from the eq. 17 length `l` (in Eg) and the longest
 /// edge: one definition for every scorer, so that they agree bit for bit.
 #[inline(always)]

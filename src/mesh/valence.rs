@@ -42,8 +42,8 @@ use super::orthogonal::fails_any;
 #[cfg(doc)]
 use super::shape::corner_angles_deg;
 use super::shape::{
-    counts_toward_condition, frozen_corners_ok, max_edge, min_length, score, score_at_least,
-    screen_score, AngleLimits, FixedCorner, Level, MovingQuad, Screened,
+    counts_toward_condition, edge_term_bound, frozen_corners_ok, max_edge, min_length, score,
+    score_at_least, screen_score, AngleLimits, FixedCorner, Level, MovingQuad, Screened,
 };
 use super::smooth::COMPASS;
 use super::{corner_count, corner_points, corners, Element, NO_NODE};
@@ -572,6 +572,18 @@ impl Topology<'_> {
             }
             for k in 0..m {
                 let (a, b, d) = (c[(k + m - 1) % m], c[k], c[(k + 1) % m]);
+                // The edge from corner k: too long for the floor wherever the rest goes
+                // (edge_term_bound), the score then below it.
+                if !moving(b) && !moving(d) {
+                    let term = edge_term_bound((p[(k + 1) % m] - p[k]).length(), self.eg);
+                    if term < narrow.t() {
+                        let level = wide_level
+                            .get_or_insert_with(|| Level::new(self.wide_floor(live, ring, floor)));
+                        if level.t() > -1.0 && term < level.t() {
+                            return true;
+                        }
+                    }
+                }
                 if moving(a) || moving(b) || moving(d) {
                     continue;
                 }
