@@ -34,6 +34,10 @@
 //! M_ang and M_s ([`Topology::relax_wide`]); a look-ahead sequence that gives a loop node
 //! an edge gets a last try with those neighbours relaxed together with the touched nodes
 //! ([`Topology::relax_together`]); otherwise the operation is undone.
+//! An element one of whose corners or edges no try moves, and that fails there (not
+//! convex, a frozen corner or with the strict checks any corner outside the angle limits,
+//! a quad corner or an edge that alone puts its score below the floor), refuses every try
+//! at once ([`Topology::refused_for_good`]): the same decisions without the searches.
 //! Candidates are taken in element and edge order, the larger gain first, so the result is
 //! a function of the input.
 
@@ -2250,6 +2254,18 @@ mod tests {
         let v = id[2][2] as usize;
         nodes[v] += DVec2::new(0.31, -0.17);
         let start = nodes[v];
+        let mut t = topology(&mut nodes, el, frozen);
+        assert!(t.raise_worst(v));
+        let searched = t.nodes[v];
+        assert_eq!(t.raised.len(), 1);
+        t.nodes[v] = start;
+        assert!(t.raise_worst(v));
+        assert!(same_bits(t.nodes[v], searched));
+        assert_eq!(t.raised.len(), 1);
+    }
+
+    /// The cleanup's view of `nodes` and `el` (Eg 1), as [`regularize`] sets it up.
+    fn topology(nodes: &mut [DVec2], el: Vec<Element>, frozen: usize) -> Topology<'_> {
         let n = el.len();
         let mut uses: Vec<Uses> = vec![Uses::new(); nodes.len()];
         for (ei, e) in el.iter().enumerate() {
@@ -2258,8 +2274,8 @@ mod tests {
             }
         }
         let n_nodes = nodes.len();
-        let mut t = Topology {
-            nodes: &mut nodes,
+        Topology {
+            nodes,
             elements: el,
             alive: vec![true; n],
             uses,
@@ -2275,14 +2291,64 @@ mod tests {
             progress: Progress::default(),
             deficit: false,
             raised: RaiseMemo::default(),
+        }
+    }
+
+    #[test]
+    fn a_relaxation_refused_for_good_is_refused_wherever_its_nodes_go() {
+        // Jittered 4 x 4 grids (loop nodes too, so frozen corners go off their limits), a
+        // random set of moving free nodes, a random floor, strict checks or not: wherever
+        // the shortcut refuses, every random place of the moving nodes (near their start
+        // and far off) leaves an element around them that relax_within refuses (not
+        // convex, below the floor, or with the strict checks outside the angle limits).
+        let mut seed = 11u64;
+        let mut rnd = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
         };
-        assert!(t.raise_worst(v));
-        let searched = t.nodes[v];
-        assert_eq!(t.raised.len(), 1);
-        t.nodes[v] = start;
-        assert!(t.raise_worst(v));
-        assert!(same_bits(t.nodes[v], searched));
-        assert_eq!(t.raised.len(), 1);
+        let (mut refused, mut kept) = (0, 0);
+        for case in 0..800 {
+            let (mut nodes, el, frozen, _) = grid(4);
+            let jitter = 0.2 + 0.6 * rnd();
+            for p in nodes.iter_mut() {
+                *p += jitter * DVec2::new(rnd() - 0.5, rnd() - 0.5);
+            }
+            let n_nodes = nodes.len() as u32;
+            let mut t = topology(&mut nodes, el, frozen);
+            let live: Vec<u32> = (frozen as u32..n_nodes).filter(|_| rnd() < 0.4).collect();
+            if live.is_empty() {
+                continue;
+            }
+            let region = t.around(&live);
+            let floor = -0.3 + 0.8 * rnd();
+            let strict = case % 2 == 0;
+            // No ring: with_ring's floor is `floor` itself (at most KEEP_SCORE).
+            if !t.refused_for_good(&region, [&live, &[]], &live, &[], floor, strict) {
+                kept += 1;
+                continue;
+            }
+            refused += 1;
+            let start: Vec<DVec2> = live.iter().map(|&v| t.nodes[v as usize]).collect();
+            let level = Level::new(floor);
+            for trial in 0..40 {
+                let reach = if trial % 2 == 0 { 0.5 } else { 2.5 };
+                for (&v, &p) in live.iter().zip(&start) {
+                    t.nodes[v as usize] = p + reach * DVec2::new(rnd() - 0.5, rnd() - 0.5);
+                }
+                let fails = region.iter().any(|&ei| {
+                    let p = t.points(&t.elements[ei as usize]);
+                    !t.element_valid(ei as usize)
+                        || below(&p, 1.0, &level)
+                        || (strict && !angle_limits(p.len()).corners_within(&p))
+                });
+                assert!(fails, "case {case}, trial {trial}: no element refused");
+            }
+            assert!(t.moving.iter().all(|&m| !m), "case {case}: marks left");
+        }
+        // Both answers common on these grids.
+        assert!(refused > 50 && kept > 200, "refused {refused}, kept {kept}");
     }
 
     #[test]
