@@ -54,6 +54,7 @@ use super::{corner_count, corner_points, corners, Element, NO_NODE};
 use crate::geom::predicates::orient;
 use glam::DVec2;
 use smallvec::SmallVec;
+use std::collections::hash_map::Entry;
 use std::collections::{HashMap, HashSet};
 use std::hash::{Hash, Hasher};
 use std::sync::OnceLock;
@@ -649,14 +650,11 @@ impl Topology<'_> {
                 (self.points(e), at_v)
             })
             .collect();
-        let key = star_key(&star);
-        if let Some(&p) = self.raised.get(&key) {
-            let moved = p != self.nodes[v];
-            self.nodes[v] = p;
-            return moved;
-        }
-        let pos = compass_raise(&star, self.nodes[v], self.eg);
-        self.raised.insert(key, pos);
+        // One hash of the key for the look-up and the insertion both.
+        let pos = match self.raised.entry(star_key(&star)) {
+            Entry::Occupied(met) => *met.get(),
+            Entry::Vacant(slot) => *slot.insert(compass_raise(&star, self.nodes[v], self.eg)),
+        };
         let moved = pos != self.nodes[v];
         self.nodes[v] = pos;
         moved
