@@ -34,22 +34,30 @@
 //! M_ang and M_s ([`Topology::relax_wide`]); a look-ahead sequence that gives a loop node
 //! an edge gets a last try with those neighbours relaxed together with the touched nodes
 //! ([`Topology::relax_together`]); otherwise the operation is undone.
+//! An element one of whose corners or edges no try moves, and that fails there (not
+//! convex, a frozen corner or with the strict checks any corner outside the angle limits,
+//! a quad corner or an edge that alone puts its score below the floor), refuses every try
+//! at once ([`Topology::refused_for_good`]): the same decisions without the searches.
 //! Candidates are taken in element and edge order, the larger gain first, so the result is
 //! a function of the input.
 
 use super::limits;
 use super::orthogonal::fails_any;
+#[cfg(doc)]
+use super::shape::corner_angles_deg;
 use super::shape::{
-    corner_angles_deg, counts_toward_condition, frozen_corners_ok, max_edge, min_length, score,
-    score_at_least, screen_score, FixedCorner, Level, MovingQuad, Screened,
+    counts_toward_condition, edge_term_bound, frozen_corners_ok, max_edge, min_length, score,
+    score_at_least, screen_score, AngleLimits, FixedCorner, Level, MovingQuad, Screened,
 };
 use super::smooth::COMPASS;
 use super::{corner_count, corner_points, corners, Element, NO_NODE};
 use crate::geom::predicates::orient;
 use glam::DVec2;
 use smallvec::SmallVec;
+use std::collections::hash_map::Entry;
 use std::collections::{HashMap, HashSet};
 use std::hash::{Hash, Hasher};
+use std::sync::OnceLock;
 
 /// An element's corners on the stack, read as a slice.
 #[derive(Clone, Copy)]
@@ -67,15 +75,32 @@ impl std::ops::Deref for PointBuf {
 /// outside the angle limits (the quality gate would split such a quad into two triangles:
 /// on d_irregular a sequence that cleared two failing quads left one the gate split, two
 /// triangles more).
+///
+/// The angles are judged by [`AngleLimits::corners_within`], the answer of testing the
+/// angles [`corner_angles_deg`] gives against [`limits::angles_deg`] (for finite corners),
+/// from the cosines where a corner is clearly inside or outside: four inverse
+/// trigonometric calls per element were most of this test's cost.
 fn by_criterion(p: &[DVec2], eg: f64) -> [usize; 3] {
-    let mut a = [0.0; 4];
-    let n = corner_angles_deg(p, &mut a);
-    let (lo, hi) = limits::angles_deg(n);
     [
         (min_length(p) < limits::MIN_LENGTH_FACTOR * eg) as usize,
         (max_edge(p) > limits::MAX_EDGE_FACTOR * eg) as usize,
-        a[..n].iter().any(|&x| x < lo || x > hi) as usize,
+        !angle_limits(p.len()).corners_within(p) as usize,
     ]
+}
+
+/// Table I's angle limits for an element of `corners` corners ([`limits::angles_deg`]),
+/// with their cosines worked out once.
+fn angle_limits(corners: usize) -> &'static AngleLimits {
+    static ANGLES: OnceLock<[AngleLimits; 2]> = OnceLock::new();
+    let [quad, tria] = ANGLES.get_or_init(|| {
+        let [q, t] = [4, 3].map(limits::angles_deg);
+        [AngleLimits::new(q.0, q.1), AngleLimits::new(t.0, t.1)]
+    });
+    if corners == 4 {
+        quad
+    } else {
+        tria
+    }
 }
 
 /// How many of the elements eq. 18's M_ang and M_s count ([`crate::quality`]'s tests, on
@@ -196,6 +221,9 @@ struct Topology<'a> {
     /// this one.
     dirty: Vec<bool>,
     dirty_next: Vec<bool>,
+    /// The nodes a relaxation may move, marked while [`Topology::refused_for_good`] asks
+    /// (false otherwise).
+    moving: Vec<bool>,
     frozen: usize,
     eg: f64,
     /// The levels of [`KEEP_SCORE`] and of 0, worked out once.
@@ -269,6 +297,14 @@ impl Topology<'_> {
             }
         }
         out
+    }
+
+    /// Whether `w` is an edge neighbour of `v` ([`Topology::neighbours`] has it), without
+    /// the sorted list: the rotations ask it of every new diagonal.
+    fn joined(&self, v: usize, w: u32) -> bool {
+        self.uses[v].iter().any(|&ei| {
+            edge_ends(corners(&self.elements[ei as usize]), v).is_some_and(|ends| ends.contains(&w))
+        })
     }
 
     /// The number of edge neighbours of `v` ([`Topology::neighbours`]'s length), counted
@@ -438,10 +474,17 @@ impl Topology<'_> {
                     continue;
                 };
                 let finished = finish.is_some_and(|ring| {
-                    let lifts = !hard
+                    let lifts = (!hard
                         || corners(&self.elements[ei as usize])
                             .iter()
-                            .any(|k| ring.contains(k));
+                            .any(|k| ring.contains(k)))
+                        && !self.ring_refused_for_good(
+                            vs,
+                            step,
+                            ring,
+                            limits.floor,
+                            limits.by_criterion.is_some(),
+                        );
                     if lifts {
                         self.progress.moved |= self.raise(&vs[step..]);
                         self.progress.raised = vs.len();
@@ -452,6 +495,127 @@ impl Topology<'_> {
             }
         }
         Ok(())
+    }
+
+    /// Whether the second try ([`Topology::relax_wide`]) that a refusal at `step` of the
+    /// touched nodes' relaxation (`live`, [`Topology::relax_within`] with `finish`) would
+    /// make after moving the rest of them must refuse too, whatever its max-min searches
+    /// do ([`Topology::refused_for_good`]): it moves the ring and, in this round, the
+    /// touched nodes from `step` on (with more rounds, every touched node), and judges
+    /// every element around both against the limits of [`Topology::with_ring`], whose
+    /// floor is `floor` or lower. The refusal is then returned as one the second try cannot
+    /// lift, without the searches that would finish the round: the decision is the same,
+    /// and a retry ([`Topology::attempt`]) goes on from where the round stopped.
+    fn ring_refused_for_good(
+        &mut self,
+        live: &[u32],
+        step: usize,
+        ring: &[u32],
+        floor: f64,
+        strict: bool,
+    ) -> bool {
+        let from = if self.raise_rounds > 1 { 0 } else { step };
+        let mut both: SmallVec<[u32; 32]> = SmallVec::from_slice(live);
+        both.extend_from_slice(ring);
+        let region = self.around(&both);
+        self.refused_for_good(&region, [&live[from..], ring], live, ring, floor, strict)
+    }
+
+    /// Whether some element of `region` fails [`Topology::relax_within`]'s checks wherever
+    /// the free nodes of `movers` go, at a floor of `floor` or of [`Topology::wide_floor`]
+    /// of `live` and `ring` (at most `floor`, worked out only where it can decide): one of
+    /// its corners whose node and two neighbours all stay decides. Not convex there (the exact predicate, as
+    /// [`Topology::element_valid`] asks it), a corner of frozen nodes outside the angle
+    /// limits ([`frozen_corners_ok`]), or a quad corner that alone puts the score below
+    /// the floor ([`FixedCorner::refuses`]: below it for any place of the other corners,
+    /// and so for [`below`]). Every element of the region is judged unless another is
+    /// refused first, so the relaxation is refused either way.
+    fn refused_for_good(
+        &mut self,
+        region: &[u32],
+        movers: [&[u32]; 2],
+        live: &[u32],
+        ring: &[u32],
+        floor: f64,
+        strict: bool,
+    ) -> bool {
+        let mark = |t: &mut Self, on: bool| {
+            for &v in movers.iter().flat_map(|m| m.iter()) {
+                if (v as usize) >= t.frozen {
+                    t.moving[v as usize] = on;
+                }
+            }
+        };
+        mark(self, true);
+        let refused = self.fixed_corner_refuses(region, live, ring, floor, strict);
+        mark(self, false);
+        refused
+    }
+
+    /// [`Topology::refused_for_good`] with the moving nodes marked.
+    fn fixed_corner_refuses(
+        &self,
+        region: &[u32],
+        live: &[u32],
+        ring: &[u32],
+        floor: f64,
+        strict: bool,
+    ) -> bool {
+        let moving = |k: u32| self.moving[k as usize];
+        let narrow = Level::new(floor);
+        let mut wide_level: Option<Level> = None;
+        for &ei in region {
+            let e = self.elements[ei as usize];
+            let c = corners(&e);
+            let m = c.len();
+            let p = self.points(&e);
+            let quad = (m == 4).then(|| [p[0], p[1], p[2], p[3]]);
+            if let Some(q) = &quad {
+                if !frozen_corners_ok(&[c[0], c[1], c[2], c[3]], q, self.frozen) {
+                    return true;
+                }
+            }
+            for k in 0..m {
+                let (a, b, d) = (c[(k + m - 1) % m], c[k], c[(k + 1) % m]);
+                // The edge from corner k: too long for the floor wherever the rest goes
+                // (edge_term_bound), the score then below it.
+                if !moving(b) && !moving(d) {
+                    let term = edge_term_bound((p[(k + 1) % m] - p[k]).length(), self.eg);
+                    if term < narrow.t() {
+                        let level = wide_level
+                            .get_or_insert_with(|| Level::new(self.wide_floor(live, ring, floor)));
+                        if level.t() > -1.0 && term < level.t() {
+                            return true;
+                        }
+                    }
+                }
+                if moving(a) || moving(b) || moving(d) {
+                    continue;
+                }
+                let [pa, pb, pd] = [a, b, d].map(|n| self.nodes[n as usize]);
+                if orient(pa, pb, pd) <= 0 {
+                    return true;
+                }
+                // With the strict checks, an element outside the angle limits is refused
+                // (by_criterion's third count) once it passes the others.
+                if strict && !angle_limits(m).corner_between(pa, pb, pd) {
+                    return true;
+                }
+                let Some(q) = &quad else {
+                    continue;
+                };
+                let corner = FixedCorner::of_quad(q, k);
+                if !corner.refuses(&narrow) {
+                    continue;
+                }
+                let level = wide_level
+                    .get_or_insert_with(|| Level::new(self.wide_floor(live, ring, floor)));
+                if level.t() > -1.0 && corner.refuses(level) {
+                    return true;
+                }
+            }
+        }
+        false
     }
 
     /// The max-min compass search of [`Topology::relax_within`], one round; returns
@@ -486,14 +650,11 @@ impl Topology<'_> {
                 (self.points(e), at_v)
             })
             .collect();
-        let key = star_key(&star);
-        if let Some(&p) = self.raised.get(&key) {
-            let moved = p != self.nodes[v];
-            self.nodes[v] = p;
-            return moved;
-        }
-        let pos = compass_raise(&star, self.nodes[v], self.eg);
-        self.raised.insert(key, pos);
+        // One hash of the key for the look-up and the insertion both.
+        let pos = match self.raised.entry(star_key(&star)) {
+            Entry::Occupied(met) => *met.get(),
+            Entry::Vacant(slot) => *slot.insert(compass_raise(&star, self.nodes[v], self.eg)),
+        };
         let moved = pos != self.nodes[v];
         self.nodes[v] = pos;
         moved
@@ -800,6 +961,13 @@ impl Topology<'_> {
         let region = self.around(&live);
         let limits = Limits::before(&before, self.eg, &self.keep_level, strict);
         let ring = self.ring(&live);
+        // Every try below moves only the free nodes of `live` and `ring`, and judges at
+        // least the elements `region` at a floor no lower than with_ring's: what refuses
+        // one of them wherever those nodes go refuses them all.
+        if self.refused_for_good(&region, [&live, &ring], &live, &ring, limits.floor, strict) {
+            self.restore(undo);
+            return false;
+        }
         let start: SmallVec<[DVec2; 16]> = live.iter().map(|&v| self.nodes[v as usize]).collect();
         let (mut wide, first) = self.relax_checked(
             &live,
@@ -983,8 +1151,16 @@ impl Topology<'_> {
         before_limits: &Limits,
         strict: bool,
     ) -> (SmallVec<[PointBuf; 64]>, Limits) {
-        let extra: SmallVec<[PointBuf; 32]> = self
-            .around(ring)
+        let extra = self.ring_extra(live, ring);
+        let all = before.iter().chain(extra.iter()).copied().collect();
+        let limits = before_limits.and(&Limits::before(&extra, self.eg, &self.keep_level, strict));
+        (all, limits)
+    }
+
+    /// The elements around `ring` with no corner in `live`, as [`Topology::with_ring`] adds
+    /// them.
+    fn ring_extra(&self, live: &[u32], ring: &[u32]) -> SmallVec<[PointBuf; 32]> {
+        self.around(ring)
             .iter()
             .filter(|&&ei| {
                 !corners(&self.elements[ei as usize])
@@ -992,10 +1168,14 @@ impl Topology<'_> {
                     .any(|k| live.contains(k))
             })
             .map(|&ei| self.points(&self.elements[ei as usize]))
-            .collect();
-        let all = before.iter().chain(extra.iter()).copied().collect();
-        let limits = before_limits.and(&Limits::before(&extra, self.eg, &self.keep_level, strict));
-        (all, limits)
+            .collect()
+    }
+
+    /// The floor of [`Topology::with_ring`]'s limits, from `floor` (that of the shapes
+    /// before): the same minimum, without the failure counts.
+    fn wide_floor(&self, live: &[u32], ring: &[u32], floor: f64) -> f64 {
+        let extra = self.ring_extra(live, ring);
+        floor.min(worst_below(&extra, self.eg, KEEP_SCORE, &self.keep_level))
     }
 
     /// The second try of [`Topology::attempt`] once relaxing only the touched nodes
@@ -1181,7 +1361,7 @@ fn try_rotation(t: &mut Topology, u: u32, w: u32, q1: usize, q2: usize, option: 
     let [n1, n2] = options[option];
     // The new diagonal's ends are n1[0] and n1[3]; they must not be joined already.
     let (p, q) = (n1[0], n1[3]);
-    if t.neighbours(p as usize).contains(&q) {
+    if t.joined(p as usize, q) {
         return false;
     }
     let mut touched: Vec<u32> = n1.iter().chain(n2.iter()).copied().collect();
@@ -1420,7 +1600,7 @@ impl Topology<'_> {
             Move::Rotate {
                 q, new, diag, hex, ..
             } => {
-                if self.neighbours(diag[0] as usize).contains(&diag[1]) {
+                if self.joined(diag[0] as usize, diag[1]) {
                     return false;
                 }
                 plan.changes.push((q[0], new[0], true));
@@ -1710,6 +1890,7 @@ pub fn regularize(
         valence_now: Vec::new(),
         dirty: vec![false; n_nodes],
         dirty_next: vec![false; n_nodes],
+        moving: vec![false; n_nodes],
         frozen,
         eg,
         keep_level: Level::new(KEEP_SCORE),
@@ -2071,6 +2252,18 @@ mod tests {
         let v = id[2][2] as usize;
         nodes[v] += DVec2::new(0.31, -0.17);
         let start = nodes[v];
+        let mut t = topology(&mut nodes, el, frozen);
+        assert!(t.raise_worst(v));
+        let searched = t.nodes[v];
+        assert_eq!(t.raised.len(), 1);
+        t.nodes[v] = start;
+        assert!(t.raise_worst(v));
+        assert!(same_bits(t.nodes[v], searched));
+        assert_eq!(t.raised.len(), 1);
+    }
+
+    /// The cleanup's view of `nodes` and `el` (Eg 1), as [`regularize`] sets it up.
+    fn topology(nodes: &mut [DVec2], el: Vec<Element>, frozen: usize) -> Topology<'_> {
         let n = el.len();
         let mut uses: Vec<Uses> = vec![Uses::new(); nodes.len()];
         for (ei, e) in el.iter().enumerate() {
@@ -2079,14 +2272,15 @@ mod tests {
             }
         }
         let n_nodes = nodes.len();
-        let mut t = Topology {
-            nodes: &mut nodes,
+        Topology {
+            nodes,
             elements: el,
             alive: vec![true; n],
             uses,
             valence_now: Vec::new(),
             dirty: vec![false; n_nodes],
             dirty_next: vec![false; n_nodes],
+            moving: vec![false; n_nodes],
             frozen,
             eg: 1.0,
             keep_level: Level::new(KEEP_SCORE),
@@ -2095,14 +2289,64 @@ mod tests {
             progress: Progress::default(),
             deficit: false,
             raised: RaiseMemo::default(),
+        }
+    }
+
+    #[test]
+    fn a_relaxation_refused_for_good_is_refused_wherever_its_nodes_go() {
+        // Jittered 4 x 4 grids (loop nodes too, so frozen corners go off their limits), a
+        // random set of moving free nodes, a random floor, strict checks or not: wherever
+        // the shortcut refuses, every random place of the moving nodes (near their start
+        // and far off) leaves an element around them that relax_within refuses (not
+        // convex, below the floor, or with the strict checks outside the angle limits).
+        let mut seed = 11u64;
+        let mut rnd = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
         };
-        assert!(t.raise_worst(v));
-        let searched = t.nodes[v];
-        assert_eq!(t.raised.len(), 1);
-        t.nodes[v] = start;
-        assert!(t.raise_worst(v));
-        assert!(same_bits(t.nodes[v], searched));
-        assert_eq!(t.raised.len(), 1);
+        let (mut refused, mut kept) = (0, 0);
+        for case in 0..800 {
+            let (mut nodes, el, frozen, _) = grid(4);
+            let jitter = 0.2 + 0.6 * rnd();
+            for p in nodes.iter_mut() {
+                *p += jitter * DVec2::new(rnd() - 0.5, rnd() - 0.5);
+            }
+            let n_nodes = nodes.len() as u32;
+            let mut t = topology(&mut nodes, el, frozen);
+            let live: Vec<u32> = (frozen as u32..n_nodes).filter(|_| rnd() < 0.4).collect();
+            if live.is_empty() {
+                continue;
+            }
+            let region = t.around(&live);
+            let floor = -0.3 + 0.8 * rnd();
+            let strict = case % 2 == 0;
+            // No ring: with_ring's floor is `floor` itself (at most KEEP_SCORE).
+            if !t.refused_for_good(&region, [&live, &[]], &live, &[], floor, strict) {
+                kept += 1;
+                continue;
+            }
+            refused += 1;
+            let start: Vec<DVec2> = live.iter().map(|&v| t.nodes[v as usize]).collect();
+            let level = Level::new(floor);
+            for trial in 0..40 {
+                let reach = if trial % 2 == 0 { 0.5 } else { 2.5 };
+                for (&v, &p) in live.iter().zip(&start) {
+                    t.nodes[v as usize] = p + reach * DVec2::new(rnd() - 0.5, rnd() - 0.5);
+                }
+                let fails = region.iter().any(|&ei| {
+                    let p = t.points(&t.elements[ei as usize]);
+                    !t.element_valid(ei as usize)
+                        || below(&p, 1.0, &level)
+                        || (strict && !angle_limits(p.len()).corners_within(&p))
+                });
+                assert!(fails, "case {case}, trial {trial}: no element refused");
+            }
+            assert!(t.moving.iter().all(|&m| !m), "case {case}: marks left");
+        }
+        // Both answers common on these grids.
+        assert!(refused > 50 && kept > 200, "refused {refused}, kept {kept}");
     }
 
     #[test]
