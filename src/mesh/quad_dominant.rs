@@ -30,6 +30,9 @@
 //! 8. after the row variants, on a face still above the triangle target but within 5 %:
 //!    pairs on longer paths, from splits the node search must make convex
 //!    ([`super::requad::remove_far_triangle_pairs`]).
+//! 9. on a face still below eq. 18's target (0.95) whose outer loop runs along the
+//!    lattice's axes, the face meshed again with a Cartesian core of a lower share, kept
+//!    only where no figure is worse ([`super::core_variant`]).
 //!
 //! A map-meshable face (no holes, four logical sides, equal opposite counts) goes to the
 //! transfinite mesher instead ([`super::transfinite`]).
@@ -152,7 +155,9 @@ impl MeshOutcome {
 /// triangles is meshed again with shallower rows, the variant kept only where it has
 /// fewer triangles and no more failures ([`super::variants`]), unless
 /// `params.row_variants` is off; then triangle pairs are re-meshed in patches
-/// ([`super::patch`]) unless `params.pair_patches` is off.
+/// ([`super::patch`]) unless `params.pair_patches` is off; last, a face below the
+/// condition-number target may take a core of a lower share ([`super::core_variant`])
+/// unless `params.core_retry` is off.
 pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
     params.validate(domain)?;
     let first = mesh_once(domain, params)?;
