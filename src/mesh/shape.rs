@@ -784,6 +784,192 @@ fn screen_n<const N: usize>(pts: &[DVec2; N], eg: f64, hi: &Level, lo: &Level) -
     Screened::Exact(score_n(pts, eg))
 }
 
+/// An element (3 or 4 corners) of which only corner `m` moves, with what the other
+/// corners fix worked out once, for [`MovingElement::screen`]: [`screen_score`] of the
+/// element with `m` at a given place, bit for bit, from the same operations on the same
+/// values. Smoothing's compass search screens every star element at every place it tries
+/// (eight directions, four step lengths), and the fixed edges, the corner between them
+/// and the diagonal that misses `m` were worked out again at each.
+#[derive(Clone, Copy, Debug)]
+pub struct MovingElement {
+    pts: [DVec2; 4],
+    n: usize,
+    m: usize,
+    /// Edge m+1 (from corner m+1 to m+2) and, for a quad, edge m+2, with their squared
+    /// lengths: the edges that do not end at `m`.
+    fe: [DVec2; 2],
+    fl2: [f64; 2],
+    /// A quad's corner m+2, between the fixed edges: not convex by the clear margin, its
+    /// dot product's signed square and the squared lengths' product, as `screen_n` finds
+    /// them.
+    far_flat: bool,
+    far_s: f64,
+    far_p: f64,
+    /// A quad's squared diagonal between corners m+1 and m+3.
+    diag2: f64,
+}
+
+impl MovingElement {
+    /// The element of the first `n` points of `pts` (3 or 4), corner `m` moving.
+    pub fn new(pts: &[DVec2; 4], n: usize, m: usize) -> MovingElement {
+        assert!((n == 3 || n == 4) && m < n, "{n} corners, moving {m}");
+        let (m1, m2, m3) = ((m + 1) % n, (m + 2) % n, (m + n - 1) % n);
+        let fe0 = pts[m2] - pts[m1];
+        let fe1 = if n == 4 {
+            pts[m3] - pts[m2]
+        } else {
+            DVec2::ZERO
+        };
+        let fl2 = [fe0.length_squared(), fe1.length_squared()];
+        MovingElement {
+            pts: *pts,
+            n,
+            m,
+            fe: [fe0, fe1],
+            fl2,
+            far_flat: fe0.perp_dot(fe1) <= 1e-12 * fl2[0].max(fl2[1]),
+            far_s: signed_square(-fe0.dot(fe1)),
+            far_p: fl2[0] * fl2[1],
+            diag2: if m % 2 == 0 {
+                pts[1].distance_squared(pts[3])
+            } else {
+                pts[0].distance_squared(pts[2])
+            },
+        }
+    }
+
+    /// The corner points with corner `m` at `x`, and their count.
+    #[inline(always)]
+    pub fn with(&self, x: DVec2) -> ([DVec2; 4], usize) {
+        let mut p = self.pts;
+        p[self.m] = x;
+        (p, self.n)
+    }
+
+    /// [`screen_score`] of the element with corner `m` at `x`, `hi` and `lo` as there;
+    /// with a `size_limit_sq`, first `Below` if the element's area is not positive or its
+    /// eq. 17 length's square, from its area and squared diagonals (quad) or sides
+    /// (triangle), is below `size_limit_sq` Eg^2-scaled as the caller made it: the
+    /// operations of smoothing's `size_surely_below`, on the same values.
+    #[inline(always)]
+    pub fn screen(
+        &self,
+        x: DVec2,
+        eg: f64,
+        hi: &Level,
+        lo: &Level,
+        size_limit_sq: Option<f64>,
+    ) -> Screened {
+        // The corner count and the moving corner constants inside, so the corner indices
+        // need no arithmetic and the fixed parts are chosen at compile time.
+        match (self.n, self.m) {
+            (4, 0) => self.screen_at::<4, 0>(x, eg, hi, lo, size_limit_sq),
+            (4, 1) => self.screen_at::<4, 1>(x, eg, hi, lo, size_limit_sq),
+            (4, 2) => self.screen_at::<4, 2>(x, eg, hi, lo, size_limit_sq),
+            (4, _) => self.screen_at::<4, 3>(x, eg, hi, lo, size_limit_sq),
+            (_, 0) => self.screen_at::<3, 0>(x, eg, hi, lo, size_limit_sq),
+            (_, 1) => self.screen_at::<3, 1>(x, eg, hi, lo, size_limit_sq),
+            _ => self.screen_at::<3, 2>(x, eg, hi, lo, size_limit_sq),
+        }
+    }
+
+    /// `screen_n` with the fixed parts taken from `self`: the same expressions in the same
+    /// order wherever a value is computed, so the same bits.
+    #[inline(always)]
+    fn screen_at<const N: usize, const M: usize>(
+        &self,
+        x: DVec2,
+        eg: f64,
+        hi: &Level,
+        lo: &Level,
+        size_limit_sq: Option<f64>,
+    ) -> Screened {
+        let (m1, m2) = ((M + 1) % N, (M + 2) % N);
+        let mut q = [DVec2::ZERO; N];
+        q.copy_from_slice(&self.pts[..N]);
+        q[M] = x;
+        let mut e = [DVec2::ZERO; N];
+        let mut len2 = [0.0; N];
+        for k in 0..N {
+            if k == m1 {
+                (e[k], len2[k]) = (self.fe[0], self.fl2[0]);
+            } else if N == 4 && k == m2 {
+                (e[k], len2[k]) = (self.fe[1], self.fl2[1]);
+            } else {
+                e[k] = q[(k + 1) % N] - q[k];
+                len2[k] = e[k].length_squared();
+            }
+        }
+        // The area and the squared denominator of the eq. 17 length, which both the size
+        // limit and `screen_n`'s size terms use.
+        let longest2 = len2.iter().cloned().fold(0.0, f64::max);
+        let a = area(&q);
+        let (num, den2) = if N == 4 {
+            let (d02, d13) = if M % 2 == 0 {
+                (q[0].distance_squared(q[2]), self.diag2)
+            } else {
+                (self.diag2, q[1].distance_squared(q[3]))
+            };
+            (a, d02.max(d13))
+        } else {
+            (2.0 * a, longest2)
+        };
+        if let Some(limit) = size_limit_sq {
+            if a <= 0.0 || num * num < limit * den2 {
+                return Screened::Below;
+            }
+        }
+        let levels = [hi, lo];
+        let mut below = levels.map(|l| l.t > 1.0);
+        let mut at_least = [true; 2];
+        for k in 0..N {
+            let (s, p) = if N == 4 && k == m2 {
+                if self.far_flat {
+                    return Screened::Exact(score_n(&q, eg));
+                }
+                (self.far_s, self.far_p)
+            } else {
+                let (a, b) = (e[(k + N - 1) % N], e[k]);
+                let (la, lb) = (len2[(k + N - 1) % N], len2[k]);
+                if a.perp_dot(b) <= 1e-12 * la.max(lb) {
+                    return Screened::Exact(score_n(&q, eg));
+                }
+                (signed_square(-a.dot(b)), la * lb)
+            };
+            for (j, level) in levels.iter().enumerate() {
+                if N == 4 {
+                    below[j] |= s.abs() > level.quad * p;
+                    at_least[j] &= s.abs() < level.quad_ok * p;
+                } else {
+                    below[j] |= s > level.tri_sharp * p || s < level.tri_wide * p;
+                    at_least[j] &= s < level.tri_sharp_ok * p && s > level.tri_wide_ok * p;
+                }
+            }
+        }
+        if !below[0] {
+            let (num2, eg2) = (num * num, eg * eg);
+            for (j, level) in levels.iter().enumerate() {
+                let (lb, lo_ok) = (level.size_below, level.size_ok);
+                below[j] |= lb > 0.0 && num2 < lb * lb * eg2 * den2;
+                below[j] |=
+                    level.edge_below <= 0.0 || longest2 > level.edge_below * level.edge_below * eg2;
+                at_least[j] &= lo_ok <= 0.0 || num2 >= lo_ok * lo_ok * eg2 * den2;
+                at_least[j] &=
+                    level.edge_ok > 0.0 && longest2 <= level.edge_ok * level.edge_ok * eg2;
+            }
+        }
+        if below[0] {
+            return Screened::Below;
+        }
+        if at_least[0] && (at_least[1] || below[1]) {
+            return Screened::AtLeast {
+                below_low: below[1],
+            };
+        }
+        Screened::Exact(score_n(&q, eg))
+    }
+}
+
 /// `angle_term(n, cmin, cmax).min(size_term).min(edge_term)`, bit for bit, without the
 /// inverse trigonometric calls where [`angle_term_floor`] shows the angle term above the
 /// smaller size term: then the minimum is that term whatever the angle term's exact value.

@@ -14,8 +14,8 @@
 //! exact convexity test runs only for a move that would be kept.
 
 use super::shape::{
-    angle_score, area, exactly_convex, is_convex, score, score_at_least, screen_score, AngleLimits,
-    Level, Screened,
+    angle_score, exactly_convex, is_convex, score, score_at_least, AngleLimits, Level,
+    MovingElement, Screened,
 };
 use super::{corner_points, corners, Element};
 use glam::DVec2;
@@ -96,13 +96,11 @@ pub fn on_short_fixed_side(
 
 /// A star element's corner points with the searched node's corner left to fill in: a
 /// search moves one node only, so its star's other corners are gathered once per search
-/// rather than once per candidate.
+/// rather than once per candidate, and what they fix for the screening too
+/// ([`MovingElement`]).
 #[derive(Clone, Copy)]
 pub(super) struct Local {
-    p: [DVec2; 4],
-    n: usize,
-    /// Which corner is the searched node.
-    at: usize,
+    moving: MovingElement,
 }
 
 impl Local {
@@ -113,15 +111,30 @@ impl Local {
             .iter()
             .position(|&k| k as usize == v)
             .expect("star element without its node");
-        Local { p, n, at }
+        Local {
+            moving: MovingElement::new(&p, n, at),
+        }
     }
 
     /// The corner points with the searched node at `x`: the same points
     /// [`corner_points`] gives once the node is there.
     pub(super) fn with(&self, x: DVec2) -> ([DVec2; 4], usize) {
-        let mut p = self.p;
-        p[self.at] = x;
-        (p, self.n)
+        self.moving.with(x)
+    }
+
+    /// With the searched node at `x`: `Below` if a `size_limit` is given and
+    /// [`size_surely_below`] finds the element below it, else
+    /// [`super::shape::screen_score`] at `hi`
+    /// and `lo`, bit for bit.
+    fn screen(
+        &self,
+        x: DVec2,
+        eg: f64,
+        hi: &Level,
+        lo: &Level,
+        size_limit: Option<f64>,
+    ) -> Screened {
+        self.moving.screen(x, eg, hi, lo, size_limit)
     }
 }
 
@@ -210,12 +223,7 @@ impl<'a> Stars<'a> {
             .then(|| size_limit_sq(levels[1].t(), self.eg))
             .flatten();
         for ((&e, l), slot) in star.iter().zip(local).zip(known.iter_mut()) {
-            let (p, n) = l.with(pos);
-            let p = &p[..n];
-            let screened = match size_limit {
-                Some(limit) if size_surely_below(p, limit) => Screened::Below,
-                _ => screen_score(p, self.eg, &levels[1], &levels[0]),
-            };
+            let screened = l.screen(pos, self.eg, &levels[1], &levels[0], size_limit);
             let x = match screened {
                 Screened::AtLeast { below_low } => {
                     if below_low {
@@ -244,11 +252,15 @@ impl<'a> Stars<'a> {
                     *slot = None;
                     continue;
                 }
-                Screened::Below => match score_at_least(p, self.eg, &levels[0]) {
-                    Some(x) => x,
-                    None if cost + fail_cost[e as usize] >= best.0 => return None,
-                    None => score(p, self.eg),
-                },
+                Screened::Below => {
+                    let (p, n) = l.with(pos);
+                    let p = &p[..n];
+                    match score_at_least(p, self.eg, &levels[0]) {
+                        Some(x) => x,
+                        None if cost + fail_cost[e as usize] >= best.0 => return None,
+                        None => score(p, self.eg),
+                    }
+                }
                 Screened::Exact(x) => x,
             };
             if x <= -1.0 {
@@ -397,8 +409,11 @@ fn size_limit_sq(t: f64, eg: f64) -> Option<f64> {
 /// so its score surely below the level that limit came from, or it is not convex (its
 /// score is -1): from its area and squared diagonals or sides alone, no square root.
 /// The limit's slack is far above the rounding of these products.
+/// The compass search asks it of [`Local::screen`], which works it out from the values it
+/// shares with the screening; this is the plain form that is tested against.
+#[cfg(test)]
 fn size_surely_below(p: &[DVec2], limit_sq: f64) -> bool {
-    let a = area(p);
+    let a = super::shape::area(p);
     if a <= 0.0 {
         return true;
     }
@@ -896,6 +911,69 @@ mod tests {
             below > total / 10 && below < total * 9 / 10,
             "{below} of {total}"
         );
+    }
+
+    #[test]
+    fn a_local_star_element_screens_as_the_size_limit_and_screen_score() {
+        // Random quads and triangles, moving corners, places (some far enough to fold the
+        // element), level pairs either way round and size limits: the same answer as the
+        // size test followed by screen_score, bit for bit; every answer occurs.
+        use crate::mesh::shape::screen_score;
+        let mut next = crate::test_random::uniform(0x9e37_79b9_7f4a_7c15);
+        let mut seen = [0usize; 5];
+        for i in 0..40_000 {
+            let eg = 0.5 + next();
+            let n = if i % 3 == 0 { 3 } else { 4 };
+            let mut pts = [DVec2::ZERO; 4];
+            for (k, q) in pts.iter_mut().enumerate().take(n) {
+                let a = std::f64::consts::TAU * (k as f64 + 0.5 * (next() - 0.5)) / n as f64;
+                let r = eg * (0.3 + 0.7 * next());
+                *q = DVec2::new(3.0, -2.0) + r * DVec2::new(a.cos(), a.sin());
+            }
+            let m = i % n;
+            let moving = MovingElement::new(&pts, n, m);
+            let (hi, lo) = (
+                Level::new(-1.5 + 2.7 * next()),
+                Level::new(-1.5 + 2.7 * next()),
+            );
+            let limit = if next() < 0.5 {
+                size_limit_sq(0.9 * next() - 0.2, eg)
+            } else {
+                None
+            };
+            for _ in 0..3 {
+                let reach = if next() < 0.2 { 2.0 } else { 0.4 };
+                let x = pts[m] + reach * eg * DVec2::new(next() - 0.5, next() - 0.5);
+                let (p, k) = moving.with(x);
+                let mut q = pts;
+                q[m] = x;
+                assert_eq!((p, k), (q, n));
+                let want = match limit {
+                    Some(l) if size_surely_below(&q[..n], l) => Screened::Below,
+                    _ => screen_score(&q[..n], eg, &hi, &lo),
+                };
+                let got = moving.screen(x, eg, &hi, &lo, limit);
+                let bits = |s: Screened| match s {
+                    Screened::Exact(v) => Err(v.to_bits()),
+                    other => Ok(other),
+                };
+                assert_eq!(
+                    bits(want),
+                    bits(got),
+                    "{q:?} corner {m}, {} {}",
+                    hi.t(),
+                    lo.t()
+                );
+                seen[match want {
+                    Screened::Below => 0,
+                    Screened::AtLeast { below_low: false } => 1,
+                    Screened::AtLeast { below_low: true } => 2,
+                    Screened::Exact(v) if v == -1.0 => 3,
+                    Screened::Exact(_) => 4,
+                }] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&c| c > 500), "{seen:?}");
     }
 
     #[test]
