@@ -83,15 +83,18 @@ pub fn on_short_fixed_side(
 ) -> Vec<bool> {
     elements
         .iter()
-        .map(|e| {
-            let c = corners(e);
-            let m = c.len();
-            (0..m).any(|k| {
-                let (a, b) = (c[k] as usize, c[(k + 1) % m] as usize);
-                !movable[a] && !movable[b] && nodes[a].distance(nodes[b]) < eg * FRAC_1_SQRT_2
-            })
-        })
+        .map(|e| short_fixed_side(nodes, e, movable, eg))
         .collect()
+}
+
+/// [`on_short_fixed_side`] of one element.
+fn short_fixed_side(nodes: &[DVec2], e: &Element, movable: &[bool], eg: f64) -> bool {
+    let c = corners(e);
+    let m = c.len();
+    (0..m).any(|k| {
+        let (a, b) = (c[k] as usize, c[(k + 1) % m] as usize);
+        !movable[a] && !movable[b] && nodes[a].distance(nodes[b]) < eg * FRAC_1_SQRT_2
+    })
 }
 
 /// A star element's corner points with the searched node's corner left to fill in: a
@@ -756,13 +759,19 @@ fn compass_search(
     targets.dedup();
     let dirs = COMPASS;
     // What a failing element costs: an element on a short fixed side may fail rather
-    // than one that need not (see AVOIDABLE_COST).
-    let fail_cost: Vec<usize> = on_short_fixed_side(nodes, elements, &is_movable, eg)
+    // than one that need not (see AVOIDABLE_COST). While both cost the same, the short
+    // sides are not looked for: they were about 4 % of the search's instructions over
+    // the example faces, for costs that were all 1.
+    let fail_cost: Vec<usize> = elements
         .iter()
-        .map(|&short| match (count_failures_first, short) {
-            (false, _) => 0,
-            (true, true) => 1,
-            (true, false) => AVOIDABLE_COST,
+        .map(|e| {
+            if !count_failures_first {
+                0
+            } else if AVOIDABLE_COST == 1 || short_fixed_side(nodes, e, &is_movable, eg) {
+                1
+            } else {
+                AVOIDABLE_COST
+            }
         })
         .collect();
     let below_level = Level::new(below);
