@@ -807,6 +807,11 @@ pub struct MovingElement {
     far_p: f64,
     /// A quad's squared diagonal between corners m+1 and m+3.
     diag2: f64,
+    /// For [`MovingElement::score`]: the fixed edges' lengths, the cosine at a quad's
+    /// corner m+2 and its diagonal's length, as `score_n` finds them.
+    fl: [f64; 2],
+    far_c: f64,
+    diag: f64,
 }
 
 impl MovingElement {
@@ -821,6 +826,14 @@ impl MovingElement {
             DVec2::ZERO
         };
         let fl2 = [fe0.length_squared(), fe1.length_squared()];
+        // `length` is the square root of `length_squared`, `distance` that of
+        // `distance_squared`: the values `score_n` computes, bit for bit.
+        let fl = [fl2[0].sqrt(), fl2[1].sqrt()];
+        let diag2 = if m % 2 == 0 {
+            pts[1].distance_squared(pts[3])
+        } else {
+            pts[0].distance_squared(pts[2])
+        };
         MovingElement {
             pts: *pts,
             n,
@@ -830,12 +843,81 @@ impl MovingElement {
             far_flat: fe0.perp_dot(fe1) <= 1e-12 * fl2[0].max(fl2[1]),
             far_s: signed_square(-fe0.dot(fe1)),
             far_p: fl2[0] * fl2[1],
-            diag2: if m % 2 == 0 {
-                pts[1].distance_squared(pts[3])
-            } else {
-                pts[0].distance_squared(pts[2])
-            },
+            diag2,
+            fl,
+            far_c: -fe0.dot(fe1) / (fl[0] * fl[1]),
+            diag: diag2.sqrt(),
         }
+    }
+
+    /// [`score`] of the element with corner `m` at `x`, bit for bit.
+    #[inline(always)]
+    pub fn score(&self, x: DVec2, eg: f64) -> f64 {
+        match (self.n, self.m) {
+            (4, 0) => self.score_at::<4, 0>(x, eg),
+            (4, 1) => self.score_at::<4, 1>(x, eg),
+            (4, 2) => self.score_at::<4, 2>(x, eg),
+            (4, _) => self.score_at::<4, 3>(x, eg),
+            (_, 0) => self.score_at::<3, 0>(x, eg),
+            (_, 1) => self.score_at::<3, 1>(x, eg),
+            _ => self.score_at::<3, 2>(x, eg),
+        }
+    }
+
+    /// `score_n` with the fixed parts taken from `self`, as [`Self::screen_at`] does.
+    #[inline(always)]
+    fn score_at<const N: usize, const M: usize>(&self, x: DVec2, eg: f64) -> f64 {
+        let (m1, m2) = ((M + 1) % N, (M + 2) % N);
+        let mut q = [DVec2::ZERO; N];
+        q.copy_from_slice(&self.pts[..N]);
+        q[M] = x;
+        let mut e = [DVec2::ZERO; N];
+        let mut len2 = [0.0; N];
+        let mut len = [0.0; N];
+        for k in 0..N {
+            if k == m1 {
+                (e[k], len2[k], len[k]) = (self.fe[0], self.fl2[0], self.fl[0]);
+            } else if N == 4 && k == m2 {
+                (e[k], len2[k], len[k]) = (self.fe[1], self.fl2[1], self.fl[1]);
+            } else {
+                e[k] = q[(k + 1) % N] - q[k];
+                len2[k] = e[k].length_squared();
+                len[k] = len2[k].sqrt();
+            }
+        }
+        let mut cmin = f64::INFINITY;
+        let mut cmax = f64::NEG_INFINITY;
+        for k in 0..N {
+            let c = if N == 4 && k == m2 {
+                if self.far_flat {
+                    return -1.0;
+                }
+                self.far_c
+            } else {
+                let (a, b) = (e[(k + N - 1) % N], e[k]);
+                if a.perp_dot(b) <= 1e-12 * len2[(k + N - 1) % N].max(len2[k]) {
+                    return -1.0;
+                }
+                -a.dot(b) / (len[(k + N - 1) % N] * len[k])
+            };
+            cmin = cmin.min(c);
+            cmax = cmax.max(c);
+        }
+        // `size_terms` with the fixed diagonal.
+        let longest = len.iter().cloned().fold(0.0, f64::max);
+        let a = area(&q);
+        let l = if N == 4 {
+            let (d02, d13) = if M % 2 == 0 {
+                (q[0].distance(q[2]), self.diag)
+            } else {
+                (self.diag, q[1].distance(q[3]))
+            };
+            a / d02.max(d13)
+        } else {
+            2.0 * a / longest
+        } / eg;
+        let (size_term, edge_term) = terms(l, longest, eg);
+        least_term(N, cmin, cmax, size_term, edge_term)
     }
 
     /// The corner points with corner `m` at `x`, and their count.
@@ -925,14 +1007,15 @@ impl MovingElement {
         for k in 0..N {
             let (s, p) = if N == 4 && k == m2 {
                 if self.far_flat {
-                    return Screened::Exact(score_n(&q, eg));
+                    return Screened::Exact(-1.0);
                 }
                 (self.far_s, self.far_p)
             } else {
                 let (a, b) = (e[(k + N - 1) % N], e[k]);
                 let (la, lb) = (len2[(k + N - 1) % N], len2[k]);
                 if a.perp_dot(b) <= 1e-12 * la.max(lb) {
-                    return Screened::Exact(score_n(&q, eg));
+                    // `score_n` finds the same corner not convex.
+                    return Screened::Exact(-1.0);
                 }
                 (signed_square(-a.dot(b)), la * lb)
             };
@@ -966,7 +1049,7 @@ impl MovingElement {
                 below_low: below[1],
             };
         }
-        Screened::Exact(score_n(&q, eg))
+        Screened::Exact(self.score_at::<N, M>(x, eg))
     }
 }
 

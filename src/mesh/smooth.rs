@@ -129,6 +129,11 @@ impl Local {
     /// [`size_surely_below`] finds the element below it, else
     /// [`super::shape::screen_score`] at `hi`
     /// and `lo`, bit for bit.
+    /// [`score`] with the searched node at `x`, bit for bit.
+    fn score(&self, x: DVec2, eg: f64) -> f64 {
+        self.moving.score(x, eg)
+    }
+
     fn screen(
         &self,
         x: DVec2,
@@ -257,11 +262,10 @@ impl<'a> Stars<'a> {
                 }
                 Screened::Below => {
                     let (p, n) = l.with(pos);
-                    let p = &p[..n];
-                    match score_at_least(p, self.eg, &levels[0]) {
+                    match score_at_least(&p[..n], self.eg, &levels[0]) {
                         Some(x) => x,
                         None if cost + fail_cost[e as usize] >= best.0 => return None,
-                        None => score(p, self.eg),
+                        None => l.score(pos, self.eg),
                     }
                 }
                 Screened::Exact(x) => x,
@@ -288,10 +292,7 @@ impl<'a> Stars<'a> {
         for ((&e, k), l) in star.iter().zip(known.iter()).zip(local) {
             let x = match k {
                 Some(x) => *x,
-                None => {
-                    let (p, n) = l.with(pos);
-                    score(&p[..n], self.eg)
-                }
+                None => l.score(pos, self.eg),
             };
             if x <= -1.0 {
                 return None;
@@ -923,10 +924,11 @@ mod tests {
     }
 
     #[test]
-    fn a_local_star_element_screens_as_the_size_limit_and_screen_score() {
+    fn a_local_star_element_screens_and_scores_as_the_plain_functions() {
         // Random quads and triangles, moving corners, places (some far enough to fold the
         // element), level pairs either way round and size limits: the same answer as the
-        // size test followed by screen_score, bit for bit; every answer occurs.
+        // size test followed by screen_score, and the same score, bit for bit; every
+        // answer occurs.
         use crate::mesh::shape::screen_score;
         let mut next = crate::test_random::uniform(0x9e37_79b9_7f4a_7c15);
         let mut seen = [0usize; 5];
@@ -962,6 +964,11 @@ mod tests {
                     _ => screen_score(&q[..n], eg, &hi, &lo),
                 };
                 let got = moving.screen(x, eg, &hi, &lo, limit);
+                assert_eq!(
+                    moving.score(x, eg).to_bits(),
+                    score(&q[..n], eg).to_bits(),
+                    "{q:?} corner {m}"
+                );
                 let bits = |s: Screened| match s {
                     Screened::Exact(v) => Err(v.to_bits()),
                     other => Ok(other),
