@@ -1001,11 +1001,15 @@ impl MovingElement {
                 return Screened::Below;
             }
         }
-        let levels = [hi, lo];
-        let mut below = levels.map(|l| l.t > 1.0);
-        let mut at_least = [true; 2];
+        // `screen_n`'s answer, its tests in an order that stops sooner: a corner not convex
+        // by the margin makes it `Exact(-1)` whatever the rest, so every corner is tested
+        // for that first; then the high level alone (`Below` as soon as a test finds the
+        // element surely below it, `Exact` if it is not surely at or above it); the low
+        // level only for an element surely at or above the high one. Each flag is the same
+        // OR or AND of the same comparisons as there, so the same answer.
+        let mut sp = [(0.0, 0.0); N];
         for k in 0..N {
-            let (s, p) = if N == 4 && k == m2 {
+            sp[k] = if N == 4 && k == m2 {
                 if self.far_flat {
                     return Screened::Exact(-1.0);
                 }
@@ -1019,35 +1023,47 @@ impl MovingElement {
                 }
                 (signed_square(-a.dot(b)), la * lb)
             };
-            for (j, level) in levels.iter().enumerate() {
+        }
+        // The corner tests and the size tests at `level`: surely below, surely at or above.
+        let corners_at = |level: &Level| {
+            let mut below = level.t > 1.0;
+            let mut at_least = true;
+            for &(s, p) in &sp {
                 if N == 4 {
-                    below[j] |= s.abs() > level.quad * p;
-                    at_least[j] &= s.abs() < level.quad_ok * p;
+                    below |= s.abs() > level.quad * p;
+                    at_least &= s.abs() < level.quad_ok * p;
                 } else {
-                    below[j] |= s > level.tri_sharp * p || s < level.tri_wide * p;
-                    at_least[j] &= s < level.tri_sharp_ok * p && s > level.tri_wide_ok * p;
+                    below |= s > level.tri_sharp * p || s < level.tri_wide * p;
+                    at_least &= s < level.tri_sharp_ok * p && s > level.tri_wide_ok * p;
                 }
             }
-        }
-        if !below[0] {
-            let (num2, eg2) = (num * num, eg * eg);
-            for (j, level) in levels.iter().enumerate() {
-                let (lb, lo_ok) = (level.size_below, level.size_ok);
-                below[j] |= lb > 0.0 && num2 < lb * lb * eg2 * den2;
-                below[j] |=
-                    level.edge_below <= 0.0 || longest2 > level.edge_below * level.edge_below * eg2;
-                at_least[j] &= lo_ok <= 0.0 || num2 >= lo_ok * lo_ok * eg2 * den2;
-                at_least[j] &=
-                    level.edge_ok > 0.0 && longest2 <= level.edge_ok * level.edge_ok * eg2;
-            }
-        }
-        if below[0] {
+            (below, at_least)
+        };
+        let (num2, eg2) = (num * num, eg * eg);
+        let sizes_at = |level: &Level, (mut below, mut at_least): (bool, bool)| {
+            let (lb, lo_ok) = (level.size_below, level.size_ok);
+            below |= lb > 0.0 && num2 < lb * lb * eg2 * den2;
+            below |=
+                level.edge_below <= 0.0 || longest2 > level.edge_below * level.edge_below * eg2;
+            at_least &= lo_ok <= 0.0 || num2 >= lo_ok * lo_ok * eg2 * den2;
+            at_least &= level.edge_ok > 0.0 && longest2 <= level.edge_ok * level.edge_ok * eg2;
+            (below, at_least)
+        };
+        let (below_hi, at_least_hi) = corners_at(hi);
+        if below_hi {
             return Screened::Below;
         }
-        if at_least[0] && (at_least[1] || below[1]) {
-            return Screened::AtLeast {
-                below_low: below[1],
-            };
+        let (below_hi, at_least_hi) = sizes_at(hi, (below_hi, at_least_hi));
+        if below_hi {
+            return Screened::Below;
+        }
+        if at_least_hi {
+            let (below_lo, at_least_lo) = sizes_at(lo, corners_at(lo));
+            if at_least_lo || below_lo {
+                return Screened::AtLeast {
+                    below_low: below_lo,
+                };
+            }
         }
         Screened::Exact(self.score_at::<N, M>(x, eg))
     }
