@@ -95,19 +95,27 @@ pub struct ShearStats {
     pub kept: bool,
 }
 
-/// A star's standing: elements within M_ang's tolerance (more is better), then the sum of
-/// squared corner deviations (less is better); None if an element of it is not convex by
-/// a clear margin.
-fn standing(nodes: &[DVec2], elements: &[Element], star: &[u32]) -> Option<(usize, f64)> {
+/// Whether the star's standing (elements within M_ang's tolerance, more is better, then
+/// the sum of squared corner deviations, less is better) is not [`better`] than `h`, or
+/// an element of it is not convex by a clear margin. Stops as soon as the elements left
+/// cannot bring the count up to `h`'s: then the answer is yes whatever they are (a lower
+/// count is not better, an element not convex says yes too), and the sum, when it is
+/// needed, is the same sum in the same order.
+fn not_better(nodes: &[DVec2], elements: &[Element], star: &[u32], h: (usize, f64)) -> bool {
     let near = worst_at(NEAR_IDEAL_DEG);
     let (mut count, mut sum) = (0, 0.0);
-    for &ei in star {
+    for (i, &ei) in star.iter().enumerate() {
+        if count + (star.len() - i) < h.0 {
+            return true;
+        }
         let (buf, n) = corner_points(nodes, &elements[ei as usize]);
-        let (worst, s) = deviation(&buf[..n])?;
+        let Some((worst, s)) = deviation(&buf[..n]) else {
+            return true;
+        };
         count += (worst <= near) as usize;
         sum += s;
     }
-    Some((count, sum))
+    !better((count, sum), h)
 }
 
 fn better(a: (usize, f64), b: (usize, f64)) -> bool {
@@ -117,7 +125,14 @@ fn better(a: (usize, f64), b: (usize, f64)) -> bool {
 /// The standing of elements `els` for [`relax_shear_and_square`]: how many fail a Table I
 /// criterion or are not convex by a clear margin, are within M_ang's tolerance, count
 /// toward M_s.
-fn counts(nodes: &[DVec2], elements: &[Element], els: &[usize], eg: f64) -> (usize, usize, usize) {
+/// `base`, where given, holds every element's [`badness`] at `nodes`.
+fn counts(
+    nodes: &[DVec2],
+    elements: &[Element],
+    els: &[usize],
+    eg: f64,
+    base: Option<&[[f64; CRITERIA]]>,
+) -> (usize, usize, usize) {
     let near = worst_at(NEAR_IDEAL_DEG);
     let (mut fails, mut square, mut sized) = (0, 0, 0);
     for &ei in els {
@@ -127,7 +142,10 @@ fn counts(nodes: &[DVec2], elements: &[Element], els: &[usize], eg: f64) -> (usi
             fails += 1;
             continue;
         };
-        let b = badness(p, eg);
+        let b = match base {
+            Some(base) => base[ei],
+            None => badness(p, eg),
+        };
         fails += b[..CRITERIA - 1].iter().any(|&x| x > 0.0) as usize;
         square += (worst <= near) as usize;
         sized += (b[CRITERIA - 1] <= 0.0) as usize;
@@ -148,7 +166,7 @@ pub fn relax_shear_and_square(
     eg: f64,
 ) -> ShearStats {
     let start = nodes.to_vec();
-    let mut stats = relax_shear(nodes, elements, frozen, eg);
+    let (mut stats, base) = relax_shear_measured(nodes, elements, frozen, eg);
     if stats.moved == 0 {
         return stats;
     }
@@ -172,8 +190,10 @@ pub fn relax_shear_and_square(
                 .any(|&k| nodes[k as usize] != start[k as usize])
         })
         .collect();
-    let (fails, square, sized) = counts(&start, elements, &changed, eg);
-    let (f, q, z) = counts(nodes, elements, &changed, eg);
+    // At the start the relaxation measured every element's criteria (`base`): the same
+    // function of the same points, so the same values.
+    let (fails, square, sized) = counts(&start, elements, &changed, eg, Some(&base));
+    let (f, q, z) = counts(nodes, elements, &changed, eg, None);
     if q > square && f <= fails && z >= sized {
         stats.kept = true;
     } else {
@@ -190,6 +210,17 @@ pub fn relax_shear(
     frozen: usize,
     eg: f64,
 ) -> ShearStats {
+    relax_shear_measured(nodes, elements, frozen, eg).0
+}
+
+/// [`relax_shear`], and every element's [`badness`] at the positions it started from
+/// (empty if it moved nothing).
+fn relax_shear_measured(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    frozen: usize,
+    eg: f64,
+) -> (ShearStats, Vec<[f64; CRITERIA]>) {
     let inc = Incidence::new(nodes.len(), elements);
     // Each regular node with its four edge neighbours.
     let mut regular: Vec<(u32, [u32; 4])> = Vec::new();
@@ -202,20 +233,31 @@ pub fn relax_shear(
         {
             continue;
         }
-        let mut nb: Vec<u32> = Vec::with_capacity(8);
-        for &ei in star {
+        // The edge neighbours, in an array rather than a list per node (no allocation):
+        // sorted, and kept if there are four different ones.
+        let mut nb = [0u32; 8];
+        for (j, &ei) in star.iter().enumerate() {
             let e = &elements[ei as usize];
             let k = e
                 .iter()
                 .position(|&c| c as usize == v)
                 .expect("star element holds its node");
-            nb.push(e[(k + 1) % 4]);
-            nb.push(e[(k + 3) % 4]);
+            nb[2 * j] = e[(k + 1) % 4];
+            nb[2 * j + 1] = e[(k + 3) % 4];
         }
         nb.sort_unstable();
-        nb.dedup();
-        if let Ok(nb) = <[u32; 4]>::try_from(nb.as_slice()) {
-            regular.push((v as u32, nb));
+        let mut distinct = [0u32; 4];
+        let mut count = 0;
+        for (i, &k) in nb.iter().enumerate() {
+            if i == 0 || k != nb[i - 1] {
+                if count < 4 {
+                    distinct[count] = k;
+                }
+                count += 1;
+            }
+        }
+        if count == 4 {
+            regular.push((v as u32, distinct));
         }
     }
     let mut stats = ShearStats {
@@ -223,7 +265,7 @@ pub fn relax_shear(
         ..ShearStats::default()
     };
     if regular.is_empty() {
-        return stats;
+        return (stats, Vec::new());
     }
     let old: Vec<DVec2> = nodes.to_vec();
     let base: Vec<[f64; CRITERIA]> = elements
@@ -267,7 +309,7 @@ pub fn relax_shear(
         .iter()
         .filter(|&&(v, _)| nodes[v as usize] != old[v as usize])
         .count();
-    stats
+    (stats, base)
 }
 
 /// SOR sweeps over the regular nodes not pinned, from where they are.
@@ -422,10 +464,7 @@ fn choose(
             // old one's standing, so that is measured only for one that is.
             let here = current.standing(nodes, elements, star);
             nodes[v] = old[v];
-            let keep = here.is_some_and(|h| match standing(nodes, elements, star) {
-                Some(b) => !better(b, h),
-                None => true,
-            }) && {
+            let keep = here.is_some_and(|h| not_better(nodes, elements, star, h)) && {
                 nodes[v] = relaxed;
                 current.guarded(nodes, elements, star, base, eg)
             };
