@@ -567,6 +567,54 @@ mod tests {
     }
 
     #[test]
+    fn not_better_answers_as_the_whole_standing() {
+        // Jittered grids (some elements folded, counts within tolerance from 0 to 4) and
+        // standings to compare with, near and away from each star's own: the early answer
+        // is the whole standing's, and every kind of answer occurs.
+        let mut next = crate::test_random::uniform(0x5851_f42d_4c95_7f2d);
+        let near = worst_at(NEAR_IDEAL_DEG);
+        let standing = |nodes: &[DVec2], el: &[Element], star: &[u32]| {
+            let (mut count, mut sum) = (0, 0.0);
+            for &ei in star {
+                let (buf, n) = corner_points(nodes, &el[ei as usize]);
+                let (worst, s) = deviation(&buf[..n])?;
+                count += (worst <= near) as usize;
+                sum += s;
+            }
+            Some((count, sum))
+        };
+        let mut seen = [0usize; 3];
+        for round in 0..300 {
+            let (mut nodes, el, frozen, _) = grid(6);
+            let jitter = [0.05, 0.3, 1.1][round % 3];
+            for p in nodes.iter_mut().skip(frozen) {
+                *p += jitter * DVec2::new(next() - 0.5, next() - 0.5);
+            }
+            let inc = Incidence::new(nodes.len(), &el);
+            for v in frozen..nodes.len() {
+                let star = inc.of(v);
+                let own = standing(&nodes, &el, star);
+                for _ in 0..4 {
+                    let count = (next() * 5.0) as usize;
+                    let sum = match own {
+                        Some((_, s)) if next() < 0.5 => s * (0.9 + 0.2 * next()),
+                        _ => next(),
+                    };
+                    let h = (count, sum);
+                    let want = own.is_none_or(|b| !better(b, h));
+                    assert_eq!(not_better(&nodes, &el, star, h), want, "node {v} {h:?}");
+                    seen[match own {
+                        None => 0,
+                        Some(_) if want => 1,
+                        Some(_) => 2,
+                    }] += 1;
+                }
+            }
+        }
+        assert!(seen.iter().all(|&c| c > 300), "{seen:?}");
+    }
+
+    #[test]
     fn a_sheared_band_is_spread_over_the_columns() {
         // One column line of a 10 x 10 grid slanted by 0.35 (about 19 degrees) at the
         // top, the rest straight: the two columns beside it are out of M_ang's tolerance.
