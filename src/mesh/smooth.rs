@@ -286,14 +286,13 @@ impl<'a> Stars<'a> {
         // (`score_at_least` returns it bit for bit where it returns one), and where it
         // rules a candidate out early on a score surely below a level, the exact score
         // below that level rules it out at the same element here.
+        // Every exact score is left in `known`: for a candidate that is kept, they are the
+        // star's values at its place.
         let mut cost = 0;
         let mut m = f64::INFINITY;
         let mut sum = 0.0;
-        for ((&e, k), l) in star.iter().zip(known.iter()).zip(local) {
-            let x = match k {
-                Some(x) => *x,
-                None => l.score(pos, self.eg),
-            };
+        for ((&e, k), l) in star.iter().zip(known.iter_mut()).zip(local) {
+            let x = *k.get_or_insert_with(|| l.score(pos, self.eg));
             if x <= -1.0 {
                 return None;
             }
@@ -790,6 +789,8 @@ fn compass_search(
     let mut local: Vec<Local> = Vec::new();
     // Exact scores a candidate's screening found, one slot per star element (`bounded`).
     let mut known: Vec<Option<f64>> = Vec::new();
+    // The star's exact scores at the last kept candidate's place, in star order.
+    let mut kept_values: Vec<f64> = Vec::new();
     for round in 0..COMPASS_ROUNDS {
         for &v in &targets {
             let v = v as usize;
@@ -846,6 +847,10 @@ fn compass_search(
                     };
                     // The exact convexity test only for a candidate that would be kept.
                     if star_exactly_convex(nodes, elements, &star) {
+                        if how == Measure::Score {
+                            kept_values.clear();
+                            kept_values.extend(known.iter().map(|x| x.expect("scored")));
+                        }
                         best = c;
                         levels[1] = Level::new(best.1 .0 - 1e-12);
                         best_here = Some((nodes[v], k));
@@ -874,8 +879,14 @@ fn compass_search(
             if improved {
                 moved += 1;
                 clock += 1;
-                for &e in &star {
-                    value[e as usize] = stars.measure(nodes, e as usize, how);
+                for (i, &e) in star.iter().enumerate() {
+                    // By the score, the node is where the last kept candidate put it, whose
+                    // exact scores `kept_values` holds: the values measuring gives.
+                    value[e as usize] = if how == Measure::Score {
+                        kept_values[i]
+                    } else {
+                        stars.measure(nodes, e as usize, how)
+                    };
                     for &k in corners(&elements[e as usize]) {
                         changed_at[k as usize] = clock;
                     }
