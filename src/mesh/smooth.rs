@@ -359,8 +359,11 @@ impl<'a> Stars<'a> {
     /// Stops at the first element that rules it out.
     /// `level` is `before.0 - 1e-12`, the level no element may fall below.
     /// `first` (a position in `star`) is judged before the others: the element most likely
-    /// to rule the move out. Its score is the same wherever it is computed, so the answer
-    /// and `out` are those of the plain star order.
+    /// to rule the move out. Its score is the same wherever it is computed, and each way
+    /// out is a fact about one element (surely or exactly below the level, not convex), so
+    /// the answer and `out` are those of the plain star order whichever it is.
+    /// `ruled_out` is set to the position of the element that ruled the move out, if one
+    /// did.
     #[allow(clippy::too_many_arguments)]
     fn improving(
         &self,
@@ -370,8 +373,10 @@ impl<'a> Stars<'a> {
         before: (f64, f64),
         level: &Level,
         out: &mut Vec<f64>,
+        ruled_out: &mut Option<usize>,
     ) -> bool {
         out.clear();
+        *ruled_out = Some(first);
         let Some(x_first) = self.score_at_least(nodes, star[first] as usize, level) else {
             return false;
         };
@@ -381,6 +386,7 @@ impl<'a> Stars<'a> {
         let mut m = f64::INFINITY;
         let mut sum = 0.0;
         for (i, &e) in star.iter().enumerate() {
+            *ruled_out = Some(i);
             let x = if i == first {
                 x_first
             } else {
@@ -396,6 +402,7 @@ impl<'a> Stars<'a> {
             sum += x;
             out.push(x);
         }
+        *ruled_out = None;
         improves((m, sum), before)
     }
 }
@@ -574,16 +581,28 @@ pub fn smooth_nodes(
             }
             let mut accepted = false;
             let level = Level::new(before.0 - 1e-12);
+            // The half step is judged first on the element that ruled the full step out:
+            // the two places are close, so it mostly rules the half step out too.
+            let mut first = worst;
             for step in [1.0, 0.5] {
                 nodes[v] = old + step * (target - old);
                 // The floating-point scores first (an element that is not convex by a
                 // clear margin scores -1): the exact test only for a move worth keeping.
-                if stars.improving(nodes, star, worst, before, &level, &mut fresh)
-                    && star_exactly_convex(nodes, elements, star)
+                let mut ruled_out = None;
+                if stars.improving(
+                    nodes,
+                    star,
+                    first,
+                    before,
+                    &level,
+                    &mut fresh,
+                    &mut ruled_out,
+                ) && star_exactly_convex(nodes, elements, star)
                 {
                     accepted = true;
                     break;
                 }
+                first = ruled_out.unwrap_or(first);
             }
             if accepted {
                 for (&e, &x) in star.iter().zip(&fresh) {
@@ -1001,6 +1020,59 @@ mod tests {
             }
         }
         assert!(seen.iter().all(|&c| c > 500), "{seen:?}");
+    }
+
+    #[test]
+    fn improving_answers_the_same_whichever_element_is_judged_first() {
+        // Jittered grids, a node moved about its place and the star's own standing (or one
+        // near it) to beat: the answer and the scores left are the same for every first
+        // element, and the element named as ruling the move out does rule it out alone.
+        use crate::mesh::test_loops::unit_grid;
+        let mut next = crate::test_random::uniform(0x2f6b_8e1d_93c4_5a07);
+        let (mut yes, mut no) = (0, 0);
+        for round in 0..200 {
+            let (mut nodes, el, frozen, _) = unit_grid(5);
+            let jitter = [0.1, 0.4, 0.8][round % 3];
+            for p in nodes.iter_mut().skip(frozen) {
+                *p += jitter * DVec2::new(next() - 0.5, next() - 0.5);
+            }
+            let stars = Stars::new(&nodes, &el, 1.0);
+            for v in frozen..nodes.len() {
+                let star = stars.inc.of(v).to_vec();
+                let before = star
+                    .iter()
+                    .map(|&e| score(&corner_points(&nodes, &el[e as usize]).0, 1.0))
+                    .fold((f64::INFINITY, 0.0), |(m, t), x| (m.min(x), t + x));
+                let before = (before.0 - 0.05 * next(), before.1 - 0.1 * next());
+                let level = Level::new(before.0 - 1e-12);
+                let old = nodes[v];
+                nodes[v] = old + 0.3 * DVec2::new(next() - 0.5, next() - 0.5);
+                let (mut out0, mut ruled0) = (Vec::new(), None);
+                let want =
+                    stars.improving(&nodes, &star, 0, before, &level, &mut out0, &mut ruled0);
+                for first in 0..star.len() {
+                    let (mut out, mut ruled) = (Vec::new(), None);
+                    let got =
+                        stars.improving(&nodes, &star, first, before, &level, &mut out, &mut ruled);
+                    assert_eq!(got, want, "node {v}, first {first}");
+                    if got {
+                        let bits = |o: &[f64]| o.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                        assert_eq!(bits(&out), bits(&out0));
+                    }
+                    if let Some(i) = ruled {
+                        let s = stars.score_at_least(&nodes, star[i] as usize, &level);
+                        assert!(s.is_none_or(|x| x <= -1.0 || x < before.0 - 1e-12));
+                    }
+                }
+                if want {
+                    yes += 1;
+                } else {
+                    no += 1;
+                }
+                nodes[v] = old;
+            }
+        }
+        assert!(yes > 200 && no > 200, "{yes} improving, {no} not");
     }
 
     #[test]
