@@ -14,8 +14,8 @@
 //! exact convexity test runs only for a move that would be kept.
 
 use super::shape::{
-    angle_score, area, exactly_convex, is_convex, score, score_at_least, screen_score, AngleLimits,
-    Level, Screened,
+    angle_score, exactly_convex, is_convex, score, score_at_least, AngleLimits, Level,
+    MovingElement, Screened,
 };
 use super::{corner_points, corners, Element};
 use glam::DVec2;
@@ -83,26 +83,27 @@ pub fn on_short_fixed_side(
 ) -> Vec<bool> {
     elements
         .iter()
-        .map(|e| {
-            let c = corners(e);
-            let m = c.len();
-            (0..m).any(|k| {
-                let (a, b) = (c[k] as usize, c[(k + 1) % m] as usize);
-                !movable[a] && !movable[b] && nodes[a].distance(nodes[b]) < eg * FRAC_1_SQRT_2
-            })
-        })
+        .map(|e| short_fixed_side(nodes, e, movable, eg))
         .collect()
+}
+
+/// [`on_short_fixed_side`] of one element.
+fn short_fixed_side(nodes: &[DVec2], e: &Element, movable: &[bool], eg: f64) -> bool {
+    let c = corners(e);
+    let m = c.len();
+    (0..m).any(|k| {
+        let (a, b) = (c[k] as usize, c[(k + 1) % m] as usize);
+        !movable[a] && !movable[b] && nodes[a].distance(nodes[b]) < eg * FRAC_1_SQRT_2
+    })
 }
 
 /// A star element's corner points with the searched node's corner left to fill in: a
 /// search moves one node only, so its star's other corners are gathered once per search
-/// rather than once per candidate.
+/// rather than once per candidate, and what they fix for the screening too
+/// ([`MovingElement`]).
 #[derive(Clone, Copy)]
 pub(super) struct Local {
-    p: [DVec2; 4],
-    n: usize,
-    /// Which corner is the searched node.
-    at: usize,
+    moving: MovingElement,
 }
 
 impl Local {
@@ -113,15 +114,35 @@ impl Local {
             .iter()
             .position(|&k| k as usize == v)
             .expect("star element without its node");
-        Local { p, n, at }
+        Local {
+            moving: MovingElement::new(&p, n, at),
+        }
     }
 
     /// The corner points with the searched node at `x`: the same points
     /// [`corner_points`] gives once the node is there.
     pub(super) fn with(&self, x: DVec2) -> ([DVec2; 4], usize) {
-        let mut p = self.p;
-        p[self.at] = x;
-        (p, self.n)
+        self.moving.with(x)
+    }
+
+    /// With the searched node at `x`: `Below` if a `size_limit` is given and
+    /// [`size_surely_below`] finds the element below it, else
+    /// [`super::shape::screen_score`] at `hi`
+    /// and `lo`, bit for bit.
+    /// [`score`] with the searched node at `x`, bit for bit.
+    fn score(&self, x: DVec2, eg: f64) -> f64 {
+        self.moving.score(x, eg)
+    }
+
+    fn screen(
+        &self,
+        x: DVec2,
+        eg: f64,
+        hi: &Level,
+        lo: &Level,
+        size_limit: Option<f64>,
+    ) -> Screened {
+        self.moving.screen(x, eg, hi, lo, size_limit)
     }
 }
 
@@ -210,12 +231,7 @@ impl<'a> Stars<'a> {
             .then(|| size_limit_sq(levels[1].t(), self.eg))
             .flatten();
         for ((&e, l), slot) in star.iter().zip(local).zip(known.iter_mut()) {
-            let (p, n) = l.with(pos);
-            let p = &p[..n];
-            let screened = match size_limit {
-                Some(limit) if size_surely_below(p, limit) => Screened::Below,
-                _ => screen_score(p, self.eg, &levels[1], &levels[0]),
-            };
+            let screened = l.screen(pos, self.eg, &levels[1], &levels[0], size_limit);
             let x = match screened {
                 Screened::AtLeast { below_low } => {
                     if below_low {
@@ -244,11 +260,14 @@ impl<'a> Stars<'a> {
                     *slot = None;
                     continue;
                 }
-                Screened::Below => match score_at_least(p, self.eg, &levels[0]) {
-                    Some(x) => x,
-                    None if cost + fail_cost[e as usize] >= best.0 => return None,
-                    None => score(p, self.eg),
-                },
+                Screened::Below => {
+                    let (p, n) = l.with(pos);
+                    match score_at_least(&p[..n], self.eg, &levels[0]) {
+                        Some(x) => x,
+                        None if cost + fail_cost[e as usize] >= best.0 => return None,
+                        None => l.score(pos, self.eg),
+                    }
+                }
                 Screened::Exact(x) => x,
             };
             if x <= -1.0 {
@@ -267,17 +286,13 @@ impl<'a> Stars<'a> {
         // (`score_at_least` returns it bit for bit where it returns one), and where it
         // rules a candidate out early on a score surely below a level, the exact score
         // below that level rules it out at the same element here.
+        // Every exact score is left in `known`: for a candidate that is kept, they are the
+        // star's values at its place.
         let mut cost = 0;
         let mut m = f64::INFINITY;
         let mut sum = 0.0;
-        for ((&e, k), l) in star.iter().zip(known.iter()).zip(local) {
-            let x = match k {
-                Some(x) => *x,
-                None => {
-                    let (p, n) = l.with(pos);
-                    score(&p[..n], self.eg)
-                }
-            };
+        for ((&e, k), l) in star.iter().zip(known.iter_mut()).zip(local) {
+            let x = *k.get_or_insert_with(|| l.score(pos, self.eg));
             if x <= -1.0 {
                 return None;
             }
@@ -344,8 +359,11 @@ impl<'a> Stars<'a> {
     /// Stops at the first element that rules it out.
     /// `level` is `before.0 - 1e-12`, the level no element may fall below.
     /// `first` (a position in `star`) is judged before the others: the element most likely
-    /// to rule the move out. Its score is the same wherever it is computed, so the answer
-    /// and `out` are those of the plain star order.
+    /// to rule the move out. Its score is the same wherever it is computed, and each way
+    /// out is a fact about one element (surely or exactly below the level, not convex), so
+    /// the answer and `out` are those of the plain star order whichever it is.
+    /// `ruled_out` is set to the position of the element that ruled the move out, if one
+    /// did.
     #[allow(clippy::too_many_arguments)]
     fn improving(
         &self,
@@ -355,8 +373,10 @@ impl<'a> Stars<'a> {
         before: (f64, f64),
         level: &Level,
         out: &mut Vec<f64>,
+        ruled_out: &mut Option<usize>,
     ) -> bool {
         out.clear();
+        *ruled_out = Some(first);
         let Some(x_first) = self.score_at_least(nodes, star[first] as usize, level) else {
             return false;
         };
@@ -366,6 +386,7 @@ impl<'a> Stars<'a> {
         let mut m = f64::INFINITY;
         let mut sum = 0.0;
         for (i, &e) in star.iter().enumerate() {
+            *ruled_out = Some(i);
             let x = if i == first {
                 x_first
             } else {
@@ -381,6 +402,7 @@ impl<'a> Stars<'a> {
             sum += x;
             out.push(x);
         }
+        *ruled_out = None;
         improves((m, sum), before)
     }
 }
@@ -397,8 +419,11 @@ fn size_limit_sq(t: f64, eg: f64) -> Option<f64> {
 /// so its score surely below the level that limit came from, or it is not convex (its
 /// score is -1): from its area and squared diagonals or sides alone, no square root.
 /// The limit's slack is far above the rounding of these products.
+/// The compass search asks it of [`Local::screen`], which works it out from the values it
+/// shares with the screening; this is the plain form that is tested against.
+#[cfg(test)]
 fn size_surely_below(p: &[DVec2], limit_sq: f64) -> bool {
-    let a = area(p);
+    let a = super::shape::area(p);
     if a <= 0.0 {
         return true;
     }
@@ -556,16 +581,28 @@ pub fn smooth_nodes(
             }
             let mut accepted = false;
             let level = Level::new(before.0 - 1e-12);
+            // The half step is judged first on the element that ruled the full step out:
+            // the two places are close, so it mostly rules the half step out too.
+            let mut first = worst;
             for step in [1.0, 0.5] {
                 nodes[v] = old + step * (target - old);
                 // The floating-point scores first (an element that is not convex by a
                 // clear margin scores -1): the exact test only for a move worth keeping.
-                if stars.improving(nodes, star, worst, before, &level, &mut fresh)
-                    && star_exactly_convex(nodes, elements, star)
+                let mut ruled_out = None;
+                if stars.improving(
+                    nodes,
+                    star,
+                    first,
+                    before,
+                    &level,
+                    &mut fresh,
+                    &mut ruled_out,
+                ) && star_exactly_convex(nodes, elements, star)
                 {
                     accepted = true;
                     break;
                 }
+                first = ruled_out.unwrap_or(first);
             }
             if accepted {
                 for (&e, &x) in star.iter().zip(&fresh) {
@@ -741,13 +778,19 @@ fn compass_search(
     targets.dedup();
     let dirs = COMPASS;
     // What a failing element costs: an element on a short fixed side may fail rather
-    // than one that need not (see AVOIDABLE_COST).
-    let fail_cost: Vec<usize> = on_short_fixed_side(nodes, elements, &is_movable, eg)
+    // than one that need not (see AVOIDABLE_COST). While both cost the same, the short
+    // sides are not looked for: they were about 4 % of the search's instructions over
+    // the example faces, for costs that were all 1.
+    let fail_cost: Vec<usize> = elements
         .iter()
-        .map(|&short| match (count_failures_first, short) {
-            (false, _) => 0,
-            (true, true) => 1,
-            (true, false) => AVOIDABLE_COST,
+        .map(|e| {
+            if !count_failures_first {
+                0
+            } else if AVOIDABLE_COST == 1 || short_fixed_side(nodes, e, &is_movable, eg) {
+                1
+            } else {
+                AVOIDABLE_COST
+            }
         })
         .collect();
     let below_level = Level::new(below);
@@ -765,6 +808,8 @@ fn compass_search(
     let mut local: Vec<Local> = Vec::new();
     // Exact scores a candidate's screening found, one slot per star element (`bounded`).
     let mut known: Vec<Option<f64>> = Vec::new();
+    // The star's exact scores at the last kept candidate's place, in star order.
+    let mut kept_values: Vec<f64> = Vec::new();
     for round in 0..COMPASS_ROUNDS {
         for &v in &targets {
             let v = v as usize;
@@ -821,6 +866,10 @@ fn compass_search(
                     };
                     // The exact convexity test only for a candidate that would be kept.
                     if star_exactly_convex(nodes, elements, &star) {
+                        if how == Measure::Score {
+                            kept_values.clear();
+                            kept_values.extend(known.iter().map(|x| x.expect("scored")));
+                        }
                         best = c;
                         levels[1] = Level::new(best.1 .0 - 1e-12);
                         best_here = Some((nodes[v], k));
@@ -849,8 +898,14 @@ fn compass_search(
             if improved {
                 moved += 1;
                 clock += 1;
-                for &e in &star {
-                    value[e as usize] = stars.measure(nodes, e as usize, how);
+                for (i, &e) in star.iter().enumerate() {
+                    // By the score, the node is where the last kept candidate put it, whose
+                    // exact scores `kept_values` holds: the values measuring gives.
+                    value[e as usize] = if how == Measure::Score {
+                        kept_values[i]
+                    } else {
+                        stars.measure(nodes, e as usize, how)
+                    };
                     for &k in corners(&elements[e as usize]) {
                         changed_at[k as usize] = clock;
                     }
@@ -896,6 +951,128 @@ mod tests {
             below > total / 10 && below < total * 9 / 10,
             "{below} of {total}"
         );
+    }
+
+    #[test]
+    fn a_local_star_element_screens_and_scores_as_the_plain_functions() {
+        // Random quads and triangles, moving corners, places (some far enough to fold the
+        // element), level pairs either way round and size limits: the same answer as the
+        // size test followed by screen_score, and the same score, bit for bit; every
+        // answer occurs.
+        use crate::mesh::shape::screen_score;
+        let mut next = crate::test_random::uniform(0x9e37_79b9_7f4a_7c15);
+        let mut seen = [0usize; 5];
+        for i in 0..40_000 {
+            let eg = 0.5 + next();
+            let n = if i % 3 == 0 { 3 } else { 4 };
+            let mut pts = [DVec2::ZERO; 4];
+            for (k, q) in pts.iter_mut().enumerate().take(n) {
+                let a = std::f64::consts::TAU * (k as f64 + 0.5 * (next() - 0.5)) / n as f64;
+                let r = eg * (0.3 + 0.7 * next());
+                *q = DVec2::new(3.0, -2.0) + r * DVec2::new(a.cos(), a.sin());
+            }
+            let m = i % n;
+            let moving = MovingElement::new(&pts, n, m);
+            let (hi, lo) = (
+                Level::new(-1.5 + 2.7 * next()),
+                Level::new(-1.5 + 2.7 * next()),
+            );
+            let limit = if next() < 0.5 {
+                size_limit_sq(0.9 * next() - 0.2, eg)
+            } else {
+                None
+            };
+            for _ in 0..3 {
+                let reach = if next() < 0.2 { 2.0 } else { 0.4 };
+                let x = pts[m] + reach * eg * DVec2::new(next() - 0.5, next() - 0.5);
+                let (p, k) = moving.with(x);
+                let mut q = pts;
+                q[m] = x;
+                assert_eq!((p, k), (q, n));
+                let want = match limit {
+                    Some(l) if size_surely_below(&q[..n], l) => Screened::Below,
+                    _ => screen_score(&q[..n], eg, &hi, &lo),
+                };
+                let got = moving.screen(x, eg, &hi, &lo, limit);
+                assert_eq!(
+                    moving.score(x, eg).to_bits(),
+                    score(&q[..n], eg).to_bits(),
+                    "{q:?} corner {m}"
+                );
+                let bits = |s: Screened| match s {
+                    Screened::Exact(v) => Err(v.to_bits()),
+                    other => Ok(other),
+                };
+                assert_eq!(
+                    bits(want),
+                    bits(got),
+                    "{q:?} corner {m}, {} {}",
+                    hi.t(),
+                    lo.t()
+                );
+                seen[match want {
+                    Screened::Below => 0,
+                    Screened::AtLeast { below_low: false } => 1,
+                    Screened::AtLeast { below_low: true } => 2,
+                    Screened::Exact(v) if v == -1.0 => 3,
+                    Screened::Exact(_) => 4,
+                }] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&c| c > 500), "{seen:?}");
+    }
+
+    #[test]
+    fn improving_answers_the_same_whichever_element_is_judged_first() {
+        // Jittered grids, a node moved about its place and the star's own standing (or one
+        // near it) to beat: the answer and the scores left are the same for every first
+        // element, and the element named as ruling the move out does rule it out alone.
+        use crate::mesh::test_loops::unit_grid;
+        let mut next = crate::test_random::uniform(0x2f6b_8e1d_93c4_5a07);
+        let (mut yes, mut no) = (0, 0);
+        for round in 0..200 {
+            let (mut nodes, el, frozen, _) = unit_grid(5);
+            let jitter = [0.1, 0.4, 0.8][round % 3];
+            for p in nodes.iter_mut().skip(frozen) {
+                *p += jitter * DVec2::new(next() - 0.5, next() - 0.5);
+            }
+            let stars = Stars::new(&nodes, &el, 1.0);
+            for v in frozen..nodes.len() {
+                let star = stars.inc.of(v).to_vec();
+                let before = star
+                    .iter()
+                    .map(|&e| score(&corner_points(&nodes, &el[e as usize]).0, 1.0))
+                    .fold((f64::INFINITY, 0.0), |(m, t), x| (m.min(x), t + x));
+                let before = (before.0 - 0.05 * next(), before.1 - 0.1 * next());
+                let level = Level::new(before.0 - 1e-12);
+                let old = nodes[v];
+                nodes[v] = old + 0.3 * DVec2::new(next() - 0.5, next() - 0.5);
+                let (mut out0, mut ruled0) = (Vec::new(), None);
+                let want =
+                    stars.improving(&nodes, &star, 0, before, &level, &mut out0, &mut ruled0);
+                for first in 0..star.len() {
+                    let (mut out, mut ruled) = (Vec::new(), None);
+                    let got =
+                        stars.improving(&nodes, &star, first, before, &level, &mut out, &mut ruled);
+                    assert_eq!(got, want, "node {v}, first {first}");
+                    if got {
+                        let bits = |o: &[f64]| o.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                        assert_eq!(bits(&out), bits(&out0));
+                    }
+                    if let Some(i) = ruled {
+                        let s = stars.score_at_least(&nodes, star[i] as usize, &level);
+                        assert!(s.is_none_or(|x| x <= -1.0 || x < before.0 - 1e-12));
+                    }
+                }
+                if want {
+                    yes += 1;
+                } else {
+                    no += 1;
+                }
+                nodes[v] = old;
+            }
+        }
+        assert!(yes > 200 && no > 200, "{yes} improving, {no} not");
     }
 
     #[test]
