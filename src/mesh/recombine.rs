@@ -22,7 +22,7 @@
 //! is the planned complement).
 
 use super::domain::Direction;
-use super::shape::{cross_deviation_deg, frozen_corners_ok, is_convex, score};
+use super::shape::{cross_deviation_deg_quick, frozen_corners_ok, is_convex, score};
 use super::smooth::Incidence;
 use super::triangulate::TriMesh;
 use super::{corners, Element, NO_NODE};
@@ -77,6 +77,14 @@ pub fn recombine(
     let mut cands: Vec<(f64, u32, u32, [u32; 4], bool)> = Vec::new();
     // (t, u, quad, its one reflex corner), a free node: see [`fixable_corner`].
     let mut fixable: Vec<(u32, u32, [u32; 4], usize)> = Vec::new();
+    // The cross angle, where it is one for the whole face (computed once; `angle_at`
+    // ignores the point then), and the deviation of each half-edge from it, computed the
+    // first time a quad side asks: each half-edge is a side of up to two candidates.
+    let fixed_theta = match dir {
+        Direction::Field(_) => None,
+        _ => Some(dir.angle_at(DVec2::ZERO)),
+    };
+    let mut side_devs = SideDeviations::new(if fixed_theta.is_some() { nt } else { 0 });
     let mut i = 0;
     while i + 1 < half.len() {
         if half[i].0 != half[i + 1].0 {
@@ -102,20 +110,36 @@ pub fn recombine(
         }
         let shape = score(&qp, eg);
         let good = shape > 1.0 / 3.0;
-        let centre = 0.25 * (qp[0] + qp[1] + qp[2] + qp[3]);
-        let theta = dir.angle_at(centre);
-        let dev: f64 = (0..4)
-            .map(|k| cross_deviation_deg(qp[(k + 1) % 4] - qp[k], theta))
-            .sum::<f64>()
-            / 4.0;
+        let side_dev = match (fixed_theta, side_half_edges(&tm.tris, t, k, u, ku, &quad)) {
+            // The quad's sides are the triangles' own half-edges, in their orientation,
+            // so each side's deviation is its half-edge's (same subtraction, same angle).
+            (Some(theta), Some(sides)) => {
+                sides.map(|(tri, side)| side_devs.get(&tm.tris, pts, tri, side, theta))
+            }
+            _ => {
+                let centre = 0.25 * (qp[0] + qp[1] + qp[2] + qp[3]);
+                let theta = fixed_theta.unwrap_or_else(|| dir.angle_at(centre));
+                [0, 1, 2, 3].map(|k| cross_deviation_deg_quick(qp[(k + 1) % 4] - qp[k], theta))
+            }
+        };
+        let dev: f64 = side_dev.into_iter().sum::<f64>() / 4.0;
         let cost = shape - ALIGN_WEIGHT * dev / 45.0;
         cands.push((cost, t.min(u), t.max(u), quad, good));
     }
     // A pair (t, u) is one candidate, so the order is total and an unstable sort gives
     // the same order as a stable one, for less.
-    // Sorted by an integer key in the order of (cost by `total_cmp`, descending; t; u):
-    // comparing integers costs less than the chained comparison.
-    cands.sort_unstable_by_key(|c| (descending_key(c.0), c.1, c.2));
+    // Sorted by an integer key in the order of (cost by `total_cmp`, descending; t; u),
+    // each key made once and sorted with its candidate's index (a 128-bit comparison,
+    // small moves), then the candidates gathered in that order.
+    let mut keyed: Vec<(u128, u32)> = cands
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (candidate_key(c.0, c.1, c.2), i as u32))
+        .collect();
+    keyed.sort_unstable();
+    let cands: Vec<(f64, u32, u32, [u32; 4], bool)> =
+        keyed.iter().map(|&(_, i)| cands[i as usize]).collect();
+    drop(keyed);
 
     // Dual adjacency in cost order (best first), so the searches below prefer good quads
     // when they have a choice: once over quads within the Table I limits, once over every
@@ -228,6 +252,64 @@ fn descending_key(x: f64) -> i64 {
     let mut bits = x.to_bits() as i64;
     bits ^= (((bits >> 63) as u64) >> 1) as i64;
     !bits
+}
+
+/// One unsigned integer in the order of (`descending_key(cost)`, t, u): the signed key
+/// with its sign bit flipped keeps its order as unsigned, above the two triangle ids.
+fn candidate_key(cost: f64, t: u32, u: u32) -> u128 {
+    let k = (descending_key(cost) as u64) ^ (1 << 63);
+    ((k as u128) << 64) | ((t as u128) << 32) | u as u128
+}
+
+/// The half-edges (triangle, side: from corner `side` to the next) that are the sides of
+/// the quad [a, d, b, c] of triangle t = (a, b, c) (shared edge a-b at its side k) and
+/// triangle u (shared edge at its side ku, d its third corner), in the quad's side order,
+/// where u runs the shared edge b -> a as a consistent orientation has it (`None`
+/// otherwise, and the caller measures the sides itself).
+fn side_half_edges(
+    tris: &[[u32; 3]],
+    t: u32,
+    k: usize,
+    u: u32,
+    ku: usize,
+    quad: &[u32; 4],
+) -> Option<[(u32, usize); 4]> {
+    let tu = tris[u as usize];
+    if tu[ku] != quad[2] || tu[(ku + 1) % 3] != quad[0] {
+        return None;
+    }
+    Some([
+        (u, (ku + 1) % 3),
+        (u, (ku + 2) % 3),
+        (t, (k + 1) % 3),
+        (t, (k + 2) % 3),
+    ])
+}
+
+/// The deviation from one cross angle of each half-edge, computed on first use
+/// ([`cross_deviation_deg_quick`] of the half-edge's vector, the same value a quad side
+/// along it gets); NaN marks one not computed yet (a computed NaN, from NaN corners, is
+/// computed again: the same bits).
+struct SideDeviations {
+    dev: Vec<f64>,
+}
+
+impl SideDeviations {
+    fn new(nt: usize) -> SideDeviations {
+        SideDeviations {
+            dev: vec![f64::NAN; 3 * nt],
+        }
+    }
+
+    fn get(&mut self, tris: &[[u32; 3]], pts: &[DVec2], tri: u32, side: usize, theta: f64) -> f64 {
+        let slot = &mut self.dev[3 * tri as usize + side];
+        if slot.is_nan() {
+            let tt = tris[tri as usize];
+            let e = pts[tt[(side + 1) % 3] as usize] - pts[tt[side] as usize];
+            *slot = cross_deviation_deg_quick(e, theta);
+        }
+        *slot
+    }
 }
 
 /// Sorts half-edges ((lo, hi), triangle, side) as `sort_unstable` would (the tuples are
@@ -669,6 +751,7 @@ impl Blossom {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mesh::shape::cross_deviation_deg;
     use crate::mesh::triangulate::triangulate;
     use glam::DVec2;
 
@@ -719,6 +802,110 @@ mod tests {
                     "{a} {b}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn candidate_key_orders_as_the_tuple_key() {
+        let costs = [
+            f64::NEG_INFINITY,
+            -2.0,
+            -0.0,
+            0.0,
+            1.0 / 3.0,
+            0.5,
+            1.0,
+            f64::NAN,
+        ];
+        let ids = [0u32, 1, 7, u32::MAX - 1, u32::MAX];
+        let mut all = Vec::new();
+        for &c in &costs {
+            for &t in &ids {
+                for &u in &ids {
+                    all.push((c, t, u));
+                }
+            }
+        }
+        for a in &all {
+            for b in &all {
+                assert_eq!(
+                    candidate_key(a.0, a.1, a.2).cmp(&candidate_key(b.0, b.1, b.2)),
+                    (descending_key(a.0), a.1, a.2).cmp(&(descending_key(b.0), b.1, b.2)),
+                    "{a:?} {b:?}"
+                );
+            }
+        }
+    }
+
+    /// A jittered lattice, triangulated: pairs of every shape, no two costs alike.
+    fn jittered(n: usize, amp: f64) -> (TriMesh, usize) {
+        let (mut pts, k) = grid(n);
+        for (i, p) in pts.iter_mut().enumerate().skip(k) {
+            *p += amp * DVec2::new((i as f64 * 1.7).sin(), (i as f64 * 2.3).cos());
+        }
+        (triangulate(pts, &[k]).unwrap(), k)
+    }
+
+    #[test]
+    fn cached_side_deviations_are_the_quad_sides_own() {
+        // Every pair across an interior edge: the half-edges named for its quad's sides
+        // run along those sides, and the cached deviation of each (asked twice, once per
+        // quad it bounds) is the side's own, bit for bit.
+        let (tm, _) = jittered(9, 0.2);
+        let theta = 0.3;
+        let mut devs = SideDeviations::new(tm.tris.len());
+        let mut checked = 0;
+        for (t, tt) in tm.tris.iter().enumerate() {
+            for (u, tu) in tm.tris.iter().enumerate() {
+                if u == t {
+                    continue;
+                }
+                for k in 0..3 {
+                    for ku in 0..3 {
+                        let (a, b, c) = (tt[k], tt[(k + 1) % 3], tt[(k + 2) % 3]);
+                        if tu[ku] != b || tu[(ku + 1) % 3] != a {
+                            continue;
+                        }
+                        let quad = [a, tu[(ku + 2) % 3], b, c];
+                        let qp = quad.map(|n| tm.points[n as usize]);
+                        let sides = side_half_edges(&tm.tris, t as u32, k, u as u32, ku, &quad)
+                            .expect("a consistent orientation");
+                        for (j, &(tri, side)) in sides.iter().enumerate() {
+                            let want = cross_deviation_deg(qp[(j + 1) % 4] - qp[j], theta);
+                            let got = devs.get(&tm.tris, &tm.points, tri, side, theta);
+                            assert_eq!(got.to_bits(), want.to_bits());
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 200, "{checked}");
+        // A triangle listed the other way round is refused, not misread.
+        let (t, u) = (0u32, 1u32);
+        let tris = [[0, 1, 2], [0, 1, 3]];
+        assert_eq!(side_half_edges(&tris, t, 0, u, 0, &[0, 3, 1, 2]), None);
+    }
+
+    #[test]
+    fn one_axis_recombines_as_the_same_constant_field() {
+        // The one-axis path takes cached per-half-edge deviations, a field measures each
+        // candidate's sides itself: a field that is that axis everywhere gives the same
+        // mesh and statistics, so the cache changed no cost.
+        for (n, amp, theta) in [(9, 0.2, 0.3), (8, 0.12, 0.0), (10, 0.25, 1.2)] {
+            let axis = Direction::Axis(theta);
+            let f = move |_: DVec2| theta;
+            let field = Direction::Field(&f);
+            let (mut a, k) = jittered(n, amp);
+            let (mut b, _) = jittered(n, amp);
+            let ra = recombine(&mut a, k, 1.0, &axis);
+            let rb = recombine(&mut b, k, 1.0, &field);
+            assert_eq!(ra, rb);
+            assert!(ra.1.quads > 0);
+            assert_eq!(
+                a.points.iter().map(|p| p.to_array()).collect::<Vec<_>>(),
+                b.points.iter().map(|p| p.to_array()).collect::<Vec<_>>()
+            );
         }
     }
 

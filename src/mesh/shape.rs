@@ -942,6 +942,52 @@ pub fn cross_deviation_deg(dir: DVec2, cross_angle: f64) -> f64 {
     r.min(q - r).to_degrees()
 }
 
+/// `a.rem_euclid(FRAC_PI_2)` bit for bit, without the `fmod` call for |a| below 3 pi / 2
+/// (every angle [`cross_deviation_deg`] reduces: an `atan2` less a cross angle in
+/// [0, pi/2)). `fmod` is exact: |a| less the largest whole number of quarter turns, with
+/// the sign of a. Below three quarter turns that is |a|, |a| - q or |a| - 2q, and each
+/// subtraction is exact where it is taken (Sterbenz: q/2 <= |a| <= 2q, and pi/2 <= |a| <= 2 pi
+/// for 2q = pi, a double), so the same remainder comes out; elsewhere (larger, infinite or
+/// NaN) the library call decides. Recombination reduces four per candidate quad.
+#[inline]
+pub fn rem_quarter_turn(a: f64) -> f64 {
+    const Q: f64 = std::f64::consts::FRAC_PI_2;
+    const HALF: f64 = std::f64::consts::PI; // 2 Q exactly
+    let m = a.abs();
+    let r = if m < Q {
+        m
+    } else {
+        let d = m - Q;
+        if d < Q {
+            d
+        } else {
+            let d2 = m - HALF;
+            if m <= 2.0 * HALF && d2 < Q {
+                d2
+            } else {
+                return a.rem_euclid(Q);
+            }
+        }
+    };
+    // The remainder takes the sign of a (-0.0 for a = -q, as fmod gives), then
+    // rem_euclid's own step.
+    let f = r.copysign(a);
+    if f < 0.0 {
+        f + Q
+    } else {
+        f
+    }
+}
+
+/// [`cross_deviation_deg`] bit for bit, its reduction by [`rem_quarter_turn`].
+#[inline]
+pub fn cross_deviation_deg_quick(dir: DVec2, cross_angle: f64) -> f64 {
+    let q = std::f64::consts::FRAC_PI_2;
+    let a = dir.y.atan2(dir.x) - cross_angle;
+    let r = rem_quarter_turn(a);
+    r.min(q - r).to_degrees()
+}
+
 /// Whether every corner of the quad `q` (node ids, corners `pts`) that smoothing can never
 /// change, because the corner node and both its neighbours are frozen (ids below
 /// `frozen`), lies within the Table I quad angle limits. Such a corner (two loop segments
@@ -1321,6 +1367,75 @@ mod tests {
         assert!(cross_deviation_deg(p(0., -1.), 0.0) < 1e-12);
         assert!((cross_deviation_deg(p(1., 1.), 0.0) - 45.0).abs() < 1e-12);
         assert!((cross_deviation_deg(p(1., 0.), 100f64.to_radians()) - 10.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn rem_quarter_turn_is_rem_euclid_bit_for_bit() {
+        use std::f64::consts::{FRAC_PI_2, PI};
+        let same = |a: f64| {
+            let (x, y) = (rem_quarter_turn(a), a.rem_euclid(FRAC_PI_2));
+            assert!(
+                x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                "{a:e}: {x:e} {y:e}"
+            );
+        };
+        // The branch ends (0, q, 2q, 3q, 2 pi and a few ulps either side), signed zeros,
+        // infinities and NaN, then random angles over (-4q, 4q) and far beyond.
+        let edges = [0.0, FRAC_PI_2, PI, 1.5 * PI, 2.0 * PI, 3.0 * FRAC_PI_2 + PI];
+        for &e in &edges {
+            let mut x = e;
+            let mut y = e;
+            for _ in 0..64 {
+                for v in [x, y, -x, -y] {
+                    same(v);
+                }
+                x = x.next_up();
+                y = y.next_down();
+            }
+        }
+        for v in [
+            -0.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MIN_POSITIVE,
+            1e300,
+        ] {
+            same(v);
+            same(-v);
+        }
+        let mut rnd = lcg(97531);
+        for i in 0..200_000 {
+            let a = (rnd() - 0.5) * if i % 10 == 0 { 1e3 } else { 4.0 * PI };
+            same(a);
+        }
+    }
+
+    #[test]
+    fn cross_deviation_quick_is_cross_deviation_bit_for_bit() {
+        // Every direction (and the axis ones exactly) against cross angles over [0, pi/2),
+        // 0 and just below pi/2 included.
+        let mut rnd = lcg(8642);
+        let thetas = [0.0, 0.2, 1e-300, std::f64::consts::FRAC_PI_2.next_down()];
+        for i in 0..100_000 {
+            let d = match i % 5 {
+                0 => p(rnd() - 0.5, rnd() - 0.5),
+                1 => p(rnd() - 0.5, 0.0),
+                2 => p(0.0, rnd() - 0.5),
+                3 => p(1.0, if i % 2 == 0 { 1.0 } else { -1.0 }) * (rnd() - 0.5),
+                _ => p((rnd() - 0.5) * 1e-200, (rnd() - 0.5) * 1e200),
+            };
+            let theta = if i % 3 == 0 {
+                thetas[i % 4]
+            } else {
+                rnd() * std::f64::consts::FRAC_PI_2
+            };
+            let (x, y) = (
+                cross_deviation_deg_quick(d, theta),
+                cross_deviation_deg(d, theta),
+            );
+            assert_eq!(x.to_bits(), y.to_bits(), "{d:?} {theta}");
+        }
     }
 
     mod scaled_jacobian {
