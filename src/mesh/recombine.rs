@@ -129,14 +129,14 @@ pub fn recombine(
     // A pair (t, u) is one candidate, so the order is total and an unstable sort gives
     // the same order as a stable one, for less.
     // Sorted by an integer key in the order of (cost by `total_cmp`, descending; t; u),
-    // each key made once and sorted with its candidate's index (a 128-bit comparison,
-    // small moves), then the candidates gathered in that order.
+    // each key made once and sorted with its candidate's index, then the candidates
+    // gathered in that order.
     let mut keyed: Vec<(u128, u32)> = cands
         .iter()
         .enumerate()
         .map(|(i, c)| (candidate_key(c.0, c.1, c.2), i as u32))
         .collect();
-    keyed.sort_unstable();
+    radix_sort(&mut keyed);
     let cands: Vec<(f64, u32, u32, [u32; 4], bool)> =
         keyed.iter().map(|&(_, i)| cands[i as usize]).collect();
     drop(keyed);
@@ -224,7 +224,9 @@ pub fn recombine(
             quad_of.push((f.0, f.1, f.2, Some(f.3)));
         }
     }
-    quad_of.sort_unstable_by_key(|q| q.0);
+    // In the order of the first triangle, one per triangle (a matching): counted into
+    // place, the order sort_unstable_by_key gave.
+    let quad_of = by_first_triangle(&quad_of, nt);
     let mut elements: Vec<Element> = Vec::with_capacity(nt / 2 + 1);
     let mut pending: Vec<(usize, u32, u32, usize)> = Vec::new();
     for q in &quad_of {
@@ -252,6 +254,74 @@ fn descending_key(x: f64) -> i64 {
     let mut bits = x.to_bits() as i64;
     bits ^= (((bits >> 63) as u64) >> 1) as i64;
     !bits
+}
+
+/// Sorts (key, index) pairs by key, as `sort_unstable` would where the keys are distinct
+/// (the candidates' are: one per pair of triangles): a least-significant-digit radix sort,
+/// 8 bits a pass, each pass stable, so the result is in key order. A pass whose digit is
+/// the same for every key moves nothing and is skipped (the high bytes of the triangle
+/// ids, most of the cost's sign and exponent). The comparison sort it replaces was a
+/// seventh of recombination.
+fn radix_sort(items: &mut Vec<(u128, u32)>) {
+    let n = items.len();
+    if n < 64 {
+        items.sort_unstable();
+        return;
+    }
+    let mut counts = [[0u32; 256]; 16];
+    for &(k, _) in items.iter() {
+        let (lo, hi) = (k as u64, (k >> 64) as u64);
+        for d in 0..8 {
+            counts[d][((lo >> (8 * d)) & 0xff) as usize] += 1;
+            counts[8 + d][((hi >> (8 * d)) & 0xff) as usize] += 1;
+        }
+    }
+    let mut buf = vec![(0u128, 0u32); n];
+    for (d, c) in counts.iter_mut().enumerate() {
+        if c.iter().any(|&x| x as usize == n) {
+            continue;
+        }
+        let mut sum = 0u32;
+        for x in c.iter_mut() {
+            let v = *x;
+            *x = sum;
+            sum += v;
+        }
+        let (high, shift) = (d >= 8, 8 * (d % 8));
+        for &it in items.iter() {
+            let half = if high {
+                (it.0 >> 64) as u64
+            } else {
+                it.0 as u64
+            };
+            let b = ((half >> shift) & 0xff) as usize;
+            buf[c[b] as usize] = it;
+            c[b] += 1;
+        }
+        std::mem::swap(items, &mut buf);
+    }
+}
+
+/// The quads (t, u, corners, reflex corner) in ascending t, stable: for distinct t (each
+/// triangle is in one matched pair at most) the order of any sort by t.
+fn by_first_triangle(
+    quads: &[(u32, u32, [u32; 4], Option<usize>)],
+    nt: usize,
+) -> Vec<(u32, u32, [u32; 4], Option<usize>)> {
+    let mut start = vec![0u32; nt + 1];
+    for q in quads {
+        start[q.0 as usize + 1] += 1;
+    }
+    for t in 0..nt {
+        start[t + 1] += start[t];
+    }
+    let mut out = vec![(0, 0, [0; 4], None); quads.len()];
+    for q in quads {
+        let at = &mut start[q.0 as usize];
+        out[*at as usize] = *q;
+        *at += 1;
+    }
+    out
 }
 
 /// One unsigned integer in the order of (`descending_key(cost)`, t, u): the signed key
@@ -301,6 +371,7 @@ impl SideDeviations {
         }
     }
 
+    #[inline]
     fn get(&mut self, tris: &[[u32; 3]], pts: &[DVec2], tri: u32, side: usize, theta: f64) -> f64 {
         let slot = &mut self.dev[3 * tri as usize + side];
         if slot.is_nan() {
@@ -588,6 +659,11 @@ struct Blossom {
     in_blossom: Vec<u32>,
     blossom_gen: u32,
     touched: Vec<u32>,
+    /// `base(touched[j])` for each j: a base changes only where a blossom is shrunk,
+    /// which updates both, and a vertex is its own base until then.
+    touched_base: Vec<u32>,
+    /// The vertices a shrunk blossom makes outer (kept to reuse its allocation).
+    pulled: Vec<u32>,
     queue: VecDeque<u32>,
 }
 
@@ -606,6 +682,8 @@ impl Blossom {
             in_blossom: vec![0; n],
             blossom_gen: 0,
             touched: Vec::new(),
+            touched_base: Vec::new(),
+            pulled: Vec::new(),
             queue: VecDeque::new(),
         }
     }
@@ -636,6 +714,7 @@ impl Blossom {
         if self.seen[v as usize] != self.gen {
             self.seen[v as usize] = self.gen;
             self.touched.push(v);
+            self.touched_base.push(v);
         }
     }
 
@@ -689,6 +768,7 @@ impl Blossom {
     ) -> bool {
         self.gen += 1;
         self.touched.clear();
+        self.touched_base.clear();
         self.queue.clear();
         self.visit(root);
         let mut steps = 0usize;
@@ -711,19 +791,23 @@ impl Blossom {
                     let bg = self.blossom_gen;
                     // Only vertices of this search can belong to the blossom; its inner
                     // vertices become outer and the search goes on from them.
-                    let touched = std::mem::take(&mut self.touched);
-                    let mut pulled = Vec::new();
-                    for &i in &touched {
-                        if self.in_blossom[self.base(i) as usize] == bg {
+                    // Each touched vertex's base sits next to it (`touched_base`), so
+                    // the scan reads two lists in order and one mark per vertex.
+                    let mut pulled = std::mem::take(&mut self.pulled);
+                    pulled.clear();
+                    for j in 0..self.touched.len() {
+                        if self.in_blossom[self.touched_base[j] as usize] == bg {
+                            let i = self.touched[j];
+                            self.touched_base[j] = cur;
                             self.base_gen[i as usize] = self.gen;
                             self.base[i as usize] = cur;
                             pulled.push(i);
                         }
                     }
-                    self.touched = touched;
-                    for i in pulled {
+                    for &i in &pulled {
                         self.visit(i);
                     }
+                    self.pulled = pulled;
                 } else if self.parent(to) == NONE {
                     self.set_parent(to, v);
                     self.touch(to);
@@ -835,6 +919,63 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn radix_sort_is_sort_unstable_on_distinct_keys() {
+        // Distinct keys of every shape (all digits varying, few varying, equal high
+        // halves, short lists sorted by comparison): the order sort_unstable gives.
+        let mut seed = 12345u64;
+        let mut next = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            seed
+        };
+        for (n, mask_hi, mask_lo) in [
+            (10, u64::MAX, u64::MAX),
+            (63, 0xff, 0xffff),
+            (64, u64::MAX, u64::MAX),
+            (1000, u64::MAX, u64::MAX),
+            (3000, 0x8000_0000_0000_00ff, 0xffff_0000_ffff),
+            (2000, 0, u64::MAX),
+            (500, u64::MAX, 0),
+        ] {
+            let mut keys: Vec<u128> = (0..n)
+                .map(|_| (((next() & mask_hi) as u128) << 64) | (next() & mask_lo) as u128)
+                .collect();
+            keys.sort_unstable();
+            keys.dedup();
+            let mut items: Vec<(u128, u32)> = keys
+                .iter()
+                .enumerate()
+                .map(|(i, &k)| (k, i as u32))
+                .collect();
+            // A scrambled start.
+            for i in (1..items.len()).rev() {
+                items.swap(i, (next() % (i as u64 + 1)) as usize);
+            }
+            let mut want = items.clone();
+            want.sort_unstable();
+            radix_sort(&mut items);
+            assert_eq!(items, want, "{n}");
+        }
+    }
+
+    #[test]
+    fn by_first_triangle_is_the_sort_by_first_triangle() {
+        let q = |t: u32, k: Option<usize>| (t, t + 1, [t, t + 1, t + 2, t + 3], k);
+        let quads = vec![
+            q(7, None),
+            q(0, Some(2)),
+            q(9, None),
+            q(3, Some(1)),
+            q(4, None),
+        ];
+        let mut want = quads.clone();
+        want.sort_unstable_by_key(|q| q.0);
+        assert_eq!(by_first_triangle(&quads, 11), want);
+        assert!(by_first_triangle(&[], 5).is_empty());
     }
 
     /// A jittered lattice, triangulated: pairs of every shape, no two costs alike.
