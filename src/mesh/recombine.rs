@@ -659,11 +659,19 @@ struct Blossom {
     in_blossom: Vec<u32>,
     blossom_gen: u32,
     touched: Vec<u32>,
-    /// `base(touched[j])` for each j: a base changes only where a blossom is shrunk,
-    /// which updates both, and a vertex is its own base until then.
-    touched_base: Vec<u32>,
-    /// The vertices a shrunk blossom makes outer (kept to reuse its allocation).
+    /// For a touched vertex that is a base, the first and last touch position (index
+    /// into `touched`) of the vertices it is the base of, linked through `next_member`
+    /// (by position): a vertex is its own base when touched, and a shrunk blossom hands
+    /// its marked bases' members to the new base.
+    members: Vec<(u32, u32)>,
+    next_member: Vec<u32>,
+    /// The bases `mark_path` marked for the blossom being shrunk.
+    marked: Vec<u32>,
+    /// The touch positions a shrunk blossom makes outer (kept to reuse its allocation).
     pulled: Vec<u32>,
+    /// Blossoms shrunk (tests only).
+    #[cfg(test)]
+    shrunk: usize,
     queue: VecDeque<u32>,
 }
 
@@ -682,8 +690,12 @@ impl Blossom {
             in_blossom: vec![0; n],
             blossom_gen: 0,
             touched: Vec::new(),
-            touched_base: Vec::new(),
+            members: vec![(NONE, NONE); n],
+            next_member: Vec::new(),
+            marked: Vec::new(),
             pulled: Vec::new(),
+            #[cfg(test)]
+            shrunk: 0,
             queue: VecDeque::new(),
         }
     }
@@ -713,8 +725,10 @@ impl Blossom {
     fn touch(&mut self, v: u32) {
         if self.seen[v as usize] != self.gen {
             self.seen[v as usize] = self.gen;
+            let j = self.touched.len() as u32;
             self.touched.push(v);
-            self.touched_base.push(v);
+            self.members[v as usize] = (j, j);
+            self.next_member.push(NONE);
         }
     }
 
@@ -751,8 +765,12 @@ impl Blossom {
         while self.base(v) != b {
             let m = mate[v as usize];
             let (bv, bm) = (self.base(v), self.base(m));
-            self.in_blossom[bv as usize] = self.blossom_gen;
-            self.in_blossom[bm as usize] = self.blossom_gen;
+            for b in [bv, bm] {
+                if self.in_blossom[b as usize] != self.blossom_gen {
+                    self.in_blossom[b as usize] = self.blossom_gen;
+                    self.marked.push(b);
+                }
+            }
             self.set_parent(v, child);
             child = m;
             v = self.parent(m);
@@ -768,7 +786,7 @@ impl Blossom {
     ) -> bool {
         self.gen += 1;
         self.touched.clear();
-        self.touched_base.clear();
+        self.next_member.clear();
         self.queue.clear();
         self.visit(root);
         let mut steps = 0usize;
@@ -786,28 +804,58 @@ impl Blossom {
                 if to_is_outer {
                     let cur = self.lca(v, to, mate);
                     self.blossom_gen += 1;
+                    self.marked.clear();
                     self.mark_path(v, cur, to, mate);
                     self.mark_path(to, cur, v, mate);
-                    let bg = self.blossom_gen;
                     // Only vertices of this search can belong to the blossom; its inner
                     // vertices become outer and the search goes on from them.
-                    // Each touched vertex's base sits next to it (`touched_base`), so
-                    // the scan reads two lists in order and one mark per vertex.
-                    let mut pulled = std::mem::take(&mut self.pulled);
-                    pulled.clear();
-                    for j in 0..self.touched.len() {
-                        if self.in_blossom[self.touched_base[j] as usize] == bg {
-                            let i = self.touched[j];
-                            self.touched_base[j] = cur;
-                            self.base_gen[i as usize] = self.gen;
-                            self.base[i as usize] = cur;
-                            pulled.push(i);
+                    // These are the touched vertices whose base was marked, in the order
+                    // they were touched: the members of the marked bases (each base
+                    // keeps its members' touch positions), sorted by position, rather
+                    // than a scan of every touched vertex per blossom.
+                    let mut at = std::mem::take(&mut self.pulled);
+                    at.clear();
+                    let marked = std::mem::take(&mut self.marked);
+                    for &mb in &marked {
+                        if self.seen[mb as usize] != self.gen {
+                            continue; // no touched vertex has an untouched base
+                        }
+                        let mut j = self.members[mb as usize].0;
+                        while j != NONE {
+                            at.push(j);
+                            j = self.next_member[j as usize];
+                        }
+                        if mb != cur {
+                            // The marked base's members are now cur's.
+                            let (h, t) = self.members[mb as usize];
+                            let ct = self.members[cur as usize].1;
+                            self.next_member[ct as usize] = h;
+                            self.members[cur as usize].1 = t;
                         }
                     }
-                    for &i in &pulled {
-                        self.visit(i);
+                    self.marked = marked;
+                    at.sort_unstable();
+                    // The unit tests check it against the scan it replaces.
+                    #[cfg(test)]
+                    {
+                        let bg = self.blossom_gen;
+                        let scan: Vec<u32> = (0..self.touched.len() as u32)
+                            .filter(|&j| {
+                                self.in_blossom[self.base(self.touched[j as usize]) as usize] == bg
+                            })
+                            .collect();
+                        assert_eq!(scan, at);
+                        self.shrunk += 1;
                     }
-                    self.pulled = pulled;
+                    for &j in &at {
+                        let i = self.touched[j as usize];
+                        self.base_gen[i as usize] = self.gen;
+                        self.base[i as usize] = cur;
+                    }
+                    for &j in &at {
+                        self.visit(self.touched[j as usize]);
+                    }
+                    self.pulled = at;
                 } else if self.parent(to) == NONE {
                     self.set_parent(to, v);
                     self.touch(to);
@@ -976,6 +1024,79 @@ mod tests {
         want.sort_unstable_by_key(|q| q.0);
         assert_eq!(by_first_triangle(&quads, 11), want);
         assert!(by_first_triangle(&[], 5).is_empty());
+    }
+
+    /// Maximum matching size of a small graph, by exhaustion over vertex subsets.
+    fn max_matching(n: usize, adj: &[Vec<u32>]) -> usize {
+        let mut best = vec![0usize; 1 << n];
+        for m in 1..(1usize << n) {
+            let v = m.trailing_zeros() as usize;
+            let rest = m & !(1 << v);
+            let mut b = best[rest];
+            for &w in &adj[v] {
+                if rest & (1 << w) != 0 {
+                    b = b.max(1 + best[rest & !(1 << w)]);
+                }
+            }
+            best[m] = b;
+        }
+        best[(1 << n) - 1]
+    }
+
+    #[test]
+    fn blossom_member_lists_pull_what_the_scan_pulled() {
+        // Random sparse graphs full of odd cycles, searched from every free vertex after a
+        // poor greedy start: every shrink's pulled vertices are checked against a scan of
+        // all touched ones (inside `augment`, under cfg(test)), and the matching reached
+        // is maximum (Edmonds' search finds a path whenever one exists; these are far
+        // inside the search budget).
+        let mut seed = 777u64;
+        let mut next = move |k: u64| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) % k
+        };
+        let mut shrunk = 0;
+        for round in 0..300 {
+            let n = 6 + (round % 9) as usize;
+            let mut adj = vec![Vec::new(); n];
+            let edges = n + next(n as u64 + 1) as usize;
+            for _ in 0..edges {
+                let (a, b) = (next(n as u64) as u32, next(n as u64) as u32);
+                if a != b && !adj[a as usize].contains(&b) {
+                    adj[a as usize].push(b);
+                    adj[b as usize].push(a);
+                }
+            }
+            let mut mate = vec![NONE; n];
+            for a in 0..n as u32 {
+                for &b in &adj[a as usize] {
+                    if mate[a as usize] == NONE && mate[b as usize] == NONE && next(3) == 0 {
+                        mate[a as usize] = b;
+                        mate[b as usize] = a;
+                    }
+                }
+            }
+            let nbrs = |t: u32| adj[t as usize].as_slice();
+            let mut blossom = Blossom::new(n);
+            for r in 0..n as u32 {
+                if mate[r as usize] == NONE {
+                    blossom.augment(r, &mut mate, &nbrs);
+                }
+            }
+            shrunk += blossom.shrunk;
+            for v in 0..n {
+                let m = mate[v];
+                if m != NONE {
+                    assert_eq!(mate[m as usize], v as u32);
+                    assert!(adj[v].contains(&m));
+                }
+            }
+            let size = mate.iter().filter(|&&m| m != NONE).count() / 2;
+            assert_eq!(size, max_matching(n, &adj), "round {round}");
+        }
+        assert!(shrunk > 100, "only {shrunk} blossoms shrunk");
     }
 
     /// A jittered lattice, triangulated: pairs of every shape, no two costs alike.
