@@ -129,17 +129,11 @@ pub fn recombine(
     // A pair (t, u) is one candidate, so the order is total and an unstable sort gives
     // the same order as a stable one, for less.
     // Sorted by an integer key in the order of (cost by `total_cmp`, descending; t; u),
-    // each key made once and sorted with its candidate's index, then the candidates
-    // gathered in that order.
-    let mut keyed: Vec<(u128, u32)> = cands
-        .iter()
-        .enumerate()
-        .map(|(i, c)| (candidate_key(c.0, c.1, c.2), i as u32))
+    // the candidates gathered in [`candidate_order`].
+    let cands: Vec<(f64, u32, u32, [u32; 4], bool)> = candidate_order(&cands)
+        .into_iter()
+        .map(|i| cands[i as usize])
         .collect();
-    radix_sort(&mut keyed);
-    let cands: Vec<(f64, u32, u32, [u32; 4], bool)> =
-        keyed.iter().map(|&(_, i)| cands[i as usize]).collect();
-    drop(keyed);
 
     // Dual adjacency in cost order (best first), so the searches below prefer good quads
     // when they have a choice: once over quads within the Table I limits, once over every
@@ -256,27 +250,49 @@ fn descending_key(x: f64) -> i64 {
     !bits
 }
 
-/// Sorts (key, index) pairs by key, as `sort_unstable` would where the keys are distinct
-/// (the candidates' are: one per pair of triangles): a least-significant-digit radix sort,
-/// 8 bits a pass, each pass stable, so the result is in key order. A pass whose digit is
-/// the same for every key moves nothing and is skipped (the high bytes of the triangle
-/// ids, most of the cost's sign and exponent). The comparison sort it replaces was a
-/// seventh of recombination.
-fn radix_sort(items: &mut Vec<(u128, u32)>) {
+/// The candidates' indices in the order of (`descending_key(cost)`, t, u), the order of
+/// [`candidate_key`]: the cost keys by a least-significant-digit radix sort (8 bits a
+/// pass, each pass stable; a pass whose digit is the same for every key moves nothing and
+/// is skipped, as the sign and exponent bytes mostly are), then each run of equal costs
+/// by (t, u), distinct as a pair is one candidate. The comparison sort of the full key it
+/// replaces was a seventh of recombination; ties are rare but real (lattice faces).
+fn candidate_order(cands: &[(f64, u32, u32, [u32; 4], bool)]) -> Vec<u32> {
+    let mut items: Vec<(u64, u32)> = cands
+        .iter()
+        .enumerate()
+        .map(|(i, c)| ((descending_key(c.0) as u64) ^ (1 << 63), i as u32))
+        .collect();
+    radix_sort_stable(&mut items);
+    let tu = |&(_, i): &(u64, u32)| (cands[i as usize].1, cands[i as usize].2);
+    let mut s = 0;
+    while s < items.len() {
+        let mut e = s + 1;
+        while e < items.len() && items[e].0 == items[s].0 {
+            e += 1;
+        }
+        if e - s > 1 {
+            items[s..e].sort_unstable_by_key(tu);
+        }
+        s = e;
+    }
+    items.into_iter().map(|(_, i)| i).collect()
+}
+
+/// Stable sort of (key, index) pairs by key: LSD radix, 8 bits a pass, constant digits
+/// skipped; short lists by a stable comparison sort.
+fn radix_sort_stable(items: &mut Vec<(u64, u32)>) {
     let n = items.len();
     if n < 64 {
-        items.sort_unstable();
+        items.sort_by_key(|x| x.0);
         return;
     }
-    let mut counts = [[0u32; 256]; 16];
+    let mut counts = [[0u32; 256]; 8];
     for &(k, _) in items.iter() {
-        let (lo, hi) = (k as u64, (k >> 64) as u64);
-        for d in 0..8 {
-            counts[d][((lo >> (8 * d)) & 0xff) as usize] += 1;
-            counts[8 + d][((hi >> (8 * d)) & 0xff) as usize] += 1;
+        for (d, c) in counts.iter_mut().enumerate() {
+            c[((k >> (8 * d)) & 0xff) as usize] += 1;
         }
     }
-    let mut buf = vec![(0u128, 0u32); n];
+    let mut buf = vec![(0u64, 0u32); n];
     for (d, c) in counts.iter_mut().enumerate() {
         if c.iter().any(|&x| x as usize == n) {
             continue;
@@ -287,14 +303,8 @@ fn radix_sort(items: &mut Vec<(u128, u32)>) {
             *x = sum;
             sum += v;
         }
-        let (high, shift) = (d >= 8, 8 * (d % 8));
         for &it in items.iter() {
-            let half = if high {
-                (it.0 >> 64) as u64
-            } else {
-                it.0 as u64
-            };
-            let b = ((half >> shift) & 0xff) as usize;
+            let b = ((it.0 >> (8 * d)) & 0xff) as usize;
             buf[c[b] as usize] = it;
             c[b] += 1;
         }
@@ -326,6 +336,7 @@ fn by_first_triangle(
 
 /// One unsigned integer in the order of (`descending_key(cost)`, t, u): the signed key
 /// with its sign bit flipped keeps its order as unsigned, above the two triangle ids.
+#[cfg(test)]
 fn candidate_key(cost: f64, t: u32, u: u32) -> u128 {
     let k = (descending_key(cost) as u64) ^ (1 << 63);
     ((k as u128) << 64) | ((t as u128) << 32) | u as u128
@@ -970,9 +981,11 @@ mod tests {
     }
 
     #[test]
-    fn radix_sort_is_sort_unstable_on_distinct_keys() {
-        // Distinct keys of every shape (all digits varying, few varying, equal high
-        // halves, short lists sorted by comparison): the order sort_unstable gives.
+    fn candidate_order_is_the_order_of_the_full_key() {
+        // Costs from a few values (many ties, broken by (t, u)), from every bit pattern
+        // (all digits varying, both signs, infinities and NaN), and short lists sorted by
+        // comparison: the order of sorting by candidate_key, which the unit test above
+        // ties to (descending_key, t, u).
         let mut seed = 12345u64;
         let mut next = move || {
             seed = seed
@@ -980,33 +993,47 @@ mod tests {
                 .wrapping_add(1442695040888963407);
             seed
         };
-        for (n, mask_hi, mask_lo) in [
-            (10, u64::MAX, u64::MAX),
-            (63, 0xff, 0xffff),
-            (64, u64::MAX, u64::MAX),
-            (1000, u64::MAX, u64::MAX),
-            (3000, 0x8000_0000_0000_00ff, 0xffff_0000_ffff),
-            (2000, 0, u64::MAX),
-            (500, u64::MAX, 0),
+        let few = [0.25, -0.5, 1.0 / 3.0, 0.0, -0.0, 1.0];
+        for (n, ties) in [
+            (10, true),
+            (63, false),
+            (64, true),
+            (1000, false),
+            (3000, true),
         ] {
-            let mut keys: Vec<u128> = (0..n)
-                .map(|_| (((next() & mask_hi) as u128) << 64) | (next() & mask_lo) as u128)
-                .collect();
-            keys.sort_unstable();
-            keys.dedup();
-            let mut items: Vec<(u128, u32)> = keys
-                .iter()
-                .enumerate()
-                .map(|(i, &k)| (k, i as u32))
-                .collect();
-            // A scrambled start.
-            for i in (1..items.len()).rev() {
-                items.swap(i, (next() % (i as u64 + 1)) as usize);
+            let mut pairs = std::collections::BTreeSet::new();
+            while pairs.len() < n {
+                let t = (next() % 5000) as u32;
+                let u = t + 1 + (next() % 7) as u32;
+                pairs.insert((t, u));
             }
-            let mut want = items.clone();
-            want.sort_unstable();
-            radix_sort(&mut items);
-            assert_eq!(items, want, "{n}");
+            let mut pairs: Vec<(u32, u32)> = pairs.into_iter().collect();
+            // A scrambled start.
+            for i in (1..pairs.len()).rev() {
+                pairs.swap(i, (next() % (i as u64 + 1)) as usize);
+            }
+            let cands: Vec<(f64, u32, u32, [u32; 4], bool)> = pairs
+                .iter()
+                .map(|&(t, u)| {
+                    let c = if ties {
+                        few[(next() % few.len() as u64) as usize]
+                    } else {
+                        match next() % 50 {
+                            0 => f64::NAN,
+                            1 => f64::NEG_INFINITY,
+                            2 => f64::INFINITY,
+                            _ => f64::from_bits(next()),
+                        }
+                    };
+                    (c, t, u, [0; 4], false)
+                })
+                .collect();
+            let mut want: Vec<u32> = (0..n as u32).collect();
+            want.sort_unstable_by_key(|&i| {
+                let c = &cands[i as usize];
+                candidate_key(c.0, c.1, c.2)
+            });
+            assert_eq!(candidate_order(&cands), want, "{n} {ties}");
         }
     }
 
