@@ -22,7 +22,7 @@
 //! is the planned complement).
 
 use super::domain::Direction;
-use super::shape::{cross_deviation_deg, frozen_corners_ok, is_convex, score};
+use super::shape::{cross_deviation_deg_quick, frozen_corners_ok, is_convex, score};
 use super::smooth::Incidence;
 use super::triangulate::TriMesh;
 use super::{corners, Element, NO_NODE};
@@ -77,6 +77,14 @@ pub fn recombine(
     let mut cands: Vec<(f64, u32, u32, [u32; 4], bool)> = Vec::new();
     // (t, u, quad, its one reflex corner), a free node: see [`fixable_corner`].
     let mut fixable: Vec<(u32, u32, [u32; 4], usize)> = Vec::new();
+    // The cross angle, where it is one for the whole face (computed once; `angle_at`
+    // ignores the point then), and the deviation of each half-edge from it, computed the
+    // first time a quad side asks: each half-edge is a side of up to two candidates.
+    let fixed_theta = match dir {
+        Direction::Field(_) => None,
+        _ => Some(dir.angle_at(DVec2::ZERO)),
+    };
+    let mut side_devs = SideDeviations::new(if fixed_theta.is_some() { nt } else { 0 });
     let mut i = 0;
     while i + 1 < half.len() {
         if half[i].0 != half[i + 1].0 {
@@ -102,20 +110,30 @@ pub fn recombine(
         }
         let shape = score(&qp, eg);
         let good = shape > 1.0 / 3.0;
-        let centre = 0.25 * (qp[0] + qp[1] + qp[2] + qp[3]);
-        let theta = dir.angle_at(centre);
-        let dev: f64 = (0..4)
-            .map(|k| cross_deviation_deg(qp[(k + 1) % 4] - qp[k], theta))
-            .sum::<f64>()
-            / 4.0;
+        let side_dev = match (fixed_theta, side_half_edges(&tm.tris, t, k, u, ku, &quad)) {
+            // The quad's sides are the triangles' own half-edges, in their orientation,
+            // so each side's deviation is its half-edge's (same subtraction, same angle).
+            (Some(theta), Some(sides)) => {
+                sides.map(|(tri, side)| side_devs.get(&tm.tris, pts, tri, side, theta))
+            }
+            _ => {
+                let centre = 0.25 * (qp[0] + qp[1] + qp[2] + qp[3]);
+                let theta = fixed_theta.unwrap_or_else(|| dir.angle_at(centre));
+                [0, 1, 2, 3].map(|k| cross_deviation_deg_quick(qp[(k + 1) % 4] - qp[k], theta))
+            }
+        };
+        let dev: f64 = side_dev.into_iter().sum::<f64>() / 4.0;
         let cost = shape - ALIGN_WEIGHT * dev / 45.0;
         cands.push((cost, t.min(u), t.max(u), quad, good));
     }
     // A pair (t, u) is one candidate, so the order is total and an unstable sort gives
     // the same order as a stable one, for less.
-    // Sorted by an integer key in the order of (cost by `total_cmp`, descending; t; u):
-    // comparing integers costs less than the chained comparison.
-    cands.sort_unstable_by_key(|c| (descending_key(c.0), c.1, c.2));
+    // Sorted by an integer key in the order of (cost by `total_cmp`, descending; t; u),
+    // the candidates gathered in [`candidate_order`].
+    let cands: Vec<(f64, u32, u32, [u32; 4], bool)> = candidate_order(&cands)
+        .into_iter()
+        .map(|i| cands[i as usize])
+        .collect();
 
     // Dual adjacency in cost order (best first), so the searches below prefer good quads
     // when they have a choice: once over quads within the Table I limits, once over every
@@ -200,7 +218,9 @@ pub fn recombine(
             quad_of.push((f.0, f.1, f.2, Some(f.3)));
         }
     }
-    quad_of.sort_unstable_by_key(|q| q.0);
+    // In the order of the first triangle, one per triangle (a matching): counted into
+    // place, the order sort_unstable_by_key gave.
+    let quad_of = by_first_triangle(&quad_of, nt);
     let mut elements: Vec<Element> = Vec::with_capacity(nt / 2 + 1);
     let mut pending: Vec<(usize, u32, u32, usize)> = Vec::new();
     for q in &quad_of {
@@ -228,6 +248,150 @@ fn descending_key(x: f64) -> i64 {
     let mut bits = x.to_bits() as i64;
     bits ^= (((bits >> 63) as u64) >> 1) as i64;
     !bits
+}
+
+/// The candidates' indices in the order of (`descending_key(cost)`, t, u), the order of
+/// [`candidate_key`]: the cost keys by a least-significant-digit radix sort (8 bits a
+/// pass, each pass stable; a pass whose digit is the same for every key moves nothing and
+/// is skipped, as the sign and exponent bytes mostly are), then each run of equal costs
+/// by (t, u), distinct as a pair is one candidate. The comparison sort of the full key it
+/// replaces was a seventh of recombination; ties are rare but real (lattice faces).
+fn candidate_order(cands: &[(f64, u32, u32, [u32; 4], bool)]) -> Vec<u32> {
+    let mut items: Vec<(u64, u32)> = cands
+        .iter()
+        .enumerate()
+        .map(|(i, c)| ((descending_key(c.0) as u64) ^ (1 << 63), i as u32))
+        .collect();
+    radix_sort_stable(&mut items);
+    let tu = |&(_, i): &(u64, u32)| (cands[i as usize].1, cands[i as usize].2);
+    let mut s = 0;
+    while s < items.len() {
+        let mut e = s + 1;
+        while e < items.len() && items[e].0 == items[s].0 {
+            e += 1;
+        }
+        if e - s > 1 {
+            items[s..e].sort_unstable_by_key(tu);
+        }
+        s = e;
+    }
+    items.into_iter().map(|(_, i)| i).collect()
+}
+
+/// Stable sort of (key, index) pairs by key: LSD radix, 8 bits a pass, constant digits
+/// skipped; short lists by a stable comparison sort.
+fn radix_sort_stable(items: &mut Vec<(u64, u32)>) {
+    let n = items.len();
+    if n < 64 {
+        items.sort_by_key(|x| x.0);
+        return;
+    }
+    let mut counts = [[0u32; 256]; 8];
+    for &(k, _) in items.iter() {
+        for (d, c) in counts.iter_mut().enumerate() {
+            c[((k >> (8 * d)) & 0xff) as usize] += 1;
+        }
+    }
+    let mut buf = vec![(0u64, 0u32); n];
+    for (d, c) in counts.iter_mut().enumerate() {
+        if c.iter().any(|&x| x as usize == n) {
+            continue;
+        }
+        let mut sum = 0u32;
+        for x in c.iter_mut() {
+            let v = *x;
+            *x = sum;
+            sum += v;
+        }
+        for &it in items.iter() {
+            let b = ((it.0 >> (8 * d)) & 0xff) as usize;
+            buf[c[b] as usize] = it;
+            c[b] += 1;
+        }
+        std::mem::swap(items, &mut buf);
+    }
+}
+
+/// The quads (t, u, corners, reflex corner) in ascending t, stable: for distinct t (each
+/// triangle is in one matched pair at most) the order of any sort by t.
+fn by_first_triangle(
+    quads: &[(u32, u32, [u32; 4], Option<usize>)],
+    nt: usize,
+) -> Vec<(u32, u32, [u32; 4], Option<usize>)> {
+    let mut start = vec![0u32; nt + 1];
+    for q in quads {
+        start[q.0 as usize + 1] += 1;
+    }
+    for t in 0..nt {
+        start[t + 1] += start[t];
+    }
+    let mut out = vec![(0, 0, [0; 4], None); quads.len()];
+    for q in quads {
+        let at = &mut start[q.0 as usize];
+        out[*at as usize] = *q;
+        *at += 1;
+    }
+    out
+}
+
+/// One unsigned integer in the order of (`descending_key(cost)`, t, u): the signed key
+/// with its sign bit flipped keeps its order as unsigned, above the two triangle ids.
+#[cfg(test)]
+fn candidate_key(cost: f64, t: u32, u: u32) -> u128 {
+    let k = (descending_key(cost) as u64) ^ (1 << 63);
+    ((k as u128) << 64) | ((t as u128) << 32) | u as u128
+}
+
+/// The half-edges (triangle, side: from corner `side` to the next) that are the sides of
+/// the quad [a, d, b, c] of triangle t = (a, b, c) (shared edge a-b at its side k) and
+/// triangle u (shared edge at its side ku, d its third corner), in the quad's side order,
+/// where u runs the shared edge b -> a as a consistent orientation has it (`None`
+/// otherwise, and the caller measures the sides itself).
+fn side_half_edges(
+    tris: &[[u32; 3]],
+    t: u32,
+    k: usize,
+    u: u32,
+    ku: usize,
+    quad: &[u32; 4],
+) -> Option<[(u32, usize); 4]> {
+    let tu = tris[u as usize];
+    if tu[ku] != quad[2] || tu[(ku + 1) % 3] != quad[0] {
+        return None;
+    }
+    Some([
+        (u, (ku + 1) % 3),
+        (u, (ku + 2) % 3),
+        (t, (k + 1) % 3),
+        (t, (k + 2) % 3),
+    ])
+}
+
+/// The deviation from one cross angle of each half-edge, computed on first use
+/// ([`cross_deviation_deg_quick`] of the half-edge's vector, the same value a quad side
+/// along it gets); NaN marks one not computed yet (a computed NaN, from NaN corners, is
+/// computed again: the same bits).
+struct SideDeviations {
+    dev: Vec<f64>,
+}
+
+impl SideDeviations {
+    fn new(nt: usize) -> SideDeviations {
+        SideDeviations {
+            dev: vec![f64::NAN; 3 * nt],
+        }
+    }
+
+    #[inline]
+    fn get(&mut self, tris: &[[u32; 3]], pts: &[DVec2], tri: u32, side: usize, theta: f64) -> f64 {
+        let slot = &mut self.dev[3 * tri as usize + side];
+        if slot.is_nan() {
+            let tt = tris[tri as usize];
+            let e = pts[tt[(side + 1) % 3] as usize] - pts[tt[side] as usize];
+            *slot = cross_deviation_deg_quick(e, theta);
+        }
+        *slot
+    }
 }
 
 /// Sorts half-edges ((lo, hi), triangle, side) as `sort_unstable` would (the tuples are
@@ -506,6 +670,19 @@ struct Blossom {
     in_blossom: Vec<u32>,
     blossom_gen: u32,
     touched: Vec<u32>,
+    /// For a touched vertex that is a base, the first and last touch position (index
+    /// into `touched`) of the vertices it is the base of, linked through `next_member`
+    /// (by position): a vertex is its own base when touched, and a shrunk blossom hands
+    /// its marked bases' members to the new base.
+    members: Vec<(u32, u32)>,
+    next_member: Vec<u32>,
+    /// The bases `mark_path` marked for the blossom being shrunk.
+    marked: Vec<u32>,
+    /// The touch positions a shrunk blossom makes outer (kept to reuse its allocation).
+    pulled: Vec<u32>,
+    /// Blossoms shrunk (tests only).
+    #[cfg(test)]
+    shrunk: usize,
     queue: VecDeque<u32>,
 }
 
@@ -524,6 +701,12 @@ impl Blossom {
             in_blossom: vec![0; n],
             blossom_gen: 0,
             touched: Vec::new(),
+            members: vec![(NONE, NONE); n],
+            next_member: Vec::new(),
+            marked: Vec::new(),
+            pulled: Vec::new(),
+            #[cfg(test)]
+            shrunk: 0,
             queue: VecDeque::new(),
         }
     }
@@ -553,7 +736,10 @@ impl Blossom {
     fn touch(&mut self, v: u32) {
         if self.seen[v as usize] != self.gen {
             self.seen[v as usize] = self.gen;
+            let j = self.touched.len() as u32;
             self.touched.push(v);
+            self.members[v as usize] = (j, j);
+            self.next_member.push(NONE);
         }
     }
 
@@ -590,8 +776,12 @@ impl Blossom {
         while self.base(v) != b {
             let m = mate[v as usize];
             let (bv, bm) = (self.base(v), self.base(m));
-            self.in_blossom[bv as usize] = self.blossom_gen;
-            self.in_blossom[bm as usize] = self.blossom_gen;
+            for b in [bv, bm] {
+                if self.in_blossom[b as usize] != self.blossom_gen {
+                    self.in_blossom[b as usize] = self.blossom_gen;
+                    self.marked.push(b);
+                }
+            }
             self.set_parent(v, child);
             child = m;
             v = self.parent(m);
@@ -607,6 +797,7 @@ impl Blossom {
     ) -> bool {
         self.gen += 1;
         self.touched.clear();
+        self.next_member.clear();
         self.queue.clear();
         self.visit(root);
         let mut steps = 0usize;
@@ -624,24 +815,58 @@ impl Blossom {
                 if to_is_outer {
                     let cur = self.lca(v, to, mate);
                     self.blossom_gen += 1;
+                    self.marked.clear();
                     self.mark_path(v, cur, to, mate);
                     self.mark_path(to, cur, v, mate);
-                    let bg = self.blossom_gen;
                     // Only vertices of this search can belong to the blossom; its inner
                     // vertices become outer and the search goes on from them.
-                    let touched = std::mem::take(&mut self.touched);
-                    let mut pulled = Vec::new();
-                    for &i in &touched {
-                        if self.in_blossom[self.base(i) as usize] == bg {
-                            self.base_gen[i as usize] = self.gen;
-                            self.base[i as usize] = cur;
-                            pulled.push(i);
+                    // These are the touched vertices whose base was marked, in the order
+                    // they were touched: the members of the marked bases (each base
+                    // keeps its members' touch positions), sorted by position, rather
+                    // than a scan of every touched vertex per blossom.
+                    let mut at = std::mem::take(&mut self.pulled);
+                    at.clear();
+                    let marked = std::mem::take(&mut self.marked);
+                    for &mb in &marked {
+                        if self.seen[mb as usize] != self.gen {
+                            continue; // no touched vertex has an untouched base
+                        }
+                        let mut j = self.members[mb as usize].0;
+                        while j != NONE {
+                            at.push(j);
+                            j = self.next_member[j as usize];
+                        }
+                        if mb != cur {
+                            // The marked base's members are now cur's.
+                            let (h, t) = self.members[mb as usize];
+                            let ct = self.members[cur as usize].1;
+                            self.next_member[ct as usize] = h;
+                            self.members[cur as usize].1 = t;
                         }
                     }
-                    self.touched = touched;
-                    for i in pulled {
-                        self.visit(i);
+                    self.marked = marked;
+                    at.sort_unstable();
+                    // The unit tests check it against the scan it replaces.
+                    #[cfg(test)]
+                    {
+                        let bg = self.blossom_gen;
+                        let scan: Vec<u32> = (0..self.touched.len() as u32)
+                            .filter(|&j| {
+                                self.in_blossom[self.base(self.touched[j as usize]) as usize] == bg
+                            })
+                            .collect();
+                        assert_eq!(scan, at);
+                        self.shrunk += 1;
                     }
+                    for &j in &at {
+                        let i = self.touched[j as usize];
+                        self.base_gen[i as usize] = self.gen;
+                        self.base[i as usize] = cur;
+                    }
+                    for &j in &at {
+                        self.visit(self.touched[j as usize]);
+                    }
+                    self.pulled = at;
                 } else if self.parent(to) == NONE {
                     self.set_parent(to, v);
                     self.touch(to);
@@ -669,6 +894,7 @@ impl Blossom {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mesh::shape::cross_deviation_deg;
     use crate::mesh::triangulate::triangulate;
     use glam::DVec2;
 
@@ -719,6 +945,256 @@ mod tests {
                     "{a} {b}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn candidate_key_orders_as_the_tuple_key() {
+        let costs = [
+            f64::NEG_INFINITY,
+            -2.0,
+            -0.0,
+            0.0,
+            1.0 / 3.0,
+            0.5,
+            1.0,
+            f64::NAN,
+        ];
+        let ids = [0u32, 1, 7, u32::MAX - 1, u32::MAX];
+        let mut all = Vec::new();
+        for &c in &costs {
+            for &t in &ids {
+                for &u in &ids {
+                    all.push((c, t, u));
+                }
+            }
+        }
+        for a in &all {
+            for b in &all {
+                assert_eq!(
+                    candidate_key(a.0, a.1, a.2).cmp(&candidate_key(b.0, b.1, b.2)),
+                    (descending_key(a.0), a.1, a.2).cmp(&(descending_key(b.0), b.1, b.2)),
+                    "{a:?} {b:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn candidate_order_is_the_order_of_the_full_key() {
+        // Costs from a few values (many ties, broken by (t, u)), from every bit pattern
+        // (all digits varying, both signs, infinities and NaN), and short lists sorted by
+        // comparison: the order of sorting by candidate_key, which the unit test above
+        // ties to (descending_key, t, u).
+        let mut seed = 12345u64;
+        let mut next = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            seed
+        };
+        let few = [0.25, -0.5, 1.0 / 3.0, 0.0, -0.0, 1.0];
+        for (n, ties) in [
+            (10, true),
+            (63, false),
+            (64, true),
+            (1000, false),
+            (3000, true),
+        ] {
+            let mut pairs = std::collections::BTreeSet::new();
+            while pairs.len() < n {
+                let t = (next() % 5000) as u32;
+                let u = t + 1 + (next() % 7) as u32;
+                pairs.insert((t, u));
+            }
+            let mut pairs: Vec<(u32, u32)> = pairs.into_iter().collect();
+            // A scrambled start.
+            for i in (1..pairs.len()).rev() {
+                pairs.swap(i, (next() % (i as u64 + 1)) as usize);
+            }
+            let cands: Vec<(f64, u32, u32, [u32; 4], bool)> = pairs
+                .iter()
+                .map(|&(t, u)| {
+                    let c = if ties {
+                        few[(next() % few.len() as u64) as usize]
+                    } else {
+                        match next() % 50 {
+                            0 => f64::NAN,
+                            1 => f64::NEG_INFINITY,
+                            2 => f64::INFINITY,
+                            _ => f64::from_bits(next()),
+                        }
+                    };
+                    (c, t, u, [0; 4], false)
+                })
+                .collect();
+            let mut want: Vec<u32> = (0..n as u32).collect();
+            want.sort_unstable_by_key(|&i| {
+                let c = &cands[i as usize];
+                candidate_key(c.0, c.1, c.2)
+            });
+            assert_eq!(candidate_order(&cands), want, "{n} {ties}");
+        }
+    }
+
+    #[test]
+    fn by_first_triangle_is_the_sort_by_first_triangle() {
+        let q = |t: u32, k: Option<usize>| (t, t + 1, [t, t + 1, t + 2, t + 3], k);
+        let quads = vec![
+            q(7, None),
+            q(0, Some(2)),
+            q(9, None),
+            q(3, Some(1)),
+            q(4, None),
+        ];
+        let mut want = quads.clone();
+        want.sort_unstable_by_key(|q| q.0);
+        assert_eq!(by_first_triangle(&quads, 11), want);
+        assert!(by_first_triangle(&[], 5).is_empty());
+    }
+
+    /// Maximum matching size of a small graph, by exhaustion over vertex subsets.
+    fn max_matching(n: usize, adj: &[Vec<u32>]) -> usize {
+        let mut best = vec![0usize; 1 << n];
+        for m in 1..(1usize << n) {
+            let v = m.trailing_zeros() as usize;
+            let rest = m & !(1 << v);
+            let mut b = best[rest];
+            for &w in &adj[v] {
+                if rest & (1 << w) != 0 {
+                    b = b.max(1 + best[rest & !(1 << w)]);
+                }
+            }
+            best[m] = b;
+        }
+        best[(1 << n) - 1]
+    }
+
+    #[test]
+    fn blossom_member_lists_pull_what_the_scan_pulled() {
+        // Random sparse graphs full of odd cycles, searched from every free vertex after a
+        // poor greedy start: every shrink's pulled vertices are checked against a scan of
+        // all touched ones (inside `augment`, under cfg(test)), and the matching reached
+        // is maximum (Edmonds' search finds a path whenever one exists; these are far
+        // inside the search budget).
+        let mut seed = 777u64;
+        let mut next = move |k: u64| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) % k
+        };
+        let mut shrunk = 0;
+        for round in 0..300 {
+            let n = 6 + (round % 9) as usize;
+            let mut adj = vec![Vec::new(); n];
+            let edges = n + next(n as u64 + 1) as usize;
+            for _ in 0..edges {
+                let (a, b) = (next(n as u64) as u32, next(n as u64) as u32);
+                if a != b && !adj[a as usize].contains(&b) {
+                    adj[a as usize].push(b);
+                    adj[b as usize].push(a);
+                }
+            }
+            let mut mate = vec![NONE; n];
+            for a in 0..n as u32 {
+                for &b in &adj[a as usize] {
+                    if mate[a as usize] == NONE && mate[b as usize] == NONE && next(3) == 0 {
+                        mate[a as usize] = b;
+                        mate[b as usize] = a;
+                    }
+                }
+            }
+            let nbrs = |t: u32| adj[t as usize].as_slice();
+            let mut blossom = Blossom::new(n);
+            for r in 0..n as u32 {
+                if mate[r as usize] == NONE {
+                    blossom.augment(r, &mut mate, &nbrs);
+                }
+            }
+            shrunk += blossom.shrunk;
+            for v in 0..n {
+                let m = mate[v];
+                if m != NONE {
+                    assert_eq!(mate[m as usize], v as u32);
+                    assert!(adj[v].contains(&m));
+                }
+            }
+            let size = mate.iter().filter(|&&m| m != NONE).count() / 2;
+            assert_eq!(size, max_matching(n, &adj), "round {round}");
+        }
+        assert!(shrunk > 100, "only {shrunk} blossoms shrunk");
+    }
+
+    /// A jittered lattice, triangulated: pairs of every shape, no two costs alike.
+    fn jittered(n: usize, amp: f64) -> (TriMesh, usize) {
+        let (mut pts, k) = grid(n);
+        for (i, p) in pts.iter_mut().enumerate().skip(k) {
+            *p += amp * DVec2::new((i as f64 * 1.7).sin(), (i as f64 * 2.3).cos());
+        }
+        (triangulate(pts, &[k]).unwrap(), k)
+    }
+
+    #[test]
+    fn cached_side_deviations_are_the_quad_sides_own() {
+        // Every pair across an interior edge: the half-edges named for its quad's sides
+        // run along those sides, and the cached deviation of each (asked twice, once per
+        // quad it bounds) is the side's own, bit for bit.
+        let (tm, _) = jittered(9, 0.2);
+        let theta = 0.3;
+        let mut devs = SideDeviations::new(tm.tris.len());
+        let mut checked = 0;
+        for (t, tt) in tm.tris.iter().enumerate() {
+            for (u, tu) in tm.tris.iter().enumerate() {
+                if u == t {
+                    continue;
+                }
+                for k in 0..3 {
+                    for ku in 0..3 {
+                        let (a, b, c) = (tt[k], tt[(k + 1) % 3], tt[(k + 2) % 3]);
+                        if tu[ku] != b || tu[(ku + 1) % 3] != a {
+                            continue;
+                        }
+                        let quad = [a, tu[(ku + 2) % 3], b, c];
+                        let qp = quad.map(|n| tm.points[n as usize]);
+                        let sides = side_half_edges(&tm.tris, t as u32, k, u as u32, ku, &quad)
+                            .expect("a consistent orientation");
+                        for (j, &(tri, side)) in sides.iter().enumerate() {
+                            let want = cross_deviation_deg(qp[(j + 1) % 4] - qp[j], theta);
+                            let got = devs.get(&tm.tris, &tm.points, tri, side, theta);
+                            assert_eq!(got.to_bits(), want.to_bits());
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 200, "{checked}");
+        // A triangle listed the other way round is refused, not misread.
+        let (t, u) = (0u32, 1u32);
+        let tris = [[0, 1, 2], [0, 1, 3]];
+        assert_eq!(side_half_edges(&tris, t, 0, u, 0, &[0, 3, 1, 2]), None);
+    }
+
+    #[test]
+    fn one_axis_recombines_as_the_same_constant_field() {
+        // The one-axis path takes cached per-half-edge deviations, a field measures each
+        // candidate's sides itself: a field that is that axis everywhere gives the same
+        // mesh and statistics, so the cache changed no cost.
+        for (n, amp, theta) in [(9, 0.2, 0.3), (8, 0.12, 0.0), (10, 0.25, 1.2)] {
+            let axis = Direction::Axis(theta);
+            let f = move |_: DVec2| theta;
+            let field = Direction::Field(&f);
+            let (mut a, k) = jittered(n, amp);
+            let (mut b, _) = jittered(n, amp);
+            let ra = recombine(&mut a, k, 1.0, &axis);
+            let rb = recombine(&mut b, k, 1.0, &field);
+            assert_eq!(ra, rb);
+            assert!(ra.1.quads > 0);
+            assert_eq!(
+                a.points.iter().map(|p| p.to_array()).collect::<Vec<_>>(),
+                b.points.iter().map(|p| p.to_array()).collect::<Vec<_>>()
+            );
         }
     }
 
