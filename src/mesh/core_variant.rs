@@ -32,9 +32,11 @@ use crate::quality::{evaluate, Thresholds};
 use glam::DVec2;
 
 /// Least share of the face's area the retried core must cover. The example faces below the
-/// target with a core of 0.44 to 0.62 were retried; the next below (lbracket_face2, 0.23;
-/// d_irregular, 0.20; a_flange, 0.15) lose with a core (on narrow faces its corners cost
-/// irregular nodes), so the second meshing would be spent for nothing.
+/// target with a core of 0.44 to 0.62 were retried; the axis-aligned ones with less core
+/// lose with it (measured at 0.1: caxif_as1_lbracket_face2, 0.23, condition number 0.886
+/// -> 0.881 and 2 triangles more; a_flange, 0.15, 0.926 -> 0.843; b_lbracket, 0.14, 0.864
+/// -> 0.831: on narrow faces the core's corners cost irregular nodes), so the second
+/// meshing would be spent for nothing.
 pub const RETRY_SHARE: f64 = 0.4;
 
 /// Least share of the outer loop's length that must run along the lattice's axes (within
@@ -54,7 +56,8 @@ pub const CONDITION_TARGET: f64 = 0.95;
 /// `out`, or the face meshed with a core of at least [`RETRY_SHARE`] where that is better in
 /// the module doc's terms. Only where the retry and the core are on, the face has no core
 /// and its share threshold is above [`RETRY_SHARE`], the direction is one axis (a field
-/// has no lattice for a core), and the condition number is below the target; the second
+/// has no lattice for a core), the outer loop runs along the lattice's axes
+/// ([`ALIGNED_SHARE`]) and the condition number is below the target; the second
 /// meshing's time counts in the total either way.
 pub fn retry(
     domain: &Domain,
