@@ -986,13 +986,7 @@ mod tests {
         // (all digits varying, both signs, infinities and NaN), and short lists sorted by
         // comparison: the order of sorting by candidate_key, which the unit test above
         // ties to (descending_key, t, u).
-        let mut seed = 12345u64;
-        let mut next = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            seed
-        };
+        let mut next = crate::test_random::bits(0x9e37_79b9_7f4a_7c15);
         let few = [0.25, -0.5, 1.0 / 3.0, 0.0, -0.0, 1.0];
         for (n, ties) in [
             (10, true),
@@ -1077,13 +1071,8 @@ mod tests {
         // all touched ones (inside `augment`, under cfg(test)), and the matching reached
         // is maximum (Edmonds' search finds a path whenever one exists; these are far
         // inside the search budget).
-        let mut seed = 777u64;
-        let mut next = move |k: u64| {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 33) % k
-        };
+        let mut bits = crate::test_random::bits(0x5851_f42d_4c95_7f2d);
+        let mut next = move |k: u64| (bits() >> 33) % k;
         let mut shrunk = 0;
         for round in 0..300 {
             let n = 6 + (round % 9) as usize;

@@ -2299,13 +2299,7 @@ mod tests {
         // the shortcut refuses, every random place of the moving nodes (near their start
         // and far off) leaves an element around them that relax_within refuses (not
         // convex, below the floor, or with the strict checks outside the angle limits).
-        let mut seed = 11u64;
-        let mut rnd = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::test_random::uniform(0x2545_f491_4f6c_dd1d);
         let (mut refused, mut kept) = (0, 0);
         for case in 0..800 {
             let (mut nodes, el, frozen, _) = grid(4);
