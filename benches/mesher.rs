@@ -6,6 +6,9 @@
 //!                                                 on each face, same columns, side by side,
 //!                                                 then one `# target` line per issue 6 target
 //!   BXI_SCALING=1 cargo bench --bench mesher      plus growth from 100 to 1 000 000 elements
+//!   BXI_FACES=DIR cargo bench --bench mesher      the face files in DIR instead of the
+//!                                                 examples: faces the mesher was never
+//!                                                 tuned on (examples/unseen_faces writes a set)
 //!
 //! All holes are plain frozen inner loops (no boxes yet). Pictures go to
 //! target/mesher-svg/<face>.svg: quads blue, triangles yellow, failing elements red.
@@ -139,6 +142,15 @@ fn write_svg(mesh: &Mesh, domain: &Domain, path: &Path) {
 
 /// Whether this is `cargo bench` (which passes --bench) rather than `cargo test`, where the
 /// benchmark only checks itself on a few faces, once each.
+/// The face files BXI_FACES names (a folder or one file), else the example faces.
+fn bench_faces() -> Vec<std::path::PathBuf> {
+    match std::env::var_os("BXI_FACES") {
+        Some(dir) => boximprint::io::face_json::face_files(&[dir.into()])
+            .unwrap_or_else(|e| panic!("BXI_FACES: {e}")),
+        None => face_json::example_faces(),
+    }
+}
+
 fn full_run() -> bool {
     std::env::args().any(|a| a == "--bench")
 }
@@ -245,7 +257,7 @@ fn main() {
     let mut gmsh_s = 0.0;
     let mut standings: Vec<Standing> = Vec::new();
     let limit = if full_run() { usize::MAX } else { 3 };
-    for path in face_json::example_faces().into_iter().take(limit) {
+    for path in bench_faces().into_iter().take(limit) {
         let face = face_json::read_face(&path).expect("bad face file");
         let domain = Domain::from_face(&face);
         let axis = direction_of(&face);
