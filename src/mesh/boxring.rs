@@ -25,6 +25,10 @@
 //! before the triangle-pair passes ran within the target too), no other example face
 //! changed.
 //!
+//! The rectangle has n + 8 edges whatever the hole's size: round a hole of fine segments
+//! it stands far off and its quads fail max_edge, and [`super::ring_retry`] then meshes
+//! the face again with that hole's paved row.
+//!
 //! The rectangle's nodes are lattice positions (same anchor, axes and spacing as
 //! [`super::placement::lattice_points`]), so the lattice outside continues it. A hole
 //! qualifies when it has an even number of segments in
@@ -338,8 +342,14 @@ fn candidates(
 /// Box rings for the qualifying inner loops of `loops` (outer first), on the lattice
 /// `frame`; `index` holds every loop segment in loop order. Holes are taken in order, each
 /// its best rectangle not overlapping those taken before and clear of the holes left
-/// without one. Rings sharing a side list its nodes each: the caller keeps one of each.
-pub fn box_rings(loops: &[&[DVec2]], frame: &Frame, index: &SegmentIndex) -> Vec<BoxRing> {
+/// without one; the loops listed in `refused` (indices into `loops`) get none. Rings
+/// sharing a side list its nodes each: the caller keeps one of each.
+pub fn box_rings(
+    loops: &[&[DVec2]],
+    frame: &Frame,
+    index: &SegmentIndex,
+    refused: &[usize],
+) -> Vec<BoxRing> {
     let mut seg_loop: Vec<usize> = Vec::new();
     for (li, l) in loops.iter().enumerate() {
         seg_loop.extend(std::iter::repeat_n(li, l.len()));
@@ -350,6 +360,7 @@ pub fn box_rings(loops: &[&[DVec2]], frame: &Frame, index: &SegmentIndex) -> Vec
         .map(|(li, l)| {
             let n = l.len();
             li > 0
+                && !refused.contains(&li)
                 && (n == EXPLICIT_SEGMENTS || (MIN_SEGMENTS..=MAX_SEGMENTS).contains(&n))
                 && n % 2 == 0
                 && is_convex(l)
@@ -429,7 +440,7 @@ mod tests {
             }
         }
         let index = SegmentIndex::new(segs, eg);
-        box_rings(&loops, &Frame::new(loops[0][0], 0.0, eg), &index)
+        box_rings(&loops, &Frame::new(loops[0][0], 0.0, eg), &index, &[])
     }
 
     /// Interior nodes whose edge valence is not 4.

@@ -176,6 +176,10 @@ pub struct MeshParams<'a> {
     /// Give a small convex hole in an open part of the face a ring of points on a
     /// rectangle of the lattice instead of its paved row ([`super::boxring`]).
     pub box_rings: bool,
+    /// Where a box ring's rectangle holds an element failing max_edge or an angle
+    /// criterion, mesh the face again with a paved row round that hole and keep the
+    /// better ([`super::ring_retry`]).
+    pub ring_retry: bool,
     /// After the orthogonality pass, relax the regular part of the mesh as a whole and
     /// square it again, kept where the face gains near-square elements ([`super::shear`]).
     pub shear_relax: bool,
@@ -205,6 +209,7 @@ impl<'a> MeshParams<'a> {
             core_min_share: super::cartesian::MIN_CORE_SHARE,
             pair_patches: false,
             box_rings: true,
+            ring_retry: true,
             shear_relax: true,
             far_pairs: true,
             core_retry: true,

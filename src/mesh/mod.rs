@@ -17,6 +17,7 @@ pub mod placement;
 pub mod quad_dominant;
 pub mod recombine;
 pub mod requad;
+mod ring_retry;
 pub mod shape;
 pub mod shear;
 pub mod smooth;

@@ -27,10 +27,13 @@
 //!    with the condition-number guard off, and round one new node on longer paths.
 //!    Last, corners of elements outside the angle limits, then of those failing max_edge,
 //!    moved where the star fails nothing more ([`super::lift::lift_elements`]).
-//! 8. after the row variants, on a face still above the triangle target but within 5 %:
+//! 8. where a box ring's rectangle holds an element failing max_edge or an angle
+//!    criterion, the face meshed again with paved rows round those holes, kept where
+//!    fewer elements fail ([`super::ring_retry`]); the row variants then mesh it so too;
+//! 9. after the row variants, on a face still above the triangle target but within 5 %:
 //!    pairs on longer paths, from splits the node search must make convex
 //!    ([`super::requad::remove_far_triangle_pairs`]).
-//! 9. on a face still below eq. 18's target (0.95) whose outer loop runs along the
+//! 10. on a face still below eq. 18's target (0.95) whose outer loop runs along the
 //!    lattice's axes, the face meshed again with a Cartesian core of a lower share, kept
 //!    only where no figure is worse ([`super::core_variant`]).
 //!
@@ -151,7 +154,9 @@ impl MeshOutcome {
 }
 
 /// Meshes `domain` quad-dominant at size `params.element_size`. Every loop node is a mesh
-/// node, bit for bit, and no other node lies on a loop. A small face left above 5 %
+/// node, bit for bit, and no other node lies on a loop. Holes whose box rings hold a
+/// failing element get paved rows in a second meshing where that fails fewer elements
+/// ([`super::ring_retry`]), unless `params.ring_retry` is off. A small face left above 5 %
 /// triangles is meshed again with shallower rows, the variant kept only where it has
 /// fewer triangles and no more failures ([`super::variants`]), unless
 /// `params.row_variants` is off; then triangle pairs are re-meshed in patches
@@ -160,7 +165,8 @@ impl MeshOutcome {
 /// unless `params.core_retry` is off.
 pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
     params.validate(domain)?;
-    let first = mesh_once(domain, params)?;
+    let (first, refused) =
+        super::ring_retry::mesh_refusing_failed_rings(domain, params, mesh_once)?;
     if first.stats.transfinite || !params.recombine || !params.paved_row {
         return Ok(first);
     }
@@ -170,7 +176,7 @@ pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> 
             p.row_depth = params.row_depth * factor;
             // The domain was validated above, with the same element size.
             p.validate_values()?;
-            mesh_once(domain, &p)
+            Ok(mesh_once(domain, &p, &refused)?.0)
         })?
     } else {
         first
@@ -224,8 +230,13 @@ pub(super) fn face_angle(domain: &Domain, params: &MeshParams) -> Result<f64> {
 }
 
 /// One meshing of `domain` with `params` as given, both validated
-/// ([`MeshParams::validate`]).
-fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
+/// ([`MeshParams::validate`]), no box ring round the loops `refused` lists (indices of
+/// [`Domain::loops`]); with the rings it placed.
+fn mesh_once(
+    domain: &Domain,
+    params: &MeshParams,
+    refused: &[usize],
+) -> Result<(MeshOutcome, super::ring_retry::Placed)> {
     super::check_mesh_size(domain.area(), params.element_size)?;
     let t_start = Instant::now();
     let eg = params.element_size;
@@ -249,13 +260,13 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
             let short = short_loop_segments(&mesh.nodes, &loop_sizes, eg);
             stats.min_length = min_length_failures(&mesh.nodes, &mesh.elements, &short, frozen, eg);
             times.total_s = t_start.elapsed().as_secs_f64();
-            return Ok(MeshOutcome { mesh, stats, times });
+            return Ok((MeshOutcome { mesh, stats, times }, None));
         }
     }
     let theta = face_angle(domain, params)?;
     if params.cartesian_core && !matches!(params.direction, super::Direction::Field(_)) {
         if let Some(out) = super::cartesian::mesh_with_core(domain, params, theta, mesh_domain)? {
-            return Ok(out);
+            return Ok((out, None));
         }
     }
 
@@ -273,7 +284,7 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
     let rows = if params.paved_row {
         let index = SegmentIndex::new(loop_segs, eg);
         if params.box_rings {
-            rings = super::boxring::box_rings(&loops, &frame, &index);
+            rings = super::boxring::box_rings(&loops, &frame, &index, refused);
         }
         // A boxed hole gets its ring instead of a paved row.
         let paved: Vec<&[glam::DVec2]> = loops
@@ -505,7 +516,7 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
 
     times.total_s = t_start.elapsed().as_secs_f64();
     let mesh = domain.mesh(eg, nodes, elements);
-    Ok(MeshOutcome { mesh, stats, times })
+    Ok((MeshOutcome { mesh, stats, times }, Some((frame, rings))))
 }
 
 #[cfg(test)]

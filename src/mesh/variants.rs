@@ -68,27 +68,33 @@ fn triangles_above(elements: &[super::Element], percent: f64) -> bool {
 /// with fewer failing elements overall may trade one of them for another.)
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct Failures {
-    min_length: usize,
-    max_edge: usize,
-    angle: usize,
-    any: usize,
-    touching: usize,
+    pub(super) min_length: usize,
+    pub(super) max_edge: usize,
+    pub(super) angle: usize,
+    pub(super) any: usize,
+    pub(super) touching: usize,
+}
+
+/// The bits of [`element_failures`]' masks for min_length, max_edge and any angle
+/// criterion.
+pub(super) fn failure_bits() -> (u16, u16, u16) {
+    let bit = |name: &str| {
+        CRITERION_NAMES
+            .iter()
+            .position(|n| *n == name)
+            .map_or(0, |i| 1u16 << i)
+    };
+    let angle = CRITERION_NAMES
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| n.contains("angle"))
+        .fold(0u16, |m, (i, _)| m | (1 << i));
+    (bit("min_length"), bit("max_edge"), angle)
 }
 
 impl Failures {
     pub(super) fn of(mesh: &Mesh) -> Failures {
-        let bit = |name: &str| {
-            CRITERION_NAMES
-                .iter()
-                .position(|n| *n == name)
-                .map_or(0, |i| 1u16 << i)
-        };
-        let (min_length, max_edge) = (bit("min_length"), bit("max_edge"));
-        let angle = CRITERION_NAMES
-            .iter()
-            .enumerate()
-            .filter(|(_, n)| n.contains("angle"))
-            .fold(0u16, |m, (i, _)| m | (1 << i));
+        let (min_length, max_edge, angle) = failure_bits();
         let mut f = Failures {
             min_length: 0,
             max_edge: 0,
