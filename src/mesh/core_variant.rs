@@ -28,7 +28,8 @@ use super::quad_dominant::MeshOutcome;
 use super::variants::Failures;
 use super::{corners, Mesh};
 use crate::error::Result;
-use crate::quality::{evaluate, Thresholds};
+use crate::quality::report::mesh_condition_number;
+use crate::quality::Thresholds;
 use glam::DVec2;
 
 /// Least share of the face's area the retried core must cover. The example faces below the
@@ -132,11 +133,10 @@ fn along_axes(l: &[DVec2], theta: f64) -> f64 {
     }
 }
 
-/// Eq. 18 with the default weights (0 where a term is 0).
+/// Eq. 18 with the default weights (0 where a term is 0), the quality report's figure
+/// without the rest of the report.
 fn condition_number(mesh: &Mesh) -> f64 {
-    evaluate(mesh, &Thresholds::default())
-        .condition_number
-        .unwrap_or(0.0)
+    mesh_condition_number(mesh, &Thresholds::default().condition_weights).unwrap_or(0.0)
 }
 
 /// The share of free nodes (every node from `frozen` on, none of them on a loop) whose edge

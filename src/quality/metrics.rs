@@ -82,6 +82,63 @@ pub fn element_metrics(points: &[DVec3]) -> ElementMetrics {
     }
 }
 
+/// The part of an element's metrics that eq. 18's condition number reads, worked out by
+/// the same operations as [`element_metrics`] (the same values bit for bit) without the
+/// rest: the condition number is asked for whole meshes many times (the core retry), and
+/// skew, taper, warpage and the lengths cost more than these.
+pub struct ConditionMetrics {
+    /// As [`ElementMetrics::scaled_jacobian`].
+    pub scaled_jacobian: f64,
+    /// As [`ElementMetrics::inverted`].
+    pub inverted: bool,
+    angles: AngleRange,
+}
+
+impl ConditionMetrics {
+    /// As [`ElementMetrics::min_angle_deg`] (one acos, only when asked).
+    pub fn min_angle_deg(&self) -> f64 {
+        self.angles.min_deg()
+    }
+
+    /// As [`ElementMetrics::max_angle_deg`].
+    pub fn max_angle_deg(&self) -> f64 {
+        self.angles.max_deg()
+    }
+}
+
+/// [`ConditionMetrics`] of the element with corners `points` (as [`element_metrics`]: 3 or
+/// 4, any other count degenerate).
+pub fn condition_metrics(points: &[DVec3]) -> ConditionMetrics {
+    match *points {
+        [a, b, c] => {
+            let p = [a, b, c];
+            let (l, len) = triangle_edges(&p);
+            let t = triangle_corners(&p, &l, &len);
+            ConditionMetrics {
+                scaled_jacobian: t.scaled_jacobian,
+                inverted: t.inverted,
+                angles: t.angles,
+            }
+        }
+        [a, b, c, d] => {
+            let p = [a, b, c, d];
+            let (l, len) = quad_edges(&p);
+            let q = quad_corners(&p, &l, &len);
+            ConditionMetrics {
+                scaled_jacobian: q.min_sj,
+                inverted: q.inverted,
+                angles: q.angles,
+            }
+        }
+        _ => ConditionMetrics {
+            scaled_jacobian: f64::NAN,
+            inverted: true,
+            // No cosine added: both angles NaN, as element_metrics gives.
+            angles: AngleRange::new(),
+        },
+    }
+}
+
 fn is_2d(p: &[DVec3]) -> bool {
     p.iter().all(|q| q.z == 0.0)
 }
@@ -150,13 +207,20 @@ fn line_cosine(a: DVec3, b: DVec3) -> f64 {
     (a.dot(b).abs() / (a.length() * b.length())).clamp(0.0, 1.0)
 }
 
-fn quad(p: [DVec3; 4]) -> ElementMetrics {
-    let l = [p[1] - p[0], p[2] - p[1], p[3] - p[2], p[0] - p[3]];
-    let len = [l[0].length(), l[1].length(), l[2].length(), l[3].length()];
-    let d0 = p[2] - p[0];
-    let d1 = p[3] - p[1];
-    let area = 0.5 * d0.cross(d1).length();
-    let flat = is_2d(&p);
+/// What a quad's corners give: the part of its metrics eq. 18 reads (scaled Jacobian,
+/// angles, inverted) and the corner areas taper needs. Shared by [`quad`] and
+/// [`condition_metrics`], so both read the same values from the same operations.
+struct QuadCorners {
+    flat: bool,
+    inverted: bool,
+    min_sj: f64,
+    min_corner: f64,
+    corner_sum: f64,
+    angles: AngleRange,
+}
+
+fn quad_corners(p: &[DVec3; 4], l: &[DVec3; 4], len: &[f64; 4]) -> QuadCorners {
+    let flat = is_2d(p);
     let n = if flat {
         DVec3::Z
     } else {
@@ -187,6 +251,35 @@ fn quad(p: [DVec3; 4]) -> ElementMetrics {
         corner_sum += alpha;
         angles.add(corner_cosine(l[prev], l[k], len[prev], len[k]), alpha < 0.0);
     }
+    QuadCorners {
+        flat,
+        inverted,
+        min_sj,
+        min_corner,
+        corner_sum,
+        angles,
+    }
+}
+
+fn quad_edges(p: &[DVec3; 4]) -> ([DVec3; 4], [f64; 4]) {
+    let l = [p[1] - p[0], p[2] - p[1], p[3] - p[2], p[0] - p[3]];
+    let len = [l[0].length(), l[1].length(), l[2].length(), l[3].length()];
+    (l, len)
+}
+
+fn quad(p: [DVec3; 4]) -> ElementMetrics {
+    let (l, len) = quad_edges(&p);
+    let d0 = p[2] - p[0];
+    let d1 = p[3] - p[1];
+    let area = 0.5 * d0.cross(d1).length();
+    let QuadCorners {
+        flat,
+        inverted,
+        min_sj,
+        min_corner,
+        corner_sum,
+        angles,
+    } = quad_corners(&p, &l, &len);
     let min_edge = len[0].min(len[1]).min(len[2]).min(len[3]);
     let max_edge = len[0].max(len[1]).max(len[2]).max(len[3]);
 
@@ -223,12 +316,25 @@ fn quad(p: [DVec3; 4]) -> ElementMetrics {
     }
 }
 
-fn triangle(p: [DVec3; 3]) -> ElementMetrics {
+/// What a triangle's corners give: eq. 18's part of its metrics (scaled Jacobian, angles,
+/// inverted) and its area. Shared by [`triangle`] and [`condition_metrics`].
+struct TriangleCorners {
+    area: f64,
+    scaled_jacobian: f64,
+    inverted: bool,
+    angles: AngleRange,
+}
+
+fn triangle_edges(p: &[DVec3; 3]) -> ([DVec3; 3], [f64; 3]) {
     let l = [p[1] - p[0], p[2] - p[1], p[0] - p[2]];
     let len = [l[0].length(), l[1].length(), l[2].length()];
+    (l, len)
+}
+
+fn triangle_corners(p: &[DVec3; 3], l: &[DVec3; 3], len: &[f64; 3]) -> TriangleCorners {
     let cross = l[0].cross(-l[2]);
     let area = 0.5 * cross.length();
-    let flat = is_2d(&p);
+    let flat = is_2d(p);
     let (twice_signed_area, inverted) = if flat {
         let o = orient(p[0].truncate(), p[1].truncate(), p[2].truncate());
         (cross.z, o <= 0)
@@ -241,9 +347,25 @@ fn triangle(p: [DVec3; 3]) -> ElementMetrics {
         let prev = (k + 2) % 3;
         angles.add(corner_cosine(l[prev], l[k], len[prev], len[k]), false);
     }
+    let max_product = (len[0] * len[1]).max(len[1] * len[2]).max(len[2] * len[0]);
+    TriangleCorners {
+        area,
+        scaled_jacobian: (2.0 / 3f64.sqrt()) * twice_signed_area / max_product,
+        inverted,
+        angles,
+    }
+}
+
+fn triangle(p: [DVec3; 3]) -> ElementMetrics {
+    let (l, len) = triangle_edges(&p);
+    let TriangleCorners {
+        area,
+        scaled_jacobian,
+        inverted,
+        angles,
+    } = triangle_corners(&p, &l, &len);
     let min_edge = len[0].min(len[1]).min(len[2]);
     let max_edge = len[0].max(len[1]).max(len[2]);
-    let max_product = (len[0] * len[1]).max(len[1] * len[2]).max(len[2] * len[0]);
 
     let m01 = 0.5 * (p[0] + p[1]);
     let m12 = 0.5 * (p[1] + p[2]);
@@ -257,7 +379,7 @@ fn triangle(p: [DVec3; 3]) -> ElementMetrics {
         min_length: 2.0 * area / max_edge,
         min_edge,
         max_edge,
-        scaled_jacobian: (2.0 / 3f64.sqrt()) * twice_signed_area / max_product,
+        scaled_jacobian,
         aspect_ratio: max_edge / min_edge,
         warpage_deg: None,
         skew_deg: 90.0 - c0.max(c1).max(c2).acos().to_degrees(),

@@ -13,8 +13,8 @@ pub mod thresholds;
 
 pub use metrics::{element_metrics, ElementMetrics};
 pub use report::{
-    angles_count_toward_condition, element_failures, evaluate, format_table,
-    size_counts_toward_condition, CriterionStats, ElementJudge, QualityReport, TimeStep,
-    CRITERION_NAMES,
+    angles_count_toward_condition, condition_terms, element_failures, evaluate, format_table,
+    mesh_condition_number, size_counts_toward_condition, CriterionStats, ElementJudge,
+    QualityReport, TimeStep, CRITERION_NAMES,
 };
 pub use thresholds::{ConditionWeights, Thresholds};

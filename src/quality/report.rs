@@ -16,7 +16,7 @@
 //! - A mesh evaluated with an element that refers to a missing node (impossible through
 //!   `Mesh::from_parts`) counts that element as inverted instead of panicking.
 
-use super::metrics::{element_metrics, ElementMetrics};
+use super::metrics::{condition_metrics, element_metrics, ConditionMetrics, ElementMetrics};
 use super::thresholds::{ConditionWeights, Thresholds};
 use crate::geom::predicates::orient;
 use crate::mesh::{corners, Mesh};
@@ -362,8 +362,29 @@ fn angles_near_ideal(m: &ElementMetrics, quad: bool) -> bool {
 /// all lie within 10 degrees of the ideal, 90 for a quad and 60 for a triangle. Shared
 /// with the mesher's valence pass, which judges its moves by the same count.
 pub fn angles_count_toward_condition(min_deg: f64, max_deg: f64, quad: bool) -> bool {
-    let ideal = if quad { 90.0 } else { 60.0 };
-    min_deg >= ideal - 10.0 && max_deg <= ideal + 10.0
+    let ideal = ideal_angle_deg(quad);
+    min_deg >= ideal - ANGLE_SLACK_DEG && max_deg <= ideal + ANGLE_SLACK_DEG
+}
+
+/// How far (degrees) eq. 18's M_ang lets an angle lie from the ideal.
+const ANGLE_SLACK_DEG: f64 = 10.0;
+
+fn ideal_angle_deg(quad: bool) -> f64 {
+    if quad {
+        90.0
+    } else {
+        60.0
+    }
+}
+
+/// [`angles_near_ideal`] of the element with these condition metrics: the same comparisons
+/// on the same values, each angle's acos worked out only where the answer still depends
+/// on it (not for an inverted element, not the largest angle once the smallest is out).
+fn condition_angles_near_ideal(m: &ConditionMetrics, quad: bool) -> bool {
+    let ideal = ideal_angle_deg(quad);
+    !m.inverted
+        && m.min_angle_deg() >= ideal - ANGLE_SLACK_DEG
+        && m.max_angle_deg() <= ideal + ANGLE_SLACK_DEG
 }
 
 /// Eq. 18's M_s counts an element whose mean edge is above 0.9 Eg.
@@ -399,6 +420,80 @@ pub fn condition_number(terms: &ConditionTerms, w: &ConditionWeights) -> Option<
         denominator += wi / m;
     }
     Some(total / denominator)
+}
+
+/// Eq. 18's four terms of `mesh` alone, the values [`evaluate`] reports as
+/// `condition_terms` bit for bit (the same per-element values, counted and summed in the
+/// same order), without the Table I criteria, their rankings or the time step: about a
+/// third of the work, for callers that only compare condition numbers (the mesher's core
+/// retry). `None` for an empty mesh.
+pub fn condition_terms(mesh: &Mesh) -> Option<ConditionTerms> {
+    let eg = mesh.element_size;
+    let n = mesh.elements.len();
+    let (mut quads, mut near_ideal, mut sized, mut inverse_sj_sum) =
+        (0usize, 0usize, 0usize, 0.0f64);
+    let mut any_nonpositive_sj = false;
+    let mut buf = [DVec3::ZERO; 4];
+    for element in &mesh.elements {
+        let element = corners(element);
+        let quad = element.len() == 4;
+        quads += quad as usize;
+        let (mut m, mean) = match gather(mesh, element, &mut buf) {
+            Some(count) => {
+                let p = &buf[..count];
+                (condition_metrics(p), mean_edge(p))
+            }
+            None => (condition_metrics(&[]), f64::NAN),
+        };
+        if mesh.xyz.is_some() && flipped_in_uv(mesh, element) {
+            m.inverted = true;
+        }
+        near_ideal += condition_angles_near_ideal(&m, quad) as usize;
+        sized += size_counts_toward_condition(mean, eg) as usize;
+        if m.scaled_jacobian > 0.0 && !m.inverted {
+            inverse_sj_sum += 1.0 / m.scaled_jacobian;
+        } else {
+            any_nonpositive_sj = true;
+        }
+    }
+    (n > 0).then(|| {
+        terms_of(
+            n,
+            quads,
+            near_ideal,
+            sized,
+            inverse_sj_sum,
+            any_nonpositive_sj,
+        )
+    })
+}
+
+/// Eq. 18 of `mesh` with weights `w`: [`evaluate`]'s `condition_number` bit for bit, by
+/// [`condition_terms`].
+pub fn mesh_condition_number(mesh: &Mesh, w: &ConditionWeights) -> Option<f64> {
+    condition_terms(mesh).and_then(|t| condition_number(&t, w))
+}
+
+/// The terms from the counts over `n` > 0 elements (shared by [`evaluate`] and
+/// [`condition_terms`]).
+fn terms_of(
+    n: usize,
+    quads: usize,
+    near_ideal: usize,
+    sized: usize,
+    inverse_sj_sum: f64,
+    any_nonpositive_sj: bool,
+) -> ConditionTerms {
+    ConditionTerms {
+        angle: near_ideal as f64 / n as f64,
+        size: sized as f64 / n as f64,
+        distortion: if any_nonpositive_sj {
+            0.0
+        } else {
+            n as f64 / inverse_sj_sum
+        },
+        quad: quads as f64 / n as f64,
+    }
 }
 
 /// Evaluates every element of `mesh` against `thresholds` (length thresholds are factors of
@@ -582,15 +677,15 @@ fn evaluate_each(
             tria_max_angle_deg: l,
         }
     };
-    let condition_terms = (n > 0).then(|| ConditionTerms {
-        angle: near_ideal as f64 / n as f64,
-        size: sized as f64 / n as f64,
-        distortion: if any_nonpositive_sj {
-            0.0
-        } else {
-            n as f64 / inverse_sj_sum
-        },
-        quad: quads as f64 / n as f64,
+    let condition_terms = (n > 0).then(|| {
+        terms_of(
+            n,
+            quads,
+            near_ideal,
+            sized,
+            inverse_sj_sum,
+            any_nonpositive_sj,
+        )
     });
     let tria_percent = percent(n - quads, n);
     let tria_percent_failed = tria_percent > thresholds.max_tria_percent;
@@ -759,6 +854,98 @@ mod tests {
             seen |= mask;
         }
         assert_eq!(seen.count_ones(), 11, "{seen:b}");
+    }
+
+    /// Random quads and triangles round random origins, `spread` the share of a full
+    /// turn each corner's angle may stray (near 0: near-regular elements, 0.9: folded and
+    /// clockwise ones among them).
+    fn random_elements(seed: u64, count: u32, eg: f64, spread: f64) -> Mesh {
+        let mut next = crate::test_random::uniform(seed);
+        let mut nodes = Vec::new();
+        let mut elements = Vec::new();
+        for i in 0..count {
+            let n = if i % 3 == 0 { 3 } else { 4 };
+            let origin = DVec2::new(next() - 0.5, next() - 0.5) * 100.0;
+            let mut e = [NO_NODE; 4];
+            for (k, slot) in e.iter_mut().enumerate().take(n) {
+                let a = std::f64::consts::TAU * (k as f64 + spread * (next() - 0.5)) / n as f64;
+                let r = eg * (0.5 + 0.8 * next());
+                *slot = nodes.len() as u32;
+                nodes.push(origin + r * DVec2::new(a.cos(), a.sin()));
+            }
+            elements.push(e);
+        }
+        Mesh {
+            element_size: eg,
+            nodes,
+            elements,
+            ..Mesh::default()
+        }
+    }
+
+    /// The terms bit for bit (NaN or not).
+    fn same_terms(a: &Option<ConditionTerms>, b: &Option<ConditionTerms>) -> bool {
+        let bits = |t: &Option<ConditionTerms>| {
+            t.map(|t| [t.angle, t.size, t.distortion, t.quad].map(f64::to_bits))
+        };
+        bits(a) == bits(b)
+    }
+
+    #[test]
+    fn condition_terms_alone_are_the_reports_bit_for_bit() {
+        let th = Thresholds::default();
+        let w = th.condition_weights;
+        let mut checked = 0;
+        for (seed, spread) in [(0x51u64, 0.05), (0x52, 0.2), (0x53, 0.5), (0x54, 0.9)] {
+            for count in [1u32, 2, 7, 300] {
+                let flat = random_elements(seed + 16 * count as u64, count, 1.3, spread);
+                // In 3D: z from a bumpy surface, so warped quads; every fifth node also
+                // mirrored in (u, v), so some elements are flipped there and not in 3D.
+                let mut next = crate::test_random::uniform(seed ^ 0xabc);
+                let mut lifted = flat.clone();
+                lifted.xyz = Some(
+                    flat.nodes
+                        .iter()
+                        .map(|p| DVec3::new(p.x, p.y, 0.3 * (p.x * 0.7).sin() + 0.2 * next()))
+                        .collect(),
+                );
+                for (k, p) in lifted.nodes.iter_mut().enumerate() {
+                    if k % 5 == 0 {
+                        p.x = -p.x;
+                    }
+                }
+                // A corner that refers to no node counts as inverted in both.
+                let mut broken = flat.clone();
+                broken.elements[0][1] = 1_000_000;
+                for mesh in [&flat, &lifted, &broken] {
+                    let report = evaluate(mesh, &th);
+                    let alone = condition_terms(mesh);
+                    assert!(
+                        same_terms(&alone, &report.condition_terms),
+                        "{alone:?} against {:?}",
+                        report.condition_terms
+                    );
+                    let (a, b) = (mesh_condition_number(mesh, &w), report.condition_number);
+                    assert_eq!(
+                        a.map(f64::to_bits),
+                        b.map(f64::to_bits),
+                        "{a:?} against {b:?}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 48);
+        // The near-regular meshes give every term a value strictly inside (0, 1] and the
+        // folded ones a zero distortion, so neither path is compared on zeros alone.
+        let calm = condition_terms(&random_elements(0x99, 300, 1.3, 0.05)).unwrap();
+        assert!(
+            calm.angle > 0.0 && calm.size > 0.0 && calm.distortion > 0.0,
+            "{calm:?}"
+        );
+        let wild = condition_terms(&random_elements(0x98, 300, 1.3, 0.9)).unwrap();
+        assert_eq!(wild.distortion, 0.0);
+        assert_eq!(condition_terms(&Mesh::default()), None);
     }
 
     /// An nx x ny grid of eg x eg squares with its face (outer loop = the boundary nodes,
