@@ -308,12 +308,7 @@ impl PointGrid {
     }
 
     fn coord(&self, v: f64, lo: f64, n: usize) -> usize {
-        let c = ((v - lo) / self.cell).floor();
-        if c <= 0.0 {
-            0
-        } else {
-            (c as usize).min(n - 1)
-        }
+        super::placement::cell_index((v - lo) / self.cell, n)
     }
 
     fn insert(&mut self, p: DVec2) {

@@ -85,12 +85,7 @@ impl SegmentIndex {
     }
 
     fn cell_of(&self, v: f64, lo: f64, n: usize) -> usize {
-        let c = ((v - lo) / self.cell).floor();
-        if c <= 0.0 {
-            0
-        } else {
-            (c as usize).min(n - 1)
-        }
+        cell_index((v - lo) / self.cell, n)
     }
 
     fn cell_range(&self, lo: DVec2, hi: DVec2) -> (usize, usize, usize, usize) {
@@ -164,6 +159,26 @@ impl SegmentIndex {
             }
         }
         best
+    }
+}
+
+/// The cell `floor(t)` clamped to `0..n` (`n` >= 1; NaN gives 0), as
+/// `if floor(t) <= 0 { 0 } else { (floor(t) as usize).min(n - 1) }` answers, without the
+/// floor (a library call on the baseline target) or a saturating cast of a huge value:
+/// floor(t) <= 0 exactly when t < 1, and for t in [1, n - 1) the truncation is the floor
+/// and below n - 1, while from n - 1 on (an integer, exact below 2^53) the floor is at
+/// least n - 1. Every query and every segment of the index asks this four times (and
+/// the paved rows' point grid, [`super::paving`], as often).
+pub(super) fn cell_index(t: f64, n: usize) -> usize {
+    // Written so that NaN, which fails every comparison, lands on 0 as the floor did.
+    if !(t >= 1.0) {
+        return 0;
+    }
+    let top = (n - 1) as f64;
+    if t >= top {
+        n - 1
+    } else {
+        t as usize
     }
 }
 
@@ -292,6 +307,49 @@ mod tests {
             v.push(DVec2::new(0.0, s - i as f64 * d));
         }
         v
+    }
+
+    #[test]
+    fn cell_index_is_the_clamped_floor() {
+        let slow = |t: f64, n: usize| {
+            let c = t.floor();
+            if c <= 0.0 {
+                0
+            } else {
+                (c as usize).min(n - 1)
+            }
+        };
+        let mut next = crate::test_random::uniform(0x6a09_e667_f3bc_c908);
+        let mut bits = crate::test_random::bits(0xbb67_ae85_84ca_a73b);
+        let mut checked = 0;
+        for n in [1usize, 2, 3, 7, 100, 4096] {
+            let top = (n - 1) as f64;
+            let mut cases = vec![
+                f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                0.0,
+                -0.0,
+                1.0,
+                top,
+                n as f64,
+                1e300,
+                -1e300,
+                f64::MIN_POSITIVE,
+            ];
+            for x in [1.0, top, n as f64, 0.0] {
+                cases.extend([x.next_down(), x.next_up()]);
+            }
+            for _ in 0..2000 {
+                cases.push((next() - 0.2) * 1.3 * n as f64);
+                cases.push(f64::from_bits(bits()));
+            }
+            for t in cases {
+                assert_eq!(cell_index(t, n), slow(t, n), "t = {t:e}, n = {n}");
+                checked += 1;
+            }
+        }
+        assert!(checked > 24_000);
     }
 
     #[test]

@@ -421,11 +421,17 @@ fn mesh_once(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
         // Smoothing will not run in full again, so these merges must come out near the
         // limits already (angle score 0.2: corners within 18..162 degrees), and the stars
         // they touch get a few more guarded sweeps.
-        stats.merged_triangle_pairs +=
-            migrate_triangles(&nodes, &mut elements, frozen, LATE_MERGE_SCORE, false);
+        let late_merges = migrate_triangles(&nodes, &mut elements, frozen, LATE_MERGE_SCORE, false);
+        stats.merged_triangle_pairs += late_merges;
         stats.relocation_steps = relocate_triangles(&nodes, &mut elements, frozen, eg);
-        stats.merged_triangle_pairs +=
-            migrate_triangles(&nodes, &mut elements, frozen, LATE_MERGE_SCORE, false);
+        // Again after the moves, where anything changed: a migration that merges nothing
+        // leaves every element as it was (each failed walk is undone exactly) and a
+        // relocation that takes no step changes none, so the same call on the same nodes
+        // and elements would merge nothing again.
+        if late_merges > 0 || stats.relocation_steps > 0 {
+            stats.merged_triangle_pairs +=
+                migrate_triangles(&nodes, &mut elements, frozen, LATE_MERGE_SCORE, false);
+        }
         // Pairs the greedy walks could not reach: backtracking walks whose quads are all
         // within the angle limits (rotor_face121 8 -> 6 triangles, one fewer failure).
         stats.merged_triangle_pairs +=
