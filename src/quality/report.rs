@@ -563,14 +563,17 @@ impl ElementJudge {
 
     /// The mask of the element with corners `p` (3 or 4, in order; z = 0 for (u, v)).
     pub fn mask(&self, p: &[DVec3]) -> u16 {
-        let m = element_metrics(p);
-        let quad = p.len() == 4;
+        self.mask_of(&element_metrics(p), p.len() == 4)
+    }
+
+    /// The mask of an element with metrics `m` (a quad or not).
+    fn mask_of(&self, m: &ElementMetrics, quad: bool) -> u16 {
         let mut mask = 0u16;
         for (i, (spec, &bound)) in self.specs.iter().zip(&self.bounds).enumerate() {
-            let Some((_, badness)) = judged(spec, &m, quad) else {
+            let Some((_, badness)) = judged(spec, m, quad) else {
                 continue;
             };
-            if fails(spec, bound, &m, quad, badness) {
+            if fails(spec, bound, m, quad, badness) {
                 mask |= 1 << i;
             }
         }
@@ -581,6 +584,32 @@ impl ElementJudge {
 /// Which criteria each element fails: bit i set when it fails criterion i of
 /// `Criteria::iter` (`CRITERION_NAMES`), for pictures and for finding what to fix.
 pub fn element_failures(mesh: &Mesh, thresholds: &Thresholds) -> Vec<u16> {
+    // Each element's metrics and mask as the report makes them (the same metrics, the
+    // uv flip, the same judged and fails per criterion), without its statistics,
+    // rankings and time step: the mesher's variant and core comparisons ask for the masks
+    // alone.
+    let judge = ElementJudge::new(thresholds, mesh.element_size);
+    let mut buf = [DVec3::ZERO; 4];
+    mesh.elements
+        .iter()
+        .map(|element| {
+            let element = corners(element);
+            let mut m = match gather(mesh, element, &mut buf) {
+                Some(count) => element_metrics(&buf[..count]),
+                None => element_metrics(&[]),
+            };
+            if mesh.xyz.is_some() && flipped_in_uv(mesh, element) {
+                m.inverted = true;
+            }
+            judge.mask_of(&m, element.len() == 4)
+        })
+        .collect()
+}
+
+/// [`element_failures`] as the whole report makes the masks (the reference its faster
+/// path is tested against).
+#[cfg(test)]
+fn element_failures_by_report(mesh: &Mesh, thresholds: &Thresholds) -> Vec<u16> {
     let mut masks = Vec::with_capacity(mesh.elements.len());
     evaluate_each(mesh, thresholds, |mask| masks.push(mask));
     masks
@@ -946,6 +975,42 @@ mod tests {
         let wild = condition_terms(&random_elements(0x98, 300, 1.3, 0.9)).unwrap();
         assert_eq!(wild.distortion, 0.0);
         assert_eq!(condition_terms(&Mesh::default()), None);
+    }
+
+    #[test]
+    fn element_failures_are_the_reports_masks() {
+        let th = Thresholds::default();
+        let mut seen = 0u16;
+        for (seed, spread) in [(0x61u64, 0.05), (0x62, 0.5), (0x63, 0.9)] {
+            let flat = random_elements(seed, 400, 1.3, spread);
+            let mut lifted = flat.clone();
+            lifted.xyz = Some(
+                flat.nodes
+                    .iter()
+                    .map(|p| DVec3::new(p.x, p.y, 0.4 * (p.y * 0.9).cos()))
+                    .collect(),
+            );
+            for (k, p) in lifted.nodes.iter_mut().enumerate() {
+                if k % 7 == 0 {
+                    p.y = -p.y;
+                }
+            }
+            let mut broken = flat.clone();
+            broken.elements[3][0] = 1_000_000;
+            for mesh in [&flat, &lifted, &broken] {
+                let fast = element_failures(mesh, &th);
+                assert_eq!(fast, element_failures_by_report(mesh, &th));
+                seen |= fast.iter().fold(0, |a, &m| a | m);
+            }
+        }
+        // Every criterion with a limit (all but min_edge, reported only) fails somewhere,
+        // so no bit is compared on zeros alone.
+        let limited = specs(&th, 1.3)
+            .iter()
+            .filter(|s| s.threshold.is_some())
+            .count();
+        assert_eq!(limited, CRITERION_NAMES.len() - 1);
+        assert_eq!(seen.count_ones() as usize, limited, "{seen:b}");
     }
 
     /// An nx x ny grid of eg x eg squares with its face (outer loop = the boundary nodes,
