@@ -174,11 +174,14 @@ pub(super) fn cell_index(t: f64, n: usize) -> usize {
     if !(t >= 1.0) {
         return 0;
     }
-    let top = (n - 1) as f64;
+    // Through i64, whose conversions are single instructions on the baseline target
+    // where usize's take several (the values agree: n - 1 is below 2^63, being a count of
+    // cells, and t below it truncates exactly).
+    let top = (n - 1) as i64 as f64;
     if t >= top {
         n - 1
     } else {
-        t as usize
+        t as i64 as usize
     }
 }
 
