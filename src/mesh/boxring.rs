@@ -83,6 +83,15 @@ pub const EXPLICIT_FIT: f64 = 0.7;
 /// (0.952).
 pub const EXPLICIT_OUTER_CLEARANCE: f64 = 2.5;
 
+/// Largest mean area (cells) of a ring's quads, the rectangle less the hole over n + 4:
+/// a ring round a hole of fine segments is refused before it is meshed, where
+/// [`super::ring_retry`] would mesh the face once more without it. Measured (session 16):
+/// no example face changes at 1.3 (at 1.2 one does, max_edge failures 17 -> 35 over them);
+/// over examples/unseen_faces' 25 faces, quick-profile instructions 4 591 -> 4 379 M (seed
+/// 1) and 4 401 -> 3 819 M (seed 2), failing elements 374 -> 376 and 277 -> 284, max_edge
+/// 23 -> 28 and 7 -> 7, mean condition number 0.749 -> 0.749 and 0.800 -> 0.802.
+pub const MAX_MEAN_QUAD_AREA: f64 = 1.3;
+
 /// Least distance (Eg) from every hole node to the rectangle's sides.
 pub const MIN_CLEARANCE: f64 = 0.5;
 
@@ -245,6 +254,7 @@ fn candidates(
     }
     let ext = hi - lo;
     let centre = 0.5 * (lo + hi);
+    let hole_area = crate::geom::polygon::signed_area(&q).abs();
     // Half the rectangle's perimeter, in cells: n + 8 edges in all.
     let half = ((n + 8) / 2) as i64;
     let mut ranked: Vec<(f64, BoxRing)> = Vec::new();
@@ -307,6 +317,11 @@ fn candidates(
                     continue;
                 }
                 let explicit = n == EXPLICIT_SEGMENTS;
+                // The ring's n + 4 quads share the rectangle less the hole: on average
+                // much above a cell, they are stretched to reach the hole.
+                if !explicit && ((a * b) as f64 - hole_area) / (n + 4) as f64 > MAX_MEAN_QUAD_AREA {
+                    continue;
+                }
                 let ring = BoxRing {
                     loop_index: li,
                     points,

@@ -151,9 +151,10 @@ mod tests {
 
     #[test]
     fn a_ring_round_a_fine_hole_gives_way_to_a_paved_row() {
-        // 16 segments round 13 mm, as CAD gives a bolt hole: its ring's rectangle of 24
-        // cells (6 x 6) stands about 1.7 Eg off it.
-        let domain = plate(6.5, 16);
+        // 12 segments round 12 mm: its ring passes boxring's area rule (the rectangle of 24
+        // cells less the hole leaves its 16 quads 1.2-1.3 cells each) but they fail
+        // max_edge once meshed.
+        let domain = plate(6.0, 12);
         let ringed = meshed(&domain, false);
         let retried = meshed(&domain, true);
         let (a, b) = (Failures::of(&retried.mesh), Failures::of(&ringed.mesh));
