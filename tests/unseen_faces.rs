@@ -29,7 +29,7 @@ fn unseen_faces_mesh_valid_and_the_ring_retry_fails_fewer_elements() {
         (off_failed, off_max_edge) = (off_failed + counts[0].0, off_max_edge + counts[0].1);
         (on_failed, on_max_edge) = (on_failed + counts[1].0, on_max_edge + counts[1].1);
     }
-    // Measured (session 16): 36 -> 2 max_edge failures, 111 -> 63 failing elements.
+    // Measured (session 16): 34 -> 2 max_edge failures, 108 -> 63 failing elements.
     assert!(
         on_max_edge < off_max_edge,
         "max_edge {off_max_edge} -> {on_max_edge}"
