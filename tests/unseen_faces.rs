@@ -1,5 +1,5 @@
 //! The mesher on CAD-like faces it was never tuned on (tests/common/unseen.rs, seed 1):
-//! every mesh valid, and the box-ring retry ([`boximprint::mesh::MeshParams::ring_retry`])
+//! every mesh valid, and the box-ring repair ([`boximprint::mesh::MeshParams::ring_retry`])
 //! never leaves more failing elements than the rings alone.
 
 #[path = "common/unseen.rs"]
@@ -29,7 +29,7 @@ fn unseen_faces_mesh_valid_and_the_ring_retry_fails_fewer_elements() {
         (off_failed, off_max_edge) = (off_failed + counts[0].0, off_max_edge + counts[0].1);
         (on_failed, on_max_edge) = (on_failed + counts[1].0, on_max_edge + counts[1].1);
     }
-    // Measured (session 16): 34 -> 2 max_edge failures, 108 -> 63 failing elements.
+    // Measured (session 16): 34 -> 2 max_edge failures, 108 -> 68 failing elements.
     assert!(
         on_max_edge < off_max_edge,
         "max_edge {off_max_edge} -> {on_max_edge}"

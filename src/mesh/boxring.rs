@@ -26,8 +26,9 @@
 //! changed.
 //!
 //! The rectangle has n + 8 edges whatever the hole's size: round a hole of fine segments
-//! it stands far off and its quads fail max_edge, and [`super::ring_retry`] then meshes
-//! the face again with that hole's paved row.
+//! it stands far off and its quads fail max_edge: [`MAX_MEAN_QUAD_AREA`] refuses the worst
+//! before meshing, and [`super::ring_retry`] meshes the region round any that still fail
+//! anew with the hole's paved row.
 //!
 //! The rectangle's nodes are lattice positions (same anchor, axes and spacing as
 //! [`super::placement::lattice_points`]), so the lattice outside continues it. A hole
@@ -85,11 +86,12 @@ pub const EXPLICIT_OUTER_CLEARANCE: f64 = 2.5;
 
 /// Largest mean area (cells) of a ring's quads, the rectangle less the hole over n + 4:
 /// a ring round a hole of fine segments is refused before it is meshed, where
-/// [`super::ring_retry`] would mesh the face once more without it. Measured (session 16):
+/// [`super::ring_retry`] would mesh its region once more without it. Measured (session 16):
 /// no example face changes at 1.3 (at 1.2 one does, max_edge failures 17 -> 35 over them);
-/// over examples/unseen_faces' 25 faces, quick-profile instructions 4 591 -> 4 379 M (seed
-/// 1) and 4 401 -> 3 819 M (seed 2), failing elements 374 -> 376 and 277 -> 284, max_edge
-/// 23 -> 28 and 7 -> 7, mean condition number 0.749 -> 0.749 and 0.800 -> 0.802.
+/// over examples/unseen_faces' 25 faces, rule off -> on, seed 1: triangles 96 -> 80,
+/// failing elements 398 -> 384, quick-profile instructions 3 219 -> 2 904 M; seed 2:
+/// triangles 74 -> 56, max_edge failures 33 -> 17, failing elements 288 -> 293, 3 200 ->
+/// 2 787 M.
 pub const MAX_MEAN_QUAD_AREA: f64 = 1.3;
 
 /// Least distance (Eg) from every hole node to the rectangle's sides.

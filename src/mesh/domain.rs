@@ -177,7 +177,7 @@ pub struct MeshParams<'a> {
     /// rectangle of the lattice instead of its paved row ([`super::boxring`]).
     pub box_rings: bool,
     /// Where a box ring's rectangle holds an element failing max_edge or an angle
-    /// criterion, mesh the face again with a paved row round that hole and keep the
+    /// criterion, mesh the region round it anew with the hole's paved row and keep the
     /// better ([`super::ring_retry`]).
     pub ring_retry: bool,
     /// After the orthogonality pass, relax the regular part of the mesh as a whole and

@@ -28,8 +28,8 @@
 //!    Last, corners of elements outside the angle limits, then of those failing max_edge,
 //!    moved where the star fails nothing more ([`super::lift::lift_elements`]).
 //! 8. where a box ring's rectangle holds an element failing max_edge or an angle
-//!    criterion, the face meshed again with paved rows round those holes, kept where
-//!    fewer elements fail ([`super::ring_retry`]); the row variants then mesh it so too;
+//!    criterion, the region round it meshed anew with the hole's paved row, kept where
+//!    fewer elements fail ([`super::ring_retry`]); the row variants refuse those rings;
 //! 9. after the row variants, on a face still above the triangle target but within 5 %:
 //!    pairs on longer paths, from splits the node search must make convex
 //!    ([`super::requad::remove_far_triangle_pairs`]).
@@ -154,9 +154,9 @@ impl MeshOutcome {
 }
 
 /// Meshes `domain` quad-dominant at size `params.element_size`. Every loop node is a mesh
-/// node, bit for bit, and no other node lies on a loop. Holes whose box rings hold a
-/// failing element get paved rows in a second meshing where that fails fewer elements
-/// ([`super::ring_retry`]), unless `params.ring_retry` is off. A small face left above 5 %
+/// node, bit for bit, and no other node lies on a loop. The region round a box ring that
+/// holds a failing element is meshed anew with the hole's paved row where that fails fewer
+/// elements ([`super::ring_retry`]), unless `params.ring_retry` is off. A small face left above 5 %
 /// triangles is meshed again with shallower rows, the variant kept only where it has
 /// fewer triangles and no more failures ([`super::variants`]), unless
 /// `params.row_variants` is off; then triangle pairs are re-meshed in patches
@@ -165,8 +165,7 @@ impl MeshOutcome {
 /// unless `params.core_retry` is off.
 pub fn mesh_domain(domain: &Domain, params: &MeshParams) -> Result<MeshOutcome> {
     params.validate(domain)?;
-    let (first, refused) =
-        super::ring_retry::mesh_refusing_failed_rings(domain, params, mesh_once)?;
+    let (first, refused) = super::ring_retry::mesh_repairing_rings(domain, params, mesh_once)?;
     if first.stats.transfinite || !params.recombine || !params.paved_row {
         return Ok(first);
     }
