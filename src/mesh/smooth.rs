@@ -689,6 +689,36 @@ pub fn open_degenerate_nodes(
     )
 }
 
+/// The movable corners of the elements valued below `below` (each once per element, in
+/// element order), and the values measured on the way (NaN for the `surely_above`
+/// elements, which by the angle are nearly all: their values, four inverse trigonometric
+/// calls each, are made only where a search asks for them). By the score every element is
+/// measured: screening at `below` first placed most of them without their exact score,
+/// but the searches then needed most of those scores (rotor_face147 +0.6 % instructions).
+fn targets_below(
+    nodes: &[DVec2],
+    elements: &[Element],
+    eg: f64,
+    below: f64,
+    how: Measure,
+    is_movable: &[bool],
+    surely_above: impl Fn(&Element) -> bool,
+) -> (Vec<u32>, Vec<f64>) {
+    let mut targets: Vec<u32> = Vec::new();
+    let mut value: Vec<f64> = vec![f64::NAN; elements.len()];
+    for (ei, e) in elements.iter().enumerate() {
+        if surely_above(e) {
+            continue;
+        }
+        let x = measure(nodes, e, eg, how);
+        value[ei] = x;
+        if x < below {
+            targets.extend(corners(e).iter().filter(|&&k| is_movable[k as usize]));
+        }
+    }
+    (targets, value)
+}
+
 /// What an avoidable failure (an element with no short fixed side) costs the compass
 /// search, against 1 for an element on a short fixed side. Measured over the example
 /// faces: 2 trades 30 avoidable min_length failures for 70 more forced ones; 1 keeps the
@@ -745,34 +775,26 @@ fn compass_search(
             is_convex(p) && if n == 4 { quad } else { tri }.corners_within(p)
         })
     };
-    let mut targets: Vec<u32> = Vec::new();
-    // Element values, kept current as nodes move. By the score no element is screened out
-    // above, so finding the targets already gives every element's value.
-    let mut value: Vec<f64> = Vec::new();
-    for e in elements {
-        if surely_above(e) {
-            continue;
-        }
-        let x = measure(nodes, e, eg, how);
-        if screen.is_none() {
-            value.push(x);
-        }
-        if x < below {
-            targets.extend(corners(e).iter().filter(|&&k| is_movable[k as usize]));
-        }
-    }
-    // Most calls on a small face find no target: the element values (by the angle), the
-    // incidence and the short sides are worked out only for a search that runs.
+    // Element values, kept current as nodes move. Those the screening above left out are
+    // made when a searched star first asks for them (`late`, NaN until then; a NaN value
+    // is made again, the same bits): a value is a function of the element's corners, and
+    // a move sets the values of its whole star, so one made late is the one made at the
+    // start and kept current. The searches ask only for the stars of the targets' nodes.
+    let late = screen.is_some();
+    let (mut targets, mut value) =
+        targets_below(nodes, elements, eg, below, how, &is_movable, surely_above);
+    // Most calls on a small face find no target: the element values, the incidence and
+    // the short sides are worked out only for a search that runs.
     if targets.is_empty() {
         return 0;
     }
-    if screen.is_some() {
-        value = elements
-            .iter()
-            .map(|e| measure(nodes, e, eg, how))
-            .collect();
-    }
-    debug_assert_eq!(value.len(), elements.len());
+    let value_of = |value: &mut [f64], nodes: &[DVec2], e: u32| -> f64 {
+        let x = &mut value[e as usize];
+        if late && x.is_nan() {
+            *x = measure(nodes, &elements[e as usize], eg, how);
+        }
+        *x
+    };
     let stars = Stars::new(nodes, elements, eg);
     targets.sort_unstable();
     targets.dedup();
@@ -818,19 +840,37 @@ fn compass_search(
             }
             let incident = stars.inc.of(v);
             // After the first round, only stars that still fail are worth the search.
-            if round > 0 && incident.iter().all(|&e| value[e as usize] >= below) {
+            if round > 0
+                && incident
+                    .iter()
+                    .all(|&e| value_of(&mut value, nodes, e) >= below)
+            {
                 continue;
+            }
+            if late {
+                for &e in incident {
+                    value_of(&mut value, nodes, e);
+                }
+            }
+            let known_value = |e: u32| value[e as usize];
+            // The tests check what makes the late values exact: a kept value is the one
+            // measuring gives at the nodes as they are.
+            #[cfg(test)]
+            for &e in incident {
+                assert_eq!(
+                    known_value(e).to_bits(),
+                    measure(nodes, &elements[e as usize], eg, how).to_bits(),
+                    "element {e}: a stale value"
+                );
             }
             star.clear();
             star.extend_from_slice(incident);
             star.sort_unstable_by(|&a, &b| {
-                value[a as usize]
-                    .total_cmp(&value[b as usize])
-                    .then(a.cmp(&b))
+                known_value(a).total_cmp(&known_value(b)).then(a.cmp(&b))
             });
             let mut best = (0usize, (f64::INFINITY, 0.0));
             for &e in &star {
-                let x = value[e as usize];
+                let x = known_value(e);
                 if x < below {
                     best.0 += fail_cost[e as usize];
                 }
@@ -1073,6 +1113,75 @@ mod tests {
             }
         }
         assert!(yes > 200 && no > 200, "{yes} improving, {no} not");
+    }
+
+    #[test]
+    fn targets_below_are_those_of_the_elements_measured_below() {
+        // Jittered grids from near-ideal to folded, by the score and by the angle at
+        // several levels: the targets are those measuring every element gives, each value
+        // found on the way is the measured one bit for bit, and only elements surely above
+        // are left without one.
+        use crate::mesh::test_loops::unit_grid;
+        let mut next = crate::test_random::uniform(0x6a09_e667_f3bc_c908);
+        let (mut found, mut screened) = (0, 0);
+        for round in 0..300 {
+            let (mut nodes, el, frozen, _) = unit_grid(5);
+            let jitter = [0.02, 0.2, 0.5, 0.9][round % 4];
+            for p in nodes.iter_mut().skip(frozen) {
+                *p += jitter * DVec2::new(next() - 0.5, next() - 0.5);
+            }
+            let movable: Vec<bool> = (0..nodes.len()).map(|v| v >= frozen).collect();
+            let eg = [1.0, 0.8, 1.3][round % 3];
+            let below = [1.0 / 3.0, 0.5, 0.9, 0.05][round % 4];
+            let how = [Measure::Score, Measure::Angle][round % 2];
+            // Every third element said to be surely above (as the angle's screen says of
+            // nearly all), the rest measured.
+            let above = |e: &Element| {
+                how == Measure::Angle && e[0] % 3 == 0 && measure(&nodes, e, eg, how) >= below
+            };
+            let (targets, value) = targets_below(&nodes, &el, eg, below, how, &movable, above);
+            let mut want: Vec<u32> = Vec::new();
+            for (ei, e) in el.iter().enumerate() {
+                let x = measure(&nodes, e, eg, how);
+                if x < below {
+                    want.extend(corners(e).iter().filter(|&&k| movable[k as usize]));
+                }
+                if above(e) {
+                    assert!(value[ei].is_nan(), "element {ei} measured");
+                    screened += 1;
+                } else {
+                    assert_eq!(value[ei].to_bits(), x.to_bits(), "element {ei}");
+                }
+            }
+            assert_eq!(targets, want, "round {round}");
+            found += targets.len();
+        }
+        assert!(
+            found > 1000 && screened > 200,
+            "{found} targets, {screened} left"
+        );
+    }
+
+    #[test]
+    fn the_searches_read_only_current_values() {
+        // Jittered grids with folded and near-flat elements, searched by the angle and by
+        // the score: every value a search reads (made late or kept since) is checked
+        // against the element measured where its nodes are (the cfg(test) checks in
+        // compass_search); and the search moves nodes, so kept values are read too.
+        use crate::mesh::test_loops::unit_grid;
+        let mut next = crate::test_random::uniform(0x3c6e_f372_fe94_f82b);
+        let mut moved = 0;
+        for round in 0..120 {
+            let (mut nodes, el, frozen, _) = unit_grid(6);
+            let jitter = [0.3, 0.6, 0.9][round % 3];
+            for p in nodes.iter_mut().skip(frozen) {
+                *p += jitter * DVec2::new(next() - 0.5, next() - 0.5);
+            }
+            let free = frozen..nodes.len();
+            moved += open_degenerate(&mut nodes, &el, free.clone(), 1.0);
+            moved += optimize_failing(&mut nodes, &el, free, 1.0, 1.0 / 3.0);
+        }
+        assert!(moved > 100, "only {moved} nodes moved");
     }
 
     #[test]
