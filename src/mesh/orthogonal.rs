@@ -372,7 +372,78 @@ pub(crate) fn fails_any(p: &[DVec2], eg: f64) -> bool {
     if not_convex_by_margin(p) {
         return true;
     }
-    badness(p, eg)[..CRITERIA - 1].iter().any(|&b| b > 0.0)
+    if let Ok(q) = <&[DVec2; 4]>::try_from(p) {
+        fails_any_n(q, eg)
+    } else if let Ok(t) = <&[DVec2; 3]>::try_from(p) {
+        fails_any_n(t, eg)
+    } else {
+        true
+    }
+}
+
+/// Whether one of [`badness_n`]'s Table I criteria (all but M_s) is above 0: each
+/// criterion is the same operations on the same values as there, so the same bits, and is
+/// tested as soon as what it needs is known. The lift asks this of every star element it
+/// ranks, and those elements fail min_length or max_edge more often than not (the sides
+/// come first, the corners and the skew's diagonals only for an element they pass).
+fn fails_any_n<const N: usize>(p: &[DVec2; N], eg: f64) -> bool {
+    let mut e = [DVec2::ZERO; N];
+    let mut len = [0.0; N];
+    for k in 0..N {
+        e[k] = p[(k + 1) % N] - p[k];
+        len[k] = e[k].length();
+    }
+    let lmin = len.iter().cloned().fold(f64::INFINITY, f64::min);
+    let lmax = len.iter().cloned().fold(0.0, f64::max);
+    let q = &p[..];
+    if limits::MIN_LENGTH_FACTOR - min_length(q) / eg > 0.0
+        || lmax / eg - limits::MAX_EDGE_FACTOR > 0.0
+        || lmax / lmin - limits::MAX_ASPECT_RATIO > 0.0
+    {
+        return true;
+    }
+    let (mut cmin, mut cmax, mut smin) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY);
+    let mut corner_min = f64::INFINITY;
+    let mut corner_sum = 0.0;
+    for k in 0..N {
+        let prev = (k + N - 1) % N;
+        let ll = len[prev] * len[k];
+        let c = -e[prev].dot(e[k]) / ll;
+        let cross = e[prev].perp_dot(e[k]);
+        cmin = cmin.min(c);
+        cmax = cmax.max(c);
+        smin = smin.min(cross / ll);
+        corner_min = corner_min.min(cross);
+        corner_sum += cross;
+    }
+    let line = |a: DVec2, b: DVec2| (a.dot(b).abs() / (a.length() * b.length())).clamp(0.0, 1.0);
+    let skew_limit = (90.0 - limits::MAX_SKEW_DEG).to_radians().cos();
+    if N == 4 {
+        let taper = 1.0 - corner_min / (0.25 * corner_sum);
+        if limits::MIN_SCALED_JACOBIAN - smin > 0.0
+            || taper - limits::MAX_TAPER > 0.0
+            || cmax - limits::QUAD_ANGLES_DEG.0.to_radians().cos() > 0.0
+            || limits::QUAD_ANGLES_DEG.1.to_radians().cos() - cmin > 0.0
+        {
+            return true;
+        }
+        let x1 = (q[1] + q[2]) - (q[0] + q[3]);
+        let x2 = (q[2] + q[3]) - (q[0] + q[1]);
+        line(x1, x2) - skew_limit > 0.0
+    } else {
+        if cmax - limits::TRIA_ANGLES_DEG.0.to_radians().cos() > 0.0
+            || limits::TRIA_ANGLES_DEG.1.to_radians().cos() - cmin > 0.0
+        {
+            return true;
+        }
+        let m01 = 0.5 * (q[0] + q[1]);
+        let m12 = 0.5 * (q[1] + q[2]);
+        let m20 = 0.5 * (q[2] + q[0]);
+        let c = line(m12 - q[0], m20 - m01)
+            .max(line(m20 - q[1], m12 - m01))
+            .max(line(m01 - q[2], m20 - m12));
+        c - skew_limit > 0.0
+    }
 }
 
 /// Whether `new` is no worse than `old` in any criterion: a value that fails (> 0) must
@@ -942,6 +1013,50 @@ mod tests {
         assert!(refused > 50_000 && kept > 50_000, "{refused} {kept}");
         // The near-exact shapes reach sums at (or, by rounding, below) zero.
         assert!(min_sq < 1e-15, "{min_sq}");
+    }
+
+    #[test]
+    fn fails_any_answers_as_the_criteria() {
+        // Quads and triangles from near-ideal to folded, at scales about Eg and far from
+        // the origin: the answer of every criterion (M_s aside) measured by `badness`.
+        let mut next = crate::test_random::uniform(0x510e_527f_ade6_82d1);
+        let (mut fails, mut passes) = (0, 0);
+        let mut seen = [0usize; CRITERIA - 1];
+        for i in 0..60_000 {
+            let n = if i % 3 == 0 { 3 } else { 4 };
+            let eg = [1.0, 0.7, 1.6, 1e-3, 1e3][i % 5];
+            let origin = DVec2::new(next() - 0.5, next() - 0.5) * 1e4 * eg;
+            let jitter = [0.05, 0.2, 0.45, 0.9][i % 4];
+            let ideal: [DVec2; 4] = if n == 4 {
+                [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+            } else {
+                [(0.0, 0.0), (1.0, 0.0), (0.5, 0.866), (0.0, 0.0)]
+            }
+            .map(|(x, y)| DVec2::new(x, y));
+            let size = 0.4 + 1.4 * next();
+            let p: Vec<DVec2> = ideal[..n]
+                .iter()
+                .map(|&c| {
+                    origin + eg * size * (c + jitter * DVec2::new(next() - 0.5, next() - 0.5))
+                })
+                .collect();
+            let bad = badness(&p, eg);
+            let want = not_convex_by_margin(&p) || bad[..CRITERIA - 1].iter().any(|&b| b > 0.0);
+            assert_eq!(fails_any(&p, eg), want, "{p:?} at {eg}");
+            if want {
+                fails += 1;
+            } else {
+                passes += 1;
+            }
+            if !not_convex_by_margin(&p) {
+                for (c, &b) in seen.iter_mut().zip(&bad) {
+                    *c += usize::from(b > 0.0);
+                }
+            }
+        }
+        // Every criterion fails somewhere (taper and the scaled Jacobian on quads only).
+        assert!(fails > 5000 && passes > 5000, "{fails} fail, {passes} pass");
+        assert!(seen.iter().all(|&c| c > 50), "{seen:?}");
     }
 
     #[test]

@@ -538,15 +538,16 @@ pub fn smooth_nodes(
                 .iter()
                 .map(|&e| cache[e as usize])
                 .fold((f64::INFINITY, 0.0), |(m, t), x| (m.min(x), t + x));
-            // The element that is worst now is judged first (most refused moves fail there).
-            let worst = (0..star.len())
-                .min_by(|&a, &b| cache[star[a] as usize].total_cmp(&cache[star[b] as usize]))
-                .unwrap_or(0);
             // A star that is already near-ideal stays as it is: moving it could only trade
             // its alignment and regularity for nothing (the lattice drifts otherwise).
             if before.0 >= GOOD_ENOUGH {
                 continue;
             }
+            // The element that is worst now is judged first (most refused moves fail
+            // there); found only for a star that is judged.
+            let worst = (0..star.len())
+                .min_by(|&a, &b| cache[star[a] as usize].total_cmp(&cache[star[b] as usize]))
+                .unwrap_or(0);
             // The edge neighbours, found once per node: the elements do not change here.
             let (at, len) = nbr_span[v];
             let nbr: &[u32] = if len != u32::MAX {
