@@ -538,8 +538,39 @@ pub(super) fn orthogonalize_from(
     elements: &[Element],
     movable: std::ops::Range<usize>,
     eg: f64,
-    mut active: Vec<bool>,
+    active: Vec<bool>,
 ) -> OrthoStats {
+    orthogonalize_measured(nodes, elements, movable, eg, active).0
+}
+
+/// What [`orthogonalize_measured`] measured of the elements of the stars it visited, at
+/// the positions it left: per element, its [`deviation`] and, where a search needed them,
+/// its [`badness`] criteria, the same values measuring them there gives (a state is made
+/// from the corners and replaced with its star's at every move).
+pub(super) struct Measured {
+    cache: Vec<Option<State>>,
+}
+
+impl Measured {
+    /// Element `ei`'s deviation (`Some(None)`: not convex by a clear margin), if measured.
+    pub(super) fn deviation(&self, ei: usize) -> Option<Option<(f64, f64)>> {
+        self.cache[ei].map(|s| s.dev)
+    }
+
+    /// Element `ei`'s criteria, if measured.
+    pub(super) fn badness(&self, ei: usize) -> Option<[f64; CRITERIA]> {
+        self.cache[ei].and_then(|s| s.bad)
+    }
+}
+
+/// [`orthogonalize_from`], and what it measured.
+pub(super) fn orthogonalize_measured(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    movable: std::ops::Range<usize>,
+    eg: f64,
+    mut active: Vec<bool>,
+) -> (OrthoStats, Measured) {
     let inc = Incidence::new(nodes.len(), elements);
     let near = worst_at(NEAR_IDEAL_DEG);
     let touch = worst_at(TOUCH_DEG);
@@ -769,7 +800,7 @@ pub(super) fn orthogonalize_from(
             break;
         }
     }
-    stats
+    (stats, Measured { cache })
 }
 
 #[cfg(test)]
@@ -1099,6 +1130,49 @@ mod tests {
             "{worst_before} -> {worst_after}"
         );
         assert_eq!(near_ideal(&nodes, &el), el.len());
+    }
+
+    #[test]
+    fn what_the_pass_measured_is_measured_where_it_left_the_nodes() {
+        // Jittered sheared grids, every node active or some: each deviation and criteria
+        // the pass hands back is the element's, measured at the nodes as the pass left
+        // them, bit for bit (so stale states after a move would fail here).
+        let mut next = crate::test_random::uniform(0x9b05_688c_2b3e_6c1f);
+        let (mut moves, mut with_bad, mut with_dev) = (0, 0, 0);
+        for round in 0..200 {
+            let (mut nodes, el, frozen) = sheared_grid(7, [0.0, 0.15, 0.3][round % 3]);
+            let jitter = [0.1, 0.3, 0.5][round % 3];
+            for p in nodes.iter_mut().skip(frozen) {
+                *p += jitter * DVec2::new(next() - 0.5, next() - 0.5);
+            }
+            let active: Vec<bool> = (0..nodes.len())
+                .map(|_| round % 2 == 0 || next() < 0.5)
+                .collect();
+            let all = frozen..nodes.len();
+            let (st, measured) = orthogonalize_measured(&mut nodes, &el, all, 1.0, active);
+            moves += st.moves;
+            for (ei, e) in el.iter().enumerate() {
+                let (p, n) = corner_points(&nodes, e);
+                let bits = |d: Option<(f64, f64)>| d.map(|(a, b)| (a.to_bits(), b.to_bits()));
+                if let Some(d) = measured.deviation(ei) {
+                    assert_eq!(
+                        bits(d),
+                        bits(deviation(&p[..n])),
+                        "round {round}, element {ei}"
+                    );
+                    with_dev += 1;
+                }
+                if let Some(b) = measured.badness(ei) {
+                    let want = badness(&p[..n], 1.0);
+                    assert_eq!(b.map(f64::to_bits), want.map(f64::to_bits), "element {ei}");
+                    with_bad += 1;
+                }
+            }
+        }
+        assert!(
+            moves > 500 && with_bad > 1000 && with_dev > 5000,
+            "{moves} {with_bad} {with_dev}"
+        );
     }
 
     #[test]

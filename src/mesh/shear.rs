@@ -59,7 +59,7 @@
 //! instructions), twice without the second squaring (face1628 0.961 and nothing else,
 //! for a second relaxation's cost).
 
-use super::orthogonal::{badness, deviation, no_worse, worst_at, CRITERIA};
+use super::orthogonal::{badness, deviation, no_worse, worst_at, Measured, CRITERIA};
 use super::shape::exactly_convex;
 use super::smooth::Incidence;
 use super::{corner_points, corners, Element};
@@ -125,26 +125,33 @@ fn better(a: (usize, f64), b: (usize, f64)) -> bool {
 /// The standing of elements `els` for [`relax_shear_and_square`]: how many fail a Table I
 /// criterion or are not convex by a clear margin, are within M_ang's tolerance, count
 /// toward M_s.
-/// `base`, where given, holds every element's [`badness`] at `nodes`.
+/// `base`, where given, holds every element's [`badness`] at `nodes`; `measured`, where
+/// given, what the orthogonality pass measured at `nodes` (its deviations and criteria
+/// are those measuring gives there, bit for bit).
 fn counts(
     nodes: &[DVec2],
     elements: &[Element],
     els: &[usize],
     eg: f64,
     base: Option<&[[f64; CRITERIA]]>,
+    measured: Option<&Measured>,
 ) -> (usize, usize, usize) {
     let near = worst_at(NEAR_IDEAL_DEG);
     let (mut fails, mut square, mut sized) = (0, 0, 0);
     for &ei in els {
         let (buf, n) = corner_points(nodes, &elements[ei]);
         let p = &buf[..n];
-        let Some((worst, _)) = deviation(p) else {
+        let dev = measured
+            .and_then(|m| m.deviation(ei))
+            .unwrap_or_else(|| deviation(p));
+        let Some((worst, _)) = dev else {
             fails += 1;
             continue;
         };
-        let b = match base {
-            Some(base) => base[ei],
-            None => badness(p, eg),
+        let b = match (base, measured.and_then(|m| m.badness(ei))) {
+            (Some(base), _) => base[ei],
+            (None, Some(b)) => b,
+            (None, None) => badness(p, eg),
         };
         fails += b[..CRITERIA - 1].iter().any(|&x| x > 0.0) as usize;
         square += (worst <= near) as usize;
@@ -181,7 +188,8 @@ pub fn relax_shear_and_square(
             }
         }
     }
-    super::orthogonal::orthogonalize_from(nodes, elements, frozen..nodes.len(), eg, active);
+    let (_, measured) =
+        super::orthogonal::orthogonalize_measured(nodes, elements, frozen..nodes.len(), eg, active);
     // The face's counts change only on elements with a moved corner.
     let changed: Vec<usize> = (0..elements.len())
         .filter(|&ei| {
@@ -192,8 +200,11 @@ pub fn relax_shear_and_square(
         .collect();
     // At the start the relaxation measured every element's criteria (`base`): the same
     // function of the same points, so the same values.
-    let (fails, square, sized) = counts(&start, elements, &changed, eg, Some(&base));
-    let (f, q, z) = counts(nodes, elements, &changed, eg, None);
+    let (fails, square, sized) = counts(&start, elements, &changed, eg, Some(&base), None);
+    // What the orthogonality pass measured where it left the nodes: most of the changed
+    // elements' deviations and the criteria of the stars it searched (lbracket_face1: the
+    // two counts were a tenth of the pass's instructions).
+    let (f, q, z) = counts(nodes, elements, &changed, eg, None, Some(&measured));
     if q > square && f <= fails && z >= sized {
         stats.kept = true;
     } else {
