@@ -366,6 +366,97 @@ fn badness_n<const N: usize>(p: &[DVec2; N], eg: f64) -> [f64; CRITERIA] {
     ]
 }
 
+/// [`badness`] where it is [`no_worse`] than `was`, else None: each criterion the same
+/// operations on the same values as there, so the same bits, and compared as soon as it
+/// is known (the sides' criteria first), so a refused element is refused before the rest
+/// is measured. The orthogonality search asks it of every star element of a candidate
+/// its angles would keep, and a refused candidate is mostly refused at one criterion.
+/// Not inlined: inlined into the search's candidate test, it made that test dearer than
+/// the criteria it saved on the faces with few refusals (caxif_as1_plate_face1 +0.08 %).
+#[inline(never)]
+fn badness_if_no_worse(p: &[DVec2], eg: f64, was: &[f64; CRITERIA]) -> Option<[f64; CRITERIA]> {
+    if let Ok(q) = <&[DVec2; 4]>::try_from(p) {
+        badness_if_no_worse_n(q, eg, was)
+    } else if let Ok(t) = <&[DVec2; 3]>::try_from(p) {
+        badness_if_no_worse_n(t, eg, was)
+    } else {
+        let b = badness(p, eg);
+        no_worse(&b, was).then_some(b)
+    }
+}
+
+fn badness_if_no_worse_n<const N: usize>(
+    p: &[DVec2; N],
+    eg: f64,
+    was: &[f64; CRITERIA],
+) -> Option<[f64; CRITERIA]> {
+    // `no_worse` for one criterion.
+    let ok = |i: usize, n: f64| n <= 0.0 || n <= was[i] + 1e-12;
+    let mut b = [0.0; CRITERIA];
+    let mut e = [DVec2::ZERO; N];
+    let mut len = [0.0; N];
+    for k in 0..N {
+        e[k] = p[(k + 1) % N] - p[k];
+        len[k] = e[k].length();
+    }
+    let q = &p[..];
+    let lmin = len.iter().cloned().fold(f64::INFINITY, f64::min);
+    let lmax = len.iter().cloned().fold(0.0, f64::max);
+    let mean = len.iter().sum::<f64>() / N as f64;
+    b[0] = limits::MIN_LENGTH_FACTOR - min_length(q) / eg;
+    b[1] = lmax / eg - limits::MAX_EDGE_FACTOR;
+    b[3] = lmax / lmin - limits::MAX_ASPECT_RATIO;
+    b[8] = 0.9 - mean / eg + f64::EPSILON;
+    if !(ok(0, b[0]) && ok(1, b[1]) && ok(3, b[3]) && ok(8, b[8])) {
+        return None;
+    }
+    let (mut cmin, mut cmax, mut smin) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY);
+    let mut corner_min = f64::INFINITY;
+    let mut corner_sum = 0.0;
+    for k in 0..N {
+        let prev = (k + N - 1) % N;
+        let ll = len[prev] * len[k];
+        let c = -e[prev].dot(e[k]) / ll;
+        let cross = e[prev].perp_dot(e[k]);
+        cmin = cmin.min(c);
+        cmax = cmax.max(c);
+        smin = smin.min(cross / ll);
+        corner_min = corner_min.min(cross);
+        corner_sum += cross;
+    }
+    let line = |a: DVec2, b: DVec2| (a.dot(b).abs() / (a.length() * b.length())).clamp(0.0, 1.0);
+    let skew_limit = (90.0 - limits::MAX_SKEW_DEG).to_radians().cos();
+    if N == 4 {
+        let taper = 1.0 - corner_min / (0.25 * corner_sum);
+        b[2] = limits::MIN_SCALED_JACOBIAN - smin;
+        b[5] = taper - limits::MAX_TAPER;
+        b[6] = cmax - limits::QUAD_ANGLES_DEG.0.to_radians().cos();
+        b[7] = limits::QUAD_ANGLES_DEG.1.to_radians().cos() - cmin;
+        if !(ok(2, b[2]) && ok(5, b[5]) && ok(6, b[6]) && ok(7, b[7])) {
+            return None;
+        }
+        let x1 = (q[1] + q[2]) - (q[0] + q[3]);
+        let x2 = (q[2] + q[3]) - (q[0] + q[1]);
+        b[4] = line(x1, x2) - skew_limit;
+    } else {
+        b[2] = f64::NEG_INFINITY;
+        b[5] = f64::NEG_INFINITY;
+        b[6] = cmax - limits::TRIA_ANGLES_DEG.0.to_radians().cos();
+        b[7] = limits::TRIA_ANGLES_DEG.1.to_radians().cos() - cmin;
+        if !(ok(6, b[6]) && ok(7, b[7])) {
+            return None;
+        }
+        let m01 = 0.5 * (q[0] + q[1]);
+        let m12 = 0.5 * (q[1] + q[2]);
+        let m20 = 0.5 * (q[2] + q[0]);
+        let c = line(m12 - q[0], m20 - m01)
+            .max(line(m20 - q[1], m12 - m01))
+            .max(line(m01 - q[2], m20 - m12));
+        b[4] = c - skew_limit;
+    }
+    ok(4, b[4]).then_some(b)
+}
+
 /// Whether the element with corners `p` fails a Table I criterion (defaults, in (u, v)) or
 /// is not convex by a clear margin.
 pub(crate) fn fails_any(p: &[DVec2], eg: f64) -> bool {
@@ -714,12 +805,11 @@ pub(super) fn orthogonalize_measured(
                 let n_star = star.len();
                 for i in (0..n_star).map(|j| (j + bad_first) % n_star) {
                     let (q, n) = local[i].with(p);
-                    let bad = badness(&q[..n], eg);
                     let was = got(&cache, star[i]).bad.expect("criteria made");
-                    if !no_worse(&bad, &was) {
+                    let Some(bad) = badness_if_no_worse(&q[..n], eg, &was) else {
                         bad_first = i;
                         return false;
-                    }
+                    };
                     fresh[i] = State {
                         dev: Some(devs_new[i]),
                         bad: Some(bad),
@@ -1088,6 +1178,59 @@ mod tests {
         // Every criterion fails somewhere (taper and the scaled Jacobian on quads only).
         assert!(fails > 5000 && passes > 5000, "{fails} fail, {passes} pass");
         assert!(seen.iter().all(|&c| c > 50), "{seen:?}");
+    }
+
+    #[test]
+    fn badness_if_no_worse_answers_as_badness_then_no_worse() {
+        // Quads and triangles from near-ideal to folded, against the criteria of a nearby
+        // element (the search's case, often within the 1e-12 allowance) or of another
+        // one: the criteria bit for bit where they are no worse, None where they are.
+        let mut next = crate::test_random::uniform(0x1f83_d9ab_fb41_bd6b);
+        let (mut kept, mut refused) = (0, 0);
+        let mut element = |n: usize, eg: f64, jitter: f64, next: &mut dyn FnMut() -> f64| {
+            let ideal: [DVec2; 4] = if n == 4 {
+                [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+            } else {
+                [(0.0, 0.0), (1.0, 0.0), (0.5, 0.866), (0.0, 0.0)]
+            }
+            .map(|(x, y)| DVec2::new(x, y));
+            let size = 0.4 + 1.4 * next();
+            ideal[..n]
+                .iter()
+                .map(|&c| eg * size * (c + jitter * DVec2::new(next() - 0.5, next() - 0.5)))
+                .collect::<Vec<DVec2>>()
+        };
+        for i in 0..60_000 {
+            let n = if i % 3 == 0 { 3 } else { 4 };
+            let eg = [1.0, 0.7, 1.6][i % 3];
+            let jitter = [0.05, 0.2, 0.45, 0.9][i % 4];
+            let p = element(n, eg, jitter, &mut next);
+            let was = if i % 2 == 0 {
+                let mut o = p.clone();
+                let k = i % n;
+                o[k] += 1e-3 * eg * DVec2::new(next() - 0.5, next() - 0.5);
+                badness(&o, eg)
+            } else {
+                badness(&element(n, eg, jitter, &mut next), eg)
+            };
+            let bad = badness(&p, eg);
+            let want = no_worse(&bad, &was).then_some(bad);
+            let got = badness_if_no_worse(&p, eg, &was);
+            assert_eq!(
+                got.map(|b| b.map(f64::to_bits)),
+                want.map(|b| b.map(f64::to_bits)),
+                "{p:?} against {was:?}"
+            );
+            if want.is_some() {
+                kept += 1;
+            } else {
+                refused += 1;
+            }
+        }
+        assert!(
+            kept > 5000 && refused > 5000,
+            "{kept} kept, {refused} refused"
+        );
     }
 
     #[test]
