@@ -366,13 +366,175 @@ fn badness_n<const N: usize>(p: &[DVec2; N], eg: f64) -> [f64; CRITERIA] {
     ]
 }
 
+/// [`badness`] where it is [`no_worse`] than `was`, else None: each criterion the same
+/// operations on the same values as there, so the same bits, and compared as soon as it
+/// is known (the sides' criteria first), so a refused element is refused before the rest
+/// is measured. The orthogonality search asks it of every star element of a candidate
+/// its angles would keep, and a refused candidate is mostly refused at one criterion.
+/// Not inlined: inlined into the search's candidate test, it made that test dearer than
+/// the criteria it saved on the faces with few refusals (caxif_as1_plate_face1 +0.08 %).
+#[inline(never)]
+fn badness_if_no_worse(p: &[DVec2], eg: f64, was: &[f64; CRITERIA]) -> Option<[f64; CRITERIA]> {
+    if let Ok(q) = <&[DVec2; 4]>::try_from(p) {
+        badness_if_no_worse_n(q, eg, was)
+    } else if let Ok(t) = <&[DVec2; 3]>::try_from(p) {
+        badness_if_no_worse_n(t, eg, was)
+    } else {
+        let b = badness(p, eg);
+        no_worse(&b, was).then_some(b)
+    }
+}
+
+fn badness_if_no_worse_n<const N: usize>(
+    p: &[DVec2; N],
+    eg: f64,
+    was: &[f64; CRITERIA],
+) -> Option<[f64; CRITERIA]> {
+    // `no_worse` for one criterion.
+    let ok = |i: usize, n: f64| n <= 0.0 || n <= was[i] + 1e-12;
+    let mut b = [0.0; CRITERIA];
+    let mut e = [DVec2::ZERO; N];
+    let mut len = [0.0; N];
+    for k in 0..N {
+        e[k] = p[(k + 1) % N] - p[k];
+        len[k] = e[k].length();
+    }
+    let q = &p[..];
+    let lmin = len.iter().cloned().fold(f64::INFINITY, f64::min);
+    let lmax = len.iter().cloned().fold(0.0, f64::max);
+    let mean = len.iter().sum::<f64>() / N as f64;
+    b[0] = limits::MIN_LENGTH_FACTOR - min_length(q) / eg;
+    b[1] = lmax / eg - limits::MAX_EDGE_FACTOR;
+    b[3] = lmax / lmin - limits::MAX_ASPECT_RATIO;
+    b[8] = 0.9 - mean / eg + f64::EPSILON;
+    if !(ok(0, b[0]) && ok(1, b[1]) && ok(3, b[3]) && ok(8, b[8])) {
+        return None;
+    }
+    let (mut cmin, mut cmax, mut smin) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY);
+    let mut corner_min = f64::INFINITY;
+    let mut corner_sum = 0.0;
+    for k in 0..N {
+        let prev = (k + N - 1) % N;
+        let ll = len[prev] * len[k];
+        let c = -e[prev].dot(e[k]) / ll;
+        let cross = e[prev].perp_dot(e[k]);
+        cmin = cmin.min(c);
+        cmax = cmax.max(c);
+        smin = smin.min(cross / ll);
+        corner_min = corner_min.min(cross);
+        corner_sum += cross;
+    }
+    let line = |a: DVec2, b: DVec2| (a.dot(b).abs() / (a.length() * b.length())).clamp(0.0, 1.0);
+    let skew_limit = (90.0 - limits::MAX_SKEW_DEG).to_radians().cos();
+    if N == 4 {
+        let taper = 1.0 - corner_min / (0.25 * corner_sum);
+        b[2] = limits::MIN_SCALED_JACOBIAN - smin;
+        b[5] = taper - limits::MAX_TAPER;
+        b[6] = cmax - limits::QUAD_ANGLES_DEG.0.to_radians().cos();
+        b[7] = limits::QUAD_ANGLES_DEG.1.to_radians().cos() - cmin;
+        if !(ok(2, b[2]) && ok(5, b[5]) && ok(6, b[6]) && ok(7, b[7])) {
+            return None;
+        }
+        let x1 = (q[1] + q[2]) - (q[0] + q[3]);
+        let x2 = (q[2] + q[3]) - (q[0] + q[1]);
+        b[4] = line(x1, x2) - skew_limit;
+    } else {
+        b[2] = f64::NEG_INFINITY;
+        b[5] = f64::NEG_INFINITY;
+        b[6] = cmax - limits::TRIA_ANGLES_DEG.0.to_radians().cos();
+        b[7] = limits::TRIA_ANGLES_DEG.1.to_radians().cos() - cmin;
+        if !(ok(6, b[6]) && ok(7, b[7])) {
+            return None;
+        }
+        let m01 = 0.5 * (q[0] + q[1]);
+        let m12 = 0.5 * (q[1] + q[2]);
+        let m20 = 0.5 * (q[2] + q[0]);
+        let c = line(m12 - q[0], m20 - m01)
+            .max(line(m20 - q[1], m12 - m01))
+            .max(line(m01 - q[2], m20 - m12));
+        b[4] = c - skew_limit;
+    }
+    ok(4, b[4]).then_some(b)
+}
+
 /// Whether the element with corners `p` fails a Table I criterion (defaults, in (u, v)) or
 /// is not convex by a clear margin.
 pub(crate) fn fails_any(p: &[DVec2], eg: f64) -> bool {
     if not_convex_by_margin(p) {
         return true;
     }
-    badness(p, eg)[..CRITERIA - 1].iter().any(|&b| b > 0.0)
+    if let Ok(q) = <&[DVec2; 4]>::try_from(p) {
+        fails_any_n(q, eg)
+    } else if let Ok(t) = <&[DVec2; 3]>::try_from(p) {
+        fails_any_n(t, eg)
+    } else {
+        true
+    }
+}
+
+/// Whether one of [`badness_n`]'s Table I criteria (all but M_s) is above 0: each
+/// criterion is the same operations on the same values as there, so the same bits, and is
+/// tested as soon as what it needs is known. The lift asks this of every star element it
+/// ranks, and those elements fail min_length or max_edge more often than not (the sides
+/// come first, the corners and the skew's diagonals only for an element they pass).
+fn fails_any_n<const N: usize>(p: &[DVec2; N], eg: f64) -> bool {
+    let mut e = [DVec2::ZERO; N];
+    let mut len = [0.0; N];
+    for k in 0..N {
+        e[k] = p[(k + 1) % N] - p[k];
+        len[k] = e[k].length();
+    }
+    let lmin = len.iter().cloned().fold(f64::INFINITY, f64::min);
+    let lmax = len.iter().cloned().fold(0.0, f64::max);
+    let q = &p[..];
+    if limits::MIN_LENGTH_FACTOR - min_length(q) / eg > 0.0
+        || lmax / eg - limits::MAX_EDGE_FACTOR > 0.0
+        || lmax / lmin - limits::MAX_ASPECT_RATIO > 0.0
+    {
+        return true;
+    }
+    let (mut cmin, mut cmax, mut smin) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY);
+    let mut corner_min = f64::INFINITY;
+    let mut corner_sum = 0.0;
+    for k in 0..N {
+        let prev = (k + N - 1) % N;
+        let ll = len[prev] * len[k];
+        let c = -e[prev].dot(e[k]) / ll;
+        let cross = e[prev].perp_dot(e[k]);
+        cmin = cmin.min(c);
+        cmax = cmax.max(c);
+        smin = smin.min(cross / ll);
+        corner_min = corner_min.min(cross);
+        corner_sum += cross;
+    }
+    let line = |a: DVec2, b: DVec2| (a.dot(b).abs() / (a.length() * b.length())).clamp(0.0, 1.0);
+    let skew_limit = (90.0 - limits::MAX_SKEW_DEG).to_radians().cos();
+    if N == 4 {
+        let taper = 1.0 - corner_min / (0.25 * corner_sum);
+        if limits::MIN_SCALED_JACOBIAN - smin > 0.0
+            || taper - limits::MAX_TAPER > 0.0
+            || cmax - limits::QUAD_ANGLES_DEG.0.to_radians().cos() > 0.0
+            || limits::QUAD_ANGLES_DEG.1.to_radians().cos() - cmin > 0.0
+        {
+            return true;
+        }
+        let x1 = (q[1] + q[2]) - (q[0] + q[3]);
+        let x2 = (q[2] + q[3]) - (q[0] + q[1]);
+        line(x1, x2) - skew_limit > 0.0
+    } else {
+        if cmax - limits::TRIA_ANGLES_DEG.0.to_radians().cos() > 0.0
+            || limits::TRIA_ANGLES_DEG.1.to_radians().cos() - cmin > 0.0
+        {
+            return true;
+        }
+        let m01 = 0.5 * (q[0] + q[1]);
+        let m12 = 0.5 * (q[1] + q[2]);
+        let m20 = 0.5 * (q[2] + q[0]);
+        let c = line(m12 - q[0], m20 - m01)
+            .max(line(m20 - q[1], m12 - m01))
+            .max(line(m01 - q[2], m20 - m12));
+        c - skew_limit > 0.0
+    }
 }
 
 /// Whether `new` is no worse than `old` in any criterion: a value that fails (> 0) must
@@ -467,8 +629,39 @@ pub(super) fn orthogonalize_from(
     elements: &[Element],
     movable: std::ops::Range<usize>,
     eg: f64,
-    mut active: Vec<bool>,
+    active: Vec<bool>,
 ) -> OrthoStats {
+    orthogonalize_measured(nodes, elements, movable, eg, active).0
+}
+
+/// What [`orthogonalize_measured`] measured of the elements of the stars it visited, at
+/// the positions it left: per element, its [`deviation`] and, where a search needed them,
+/// its [`badness`] criteria, the same values measuring them there gives (a state is made
+/// from the corners and replaced with its star's at every move).
+pub(super) struct Measured {
+    cache: Vec<Option<State>>,
+}
+
+impl Measured {
+    /// Element `ei`'s deviation (`Some(None)`: not convex by a clear margin), if measured.
+    pub(super) fn deviation(&self, ei: usize) -> Option<Option<(f64, f64)>> {
+        self.cache[ei].map(|s| s.dev)
+    }
+
+    /// Element `ei`'s criteria, if measured.
+    pub(super) fn badness(&self, ei: usize) -> Option<[f64; CRITERIA]> {
+        self.cache[ei].and_then(|s| s.bad)
+    }
+}
+
+/// [`orthogonalize_from`], and what it measured.
+pub(super) fn orthogonalize_measured(
+    nodes: &mut [DVec2],
+    elements: &[Element],
+    movable: std::ops::Range<usize>,
+    eg: f64,
+    mut active: Vec<bool>,
+) -> (OrthoStats, Measured) {
     let inc = Incidence::new(nodes.len(), elements);
     let near = worst_at(NEAR_IDEAL_DEG);
     let touch = worst_at(TOUCH_DEG);
@@ -612,12 +805,11 @@ pub(super) fn orthogonalize_from(
                 let n_star = star.len();
                 for i in (0..n_star).map(|j| (j + bad_first) % n_star) {
                     let (q, n) = local[i].with(p);
-                    let bad = badness(&q[..n], eg);
                     let was = got(&cache, star[i]).bad.expect("criteria made");
-                    if !no_worse(&bad, &was) {
+                    let Some(bad) = badness_if_no_worse(&q[..n], eg, &was) else {
                         bad_first = i;
                         return false;
-                    }
+                    };
                     fresh[i] = State {
                         dev: Some(devs_new[i]),
                         bad: Some(bad),
@@ -698,7 +890,7 @@ pub(super) fn orthogonalize_from(
             break;
         }
     }
-    stats
+    (stats, Measured { cache })
 }
 
 #[cfg(test)]
@@ -945,6 +1137,103 @@ mod tests {
     }
 
     #[test]
+    fn fails_any_answers_as_the_criteria() {
+        // Quads and triangles from near-ideal to folded, at scales about Eg and far from
+        // the origin: the answer of every criterion (M_s aside) measured by `badness`.
+        let mut next = crate::test_random::uniform(0x510e_527f_ade6_82d1);
+        let (mut fails, mut passes) = (0, 0);
+        let mut seen = [0usize; CRITERIA - 1];
+        for i in 0..60_000 {
+            let n = if i % 3 == 0 { 3 } else { 4 };
+            let eg = [1.0, 0.7, 1.6, 1e-3, 1e3][i % 5];
+            let origin = DVec2::new(next() - 0.5, next() - 0.5) * 1e4 * eg;
+            let jitter = [0.05, 0.2, 0.45, 0.9][i % 4];
+            let ideal: [DVec2; 4] = if n == 4 {
+                [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+            } else {
+                [(0.0, 0.0), (1.0, 0.0), (0.5, 0.866), (0.0, 0.0)]
+            }
+            .map(|(x, y)| DVec2::new(x, y));
+            let size = 0.4 + 1.4 * next();
+            let p: Vec<DVec2> = ideal[..n]
+                .iter()
+                .map(|&c| {
+                    origin + eg * size * (c + jitter * DVec2::new(next() - 0.5, next() - 0.5))
+                })
+                .collect();
+            let bad = badness(&p, eg);
+            let want = not_convex_by_margin(&p) || bad[..CRITERIA - 1].iter().any(|&b| b > 0.0);
+            assert_eq!(fails_any(&p, eg), want, "{p:?} at {eg}");
+            if want {
+                fails += 1;
+            } else {
+                passes += 1;
+            }
+            if !not_convex_by_margin(&p) {
+                for (c, &b) in seen.iter_mut().zip(&bad) {
+                    *c += usize::from(b > 0.0);
+                }
+            }
+        }
+        // Every criterion fails somewhere (taper and the scaled Jacobian on quads only).
+        assert!(fails > 5000 && passes > 5000, "{fails} fail, {passes} pass");
+        assert!(seen.iter().all(|&c| c > 50), "{seen:?}");
+    }
+
+    #[test]
+    fn badness_if_no_worse_answers_as_badness_then_no_worse() {
+        // Quads and triangles from near-ideal to folded, against the criteria of a nearby
+        // element (the search's case, often within the 1e-12 allowance) or of another
+        // one: the criteria bit for bit where they are no worse, None where they are.
+        let mut next = crate::test_random::uniform(0x1f83_d9ab_fb41_bd6b);
+        let (mut kept, mut refused) = (0, 0);
+        let mut element = |n: usize, eg: f64, jitter: f64, next: &mut dyn FnMut() -> f64| {
+            let ideal: [DVec2; 4] = if n == 4 {
+                [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+            } else {
+                [(0.0, 0.0), (1.0, 0.0), (0.5, 0.866), (0.0, 0.0)]
+            }
+            .map(|(x, y)| DVec2::new(x, y));
+            let size = 0.4 + 1.4 * next();
+            ideal[..n]
+                .iter()
+                .map(|&c| eg * size * (c + jitter * DVec2::new(next() - 0.5, next() - 0.5)))
+                .collect::<Vec<DVec2>>()
+        };
+        for i in 0..60_000 {
+            let n = if i % 3 == 0 { 3 } else { 4 };
+            let eg = [1.0, 0.7, 1.6][i % 3];
+            let jitter = [0.05, 0.2, 0.45, 0.9][i % 4];
+            let p = element(n, eg, jitter, &mut next);
+            let was = if i % 2 == 0 {
+                let mut o = p.clone();
+                let k = i % n;
+                o[k] += 1e-3 * eg * DVec2::new(next() - 0.5, next() - 0.5);
+                badness(&o, eg)
+            } else {
+                badness(&element(n, eg, jitter, &mut next), eg)
+            };
+            let bad = badness(&p, eg);
+            let want = no_worse(&bad, &was).then_some(bad);
+            let got = badness_if_no_worse(&p, eg, &was);
+            assert_eq!(
+                got.map(|b| b.map(f64::to_bits)),
+                want.map(|b| b.map(f64::to_bits)),
+                "{p:?} against {was:?}"
+            );
+            if want.is_some() {
+                kept += 1;
+            } else {
+                refused += 1;
+            }
+        }
+        assert!(
+            kept > 5000 && refused > 5000,
+            "{kept} kept, {refused} refused"
+        );
+    }
+
+    #[test]
     fn deviation_matches_the_angles() {
         let sq = [DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y];
         assert_eq!(deviation(&sq).unwrap().0, 0.0);
@@ -984,6 +1273,49 @@ mod tests {
             "{worst_before} -> {worst_after}"
         );
         assert_eq!(near_ideal(&nodes, &el), el.len());
+    }
+
+    #[test]
+    fn what_the_pass_measured_is_measured_where_it_left_the_nodes() {
+        // Jittered sheared grids, every node active or some: each deviation and criteria
+        // the pass hands back is the element's, measured at the nodes as the pass left
+        // them, bit for bit (so stale states after a move would fail here).
+        let mut next = crate::test_random::uniform(0x9b05_688c_2b3e_6c1f);
+        let (mut moves, mut with_bad, mut with_dev) = (0, 0, 0);
+        for round in 0..200 {
+            let (mut nodes, el, frozen) = sheared_grid(7, [0.0, 0.15, 0.3][round % 3]);
+            let jitter = [0.1, 0.3, 0.5][round % 3];
+            for p in nodes.iter_mut().skip(frozen) {
+                *p += jitter * DVec2::new(next() - 0.5, next() - 0.5);
+            }
+            let active: Vec<bool> = (0..nodes.len())
+                .map(|_| round % 2 == 0 || next() < 0.5)
+                .collect();
+            let all = frozen..nodes.len();
+            let (st, measured) = orthogonalize_measured(&mut nodes, &el, all, 1.0, active);
+            moves += st.moves;
+            for (ei, e) in el.iter().enumerate() {
+                let (p, n) = corner_points(&nodes, e);
+                let bits = |d: Option<(f64, f64)>| d.map(|(a, b)| (a.to_bits(), b.to_bits()));
+                if let Some(d) = measured.deviation(ei) {
+                    assert_eq!(
+                        bits(d),
+                        bits(deviation(&p[..n])),
+                        "round {round}, element {ei}"
+                    );
+                    with_dev += 1;
+                }
+                if let Some(b) = measured.badness(ei) {
+                    let want = badness(&p[..n], 1.0);
+                    assert_eq!(b.map(f64::to_bits), want.map(f64::to_bits), "element {ei}");
+                    with_bad += 1;
+                }
+            }
+        }
+        assert!(
+            moves > 500 && with_bad > 1000 && with_dev > 5000,
+            "{moves} {with_bad} {with_dev}"
+        );
     }
 
     #[test]
