@@ -192,26 +192,7 @@ fn remesh_patch(
             continue;
         }
         // The face with the patch replaced.
-        let mut nodes = m.nodes.clone();
-        let mut map: Vec<u32> = boundary.clone();
-        for &q in &nm.nodes[boundary.len()..] {
-            map.push(nodes.len() as u32);
-            nodes.push(q);
-        }
-        let mut elements: Vec<Element> = m
-            .elements
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| patch.binary_search(&(*i as u32)).is_err())
-            .map(|(_, e)| *e)
-            .collect();
-        for e in &nm.elements {
-            let mut g = *e;
-            for k in g.iter_mut().take(super::corner_count(e)) {
-                *k = map[*k as usize];
-            }
-            elements.push(g);
-        }
+        let (mut nodes, mut elements) = spliced(m, patch, &boundary, nm);
         super::cleanup::drop_unused_nodes(&mut nodes, &mut elements, frozen);
         let candidate = Mesh {
             nodes,
@@ -224,6 +205,38 @@ fn remesh_patch(
         }
     }
     None
+}
+
+/// The nodes and elements of `m` with the elements in the sorted slots `patch` replaced by
+/// those of `new`, a mesh whose first nodes are `m`'s nodes `boundary` (bit for bit) and
+/// whose other nodes are appended. Nodes only the patch used stay, unused.
+pub(super) fn spliced(
+    m: &Mesh,
+    patch: &[u32],
+    boundary: &[u32],
+    new: &Mesh,
+) -> (Vec<glam::DVec2>, Vec<Element>) {
+    let mut nodes = m.nodes.clone();
+    let mut map: Vec<u32> = boundary.to_vec();
+    for &q in &new.nodes[boundary.len()..] {
+        map.push(nodes.len() as u32);
+        nodes.push(q);
+    }
+    let mut elements: Vec<Element> = m
+        .elements
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| patch.binary_search(&(*i as u32)).is_err())
+        .map(|(_, e)| *e)
+        .collect();
+    for e in &new.elements {
+        let mut g = *e;
+        for k in g.iter_mut().take(super::corner_count(e)) {
+            *k = map[*k as usize];
+        }
+        elements.push(g);
+    }
+    (nodes, elements)
 }
 
 /// Re-meshes triangle pairs of `out` (the mesh of `domain`) in patches (module doc), each

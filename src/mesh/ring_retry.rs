@@ -27,11 +27,12 @@
 
 use super::boxring::{BoxRing, Frame};
 use super::cleanup::drop_unused_nodes;
+use super::patch::spliced;
 use super::quad_dominant::mesh_domain;
 use super::quad_dominant::MeshOutcome;
 use super::requad::local_mesh;
 use super::variants::{failure_bits, over_limit, Failures};
-use super::{corner_count, corner_points, corners, Domain, Element, Mesh, MeshParams};
+use super::{corner_points, corners, Domain, Element, Mesh, MeshParams};
 use crate::error::Result;
 use crate::quality::{ElementJudge, Thresholds};
 use glam::{DVec2, DVec3};
@@ -225,26 +226,7 @@ fn remesh_region(
     if !better(&after, &before) {
         return None;
     }
-    let mut nodes = m.nodes.clone();
-    let mut map = ids.clone();
-    for &q in &new.nodes[ids.len()..] {
-        map.push(nodes.len() as u32);
-        nodes.push(q);
-    }
-    let mut elements: Vec<Element> = m
-        .elements
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| region.binary_search(&(*i as u32)).is_err())
-        .map(|(_, e)| *e)
-        .collect();
-    for e in &new.elements {
-        let mut g = *e;
-        for k in g.iter_mut().take(corner_count(e)) {
-            *k = map[*k as usize];
-        }
-        elements.push(g);
-    }
+    let (mut nodes, mut elements) = spliced(m, region, &ids, &new);
     if over_limit(&elements) {
         return None;
     }
