@@ -294,24 +294,33 @@ pub(super) fn badness(p: &[DVec2], eg: f64) -> [f64; CRITERIA] {
     }
 }
 
-fn badness_n<const N: usize>(p: &[DVec2; N], eg: f64) -> [f64; CRITERIA] {
-    let n = N;
+/// An element's side vectors (corner k to k + 1) and their lengths.
+fn sides<const N: usize>(p: &[DVec2; N]) -> ([DVec2; N], [f64; N]) {
     let mut e = [DVec2::ZERO; N];
     let mut len = [0.0; N];
-    for k in 0..n {
-        e[k] = p[(k + 1) % n] - p[k];
+    for k in 0..N {
+        e[k] = p[(k + 1) % N] - p[k];
         len[k] = e[k].length();
     }
-    let p = &p[..];
-    let lmin = len.iter().cloned().fold(f64::INFINITY, f64::min);
-    let lmax = len.iter().cloned().fold(0.0, f64::max);
-    let mean = len.iter().sum::<f64>() / n as f64;
-    // Corner cosines and sines.
+    (e, len)
+}
+
+/// What the corner criteria read: the extremes of the corner cosines, the least corner
+/// sine, and the least and the sum of the corners' cross products.
+struct Corners {
+    cmin: f64,
+    cmax: f64,
+    smin: f64,
+    corner_min: f64,
+    corner_sum: f64,
+}
+
+fn corners_of<const N: usize>(e: &[DVec2; N], len: &[f64; N]) -> Corners {
     let (mut cmin, mut cmax, mut smin) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY);
     let mut corner_min = f64::INFINITY;
     let mut corner_sum = 0.0;
-    for k in 0..n {
-        let prev = (k + n - 1) % n;
+    for k in 0..N {
+        let prev = (k + N - 1) % N;
         let ll = len[prev] * len[k];
         let c = -e[prev].dot(e[k]) / ll;
         let cross = e[prev].perp_dot(e[k]);
@@ -321,28 +330,63 @@ fn badness_n<const N: usize>(p: &[DVec2; N], eg: f64) -> [f64; CRITERIA] {
         corner_min = corner_min.min(cross);
         corner_sum += cross;
     }
+    Corners {
+        cmin,
+        cmax,
+        smin,
+        corner_min,
+        corner_sum,
+    }
+}
+
+/// The cosine skew reads (Table I): for a quad between the lines joining opposite side
+/// midpoints, for a triangle the largest between a median and the line of the other two
+/// midpoints.
+fn skew_cos(p: &[DVec2]) -> f64 {
     let line = |a: DVec2, b: DVec2| (a.dot(b).abs() / (a.length() * b.length())).clamp(0.0, 1.0);
+    if p.len() == 4 {
+        let x1 = (p[1] + p[2]) - (p[0] + p[3]);
+        let x2 = (p[2] + p[3]) - (p[0] + p[1]);
+        line(x1, x2)
+    } else {
+        let m01 = 0.5 * (p[0] + p[1]);
+        let m12 = 0.5 * (p[1] + p[2]);
+        let m20 = 0.5 * (p[2] + p[0]);
+        line(m12 - p[0], m20 - m01)
+            .max(line(m20 - p[1], m12 - m01))
+            .max(line(m01 - p[2], m20 - m12))
+    }
+}
+
+fn badness_n<const N: usize>(p: &[DVec2; N], eg: f64) -> [f64; CRITERIA] {
+    let n = N;
+    let (e, len) = sides(p);
+    let p = &p[..];
+    let lmin = len.iter().cloned().fold(f64::INFINITY, f64::min);
+    let lmax = len.iter().cloned().fold(0.0, f64::max);
+    let mean = len.iter().sum::<f64>() / n as f64;
+    // Corner cosines and sines.
+    let Corners {
+        cmin,
+        cmax,
+        smin,
+        corner_min,
+        corner_sum,
+    } = corners_of(&e, &len);
     let never = f64::NEG_INFINITY;
     // Skew above 40 degrees is a line cosine above cos 50 degrees.
     let skew_limit = (90.0 - limits::MAX_SKEW_DEG).to_radians().cos();
     let (sj, skew, taper, lo, hi) = if n == 4 {
-        let x1 = (p[1] + p[2]) - (p[0] + p[3]);
-        let x2 = (p[2] + p[3]) - (p[0] + p[1]);
         let taper = 1.0 - corner_min / (0.25 * corner_sum);
         (
             limits::MIN_SCALED_JACOBIAN - smin,
-            line(x1, x2) - skew_limit,
+            skew_cos(p) - skew_limit,
             taper - limits::MAX_TAPER,
             cmax - limits::QUAD_ANGLES_DEG.0.to_radians().cos(),
             limits::QUAD_ANGLES_DEG.1.to_radians().cos() - cmin,
         )
     } else {
-        let m01 = 0.5 * (p[0] + p[1]);
-        let m12 = 0.5 * (p[1] + p[2]);
-        let m20 = 0.5 * (p[2] + p[0]);
-        let c = line(m12 - p[0], m20 - m01)
-            .max(line(m20 - p[1], m12 - m01))
-            .max(line(m01 - p[2], m20 - m12));
+        let c = skew_cos(p);
         // Triangles: the scaled Jacobian is reported only, taper does not apply.
         (
             never,
@@ -393,12 +437,7 @@ fn badness_if_no_worse_n<const N: usize>(
     // `no_worse` for one criterion.
     let ok = |i: usize, n: f64| n <= 0.0 || n <= was[i] + 1e-12;
     let mut b = [0.0; CRITERIA];
-    let mut e = [DVec2::ZERO; N];
-    let mut len = [0.0; N];
-    for k in 0..N {
-        e[k] = p[(k + 1) % N] - p[k];
-        len[k] = e[k].length();
-    }
+    let (e, len) = sides(p);
     let q = &p[..];
     let lmin = len.iter().cloned().fold(f64::INFINITY, f64::min);
     let lmax = len.iter().cloned().fold(0.0, f64::max);
@@ -410,21 +449,13 @@ fn badness_if_no_worse_n<const N: usize>(
     if !(ok(0, b[0]) && ok(1, b[1]) && ok(3, b[3]) && ok(8, b[8])) {
         return None;
     }
-    let (mut cmin, mut cmax, mut smin) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY);
-    let mut corner_min = f64::INFINITY;
-    let mut corner_sum = 0.0;
-    for k in 0..N {
-        let prev = (k + N - 1) % N;
-        let ll = len[prev] * len[k];
-        let c = -e[prev].dot(e[k]) / ll;
-        let cross = e[prev].perp_dot(e[k]);
-        cmin = cmin.min(c);
-        cmax = cmax.max(c);
-        smin = smin.min(cross / ll);
-        corner_min = corner_min.min(cross);
-        corner_sum += cross;
-    }
-    let line = |a: DVec2, b: DVec2| (a.dot(b).abs() / (a.length() * b.length())).clamp(0.0, 1.0);
+    let Corners {
+        cmin,
+        cmax,
+        smin,
+        corner_min,
+        corner_sum,
+    } = corners_of(&e, &len);
     let skew_limit = (90.0 - limits::MAX_SKEW_DEG).to_radians().cos();
     if N == 4 {
         let taper = 1.0 - corner_min / (0.25 * corner_sum);
@@ -435,9 +466,7 @@ fn badness_if_no_worse_n<const N: usize>(
         if !(ok(2, b[2]) && ok(5, b[5]) && ok(6, b[6]) && ok(7, b[7])) {
             return None;
         }
-        let x1 = (q[1] + q[2]) - (q[0] + q[3]);
-        let x2 = (q[2] + q[3]) - (q[0] + q[1]);
-        b[4] = line(x1, x2) - skew_limit;
+        b[4] = skew_cos(q) - skew_limit;
     } else {
         b[2] = f64::NEG_INFINITY;
         b[5] = f64::NEG_INFINITY;
@@ -446,12 +475,7 @@ fn badness_if_no_worse_n<const N: usize>(
         if !(ok(6, b[6]) && ok(7, b[7])) {
             return None;
         }
-        let m01 = 0.5 * (q[0] + q[1]);
-        let m12 = 0.5 * (q[1] + q[2]);
-        let m20 = 0.5 * (q[2] + q[0]);
-        let c = line(m12 - q[0], m20 - m01)
-            .max(line(m20 - q[1], m12 - m01))
-            .max(line(m01 - q[2], m20 - m12));
+        let c = skew_cos(q);
         b[4] = c - skew_limit;
     }
     ok(4, b[4]).then_some(b)
@@ -478,12 +502,7 @@ pub(crate) fn fails_any(p: &[DVec2], eg: f64) -> bool {
 /// ranks, and those elements fail min_length or max_edge more often than not (the sides
 /// come first, the corners and the skew's diagonals only for an element they pass).
 fn fails_any_n<const N: usize>(p: &[DVec2; N], eg: f64) -> bool {
-    let mut e = [DVec2::ZERO; N];
-    let mut len = [0.0; N];
-    for k in 0..N {
-        e[k] = p[(k + 1) % N] - p[k];
-        len[k] = e[k].length();
-    }
+    let (e, len) = sides(p);
     let lmin = len.iter().cloned().fold(f64::INFINITY, f64::min);
     let lmax = len.iter().cloned().fold(0.0, f64::max);
     let q = &p[..];
@@ -493,21 +512,13 @@ fn fails_any_n<const N: usize>(p: &[DVec2; N], eg: f64) -> bool {
     {
         return true;
     }
-    let (mut cmin, mut cmax, mut smin) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY);
-    let mut corner_min = f64::INFINITY;
-    let mut corner_sum = 0.0;
-    for k in 0..N {
-        let prev = (k + N - 1) % N;
-        let ll = len[prev] * len[k];
-        let c = -e[prev].dot(e[k]) / ll;
-        let cross = e[prev].perp_dot(e[k]);
-        cmin = cmin.min(c);
-        cmax = cmax.max(c);
-        smin = smin.min(cross / ll);
-        corner_min = corner_min.min(cross);
-        corner_sum += cross;
-    }
-    let line = |a: DVec2, b: DVec2| (a.dot(b).abs() / (a.length() * b.length())).clamp(0.0, 1.0);
+    let Corners {
+        cmin,
+        cmax,
+        smin,
+        corner_min,
+        corner_sum,
+    } = corners_of(&e, &len);
     let skew_limit = (90.0 - limits::MAX_SKEW_DEG).to_radians().cos();
     if N == 4 {
         let taper = 1.0 - corner_min / (0.25 * corner_sum);
@@ -518,21 +529,14 @@ fn fails_any_n<const N: usize>(p: &[DVec2; N], eg: f64) -> bool {
         {
             return true;
         }
-        let x1 = (q[1] + q[2]) - (q[0] + q[3]);
-        let x2 = (q[2] + q[3]) - (q[0] + q[1]);
-        line(x1, x2) - skew_limit > 0.0
+        skew_cos(q) - skew_limit > 0.0
     } else {
         if cmax - limits::TRIA_ANGLES_DEG.0.to_radians().cos() > 0.0
             || limits::TRIA_ANGLES_DEG.1.to_radians().cos() - cmin > 0.0
         {
             return true;
         }
-        let m01 = 0.5 * (q[0] + q[1]);
-        let m12 = 0.5 * (q[1] + q[2]);
-        let m20 = 0.5 * (q[2] + q[0]);
-        let c = line(m12 - q[0], m20 - m01)
-            .max(line(m20 - q[1], m12 - m01))
-            .max(line(m01 - q[2], m20 - m12));
+        let c = skew_cos(q);
         c - skew_limit > 0.0
     }
 }
