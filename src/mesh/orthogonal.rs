@@ -1191,7 +1191,7 @@ mod tests {
         // one: the criteria bit for bit where they are no worse, None where they are.
         let mut next = crate::test_random::uniform(0x1f83_d9ab_fb41_bd6b);
         let (mut kept, mut refused) = (0, 0);
-        let mut element = |n: usize, eg: f64, jitter: f64, next: &mut dyn FnMut() -> f64| {
+        let element = |n: usize, eg: f64, jitter: f64, next: &mut dyn FnMut() -> f64| {
             let ideal: [DVec2; 4] = if n == 4 {
                 [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
             } else {

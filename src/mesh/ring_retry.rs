@@ -57,32 +57,30 @@ pub(super) fn mesh_repairing_rings(
         return Ok((out, Vec::new()));
     };
     let started = Instant::now();
-    let repaired = repair(domain, params, &mut out, frame, rings, mesh_domain);
+    let repaired = repair(domain, params, &mut out, frame, rings);
     out.after_late_pass(domain, !repaired.is_empty(), started);
     Ok((out, repaired))
 }
 
 /// The region round each ring of `rings` that holds a failing element (see [`failing`]),
-/// in `out`, the mesh of `domain`, meshed anew by `mesh` with its boundary frozen and the
-/// hole given a paved row, where that is [`better`] for the region; the holes whose
-/// regions were replaced.
-pub(super) fn repair(
+/// in `out`, the mesh of `domain`, meshed anew with its boundary frozen and the hole given
+/// a paved row, where that is [`better`] for the region; the holes whose regions were
+/// replaced.
+fn repair(
     domain: &Domain,
     params: &MeshParams,
     out: &mut MeshOutcome,
     frame: &Frame,
     rings: &[BoxRing],
-    mesh: fn(&Domain, &MeshParams) -> Result<MeshOutcome>,
 ) -> Vec<usize> {
     let frozen = domain.loop_point_count();
     let mut repaired = Vec::new();
     for li in failing(&out.mesh, frame, rings) {
-        let ring = rings
-            .iter()
-            .find(|r| r.loop_index == li)
-            .expect("a failing ring");
+        let Some(ring) = rings.iter().find(|r| r.loop_index == li) else {
+            continue;
+        };
         let m = &out.mesh;
-        if let Some(new) = remesh_region(domain, params, m, &region(m, frame, ring), frozen, mesh) {
+        if let Some(new) = remesh_region(domain, params, m, &region(m, frame, ring), frozen) {
             out.mesh = new;
             repaired.push(li);
         }
@@ -163,7 +161,7 @@ fn boundary_loops(elements: &[Element], set: &[u32]) -> Option<Vec<Vec<u32>>> {
     Some(loops)
 }
 
-/// The face `m` with the elements `region` (sorted) meshed anew by `mesh` as a domain of
+/// The face `m` with the elements `region` (sorted) meshed anew as a domain of
 /// their boundary loops, all frozen (the loop of largest area outside, counter-clockwise
 /// as the elements are); None where the region cannot be cut out or the new elements are
 /// not [`better`].
@@ -173,7 +171,6 @@ fn remesh_region(
     m: &Mesh,
     region: &[u32],
     frozen: usize,
-    mesh: fn(&Domain, &MeshParams) -> Result<MeshOutcome>,
 ) -> Option<Mesh> {
     let mut loops = boundary_loops(&m.elements, region)?;
     let on_boundary: std::collections::BTreeSet<u32> = loops.iter().flatten().copied().collect();
@@ -211,7 +208,7 @@ fn remesh_region(
     p.far_pairs = false;
     p.pair_patches = false;
     p.core_retry = false;
-    let new = mesh(&sub, &p).ok()?.mesh;
+    let new = mesh_domain(&sub, &p).ok()?.mesh;
     if new.nodes.len() < ids.len()
         || (0..ids.len()).any(|k| new.nodes[k].to_array() != m.nodes[ids[k] as usize].to_array())
     {
