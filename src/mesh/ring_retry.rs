@@ -15,7 +15,7 @@
 //! - seed 1: max_edge failures 123 -> 26, failing elements 499 -> 384, min_length 173 ->
 //!   161, triangles 72 -> 80 of about 17 600 elements, mean condition number 0.756 ->
 //!   0.747 (what the rings gave goes with them), quick-profile instructions 2 437 ->
-//!   2 905 M;
+//!   2 904 M;
 //! - seed 2 (not looked at while choosing [`better`]'s terms): max_edge 107 -> 17, failing
 //!   elements 398 -> 293, min_length 137 -> 127, triangles 44 -> 56, mean condition
 //!   number 0.806 -> 0.799, 2 420 -> 2 788 M.
