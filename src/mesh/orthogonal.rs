@@ -359,55 +359,65 @@ fn skew_cos(p: &[DVec2]) -> f64 {
 }
 
 fn badness_n<const N: usize>(p: &[DVec2; N], eg: f64) -> [f64; CRITERIA] {
-    let n = N;
     let (e, len) = sides(p);
-    let p = &p[..];
-    let lmin = len.iter().cloned().fold(f64::INFINITY, f64::min);
-    let lmax = len.iter().cloned().fold(0.0, f64::max);
-    let mean = len.iter().sum::<f64>() / n as f64;
-    // Corner cosines and sines.
-    let Corners {
-        cmin,
-        cmax,
-        smin,
-        corner_min,
-        corner_sum,
-    } = corners_of(&e, &len);
-    let never = f64::NEG_INFINITY;
-    // Skew above 40 degrees is a line cosine above cos 50 degrees.
-    let skew_limit = (90.0 - limits::MAX_SKEW_DEG).to_radians().cos();
-    let (sj, skew, taper, lo, hi) = if n == 4 {
-        let taper = 1.0 - corner_min / (0.25 * corner_sum);
-        (
-            limits::MIN_SCALED_JACOBIAN - smin,
-            skew_cos(p) - skew_limit,
-            taper - limits::MAX_TAPER,
-            cmax - limits::QUAD_ANGLES_DEG.0.to_radians().cos(),
-            limits::QUAD_ANGLES_DEG.1.to_radians().cos() - cmin,
-        )
-    } else {
-        let c = skew_cos(p);
-        // Triangles: the scaled Jacobian is reported only, taper does not apply.
-        (
-            never,
-            c - skew_limit,
-            never,
-            cmax - limits::TRIA_ANGLES_DEG.0.to_radians().cos(),
-            limits::TRIA_ANGLES_DEG.1.to_radians().cos() - cmin,
-        )
-    };
+    let [min_len, max_edge, aspect] = side_criteria(p, &len, eg);
+    let [sj, taper, lo, hi] = corner_criteria(N == 4, &corners_of(&e, &len));
     [
-        limits::MIN_LENGTH_FACTOR - min_length(p) / eg,
-        lmax / eg - limits::MAX_EDGE_FACTOR,
+        min_len,
+        max_edge,
         sj,
-        lmax / lmin - limits::MAX_ASPECT_RATIO,
-        skew,
+        aspect,
+        skew_criterion(p),
         taper,
         lo,
         hi,
-        // M_s counts a mean edge above 0.9 Eg: at or below it is a miss.
-        0.9 - mean / eg + f64::EPSILON,
+        size_miss(&len, eg),
     ]
+}
+
+/// The side criteria of the element with corners `p` and side lengths `len`: min_length,
+/// max_edge and aspect ratio (slots 0, 1 and 3 of [`badness`]).
+fn side_criteria(p: &[DVec2], len: &[f64], eg: f64) -> [f64; 3] {
+    let lmin = len.iter().cloned().fold(f64::INFINITY, f64::min);
+    let lmax = len.iter().cloned().fold(0.0, f64::max);
+    [
+        limits::MIN_LENGTH_FACTOR - min_length(p) / eg,
+        lmax / eg - limits::MAX_EDGE_FACTOR,
+        lmax / lmin - limits::MAX_ASPECT_RATIO,
+    ]
+}
+
+/// The corner criteria: scaled Jacobian, taper, least and largest angle (slots 2, 5, 6
+/// and 7 of [`badness`]). A triangle's scaled Jacobian is reported only and taper does
+/// not apply to it: those two never fail.
+fn corner_criteria(quad: bool, c: &Corners) -> [f64; 4] {
+    if quad {
+        let taper = 1.0 - c.corner_min / (0.25 * c.corner_sum);
+        [
+            limits::MIN_SCALED_JACOBIAN - c.smin,
+            taper - limits::MAX_TAPER,
+            c.cmax - limits::QUAD_ANGLES_DEG.0.to_radians().cos(),
+            limits::QUAD_ANGLES_DEG.1.to_radians().cos() - c.cmin,
+        ]
+    } else {
+        [
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+            c.cmax - limits::TRIA_ANGLES_DEG.0.to_radians().cos(),
+            limits::TRIA_ANGLES_DEG.1.to_radians().cos() - c.cmin,
+        ]
+    }
+}
+
+/// The skew criterion (slot 4): skew above 40 degrees is a line cosine above cos 50.
+fn skew_criterion(p: &[DVec2]) -> f64 {
+    skew_cos(p) - (90.0 - limits::MAX_SKEW_DEG).to_radians().cos()
+}
+
+/// Slot 8: M_s counts a mean edge above 0.9 Eg, at or below it is a miss.
+fn size_miss(len: &[f64], eg: f64) -> f64 {
+    let mean = len.iter().sum::<f64>() / len.len() as f64;
+    0.9 - mean / eg + f64::EPSILON
 }
 
 /// [`badness`] where it is [`no_worse`] than `was`, else None: each criterion the same
@@ -438,46 +448,16 @@ fn badness_if_no_worse_n<const N: usize>(
     let ok = |i: usize, n: f64| n <= 0.0 || n <= was[i] + 1e-12;
     let mut b = [0.0; CRITERIA];
     let (e, len) = sides(p);
-    let q = &p[..];
-    let lmin = len.iter().cloned().fold(f64::INFINITY, f64::min);
-    let lmax = len.iter().cloned().fold(0.0, f64::max);
-    let mean = len.iter().sum::<f64>() / N as f64;
-    b[0] = limits::MIN_LENGTH_FACTOR - min_length(q) / eg;
-    b[1] = lmax / eg - limits::MAX_EDGE_FACTOR;
-    b[3] = lmax / lmin - limits::MAX_ASPECT_RATIO;
-    b[8] = 0.9 - mean / eg + f64::EPSILON;
+    [b[0], b[1], b[3]] = side_criteria(p, &len, eg);
+    b[8] = size_miss(&len, eg);
     if !(ok(0, b[0]) && ok(1, b[1]) && ok(3, b[3]) && ok(8, b[8])) {
         return None;
     }
-    let Corners {
-        cmin,
-        cmax,
-        smin,
-        corner_min,
-        corner_sum,
-    } = corners_of(&e, &len);
-    let skew_limit = (90.0 - limits::MAX_SKEW_DEG).to_radians().cos();
-    if N == 4 {
-        let taper = 1.0 - corner_min / (0.25 * corner_sum);
-        b[2] = limits::MIN_SCALED_JACOBIAN - smin;
-        b[5] = taper - limits::MAX_TAPER;
-        b[6] = cmax - limits::QUAD_ANGLES_DEG.0.to_radians().cos();
-        b[7] = limits::QUAD_ANGLES_DEG.1.to_radians().cos() - cmin;
-        if !(ok(2, b[2]) && ok(5, b[5]) && ok(6, b[6]) && ok(7, b[7])) {
-            return None;
-        }
-        b[4] = skew_cos(q) - skew_limit;
-    } else {
-        b[2] = f64::NEG_INFINITY;
-        b[5] = f64::NEG_INFINITY;
-        b[6] = cmax - limits::TRIA_ANGLES_DEG.0.to_radians().cos();
-        b[7] = limits::TRIA_ANGLES_DEG.1.to_radians().cos() - cmin;
-        if !(ok(6, b[6]) && ok(7, b[7])) {
-            return None;
-        }
-        let c = skew_cos(q);
-        b[4] = c - skew_limit;
+    [b[2], b[5], b[6], b[7]] = corner_criteria(N == 4, &corners_of(&e, &len));
+    if !(ok(2, b[2]) && ok(5, b[5]) && ok(6, b[6]) && ok(7, b[7])) {
+        return None;
     }
+    b[4] = skew_criterion(p);
     ok(4, b[4]).then_some(b)
 }
 
@@ -503,42 +483,16 @@ pub(crate) fn fails_any(p: &[DVec2], eg: f64) -> bool {
 /// come first, the corners and the skew's diagonals only for an element they pass).
 fn fails_any_n<const N: usize>(p: &[DVec2; N], eg: f64) -> bool {
     let (e, len) = sides(p);
-    let lmin = len.iter().cloned().fold(f64::INFINITY, f64::min);
-    let lmax = len.iter().cloned().fold(0.0, f64::max);
-    let q = &p[..];
-    if limits::MIN_LENGTH_FACTOR - min_length(q) / eg > 0.0
-        || lmax / eg - limits::MAX_EDGE_FACTOR > 0.0
-        || lmax / lmin - limits::MAX_ASPECT_RATIO > 0.0
+    if side_criteria(p, &len, eg).iter().any(|&c| c > 0.0) {
+        return true;
+    }
+    if corner_criteria(N == 4, &corners_of(&e, &len))
+        .iter()
+        .any(|&c| c > 0.0)
     {
         return true;
     }
-    let Corners {
-        cmin,
-        cmax,
-        smin,
-        corner_min,
-        corner_sum,
-    } = corners_of(&e, &len);
-    let skew_limit = (90.0 - limits::MAX_SKEW_DEG).to_radians().cos();
-    if N == 4 {
-        let taper = 1.0 - corner_min / (0.25 * corner_sum);
-        if limits::MIN_SCALED_JACOBIAN - smin > 0.0
-            || taper - limits::MAX_TAPER > 0.0
-            || cmax - limits::QUAD_ANGLES_DEG.0.to_radians().cos() > 0.0
-            || limits::QUAD_ANGLES_DEG.1.to_radians().cos() - cmin > 0.0
-        {
-            return true;
-        }
-        skew_cos(q) - skew_limit > 0.0
-    } else {
-        if cmax - limits::TRIA_ANGLES_DEG.0.to_radians().cos() > 0.0
-            || limits::TRIA_ANGLES_DEG.1.to_radians().cos() - cmin > 0.0
-        {
-            return true;
-        }
-        let c = skew_cos(q);
-        c - skew_limit > 0.0
-    }
+    skew_criterion(p) > 0.0
 }
 
 /// Whether `new` is no worse than `old` in any criterion: a value that fails (> 0) must
