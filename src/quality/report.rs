@@ -429,15 +429,11 @@ pub fn condition_number(terms: &ConditionTerms, w: &ConditionWeights) -> Option<
 /// retry). `None` for an empty mesh.
 pub fn condition_terms(mesh: &Mesh) -> Option<ConditionTerms> {
     let eg = mesh.element_size;
-    let n = mesh.elements.len();
-    let (mut quads, mut near_ideal, mut sized, mut inverse_sj_sum) =
-        (0usize, 0usize, 0usize, 0.0f64);
-    let mut any_nonpositive_sj = false;
+    let mut counts = ConditionCounts::default();
     let mut buf = [DVec3::ZERO; 4];
     for element in &mesh.elements {
         let element = corners(element);
         let quad = element.len() == 4;
-        quads += quad as usize;
         let (mut m, mean) = match gather(mesh, element, &mut buf) {
             Some(count) => {
                 let p = &buf[..count];
@@ -448,24 +444,15 @@ pub fn condition_terms(mesh: &Mesh) -> Option<ConditionTerms> {
         if mesh.xyz.is_some() && flipped_in_uv(mesh, element) {
             m.inverted = true;
         }
-        near_ideal += condition_angles_near_ideal(&m, quad) as usize;
-        sized += size_counts_toward_condition(mean, eg) as usize;
-        if m.scaled_jacobian > 0.0 && !m.inverted {
-            inverse_sj_sum += 1.0 / m.scaled_jacobian;
-        } else {
-            any_nonpositive_sj = true;
-        }
+        counts.add(
+            quad,
+            condition_angles_near_ideal(&m, quad),
+            size_counts_toward_condition(mean, eg),
+            m.scaled_jacobian,
+            m.inverted,
+        );
     }
-    (n > 0).then(|| {
-        terms_of(
-            n,
-            quads,
-            near_ideal,
-            sized,
-            inverse_sj_sum,
-            any_nonpositive_sj,
-        )
-    })
+    counts.terms()
 }
 
 /// Eq. 18 of `mesh` with weights `w`: [`evaluate`]'s `condition_number` bit for bit, by
@@ -474,25 +461,48 @@ pub fn mesh_condition_number(mesh: &Mesh, w: &ConditionWeights) -> Option<f64> {
     condition_terms(mesh).and_then(|t| condition_number(&t, w))
 }
 
-/// The terms from the counts over `n` > 0 elements (shared by [`evaluate`] and
-/// [`condition_terms`]).
-fn terms_of(
-    n: usize,
+/// Eq. 18's counts over the elements seen so far, in element order (shared by
+/// [`evaluate`] and [`condition_terms`], so both give the same terms bit for bit).
+#[derive(Default)]
+struct ConditionCounts {
+    elements: usize,
     quads: usize,
     near_ideal: usize,
     sized: usize,
     inverse_sj_sum: f64,
     any_nonpositive_sj: bool,
-) -> ConditionTerms {
-    ConditionTerms {
-        angle: near_ideal as f64 / n as f64,
-        size: sized as f64 / n as f64,
-        distortion: if any_nonpositive_sj {
-            0.0
+}
+
+impl ConditionCounts {
+    /// One element more: whether it is a quad, its angles near ideal, its mean edge sized,
+    /// its scaled Jacobian and whether it is inverted.
+    fn add(&mut self, quad: bool, near_ideal: bool, sized: bool, sj: f64, inverted: bool) {
+        self.elements += 1;
+        self.quads += quad as usize;
+        self.near_ideal += near_ideal as usize;
+        self.sized += sized as usize;
+        // An inverted element counts as a zero scaled Jacobian even where its own value is
+        // positive (a 3D element that is flipped only in (u, v)).
+        if sj > 0.0 && !inverted {
+            self.inverse_sj_sum += 1.0 / sj;
         } else {
-            n as f64 / inverse_sj_sum
-        },
-        quad: quads as f64 / n as f64,
+            self.any_nonpositive_sj = true;
+        }
+    }
+
+    /// The terms, None before any element.
+    fn terms(&self) -> Option<ConditionTerms> {
+        let n = self.elements as f64;
+        (self.elements > 0).then(|| ConditionTerms {
+            angle: self.near_ideal as f64 / n,
+            size: self.sized as f64 / n,
+            distortion: if self.any_nonpositive_sj {
+                0.0
+            } else {
+                n / self.inverse_sj_sum
+            },
+            quad: self.quads as f64 / n,
+        })
     }
 }
 
@@ -626,16 +636,14 @@ fn evaluate_each(
     let mut accs: [Acc; CRITERION_COUNT] = std::array::from_fn(|_| Acc::new());
     let bounds = bounds(&specs, eg);
     let n = mesh.elements.len();
-    let (mut quads, mut inverted, mut failed_elements) = (0usize, 0usize, 0usize);
-    let (mut near_ideal, mut sized, mut inverse_sj_sum) = (0usize, 0usize, 0.0f64);
-    let mut any_nonpositive_sj = false;
+    let (mut inverted, mut failed_elements) = (0usize, 0usize);
+    let mut counts = ConditionCounts::default();
     let mut best_step: Option<(f64, usize)> = None;
     let mut buf = [DVec3::ZERO; 4];
 
     for (id, element) in mesh.elements.iter().enumerate() {
         let element = corners(element);
         let quad = element.len() == 4;
-        quads += quad as usize;
         let (mut m, mean) = match gather(mesh, element, &mut buf) {
             Some(count) => {
                 let p = &buf[..count];
@@ -669,15 +677,13 @@ fn evaluate_each(
         failed_elements += (mask != 0) as usize;
         failed(mask);
 
-        near_ideal += angles_near_ideal(&m, quad) as usize;
-        sized += size_counts_toward_condition(mean, eg) as usize;
-        // An inverted element counts as a zero scaled Jacobian even where its own value is
-        // positive (a 3D element that is flipped only in (u, v)).
-        if m.scaled_jacobian > 0.0 && !m.inverted {
-            inverse_sj_sum += 1.0 / m.scaled_jacobian;
-        } else {
-            any_nonpositive_sj = true;
-        }
+        counts.add(
+            quad,
+            angles_near_ideal(&m, quad),
+            size_counts_toward_condition(mean, eg),
+            m.scaled_jacobian,
+            m.inverted,
+        );
         let step = m.min_length / thresholds.sound_speed;
         let better = match best_step {
             None => true,
@@ -706,16 +712,8 @@ fn evaluate_each(
             tria_max_angle_deg: l,
         }
     };
-    let condition_terms = (n > 0).then(|| {
-        terms_of(
-            n,
-            quads,
-            near_ideal,
-            sized,
-            inverse_sj_sum,
-            any_nonpositive_sj,
-        )
-    });
+    let condition_terms = counts.terms();
+    let quads = counts.quads;
     let tria_percent = percent(n - quads, n);
     let tria_percent_failed = tria_percent > thresholds.max_tria_percent;
     let crash_goal_met = !tria_percent_failed
