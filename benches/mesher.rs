@@ -142,15 +142,6 @@ fn write_svg(mesh: &Mesh, domain: &Domain, path: &Path) {
 
 /// Whether this is `cargo bench` (which passes --bench) rather than `cargo test`, where the
 /// benchmark only checks itself on a few faces, once each.
-/// The face files BXI_FACES names (a folder or one file), else the example faces.
-fn bench_faces() -> Vec<std::path::PathBuf> {
-    match std::env::var_os("BXI_FACES") {
-        Some(dir) => boximprint::io::face_json::face_files(&[dir.into()])
-            .unwrap_or_else(|e| panic!("BXI_FACES: {e}")),
-        None => face_json::example_faces(),
-    }
-}
-
 fn full_run() -> bool {
     std::env::args().any(|a| a == "--bench")
 }
@@ -257,7 +248,7 @@ fn main() {
     let mut gmsh_s = 0.0;
     let mut standings: Vec<Standing> = Vec::new();
     let limit = if full_run() { usize::MAX } else { 3 };
-    for path in bench_faces().into_iter().take(limit) {
+    for path in face_json::measured_faces().into_iter().take(limit) {
         let face = face_json::read_face(&path).expect("bad face file");
         let domain = Domain::from_face(&face);
         let axis = direction_of(&face);

@@ -5,6 +5,7 @@
 //! driver for looking at the defects the cleanup leaves.
 //!
 //!   cargo run --release --example irregular_faces [-- NAME...]
+//!   BXI_FACES=DIR ...                                       the face files in DIR instead
 
 #[path = "../tests/common/face_json.rs"]
 mod face_json;

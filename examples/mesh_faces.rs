@@ -7,6 +7,7 @@
 //!   cargo run --release --example mesh_faces                 every example face
 //!   cargo run --release --example mesh_faces -- NAME...      faces whose name contains NAME
 //!   cargo run --release --example mesh_faces -- --repeat 20  plus the fastest of 20 runs
+//!   BXI_FACES=DIR ...                                       the face files in DIR instead
 
 #[path = "../tests/common/face_json.rs"]
 mod face_json;

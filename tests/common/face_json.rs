@@ -17,11 +17,22 @@ pub fn example_faces() -> Vec<PathBuf> {
         .expect("tests/data/faces")
 }
 
-/// The example faces whose file stem contains one of `wanted` (every face if it is empty),
-/// as (stem, path): the examples' command-line face selection.
+/// The face files `BXI_FACES` names (a folder, e.g. one examples/unseen_faces wrote, or
+/// one file), else the example faces: what the mesher bench and the drivers measure.
+#[allow(dead_code)]
+pub fn measured_faces() -> Vec<PathBuf> {
+    match std::env::var_os("BXI_FACES") {
+        Some(dir) => boximprint::io::face_json::face_files(&[dir.into()])
+            .unwrap_or_else(|e| panic!("BXI_FACES: {e}")),
+        None => example_faces(),
+    }
+}
+
+/// The faces of [`measured_faces`] whose file stem contains one of `wanted` (every face
+/// if it is empty), as (stem, path): the examples' command-line face selection.
 #[allow(dead_code)]
 pub fn chosen_faces(wanted: &[String]) -> Vec<(String, PathBuf)> {
-    example_faces()
+    measured_faces()
         .into_iter()
         .map(|path| {
             (
