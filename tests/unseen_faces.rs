@@ -12,8 +12,10 @@ use boximprint::quality::{evaluate, Thresholds};
 #[test]
 fn unseen_faces_mesh_valid_and_the_ring_retry_fails_fewer_elements() {
     let (mut on_failed, mut off_failed, mut on_max_edge, mut off_max_edge) = (0, 0, 0, 0);
-    // One face of each kind (debug builds mesh slowly).
-    for face in unseen::faces(5, 1) {
+    // Two faces of each kind (debug builds mesh slowly): since boxring's corner-reach rule,
+    // most rings that would fail are refused before meshing, and the first five faces
+    // leave the repair nothing to do.
+    for face in unseen::faces(10, 1) {
         let domain = Domain::from_face(&face);
         let mut counts = [(0usize, 0usize); 2];
         for (k, retry) in [false, true].into_iter().enumerate() {
@@ -29,7 +31,8 @@ fn unseen_faces_mesh_valid_and_the_ring_retry_fails_fewer_elements() {
         (off_failed, off_max_edge) = (off_failed + counts[0].0, off_max_edge + counts[0].1);
         (on_failed, on_max_edge) = (on_failed + counts[1].0, on_max_edge + counts[1].1);
     }
-    // Measured (session 16): 34 -> 2 max_edge failures, 108 -> 68 failing elements.
+    // Measured (session 17): 5 -> 2 max_edge failures, 102 -> 99 failing elements (session
+    // 16, before the corner-reach rule, on the first five faces: 34 -> 2 and 108 -> 68).
     assert!(
         on_max_edge < off_max_edge,
         "max_edge {off_max_edge} -> {on_max_edge}"

@@ -26,9 +26,9 @@
 //! changed.
 //!
 //! The rectangle has n + 8 edges whatever the hole's size: round a hole of fine segments
-//! it stands far off and its quads fail max_edge: [`MAX_MEAN_QUAD_AREA`] refuses the worst
-//! before meshing, and [`super::ring_retry`] meshes the region round any that still fail
-//! anew with the hole's paved row.
+//! it stands far off and its quads fail max_edge: [`MAX_MEAN_QUAD_AREA`] and
+//! [`MAX_CORNER_REACH`] refuse the worst before meshing, and [`super::ring_retry`] meshes
+//! the region round any that still fail anew with the hole's paved row.
 //!
 //! The rectangle's nodes are lattice positions (same anchor, axes and spacing as
 //! [`super::placement::lattice_points`]), so the lattice outside continues it. A hole
@@ -93,6 +93,25 @@ pub const EXPLICIT_OUTER_CLEARANCE: f64 = 2.5;
 /// triangles 74 -> 56, max_edge failures 33 -> 17, failing elements 288 -> 293, 3 200 ->
 /// 2 787 M.
 pub const MAX_MEAN_QUAD_AREA: f64 = 1.3;
+
+/// Largest reach (Eg) of a ring's corner: the distance from a corner of the hole's extent
+/// to the rectangle's, were the rectangle centred on the hole (half its width less half the
+/// hole's, along each axis), at most the diagonal of a square of max_edge sides (eq. 17's
+/// 1.5 Eg). Beyond it the corner quads cannot meet max_edge, and smoothing, pulling the
+/// rectangle in, shears the lattice outside; [`super::ring_retry`] then meshed the region
+/// again, which a ring refused here saves. Centred, not as placed: a rectangle of odd
+/// width round a hole of even extent sits half a cell off, and the example faces' decagons
+/// (n = 10, 0.62 Eg segments, reach 1.84 in their 5 x 4 rectangles, 2.26 at the far
+/// corner as placed) mesh well. Measured (session 17) over examples/unseen_faces' seeds
+/// 1, 2 and 3 (25 faces each, bench parameters), rule off -> on: every example face the
+/// same; triangles 80 -> 70, 56 -> 46, 62 -> 56; failing elements 384 -> 380, 293 -> 284,
+/// 459 -> 474; mean condition number 0.747 -> 0.750, 0.799 -> 0.802, 0.772 -> 0.775.
+/// The rings it refuses are round 8-node holes of 0.31 Eg segments (reach 2.28 in 4 x 4;
+/// on seeds 1 and 2, 18 of 19 such rings failed and their regions were meshed again) and
+/// 12-node holes of 0.44-0.54 Eg segments in 6 x 4 and 7 x 3 rectangles (reach 2.17-2.75;
+/// all 22 failed); it keeps 8-node holes of 0.46 Eg segments (1.98 in 4 x 4, 5 of 18
+/// failed).
+pub const MAX_CORNER_REACH: f64 = super::limits::MAX_EDGE_FACTOR * std::f64::consts::SQRT_2;
 
 /// Least distance (Eg) from every hole node to the rectangle's sides.
 pub const MIN_CLEARANCE: f64 = 0.5;
@@ -324,6 +343,11 @@ fn candidates(
                 if !explicit && ((a * b) as f64 - hole_area) / (n + 4) as f64 > MAX_MEAN_QUAD_AREA {
                     continue;
                 }
+                // The ring's corner quads span from the hole to the rectangle's corners.
+                let reach = (0.5 * (a as f64 - ext.x)).hypot(0.5 * (b as f64 - ext.y));
+                if !explicit && reach > MAX_CORNER_REACH {
+                    continue;
+                }
                 let ring = BoxRing {
                     loop_index: li,
                     points,
@@ -486,6 +510,19 @@ mod tests {
             assert!((p.y / 2.0 - (p.y / 2.0).round()).abs() < 1e-9, "{p}");
             assert!(p.distance(DVec2::new(20.3, 15.2)) > 3.0, "{p}");
         }
+    }
+
+    #[test]
+    fn a_ring_whose_corners_reach_past_max_edge_is_refused() {
+        // Eight segments of 0.31 Eg round a hole 0.8 Eg across: a 4 x 4 rectangle reaches
+        // 2.28 Eg from the hole's extent to its corners, past 1.5 sqrt(2).
+        let fine = plate(vec![circle(DVec2::new(20.3, 15.2), 0.8, 8)]);
+        assert!(rings_of(&fine, 2.0).is_empty());
+        // Eight of 0.46 Eg round 1.2 Eg: 1.98, within it.
+        let wider = plate(vec![circle(DVec2::new(20.3, 15.2), 1.2, 8)]);
+        let rings = rings_of(&wider, 2.0);
+        assert_eq!(rings.len(), 1);
+        assert_eq!(rings[0].points.len(), 16);
     }
 
     #[test]
