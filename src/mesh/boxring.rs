@@ -96,10 +96,11 @@ pub const MAX_MEAN_QUAD_AREA: f64 = 1.3;
 
 /// Largest reach (Eg) of a ring's corner: the distance from a corner of the hole's extent
 /// to the rectangle's, were the rectangle centred on the hole (half its width less half the
-/// hole's, along each axis), at most the diagonal of a square of max_edge sides (eq. 17's
-/// 1.5 Eg). Beyond it the corner quads cannot meet max_edge, and smoothing, pulling the
-/// rectangle in, shears the lattice outside; [`super::ring_retry`] then meshed the region
-/// again, which a ring refused here saves. Centred, not as placed: a rectangle of odd
+/// hole's, along each axis), at most the diagonal of a square of max_edge sides (Table I's
+/// 1.5 Eg). Beyond it a right-angled corner quad would need sides past max_edge, and the
+/// quads recombination and smoothing made there failed max_edge or an angle criterion on
+/// almost every such ring, whose region [`super::ring_retry`] then meshed again: a ring
+/// refused here saves that meshing. Centred, not as placed: a rectangle of odd
 /// width round a hole of even extent sits half a cell off, and the example faces' decagons
 /// (n = 10, 0.62 Eg segments, reach 1.84 in their 5 x 4 rectangles, 2.26 at the far
 /// corner as placed) mesh well. Measured (session 17) over examples/unseen_faces' seeds

@@ -3,10 +3,11 @@
 //! are much shorter than Eg (CAD's 8-node holes 4-6 mm across, 12-node holes of 8-12 mm,
 //! at Eg 5) the rectangle stands 1.5-2 Eg off the hole, and the ring's quads reach past
 //! max_edge or close their angles; boxring's area and corner-reach rules refuse the worst
-//! before meshing, not all. So where a ring's rectangle holds an element failing max_edge or an angle
-//! criterion, the region round it ([`REGION_LAYERS`]) is cut out of the mesh and meshed
-//! anew as a face of its own, its boundary frozen and the hole given a paved row, and the
-//! new elements kept where they fail fewer ([`better`]); the rings that meshed well stay.
+//! before meshing, not all. So where a ring's rectangle holds an element failing max_edge
+//! or an angle criterion, the region round it ([`REGION_LAYERS`]) is cut out of the mesh
+//! and meshed anew as a face of its own, its boundary frozen and the hole given a paved
+//! row, and the new elements kept where they fail fewer ([`better`]); the rings that meshed
+//! well stay.
 //!
 //! Measured (session 16): every line of examples/mesh_faces, irregular_faces and
 //! pipeline_faces is the same (no example face's ring holds a failing element). On faces
