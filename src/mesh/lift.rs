@@ -73,7 +73,7 @@ use super::limits::{MAX_EDGE_FACTOR, MIN_LENGTH_FACTOR};
 use super::orthogonal::fails_any;
 use super::shape::{
     angle_score_quick, area, is_convex_n, max_edge, max_edge_n, mean_side, min_length,
-    scaled_jacobian, AngleLimits,
+    scaled_jacobian, AngleLimits, Level,
 };
 use super::smooth::{on_short_fixed_side, star_exactly_convex, Incidence};
 use super::{corner_points, corners, Element};
@@ -298,6 +298,8 @@ impl Worth {
 struct Bar<'a> {
     counts: &'a Counts,
     worst: f64,
+    /// `worst`'s [`Level`], whose quad threshold refuses a position without its angles.
+    worst_level: &'a Level,
     /// The star's worth as it stands.
     gain: f64,
     best: Option<Rank>,
@@ -346,6 +348,16 @@ fn clears(
         let p = &p[..n];
         if !convex(p) {
             return None;
+        }
+        // A quad whose angle score is surely below the star's worst before refuses the
+        // position as the worst score below does (each refusal here is of the whole
+        // position, so their order does not matter): on unseen1_00_plate (a face never
+        // tuned on) 2 361 of the 4 405 positions the near-square pass judged here were
+        // refused on the worst score, each after every size count and an angle score.
+        if let [a, b, c, d] = *p {
+            if bar.worst_level.quad_angle_below(&[a, b, c, d]) {
+                return None;
+            }
         }
         let short = min_length(p) < MIN_LENGTH_FACTOR * eg;
         c.min_length += usize::from(short);
@@ -811,6 +823,8 @@ fn lift_nodes(
     // test (most attempts have none at some steps, many at every step); None inside: the
     // star is not convex by a clear margin, and the attempt fails as it would have.
     let mut standing_before: Option<Option<(Counts, f64, f64)>> = None;
+    // Its worst angle score's level, made with it.
+    let mut worst_level: Option<Level> = None;
     // (worst angle score, displacement): the first of equal scores wins, smallest step
     // first.
     let mut best: Option<(Rank, DVec2)> = None;
@@ -866,9 +880,11 @@ fn lift_nodes(
             let Some((before, worst_before, gain_before)) = standing_now else {
                 break;
             };
+            let worst_level = worst_level.get_or_insert_with(|| Level::new(worst_before));
             let bar = Bar {
                 counts: &before,
                 worst: worst_before,
+                worst_level,
                 gain: gain_before,
                 best: best.map(|(w, _)| w),
             };

@@ -477,6 +477,27 @@ impl Level {
     pub fn t(&self) -> f64 {
         self.t
     }
+
+    /// Whether the quad's [`angle_score`] is surely below `self.t()`: some corner's cosine
+    /// is beyond the level's quad threshold, compared as [`score_at_least`] compares it
+    /// (the angle term of [`score`] is the same function of the angles as a quad's angle
+    /// score, 1 - |angle - 90| / 90 at the corner furthest from 90 degrees, and the
+    /// threshold carries [`COS_SLACK`]), where the squared terms are normal numbers (so
+    /// carry their usual rounding). False where it cannot tell, at or below 0 or above 1.
+    /// The lift refuses with it the positions whose star would fall below its worst angle
+    /// score before measuring their angles.
+    pub fn quad_angle_below(&self, pts: &[DVec2; 4]) -> bool {
+        (0..4).any(|k| {
+            let a = pts[k] - pts[(k + 3) % 4];
+            let b = pts[(k + 1) % 4] - pts[k];
+            let (s, p) = (
+                signed_square(-a.dot(b)).abs(),
+                a.length_squared() * b.length_squared(),
+            );
+            let bar = self.quad * p;
+            s.is_normal() && p.is_normal() && bar.is_normal() && s > bar
+        })
+    }
 }
 
 /// [`score`] where it might reach `level`: `None` only if the element is convex by a clear
@@ -1530,6 +1551,46 @@ mod tests {
             .fold(0.0, f64::max);
         assert!(worst < 1e-15, "{worst}");
         assert!(worst < COS_SLACK * 1e-5);
+    }
+
+    #[test]
+    fn a_quad_angle_surely_below_the_level_is_below_it() {
+        // Jittered parallelograms from square to far sheared, at four scales, against
+        // levels across (0, 1] and outside it: where the screen says below, the angle
+        // score is below, and it says so wherever the score is clearly below.
+        let mut rnd = lcg(17);
+        let (mut fired, mut clear) = (0, 0);
+        for i in 0..40_000 {
+            let scale = [1e-3, 1.0, 5.0, 1e3][i % 4];
+            let skew = 1.2 * rnd();
+            let q: [DVec2; 4] = [
+                p(0.0, 0.0),
+                p(1.0 + 0.3 * (rnd() - 0.5), 0.2 * (rnd() - 0.5)),
+                p(1.0 + skew + 0.3 * (rnd() - 0.5), 1.0 + 0.3 * (rnd() - 0.5)),
+                p(skew + 0.3 * (rnd() - 0.5), 1.0 + 0.3 * (rnd() - 0.5)),
+            ]
+            .map(|c| c * scale);
+            let t = [0.0f64, 1.0, 1.2, -0.5][i % 7 % 4].max(rnd());
+            let level = Level::new(t);
+            let s = angle_score_quick(&q);
+            let below = level.quad_angle_below(&q);
+            if below {
+                assert!(s < t, "{q:?} at {t}: {s}");
+                fired += 1;
+            }
+            if t > 0.0 && t <= 1.0 && s < t - 1e-6 {
+                assert!(below, "{q:?} at {t}: {s} not screened");
+                clear += 1;
+            }
+        }
+        assert!(fired > 5_000 && clear > 5_000, "{fired} {clear}");
+        // Sides of no length and levels outside (0, 1] tell nothing.
+        let point = [p(2.0, 3.0); 4];
+        assert!(!Level::new(0.9).quad_angle_below(&point));
+        let sheared = [p(0.0, 0.0), p(1.0, 0.0), p(3.0, 1.0), p(2.0, 1.0)];
+        assert!(!Level::new(0.0).quad_angle_below(&sheared));
+        assert!(!Level::new(1.5).quad_angle_below(&sheared));
+        assert!(Level::new(0.9).quad_angle_below(&sheared));
     }
 
     #[test]

@@ -761,7 +761,16 @@ fn compass_raise(star: &[(PointBuf, u8)], from: DVec2, eg: f64) -> DVec2 {
             FixedCorner::of_quad(&[q.0[0], q.0[1], q.0[2], q.0[3]], far)
         })
         .collect();
-    let stuck = |level: &Level| fixed.iter().any(|f| f.refuses(level));
+    // So do the star's edges that do not end at the node: the longest of each element
+    // bounds its score by its edge term ([`edge_term_bound`]), and once the lowest of
+    // those bounds is below the level every candidate is refused the same way. Over the
+    // faces never tuned on (unseen1_00_plate) about a quarter of the judgements refused a
+    // candidate on such an edge, a long side away from the node.
+    let edge_cap = star
+        .iter()
+        .map(|(q, at_v)| fixed_edge_bound(q, *at_v, eg))
+        .fold(f64::INFINITY, f64::min);
+    let stuck = |level: &Level| edge_cap < level.t() || fixed.iter().any(|f| f.refuses(level));
     let mut level = Level::new(best + 1e-9);
     let mut step = if stuck(&level) { 0.0 } else { 0.2 * eg };
     // The positions the search has left: each move raised the star's worst above the
@@ -793,6 +802,27 @@ fn compass_raise(star: &[(PointBuf, u8)], from: DVec2, eg: f64) -> DVec2 {
         }
     }
     pos
+}
+
+/// The [`edge_term_bound`] of the longest edge of the element `q` with neither end among
+/// the corners `at_v` (bits by corner), infinite where every edge has one: the score of
+/// the element with those corners anywhere is at most it. The length is [`score`]'s (and
+/// [`MovingQuad`]'s) of that edge, `length_squared().sqrt()` of the same difference, and
+/// the edge term falls as the longest edge grows (each operation monotone), so an element
+/// the bound puts below a level is below it wherever the corners go.
+fn fixed_edge_bound(q: &PointBuf, at_v: u8, eg: f64) -> f64 {
+    let n = q.1;
+    let moves = |k: usize| at_v & 1 << k != 0;
+    let mut longest: Option<f64> = None;
+    for k in 0..n {
+        let next = if k + 1 == n { 0 } else { k + 1 };
+        if moves(k) || moves(next) {
+            continue;
+        }
+        let len = (q.0[next] - q.0[k]).length_squared().sqrt();
+        longest = Some(longest.map_or(len, |l: f64| l.max(len)));
+    }
+    longest.map_or(f64::INFINITY, |l| edge_term_bound(l, eg))
 }
 
 /// What an operation's relaxed region may not exceed ([`Topology::attempt`]): failing
@@ -2191,7 +2221,7 @@ mod tests {
                 .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
-        let (mut stopped, mut moved) = (0, 0);
+        let (mut stopped, mut moved, mut capped) = (0, 0, 0);
         for case in 0..2000 {
             let jitter = if case % 2 == 0 { 0.25 } else { 0.6 };
             let mut g = [[DVec2::ZERO; 3]; 3];
@@ -2236,11 +2266,40 @@ mod tests {
                 FixedCorner::of_quad(&q, far).refuses(&Level::new(best + 1e-9))
             });
             stopped += fixed as usize;
+            // A long side away from the node ends it too, checked against a score of the
+            // star with the node anywhere near.
+            let best = star
+                .iter()
+                .map(|(p, _)| score(p, eg))
+                .fold(f64::INFINITY, f64::min);
+            let cap = star
+                .iter()
+                .map(|(q, at_v)| fixed_edge_bound(q, *at_v, eg))
+                .fold(f64::INFINITY, f64::min);
+            if cap < best + 1e-9 {
+                capped += 1;
+                for _ in 0..20 {
+                    let p = v + 0.5 * DVec2::new(rnd() - 0.5, rnd() - 0.5);
+                    let worst = (0..star.len())
+                        .map(|i| {
+                            let (mut q, at_v) = star[i];
+                            for k in 0..q.1 {
+                                if at_v & 1 << k != 0 {
+                                    q.0[k] = p;
+                                }
+                            }
+                            score(&q, eg)
+                        })
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(worst <= cap, "case {case}: {worst} above {cap}");
+                }
+            }
         }
-        // Neither shortcut idle: searches that move, and stars a fixed corner ends at once.
+        // No shortcut idle: searches that move, and stars a fixed corner or a fixed side
+        // ends at once.
         assert!(
-            moved > 500 && stopped > 10,
-            "moved {moved}, stopped {stopped}"
+            moved > 500 && stopped > 10 && capped > 10,
+            "moved {moved}, stopped {stopped}, capped {capped}"
         );
     }
 
