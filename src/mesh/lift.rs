@@ -346,18 +346,16 @@ fn clears(
     for &ei in star {
         let (p, n) = corner_points(nodes, &elements[ei as usize]);
         let p = &p[..n];
-        if !convex(p) {
-            return None;
-        }
         // A quad whose angle score is surely below the star's worst before refuses the
         // position as the worst score below does (each refusal here is of the whole
         // position, so their order does not matter): on unseen1_00_plate (a face never
         // tuned on) 2 361 of the 4 405 positions the near-square pass judged here were
         // refused on the worst score, each after every size count and an angle score.
-        if let [a, b, c, d] = *p {
-            if bar.worst_level.quad_angle_below(&[a, b, c, d]) {
-                return None;
-            }
+        if n == 4 && bar.worst_level.quad_angle_below(&[p[0], p[1], p[2], p[3]]) {
+            return None;
+        }
+        if !convex(p) {
+            return None;
         }
         let short = min_length(p) < MIN_LENGTH_FACTOR * eg;
         c.min_length += usize::from(short);

@@ -486,16 +486,18 @@ impl Level {
     /// carry their usual rounding). False where it cannot tell, at or below 0 or above 1.
     /// The lift refuses with it the positions whose star would fall below its worst angle
     /// score before measuring their angles.
+    #[inline]
     pub fn quad_angle_below(&self, pts: &[DVec2; 4]) -> bool {
+        // Edge k from corner k to k + 1; corner k between edges k - 1 and k.
+        let e: [DVec2; 4] = std::array::from_fn(|k| pts[(k + 1) % 4] - pts[k]);
+        let l2 = e.map(DVec2::length_squared);
         (0..4).any(|k| {
-            let a = pts[k] - pts[(k + 3) % 4];
-            let b = pts[(k + 1) % 4] - pts[k];
-            let (s, p) = (
-                signed_square(-a.dot(b)).abs(),
-                a.length_squared() * b.length_squared(),
-            );
-            let bar = self.quad * p;
-            s.is_normal() && p.is_normal() && bar.is_normal() && s > bar
+            let j = (k + 3) % 4;
+            let d = e[j].dot(e[k]);
+            let (s, bar) = (d * d, self.quad * (l2[j] * l2[k]));
+            // A normal `bar` (quad is at most about 1) makes the product of squared lengths
+            // normal; `s` above it and finite is normal too.
+            s > bar && bar >= f64::MIN_POSITIVE && s <= f64::MAX
         })
     }
 }
