@@ -251,8 +251,10 @@ type StarKey = SmallVec<[u64; 64]>;
 /// ended: about one search in seven the relaxations make meets a star it met before (a
 /// node that did not move, its neighbours where they were, in a later round or retry).
 /// Hashed by foldhash's fixed-seed hasher, as requad's judgements are (a few hundred keys
-/// per face).
-type RaiseMemo = HashMap<StarKey, DVec2, foldhash::fast::FixedState>;
+/// per face). Keys are boxed at their length: six in seven searches are new, and a table
+/// of inline keys (520 bytes each) spent more on copying them in and on rehashing than
+/// one allocation per key costs (release callgrind over the example faces).
+type RaiseMemo = HashMap<Box<[u64]>, DVec2, foldhash::fast::FixedState>;
 
 fn star_key(star: &[(PointBuf, u8)]) -> StarKey {
     let mut key = StarKey::new();
@@ -401,9 +403,19 @@ impl Topology<'_> {
         done: usize,
         finish: Option<&[u32]>,
         resume: Option<Progress>,
+        swept: Option<&[(u32, DVec2)]>,
     ) -> Result<(), Refusal> {
         if done == 0 && resume.is_none() {
-            self.laplacian(&vs[..lap]);
+            match swept {
+                Some(at) => {
+                    for &(v, p) in at {
+                        self.nodes[v as usize] = p;
+                    }
+                }
+                None => {
+                    self.laplacian(&vs[..lap]);
+                }
+            }
         }
         debug_assert!(resume.is_none() || (done == 0 && self.raise_rounds > 1));
         for round in 1..self.raise_rounds {
@@ -651,7 +663,8 @@ impl Topology<'_> {
             })
             .collect();
         // One hash of the key for the look-up and the insertion both.
-        let pos = match self.raised.entry(star_key(&star)) {
+        let key: Box<[u64]> = Box::from(&star_key(&star)[..]);
+        let pos = match self.raised.entry(key) {
             Entry::Occupied(met) => *met.get(),
             Entry::Vacant(slot) => *slot.insert(compass_raise(&star, self.nodes[v], self.eg)),
         };
@@ -660,7 +673,9 @@ impl Topology<'_> {
         moved
     }
 
-    fn laplacian(&mut self, vs: &[u32]) {
+    /// Returns where the sweeps left the nodes they moved ([`Topology::plausible`] hands
+    /// them to [`Topology::attempt`], whose sweeps would give the same).
+    fn laplacian(&mut self, vs: &[u32]) -> Swept {
         // The neighbour lists do not change between sweeps: gathered once (in the order
         // the sweeps visit them, so the means are the same bit for bit).
         let mut lists: SmallVec<[(usize, Neighbours); 16]> = SmallVec::new();
@@ -681,8 +696,15 @@ impl Topology<'_> {
                 self.nodes[*v] = mean;
             }
         }
+        lists
+            .iter()
+            .map(|&(v, _)| (v as u32, self.nodes[v]))
+            .collect()
     }
 }
+
+/// Where [`Topology::laplacian`]'s sweeps left the nodes they moved.
+type Swept = SmallVec<[(u32, DVec2); 16]>;
 
 /// The max-min compass search of [`Topology::raise_worst`] for the node at `from` in the
 /// star `star` (each element's corners and the node's places among them): where it ends.
@@ -931,7 +953,9 @@ impl Topology<'_> {
     /// no more failures; otherwise restores everything. Returns whether it was kept.
     /// With `keep_condition`, a result the touched nodes' relaxation alone reaches must
     /// also leave no fewer elements around them counting toward eq. 18's M_ang and M_s
-    /// (the test [`Topology::relax_wide`] always makes).
+    /// (the test [`Topology::relax_wide`] always makes). `swept`: where the
+    /// mean-of-neighbours sweeps leave the live nodes after the change, if worked out
+    /// already from the same positions ([`Topology::plausible`]): the same bit for bit.
     fn attempt(
         &mut self,
         changes: &[(usize, Element, bool)],
@@ -939,6 +963,7 @@ impl Topology<'_> {
         touched: &[u32],
         strict: bool,
         keep_condition: bool,
+        swept: Option<&[(u32, DVec2)]>,
     ) -> bool {
         let before_irr = touched
             .iter()
@@ -1008,6 +1033,7 @@ impl Topology<'_> {
             strict,
             keep_condition,
             None,
+            swept,
         );
         if wide.is_none() && strict {
             // A look-ahead sequence the one-round relaxation refused: again from the same
@@ -1028,6 +1054,7 @@ impl Topology<'_> {
                 strict,
                 true,
                 Some(first),
+                None,
             );
             self.raise_rounds = RAISE_ROUNDS;
         }
@@ -1083,9 +1110,11 @@ impl Topology<'_> {
         strict: bool,
         keep_condition: bool,
         resume: Option<Progress>,
+        swept: Option<&[(u32, DVec2)]>,
     ) -> (Option<bool>, Progress) {
         let finish = (!ring.is_empty()).then_some(ring);
-        let relaxed = self.relax_within(live, live.len(), region, limits, 0, finish, resume);
+        let relaxed =
+            self.relax_within(live, live.len(), region, limits, 0, finish, resume, swept);
         let progress = self.progress;
         let kept = match relaxed {
             Err(refused) => (refused.finished
@@ -1262,7 +1291,7 @@ impl Topology<'_> {
             (live.len(), live.len())
         };
         if self
-            .relax_within(&vs, lap, &region, &limits, done, None, None)
+            .relax_within(&vs, lap, &region, &limits, done, None, None, None)
             .is_ok()
             && self.keeps_condition(&all, &region)
         {
@@ -1335,7 +1364,7 @@ fn try_collapse(t: &mut Topology, ei: usize) -> bool {
             changes.push((x as usize, el, true));
         }
         let mid = 0.5 * (t.nodes[a as usize] + t.nodes[c as usize]);
-        if t.attempt(&changes, &[(a, mid)], &[a, b, dd, c], false, false) {
+        if t.attempt(&changes, &[(a, mid)], &[a, b, dd, c], false, false, None) {
             return true;
         }
     }
@@ -1405,6 +1434,7 @@ fn try_rotation(t: &mut Topology, u: u32, w: u32, q1: usize, q2: usize, option: 
         &touched,
         false,
         false,
+        None,
     )
 }
 
@@ -1430,12 +1460,21 @@ enum Move {
 }
 
 /// A sequence of moves found by the look-ahead, in the form [`Topology::attempt`] takes.
+/// Inline up to what [`LOOKAHEAD_DEPTH`] and [`SECOND_PASS`]'s three moves give (two
+/// changes and six touched nodes a rotation, a collapse's quad and the few around its
+/// merged node, one move): the search gathers up to 16 sequences per start node and
+/// tries at most 8, and heap lists per sequence were most of its cost.
+#[derive(Default)]
 struct Plan {
     gain: i32,
-    changes: Vec<(usize, Element, bool)>,
-    moves: Vec<(u32, DVec2)>,
-    touched: Vec<u32>,
+    changes: SmallVec<[(usize, Element, bool); 12]>,
+    moves: SmallVec<[(u32, DVec2); 1]>,
+    touched: SmallVec<[u32; 24]>,
 }
+
+/// The moves [`Topology::moves_fixing`] finds from a few nodes, inline up to what a
+/// valence-6 node or a valence-3 node's edges give.
+type Moves = SmallVec<[Move; 16]>;
 
 /// Moves in a look-ahead sequence at most: the last lowers the irregular count, the ones
 /// before leave it as it is (a 3-5 pair carried one edge on). Three (measured with eight
@@ -1570,7 +1609,7 @@ impl Topology<'_> {
     /// opposite corner also at 3. `skip` is a quad pair not to rotate again. (A move that
     /// regularizes none of the nodes the search follows is one the single-move passes
     /// see.)
-    fn moves_fixing(&self, v: u32, skip: [usize; 2], out: &mut Vec<Move>) {
+    fn moves_fixing(&self, v: u32, skip: [usize; 2], out: &mut Moves) {
         let val = self.valence_now[v as usize];
         if (v as usize) < self.frozen || val == 4 || val == 0 {
             return;
@@ -1712,8 +1751,10 @@ impl Topology<'_> {
     /// failing elements more: sequences touch more nodes than single moves and most fail
     /// the checks, which this finds without [`Topology::attempt`]'s max-min search (the
     /// costly part). Of the sequences the full checks kept on the example faces, 2 in 104
-    /// had an element below score 0 here. Leaves the mesh as it was.
-    fn plausible(&mut self, plan: &Plan) -> bool {
+    /// had an element below score 0 here. Leaves the mesh as it was; returns, if
+    /// plausible, where the sweeps left the live nodes (what [`Topology::attempt`]'s
+    /// sweeps give from the same positions).
+    fn plausible(&mut self, plan: &Plan) -> Option<Swept> {
         let els: Vec<usize> = plan.changes.iter().map(|c| c.0).collect();
         let undo = self.snapshot(&plan.touched, &els);
         for &(ei, e, alive) in &plan.changes {
@@ -1728,7 +1769,7 @@ impl Topology<'_> {
             .copied()
             .filter(|&v| !self.uses[v as usize].is_empty())
             .collect();
-        self.laplacian(&live);
+        let swept = self.laplacian(&live);
         let region = self.around(&live);
         // Convexity and a score of at least 0 first, on the changed mesh; the limits that
         // need the shapes before, on copies of the relaxed shapes.
@@ -1745,7 +1786,7 @@ impl Topology<'_> {
         }
         self.restore(undo);
         if !fit {
-            return false;
+            return None;
         }
         let before: SmallVec<[PointBuf; 32]> = self
             .around(&plan.touched)
@@ -1760,14 +1801,14 @@ impl Topology<'_> {
         let mut fails = 0;
         for p in &after {
             if below(p, eg, &level) {
-                return false;
+                return None;
             }
             fails += fails_any(p, eg) as usize;
             if fails > allowed {
-                return false;
+                return None;
             }
         }
-        true
+        Some(swept)
     }
 
     /// Depth-first search for move sequences from the nodes `at`: every move but the
@@ -1783,7 +1824,7 @@ impl Topology<'_> {
         prefix: &mut Plan,
         found: &mut Found,
     ) {
-        let mut cands: Vec<Move> = Vec::new();
+        let mut cands = Moves::new();
         for &v in at {
             self.moves_fixing(v, skip, &mut cands);
         }
@@ -1796,17 +1837,26 @@ impl Topology<'_> {
                 if !self.move_in_range(&m) {
                     continue;
                 }
-                let mut plan = Plan {
-                    gain: gain + g,
-                    changes: prefix.changes.clone(),
-                    moves: prefix.moves.clone(),
-                    touched: prefix.touched.clone(),
-                };
-                if self.move_changes(&m, &mut plan) {
-                    plan.touched.sort_unstable();
-                    plan.touched.dedup();
-                    found.plans.push(plan);
+                // The last move on the prefix, copied out only if it can be made.
+                let (nc, nm, nt) = (
+                    prefix.changes.len(),
+                    prefix.moves.len(),
+                    prefix.touched.len(),
+                );
+                if self.move_changes(&m, prefix) {
+                    let mut touched = prefix.touched.clone();
+                    touched.sort_unstable();
+                    touched.dedup();
+                    found.plans.push(Plan {
+                        gain: gain + g,
+                        changes: prefix.changes.clone(),
+                        moves: prefix.moves.clone(),
+                        touched,
+                    });
                 }
+                prefix.changes.truncate(nc);
+                prefix.moves.truncate(nm);
+                prefix.touched.truncate(nt);
             } else if depth > 1 && (gain + g == 0 || (gain + g == -1 && depth > 2 && self.deficit))
             {
                 let Move::Rotate { q, ends, diag, .. } = m else {
@@ -1857,15 +1907,10 @@ fn plan_key(plan: &Plan) -> u64 {
 fn try_lookahead(t: &mut Topology, v: u32, pass: LookAhead, tried: &mut HashSet<u64>) -> bool {
     t.deficit = pass.deficit;
     let mut found = Found {
-        plans: Vec::new(),
+        plans: Vec::with_capacity(pass.found),
         cap: pass.found,
     };
-    let mut prefix = Plan {
-        gain: 0,
-        changes: Vec::new(),
-        moves: Vec::new(),
-        touched: Vec::new(),
-    };
+    let mut prefix = Plan::default();
     t.search(
         &[v],
         [usize::MAX; 2],
@@ -1880,15 +1925,17 @@ fn try_lookahead(t: &mut Topology, v: u32, pass: LookAhead, tried: &mut HashSet<
         if !tried.insert(plan_key(&plan)) {
             continue;
         }
-        if t.plausible(&plan)
-            && t.attempt(
-                &plan.changes,
-                &plan.moves,
-                &plan.touched,
-                true,
-                pass.keep_condition,
-            )
-        {
+        let Some(swept) = t.plausible(&plan) else {
+            continue;
+        };
+        if t.attempt(
+            &plan.changes,
+            &plan.moves,
+            &plan.touched,
+            true,
+            pass.keep_condition,
+            Some(&swept),
+        ) {
             return true;
         }
     }
