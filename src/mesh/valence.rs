@@ -242,8 +242,9 @@ struct Topology<'a> {
     raised: RaiseMemo,
 }
 
-/// A star as [`Topology::raise_worst`] reads it: per element its corner count and the
-/// places of the moving node among its corners, then its corners' bits.
+/// A star as [`Topology::raise_worst`] reads it: the moving node's place, then per element
+/// its corner count and the places of the moving node among its corners, then its other
+/// corners' bits ([`star_key`]).
 type StarKey = SmallVec<[u64; 64]>;
 
 /// Where the max-min search of a star ended, by the star's corners bit for bit. The search
@@ -256,13 +257,20 @@ type StarKey = SmallVec<[u64; 64]>;
 /// one allocation per key costs (release callgrind over the example faces).
 type RaiseMemo = HashMap<Box<[u64]>, DVec2, foldhash::fast::FixedState>;
 
-fn star_key(star: &[(PointBuf, u8)]) -> StarKey {
+/// The key of the star `star` of the node at `at`: `at` once, then per element its header
+/// and the corners other than the node's (those are `at`, every one: the star is read
+/// from the mesh), the same stars told apart as by all corners, on a sixth less to hash.
+fn star_key(star: &[(PointBuf, u8)], at: DVec2) -> StarKey {
     let mut key = StarKey::new();
+    key.push(at.x.to_bits());
+    key.push(at.y.to_bits());
     for (q, at_v) in star {
         key.push(q.1 as u64 | (*at_v as u64) << 8);
-        for c in q.iter() {
-            key.push(c.x.to_bits());
-            key.push(c.y.to_bits());
+        for (k, c) in q.iter().enumerate() {
+            if at_v & 1 << k == 0 {
+                key.push(c.x.to_bits());
+                key.push(c.y.to_bits());
+            }
         }
     }
     key
@@ -288,8 +296,34 @@ impl Topology<'_> {
         }
     }
 
-    /// Edge neighbours of `v`, sorted.
+    /// Edge neighbours of `v`, sorted: gathered on the stack, each once (an edge is in two
+    /// elements), then sorted, the list [`Topology::neighbours_inserted`] gives without its
+    /// inserts (the mean-of-neighbours sweeps ask for it around every screened sequence).
     fn neighbours(&self, v: usize) -> Neighbours {
+        let mut seen = [0u32; 24];
+        let mut n = 0;
+        for &ei in &self.uses[v] {
+            let Some(ends) = edge_ends(corners(&self.elements[ei as usize]), v) else {
+                continue;
+            };
+            for x in ends {
+                if !seen[..n].contains(&x) {
+                    if n == seen.len() {
+                        return self.neighbours_inserted(v);
+                    }
+                    seen[n] = x;
+                    n += 1;
+                }
+            }
+        }
+        let seen = &mut seen[..n];
+        seen.sort_unstable();
+        Neighbours::from_slice(seen)
+    }
+
+    /// [`Topology::neighbours`] by sorted inserts, for a node of more edges than its
+    /// stack holds.
+    fn neighbours_inserted(&self, v: usize) -> Neighbours {
         let mut out = Neighbours::new();
         for &ei in &self.uses[v] {
             if let Some(ends) = edge_ends(corners(&self.elements[ei as usize]), v) {
@@ -663,7 +697,7 @@ impl Topology<'_> {
             })
             .collect();
         // One hash of the key for the look-up and the insertion both.
-        let key: Box<[u64]> = Box::from(&star_key(&star)[..]);
+        let key: Box<[u64]> = Box::from(&star_key(&star, self.nodes[v])[..]);
         let pos = match self.raised.entry(key) {
             Entry::Occupied(met) => *met.get(),
             Entry::Vacant(slot) => *slot.insert(compass_raise(&star, self.nodes[v], self.eg)),
@@ -1844,14 +1878,13 @@ impl Topology<'_> {
                     prefix.touched.len(),
                 );
                 if self.move_changes(&m, prefix) {
-                    let mut touched = prefix.touched.clone();
-                    touched.sort_unstable();
-                    touched.dedup();
+                    // `touched` sorted and deduplicated only for the plans tried
+                    // (try_lookahead).
                     found.plans.push(Plan {
                         gain: gain + g,
                         changes: prefix.changes.clone(),
                         moves: prefix.moves.clone(),
-                        touched,
+                        touched: prefix.touched.clone(),
                     });
                 }
                 prefix.changes.truncate(nc);
@@ -1920,11 +1953,13 @@ fn try_lookahead(t: &mut Topology, v: u32, pass: LookAhead, tried: &mut HashSet<
         &mut found,
     );
     found.plans.sort_by_key(|p| std::cmp::Reverse(p.gain));
-    for plan in found.plans.into_iter().take(pass.tries) {
+    for mut plan in found.plans.into_iter().take(pass.tries) {
         // The same sequence is found again from the pair's other node.
         if !tried.insert(plan_key(&plan)) {
             continue;
         }
+        plan.touched.sort_unstable();
+        plan.touched.dedup();
         let Some(swept) = t.plausible(&plan) else {
             continue;
         };
