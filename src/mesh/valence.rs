@@ -247,6 +247,9 @@ struct Topology<'a> {
 /// corners' bits ([`star_key`]).
 type StarKey = SmallVec<[u64; 64]>;
 
+/// Stars the memo of a [`regularize`] call holds before its table grows.
+const MEMO_ROOM: usize = 256;
+
 /// Where the max-min search of a star ended, by the star's corners bit for bit. The search
 /// reads nothing else (Eg is the face's), so one made from the same corners ends where it
 /// ended: about one search in seven the relaxations make meets a star it met before (a
@@ -2024,7 +2027,9 @@ pub fn regularize(
         raise_rounds: RAISE_ROUNDS,
         progress: Progress::default(),
         deficit: false,
-        raised: RaiseMemo::default(),
+        // Room for the searches of a typical face (about 210 per call over the example
+        // faces): growing the table rehashes every key met so far.
+        raised: RaiseMemo::with_capacity_and_hasher(MEMO_ROOM, Default::default()),
     };
     t.valence_now = (0..t.nodes.len()).map(|v| t.valence(v) as u32).collect();
     let mut stats = ValenceStats::default();
