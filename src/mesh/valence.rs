@@ -56,7 +56,7 @@ use glam::DVec2;
 use smallvec::SmallVec;
 use std::collections::hash_map::Entry;
 use std::collections::{HashMap, HashSet};
-use std::hash::Hasher;
+use std::hash::{Hash, Hasher};
 use std::sync::OnceLock;
 
 /// An element's corners on the stack, read as a slice.
@@ -1928,24 +1928,10 @@ struct Found {
     cap: usize,
 }
 
-/// A hash of a sequence's element changes (a collision only skips a sequence): that of
-/// `plan.changes.hash`, from the bytes it writes (the list's length, then per change the
-/// element, its corners' count and corners, the flag) in one write. The default hasher
-/// hashes the byte stream whatever its pieces, and the two dozen small writes of the
-/// derived hash cost more than the hashing.
+/// A hash of a sequence's element changes (a collision only skips a sequence).
 fn plan_key(plan: &Plan) -> u64 {
-    let mut bytes: SmallVec<[u8; 512]> = SmallVec::new();
-    bytes.extend_from_slice(&plan.changes.len().to_ne_bytes());
-    for (ei, e, alive) in &plan.changes {
-        bytes.extend_from_slice(&ei.to_ne_bytes());
-        bytes.extend_from_slice(&e.len().to_ne_bytes());
-        for k in e {
-            bytes.extend_from_slice(&k.to_ne_bytes());
-        }
-        bytes.push(*alive as u8);
-    }
     let mut h = std::collections::hash_map::DefaultHasher::new();
-    h.write(&bytes);
+    plan.changes.hash(&mut h);
     h.finish()
 }
 
@@ -2122,27 +2108,6 @@ mod tests {
     use crate::mesh::cleanup::drop_unused_nodes;
     use crate::mesh::test_loops::unit_grid as grid;
     use crate::mesh::Mesh;
-
-    #[test]
-    fn a_plan_key_is_the_hash_of_its_changes() {
-        use std::hash::Hash;
-        // The one write of plan_key against the derived hash it stands for, on changes
-        // of both kinds (a quad kept, a triangle, a quad removed).
-        let mut plan = Plan::default();
-        for (i, c) in [
-            (3, [1, 2, 3, 4], true),
-            (70_000, [5, 6, 7, NO_NODE], true),
-            (9, [NO_NODE; 4], false),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            plan.changes.push(c);
-            let mut h = std::collections::hash_map::DefaultHasher::new();
-            plan.changes.hash(&mut h);
-            assert_eq!(plan_key(&plan), h.finish(), "{} changes", i + 1);
-        }
-    }
 
     fn irregular_count(nodes: &[DVec2], el: &[Element], frozen: usize) -> usize {
         let (valence, _) = crate::mesh::edge_valences(nodes.len(), el);
