@@ -303,6 +303,17 @@ impl Topology<'_> {
     /// elements), then sorted, the list [`Topology::neighbours_inserted`] gives without its
     /// inserts (the mean-of-neighbours sweeps ask for it around every screened sequence).
     fn neighbours(&self, v: usize) -> Neighbours {
+        let Some((mut seen, n)) = self.neighbours_gathered(v) else {
+            return self.neighbours_inserted(v);
+        };
+        let seen = &mut seen[..n];
+        seen.sort_unstable();
+        Neighbours::from_slice(seen)
+    }
+
+    /// The edge neighbours of `v`, each once, in the order its elements give them, and how
+    /// many: on the stack, None for a node of more edges than it holds.
+    fn neighbours_gathered(&self, v: usize) -> Option<([u32; 24], usize)> {
         let mut seen = [0u32; 24];
         let mut n = 0;
         for &ei in &self.uses[v] {
@@ -312,16 +323,14 @@ impl Topology<'_> {
             for x in ends {
                 if !seen[..n].contains(&x) {
                     if n == seen.len() {
-                        return self.neighbours_inserted(v);
+                        return None;
                     }
                     seen[n] = x;
                     n += 1;
                 }
             }
         }
-        let seen = &mut seen[..n];
-        seen.sort_unstable();
-        Neighbours::from_slice(seen)
+        Some((seen, n))
     }
 
     /// [`Topology::neighbours`] by sorted inserts, for a node of more edges than its
@@ -350,23 +359,10 @@ impl Topology<'_> {
     /// on the stack without the sorted list: the cleanup asks for every node's valence
     /// twice and for the touched nodes' around every operation.
     fn valence(&self, v: usize) -> usize {
-        let mut seen = [0u32; 24];
-        let mut n = 0;
-        for &ei in &self.uses[v] {
-            let Some(ends) = edge_ends(corners(&self.elements[ei as usize]), v) else {
-                continue;
-            };
-            for x in ends {
-                if !seen[..n].contains(&x) {
-                    if n == seen.len() {
-                        return self.neighbours(v).len();
-                    }
-                    seen[n] = x;
-                    n += 1;
-                }
-            }
+        match self.neighbours_gathered(v) {
+            Some((_, n)) => n,
+            None => self.neighbours_inserted(v).len(),
         }
-        n
     }
 
     fn irregular(&self, v: usize) -> bool {
@@ -1150,8 +1146,7 @@ impl Topology<'_> {
         swept: Option<&[(u32, DVec2)]>,
     ) -> (Option<bool>, Progress) {
         let finish = (!ring.is_empty()).then_some(ring);
-        let relaxed =
-            self.relax_within(live, live.len(), region, limits, 0, finish, resume, swept);
+        let relaxed = self.relax_within(live, live.len(), region, limits, 0, finish, resume, swept);
         let progress = self.progress;
         let kept = match relaxed {
             Err(refused) => (refused.finished
