@@ -1094,6 +1094,28 @@ mod tests {
         assert!(min_sq < 1e-15, "{min_sq}");
     }
 
+    /// A unit square (n = 4) or equilateral triangle (n = 3) scaled by Eg times a random
+    /// size in 0.4..1.8, each corner moved by up to `jitter` / 2 of it along each axis; the
+    /// draws from `next` in that order (size, then each corner's x and y).
+    fn jittered_element(
+        n: usize,
+        eg: f64,
+        jitter: f64,
+        next: &mut dyn FnMut() -> f64,
+    ) -> Vec<DVec2> {
+        let ideal: [DVec2; 4] = if n == 4 {
+            [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+        } else {
+            [(0.0, 0.0), (1.0, 0.0), (0.5, 0.866), (0.0, 0.0)]
+        }
+        .map(|(x, y)| DVec2::new(x, y));
+        let size = 0.4 + 1.4 * next();
+        ideal[..n]
+            .iter()
+            .map(|&c| eg * size * (c + jitter * DVec2::new(next() - 0.5, next() - 0.5)))
+            .collect()
+    }
+
     #[test]
     fn fails_any_answers_as_the_criteria() {
         // Quads and triangles from near-ideal to folded, at scales about Eg and far from
@@ -1106,18 +1128,9 @@ mod tests {
             let eg = [1.0, 0.7, 1.6, 1e-3, 1e3][i % 5];
             let origin = DVec2::new(next() - 0.5, next() - 0.5) * 1e4 * eg;
             let jitter = [0.05, 0.2, 0.45, 0.9][i % 4];
-            let ideal: [DVec2; 4] = if n == 4 {
-                [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
-            } else {
-                [(0.0, 0.0), (1.0, 0.0), (0.5, 0.866), (0.0, 0.0)]
-            }
-            .map(|(x, y)| DVec2::new(x, y));
-            let size = 0.4 + 1.4 * next();
-            let p: Vec<DVec2> = ideal[..n]
-                .iter()
-                .map(|&c| {
-                    origin + eg * size * (c + jitter * DVec2::new(next() - 0.5, next() - 0.5))
-                })
+            let p: Vec<DVec2> = jittered_element(n, eg, jitter, &mut next)
+                .into_iter()
+                .map(|q| origin + q)
                 .collect();
             let bad = badness(&p, eg);
             let want = not_convex_by_margin(&p) || bad[..CRITERIA - 1].iter().any(|&b| b > 0.0);
@@ -1145,31 +1158,18 @@ mod tests {
         // one: the criteria bit for bit where they are no worse, None where they are.
         let mut next = crate::test_random::uniform(0x1f83_d9ab_fb41_bd6b);
         let (mut kept, mut refused) = (0, 0);
-        let element = |n: usize, eg: f64, jitter: f64, next: &mut dyn FnMut() -> f64| {
-            let ideal: [DVec2; 4] = if n == 4 {
-                [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
-            } else {
-                [(0.0, 0.0), (1.0, 0.0), (0.5, 0.866), (0.0, 0.0)]
-            }
-            .map(|(x, y)| DVec2::new(x, y));
-            let size = 0.4 + 1.4 * next();
-            ideal[..n]
-                .iter()
-                .map(|&c| eg * size * (c + jitter * DVec2::new(next() - 0.5, next() - 0.5)))
-                .collect::<Vec<DVec2>>()
-        };
         for i in 0..60_000 {
             let n = if i % 3 == 0 { 3 } else { 4 };
             let eg = [1.0, 0.7, 1.6][i % 3];
             let jitter = [0.05, 0.2, 0.45, 0.9][i % 4];
-            let p = element(n, eg, jitter, &mut next);
+            let p = jittered_element(n, eg, jitter, &mut next);
             let was = if i % 2 == 0 {
                 let mut o = p.clone();
                 let k = i % n;
                 o[k] += 1e-3 * eg * DVec2::new(next() - 0.5, next() - 0.5);
                 badness(&o, eg)
             } else {
-                badness(&element(n, eg, jitter, &mut next), eg)
+                badness(&jittered_element(n, eg, jitter, &mut next), eg)
             };
             let bad = badness(&p, eg);
             let want = no_worse(&bad, &was).then_some(bad);
